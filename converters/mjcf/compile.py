@@ -1,0 +1,35 @@
+"""Compile a converted MjSpec into an MjModel that is exact where MJCF cannot be."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from converters.mjcf.transforms import quat_from_matrix
+
+__all__ = ["compile_spec", "INERTIA_PREFIX"]
+
+INERTIA_PREFIX = "inertia:"
+
+
+def compile_spec(spec: mujoco.MjSpec) -> mujoco.MjModel:
+    """``spec.compile()``, then the exact inertias stored in ``inertia:<body>`` numerics.
+
+    MuJoCo uses ``body_inertia`` and ``body_iquat`` directly in its dynamics
+    (mj_comPos), so rewriting them after compiling gives OpenSim's tensor even
+    where the compiler would refuse it.
+    """
+    model = spec.compile()
+    for i in range(model.nnumeric):
+        name = model.numeric(i).name
+        if not name.startswith(INERTIA_PREFIX):
+            continue
+        body = model.body(name[len(INERTIA_PREFIX):])
+        xx, yy, zz, xy, xz, yz = model.numeric(i).data
+        tensor = np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
+        moments, axes = np.linalg.eigh(tensor)
+        if np.linalg.det(axes) < 0:
+            axes[:, 0] = -axes[:, 0]
+        model.body_inertia[body.id] = moments
+        model.body_iquat[body.id] = quat_from_matrix(axes)
+    return model

@@ -1,0 +1,263 @@
+"""Write the intermediate model as MJCF through ``mujoco.MjSpec``.
+
+Layout of the result:
+- one MuJoCo body per OpenSim body, whose frame is the body's *joint* frame
+  (the child-side frame of the joint to its parent); the OpenSim body frame is
+  a site of the same name, and the inertia is re-expressed in the joint frame;
+- per moving transform axis one hinge or slide at the body origin: slides
+  first, then hinges, in OpenSim's order, which reproduces Simbody's
+  function-based mobilizer (translate in the parent frame, then rotate
+  body-fixed); constant axes are folded into the body's pos/quat;
+- joint equalities for dependent axes (see :mod:`converters.mjcf.coupling`);
+- ``<custom>`` numerics that describe, for the harness and the runtime, how
+  coordinates map to joints (``coordinate:<name>``) and every
+  CoordinateLimitForce in SI units (``restraint:<name>``), with the coordinate
+  it acts on in a ``<text>`` of the same name;
+- no joint limits, armature, damping, contacts or geoms that OpenSim lacks.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+from numpy.typing import NDArray
+
+from converters.errors import ModelError
+from converters.mjcf.coupling import AxisJoint, CoordinateJoint, JointCoupling, chain_value, coordinate_chain, plan_joints
+from converters.mjcf.compile import compile_spec
+from converters.mjcf.transforms import quat_from_matrix
+from converters.model import Body, CoordinateLimitForce, Frame, Joint, Model, MotionType
+from converters.rotations import axis_angle
+
+__all__ = ["Approximation", "Conversion", "write_mjcf", "restraint_si", "MOTION_CODES", "EQUALITY_SOLREF", "EQUALITY_SOLIMP"]
+
+MOTION_CODES = {MotionType.ROTATIONAL: 0.0, MotionType.TRANSLATIONAL: 1.0, MotionType.COUPLED: 2.0}
+# Joint couplings are holonomic constraints in OpenSim; MuJoCo's are soft, so make them as hard as
+# MuJoCo allows: impedance 0.9999 and a time constant at the stability floor (2 timesteps).
+EQUALITY_SOLIMP = (0.9999, 0.9999, 0.001, 0.5, 2.0)
+EQUALITY_SOLREF = (0.001, 1.0)
+
+
+@dataclass(frozen=True)
+class Approximation:
+    """Something the MJCF does not reproduce exactly, with its measured error."""
+
+    what: str
+    source: str
+    max_error: float
+    unit: str
+
+
+@dataclass
+class Conversion:
+    """The MjSpec and what the writer had to approximate or leave out."""
+
+    spec: mujoco.MjSpec
+    coordinates: dict[str, CoordinateJoint]
+    couplings: list[JointCoupling]
+    approximations: list[Approximation] = field(default_factory=list)
+    omitted: list[tuple[str, str, str]] = field(default_factory=list)
+    """(kind, name, source) of components not converted"""
+
+
+def restraint_si(force: CoordinateLimitForce, motion: MotionType) -> tuple[float, ...]:
+    """``(q_upper, q_lower, k_upper, k_lower, damping, transition)`` in SI units.
+
+    OpenSim (CoordinateLimitForce::extendConnectToModel) scales by deg->rad only
+    for rotational coordinates; coupled ones keep the file's numbers as radians.
+    """
+    w = np.pi / 180.0 if motion is MotionType.ROTATIONAL else 1.0
+    return (
+        w * force.upper_limit,
+        w * force.lower_limit,
+        force.upper_stiffness / w,
+        force.lower_stiffness / w,
+        force.damping / w,
+        w * force.transition,
+    )
+
+
+def write_mjcf(model: Model, *, timestep_s: float = 0.001) -> Conversion:
+    """Build an MjSpec of ``model``: skeleton, coordinate couplings and restraints."""
+    axis_joints, coordinates, couplings = plan_joints(model)
+    spec = mujoco.MjSpec()
+    spec.modelname = model.name
+    spec.compiler.degree = False
+    spec.compiler.inertiafromgeom = mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_FALSE
+    spec.compiler.balanceinertia = False
+    spec.compiler.boundmass = 0.0
+    spec.compiler.boundinertia = 0.0
+    spec.option.gravity = np.array(model.gravity_m_s2)
+    spec.option.timestep = timestep_s
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_RK4
+    spec.option.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
+    conversion = Conversion(spec, coordinates, couplings)
+    by_joint: dict[str, list[AxisJoint]] = {}
+    for aj in axis_joints:
+        by_joint.setdefault(aj.joint, []).append(aj)
+    _add_bodies(model, spec, by_joint, conversion.approximations)
+    _add_couplings(model, spec, conversion)
+    _add_coordinate_data(model, spec, coordinates)
+    _add_restraints(model, spec)
+    _add_default_keyframe(model, spec, axis_joints)
+    conversion.omitted.extend((c.kind, c.name, c.source) for c in model.unconverted)
+    return conversion
+
+
+def _frame_matrix(frame: Frame) -> NDArray[np.float64]:
+    out = np.eye(4)
+    out[:3, :3] = frame.rotation
+    out[:3, 3] = frame.translation_m
+    return out
+
+
+def _add_bodies(
+    model: Model, spec: mujoco.MjSpec, by_joint: dict[str, list[AxisJoint]], approximations: list[Approximation]
+) -> None:
+    children: dict[str, list[Joint]] = {}
+    for joint in model.joints:
+        children.setdefault(joint.parent.body, []).append(joint)
+    # Pose of each OpenSim body frame in its MuJoCo body's frame.
+    body_in_mj: dict[str, NDArray[np.float64]] = {model.ground: np.eye(4)}
+    mj_bodies = {model.ground: spec.worldbody}
+    queue = deque([model.ground])
+    while queue:
+        parent = queue.popleft()
+        for joint in children.get(parent, []):
+            parent_frame = body_in_mj[parent] @ _frame_matrix(joint.parent)
+            child_joint_frame = _frame_matrix(joint.child)
+            body = model.body(joint.child.body)
+            mj_body = mj_bodies[parent].add_body(name=body.name)
+            mj_body.info = joint.source
+            _add_axes(mj_body, parent_frame, by_joint.get(joint.name, []), joint)
+            body_in_mj[body.name] = np.linalg.inv(child_joint_frame)
+            approximation = _set_inertia(spec, mj_body, body, body_in_mj[body.name])
+            if approximation is not None:
+                approximations.append(approximation)
+            site = mj_body.add_site(name=body.name, pos=body_in_mj[body.name][:3, 3],
+                                    quat=quat_from_matrix(body_in_mj[body.name][:3, :3]))
+            site.info = body.source
+            mj_bodies[body.name] = mj_body
+            queue.append(body.name)
+    if len(mj_bodies) != len(model.bodies) + 1:
+        missing = sorted({b.name for b in model.bodies} - set(mj_bodies))
+        raise ModelError(model.source_file, "/", f"bodies not connected to ground: {', '.join(missing)}")
+
+
+def _add_axes(mj_body: mujoco.MjsBody, frame: NDArray[np.float64], moving: list[AxisJoint], joint: Joint) -> None:
+    """Add the joints of ``joint`` to ``mj_body``, folding constant axes into its pose."""
+    rotation, position = frame[:3, :3].copy(), frame[:3, 3].copy()
+    moving_by_axis = {id(aj.axis): aj for aj in moving}
+    added: list[mujoco.MjsJoint] = []
+    ordered = [a for a in joint.axes if a.kind == "translation"] + [a for a in joint.axes if a.kind == "rotation"]
+    for axis in ordered:
+        direction = np.asarray(axis.axis, dtype=float) / np.linalg.norm(axis.axis)
+        aj = moving_by_axis.get(id(axis))
+        if aj is None:
+            value = float(axis.function.value(0.0))
+            if value == 0.0:
+                continue
+            if axis.kind == "translation":
+                position = position + rotation @ (direction * value)
+            else:
+                turn = axis_angle(direction, value)
+                rotation = rotation @ turn
+                for earlier in added:
+                    earlier.axis = turn.T @ np.asarray(earlier.axis)
+            continue
+        kind = mujoco.mjtJoint.mjJNT_SLIDE if axis.kind == "translation" else mujoco.mjtJoint.mjJNT_HINGE
+        mj_joint = mj_body.add_joint(name=aj.name, type=kind, axis=direction, pos=[0, 0, 0])
+        mj_joint.limited = mujoco.mjtLimited.mjLIMITED_FALSE
+        mj_joint.info = axis.source
+        added.append(mj_joint)
+    mj_body.pos = position
+    mj_body.quat = quat_from_matrix(rotation)
+
+
+def _set_inertia(
+    spec: mujoco.MjSpec, mj_body: mujoco.MjsBody, body: Body, body_in_mj: NDArray[np.float64]
+) -> Approximation | None:
+    """Inertial of ``body`` in its MuJoCo body frame.
+
+    MuJoCo's compiler rejects inertias that violate the triangle inequality,
+    which OpenSim accepts (MoBL-ARMS's clavicle and scapula do). For those the
+    MJCF holds the nearest valid tensor (same principal axes, smallest moment
+    raised) and the exact one in numeric ``inertia:<body>``, which
+    :func:`converters.mjcf.compile_spec` writes back after compiling.
+    """
+    rotation, origin = body_in_mj[:3, :3], body_in_mj[:3, 3]
+    inertia = rotation @ body.inertia_matrix @ rotation.T
+    mj_body.explicitinertial = True
+    mj_body.mass = body.mass_kg
+    mj_body.ipos = origin + rotation @ np.asarray(body.mass_center_m)
+    moments, axes = np.linalg.eigh(inertia)
+    deficit = moments[2] - moments[0] - moments[1]
+    if deficit <= 0.0:
+        mj_body.fullinertia = [inertia[0, 0], inertia[1, 1], inertia[2, 2], inertia[0, 1], inertia[0, 2], inertia[1, 2]]
+        return None
+    if np.linalg.det(axes) < 0:
+        axes[:, 0] = -axes[:, 0]
+    valid = moments.copy()
+    valid[0] += deficit * (1.0 + 1e-9)
+    mj_body.inertia = valid
+    mj_body.iquat = quat_from_matrix(axes)
+    spec.add_numeric(name=f"inertia:{body.name}", data=[inertia[0, 0], inertia[1, 1], inertia[2, 2],
+                                                         inertia[0, 1], inertia[0, 2], inertia[1, 2]])
+    return Approximation(
+        f"inertia of {body.name} violates the triangle inequality; the MJCF <inertial> raises its smallest "
+        "principal moment, compile_spec restores the exact tensor",
+        body.source, float(valid[0] - moments[0]), "kg m^2 (in the MJCF only; 0 after compile_spec)",
+    )
+
+
+def _add_couplings(model: Model, spec: mujoco.MjSpec, conversion: Conversion) -> None:
+    for coupling in conversion.couplings:
+        eq = spec.add_equality(name=f"couple:{coupling.joint}", type=mujoco.mjtEq.mjEQ_JOINT,
+                               name1=coupling.joint, name2=coupling.root_joint)
+        eq.objtype = mujoco.mjtObj.mjOBJ_JOINT
+        data = np.zeros(len(eq.data))
+        data[:5] = coupling.coefficients
+        eq.data = data
+        eq.solref = EQUALITY_SOLREF
+        eq.solimp = EQUALITY_SOLIMP
+        eq.info = coupling.source
+        if coupling.max_error > 0.0:
+            conversion.approximations.append(
+                Approximation(
+                    f"joint {coupling.joint} follows {coupling.root_coordinate} through a quartic fit",
+                    coupling.source, coupling.max_error, "rad" if "rotation" in coupling.joint else "m",
+                )
+            )
+
+
+def _add_coordinate_data(model: Model, spec: mujoco.MjSpec, coordinates: dict[str, CoordinateJoint]) -> None:
+    for name, cj in coordinates.items():
+        coordinate = model.coordinate(name)
+        lo, hi = coordinate.range
+        spec.add_numeric(
+            name=f"coordinate:{name}",
+            data=[cj.slope, cj.offset, MOTION_CODES[coordinate.motion_type], lo, hi, coordinate.default_value,
+                  1.0 if name in model.dependent_coordinates else 0.0],
+        )
+
+
+def _add_restraints(model: Model, spec: mujoco.MjSpec) -> None:
+    for force in model.limit_forces:
+        motion = model.coordinate(force.coordinate).motion_type
+        spec.add_numeric(name=f"restraint:{force.name}", data=list(restraint_si(force, motion)))
+        spec.add_text(name=f"restraint:{force.name}", data=force.coordinate)
+
+
+def _add_default_keyframe(model: Model, spec: mujoco.MjSpec, axis_joints: list[AxisJoint]) -> None:
+    """Keyframe ``default``: OpenSim's default values, every axis computed exactly from its functions."""
+    compiled = compile_spec(spec)
+    qpos = compiled.qpos0.copy()
+    for aj in axis_joints:
+        assert aj.axis.coordinate is not None
+        root, chain = coordinate_chain(model, aj.axis.coordinate)
+        q = chain_value(chain, np.array(model.coordinate(root).default_value))
+        qpos[compiled.joint(aj.name).qposadr[0]] = float(aj.axis.function.value(q))
+    spec.add_key(name="default", qpos=qpos)

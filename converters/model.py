@@ -1,0 +1,218 @@
+"""The intermediate model: what every reader produces and the writer consumes.
+
+Plain frozen dataclasses, in OpenSim's terms and SI units (lengths in m,
+angles in rad, masses in kg) except where a field says otherwise. Nothing
+here knows about MuJoCo or about any file format; ``source`` fields keep the
+element path a value came from so later errors can point back at the file.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import Enum
+
+import numpy as np
+from numpy.typing import NDArray
+
+from converters.functions import Function
+from converters.rotations import rotation_xyz
+
+__all__ = [
+    "MotionType",
+    "Frame",
+    "Body",
+    "TransformAxis",
+    "Coordinate",
+    "Joint",
+    "CoordinateCoupler",
+    "CoordinateLimitForce",
+    "RawComponent",
+    "Model",
+]
+
+
+class MotionType(str, Enum):
+    """OpenSim's Coordinate::MotionType; it decides the units of limit forces."""
+
+    ROTATIONAL = "rotational"
+    TRANSLATIONAL = "translational"
+    COUPLED = "coupled"
+
+
+@dataclass(frozen=True)
+class Frame:
+    """A frame fixed to a body: OpenSim's PhysicalOffsetFrame.
+
+    ``translation_m`` and ``orientation_xyz_rad`` place the frame in ``body``'s
+    frame; an identity offset is the body frame itself.
+    """
+
+    body: str
+    translation_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    orientation_xyz_rad: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    @property
+    def rotation(self) -> NDArray[np.float64]:
+        """Orientation in ``body``'s frame, shape (3, 3)."""
+        return rotation_xyz(self.orientation_xyz_rad)
+
+
+@dataclass(frozen=True)
+class Body:
+    """A rigid body. Inertia is about the mass centre, in the body frame."""
+
+    name: str
+    mass_kg: float
+    mass_center_m: tuple[float, float, float]
+    inertia_kgm2: tuple[float, float, float, float, float, float]
+    """``(Ixx, Iyy, Izz, Ixy, Ixz, Iyz)`` about the mass centre [kg m^2]."""
+    source: str = ""
+
+    @property
+    def inertia_matrix(self) -> NDArray[np.float64]:
+        """The inertia tensor about the mass centre, shape (3, 3) [kg m^2]."""
+        xx, yy, zz, xy, xz, yz = self.inertia_kgm2
+        return np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
+
+
+@dataclass(frozen=True)
+class TransformAxis:
+    """One of a CustomJoint's six axes.
+
+    A rotation turns the child by ``function(coordinate)`` rad about ``axis``;
+    a translation moves it by ``function(coordinate)`` m along ``axis``, in the
+    parent-side joint frame. ``coordinate`` is None for a constant axis.
+    """
+
+    kind: str  # "rotation" or "translation"
+    axis: tuple[float, float, float]
+    coordinate: str | None
+    function: Function
+    source: str = ""
+
+
+@dataclass(frozen=True)
+class Coordinate:
+    """A generalized coordinate, as declared in its joint."""
+
+    name: str
+    joint: str
+    motion_type: MotionType
+    default_value: float
+    """rad or m"""
+    range: tuple[float, float]
+    """rad or m"""
+    locked: bool = False
+    clamped: bool = False
+    default_speed: float = 0.0
+    source: str = ""
+
+
+@dataclass(frozen=True)
+class Joint:
+    """A joint between two frames; every joint type is stored as transform axes.
+
+    The child frame sits at the parent frame moved by the translations, then
+    turned by the rotations in order (body-fixed), as Simbody's function-based
+    mobilizer does. A WeldJoint has no axes; a PinJoint one rotation about z.
+    """
+
+    name: str
+    kind: str  # OpenSim class name, e.g. "CustomJoint"
+    parent: Frame
+    child: Frame
+    axes: tuple[TransformAxis, ...]
+    coordinates: tuple[str, ...]
+    source: str = ""
+
+
+@dataclass(frozen=True)
+class CoordinateCoupler:
+    """``dependent = scale_factor * function(independent)`` (CoordinateCouplerConstraint)."""
+
+    name: str
+    dependent: str
+    independent: str
+    function: Function
+    scale_factor: float = 1.0
+    source: str = ""
+
+
+@dataclass(frozen=True)
+class CoordinateLimitForce:
+    """OpenSim's CoordinateLimitForce, with its properties as written in the file.
+
+    For a rotational coordinate the limits and transition are in degrees and
+    the stiffness and damping per degree; otherwise in the coordinate's own
+    units (rad or m), including a coupled coordinate whose values are radians.
+    """
+
+    name: str
+    coordinate: str
+    upper_stiffness: float
+    upper_limit: float
+    lower_stiffness: float
+    lower_limit: float
+    damping: float
+    transition: float
+    source: str = ""
+
+
+@dataclass(frozen=True)
+class RawComponent:
+    """A component kept verbatim for a later stage (muscles, wrap objects, ...)."""
+
+    kind: str
+    name: str
+    xml: str
+    source: str = ""
+
+
+@dataclass(frozen=True)
+class Model:
+    """A musculoskeletal model, independent of file format and engine."""
+
+    name: str
+    source_file: str
+    format_version: int
+    ground: str
+    gravity_m_s2: tuple[float, float, float]
+    bodies: tuple[Body, ...]
+    joints: tuple[Joint, ...]
+    coordinates: tuple[Coordinate, ...]
+    couplers: tuple[CoordinateCoupler, ...] = ()
+    limit_forces: tuple[CoordinateLimitForce, ...] = ()
+    unconverted: tuple[RawComponent, ...] = ()
+    """Components read but not converted yet (muscles, paths, wrap objects)."""
+
+    def body(self, name: str) -> Body:
+        return _find(self.bodies, name, "body")
+
+    def joint(self, name: str) -> Joint:
+        return _find(self.joints, name, "joint")
+
+    def coordinate(self, name: str) -> Coordinate:
+        return _find(self.coordinates, name, "coordinate")
+
+    @property
+    def dependent_coordinates(self) -> dict[str, CoordinateCoupler]:
+        """Coupler of each coordinate that a coupler constraint drives."""
+        return {c.dependent: c for c in self.couplers}
+
+    @property
+    def independent_coordinates(self) -> tuple[str, ...]:
+        """Coordinates no coupler drives, in file order."""
+        dependent = self.dependent_coordinates
+        return tuple(c.name for c in self.coordinates if c.name not in dependent)
+
+    @property
+    def total_mass_kg(self) -> float:
+        return float(sum(b.mass_kg for b in self.bodies))
+
+
+def _find(items: tuple, name: str, what: str):  # type: ignore[no-untyped-def]
+    for item in items:
+        if item.name == name:
+            return item
+    names = ", ".join(i.name for i in items)
+    raise KeyError(f"no {what} named {name!r}; the model has: {names}")

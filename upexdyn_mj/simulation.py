@@ -1,0 +1,114 @@
+"""Run a converted model forward in MuJoCo with the compiled restraint callback."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Iterable, Mapping
+from contextlib import contextmanager
+from dataclasses import dataclass
+from collections.abc import Iterator
+
+import mujoco
+import numpy as np
+from mujoco import rollout
+
+from converters.mjcf import compile_spec
+from upexdyn_mj import callbacks
+from upexdyn_mj.converted import ModelInfo
+from upexdyn_mj.locking import lock_coordinates
+
+__all__ = ["MujocoRun", "ExperimentModel", "prepare", "simulate", "restraint_table", "passive_forces_installed"]
+
+
+@dataclass(frozen=True)
+class MujocoRun:
+    time_s: np.ndarray
+    """(n,)"""
+    coordinates: dict[str, np.ndarray]
+    """free coordinate values, each (n,) [rad or m]"""
+    wall_s: float
+    timestep_s: float
+    integrator: str
+
+
+@dataclass
+class ExperimentModel:
+    """A compiled per-experiment model and how to read coordinates out of it."""
+
+    model: mujoco.MjModel
+    info: ModelInfo
+    free: tuple[str, ...]
+    initial_qpos: np.ndarray
+
+    def coordinate_values(self, qpos: np.ndarray) -> dict[str, np.ndarray]:
+        """Free coordinate values from qpos of shape (..., nq)."""
+        out = {}
+        for name in self.free:
+            c = self.info.coordinates[name]
+            out[name] = c.from_qpos(qpos[..., self.model.joint(c.joint).qposadr[0]])
+        return out
+
+
+def prepare(
+    spec: mujoco.MjSpec, *, free: Iterable[str], values: Mapping[str, float],
+    timestep_s: float | None = None, integrator: str | None = None,
+) -> ExperimentModel:
+    """Lock, compile and set the initial pose; ``values`` in rad or m."""
+    edited, info, joint_qpos = lock_coordinates(spec, free=free, values=values)
+    if timestep_s is not None:
+        edited.option.timestep = timestep_s
+    if integrator is not None:
+        edited.option.integrator = getattr(mujoco.mjtIntegrator, f"mjINT_{integrator.upper()}")
+    model = compile_spec(edited)
+    qpos = model.qpos0.copy()
+    for name, value in joint_qpos.items():
+        qpos[model.joint(name).qposadr[0]] = value
+    return ExperimentModel(model, info, tuple(free), qpos)
+
+
+def restraint_table(model: mujoco.MjModel, info: ModelInfo) -> np.ndarray:
+    """Rows of :data:`callbacks.RESTRAINT_COLUMNS` for every restraint left in ``model``."""
+    rows = []
+    for i in range(model.nnumeric):
+        kind, _, name = model.numeric(i).name.partition(":")
+        if kind != "restraint":
+            continue
+        restraint = next(r for r in info.restraints if r.name == name)
+        coordinate = info.coordinates[restraint.coordinate]
+        joint = model.joint(coordinate.joint)
+        rows.append([joint.qposadr[0], joint.dofadr[0], coordinate.slope, coordinate.offset, *restraint.parameters])
+    return np.array(rows, dtype=float).reshape(-1, callbacks.RESTRAINT_COLUMNS)
+
+
+@contextmanager
+def passive_forces_installed(model: mujoco.MjModel, data: mujoco.MjData, info: ModelInfo) -> Iterator[None]:
+    """Install the compiled restraint callback for ``data`` while the block runs."""
+    previous = mujoco.get_mjcb_passive()
+    registration = callbacks.register(model, data, restraint_table(model, info))
+    mujoco.set_mjcb_passive(callbacks.passive_callback())
+    try:
+        yield
+    finally:
+        mujoco.set_mjcb_passive(previous)
+        registration.close()
+
+
+def simulate(experiment: ExperimentModel, *, duration_s: float) -> MujocoRun:
+    """Integrate from rest at the initial pose; records every step."""
+    model = experiment.model
+    data = mujoco.MjData(model)
+    data.qpos[:] = experiment.initial_qpos
+    mujoco.mj_forward(model, data)
+    nstep = int(round(duration_s / model.opt.timestep))
+    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    state0 = np.empty(mujoco.mj_stateSize(model, spec))
+    mujoco.mj_getState(model, data, state0, spec)
+    with passive_forces_installed(model, data, experiment.info):
+        start = time.perf_counter()
+        states, _ = rollout.rollout(model, data, state0, nstep=nstep)
+        wall = time.perf_counter() - start
+    states = states[0]
+    time_s = np.concatenate([[0.0], states[:, 0]])
+    qpos = np.vstack([experiment.initial_qpos, states[:, 1 : 1 + model.nq]])
+    integrator = mujoco.mjtIntegrator(model.opt.integrator).name.removeprefix("mjINT_")
+    return MujocoRun(time_s, experiment.coordinate_values(qpos), wall, model.opt.timestep, integrator)
