@@ -39,6 +39,8 @@ MOTION_CODES = {MotionType.ROTATIONAL: 0.0, MotionType.TRANSLATIONAL: 1.0, Motio
 # MuJoCo allows: impedance 0.9999 and a time constant at the stability floor (2 timesteps).
 EQUALITY_SOLIMP = (0.9999, 0.9999, 0.001, 0.5, 2.0)
 EQUALITY_SOLREF = (0.001, 1.0)
+_MIN_MASS_KG = 1e-12
+_MIN_INERTIA = 1e-14
 
 
 @dataclass(frozen=True)
@@ -192,6 +194,16 @@ def _set_inertia(
     inertia = rotation @ body.inertia_matrix @ rotation.T
     mj_body.explicitinertial = True
     mj_body.mass = body.mass_kg
+    if body.mass_kg < _MIN_MASS_KG or np.linalg.eigvalsh(inertia)[0] < _MIN_INERTIA:
+        # MuJoCo refuses moving bodies without mass; OpenSim accepts them (e.g. a massless thorax
+        # on a locked joint). Give the least mass and inertia MuJoCo takes, and say so.
+        mj_body.mass = max(body.mass_kg, _MIN_MASS_KG)
+        mj_body.ipos = origin + rotation @ np.asarray(body.mass_center_m)
+        # OpenSim 4.6 reports zero inertia for a massless body, whatever the file says.
+        moments = np.linalg.eigvalsh(inertia) if body.mass_kg > 0 else np.zeros(3)
+        mj_body.inertia = np.maximum(moments, _MIN_INERTIA)
+        return Approximation(f"body {body.name} has (nearly) no mass or inertia; MJCF gives it "
+                             f"{_MIN_MASS_KG} kg and {_MIN_INERTIA} kg m^2", body.source, _MIN_MASS_KG, "kg")
     mj_body.ipos = origin + rotation @ np.asarray(body.mass_center_m)
     moments, axes = np.linalg.eigh(inertia)
     deficit = moments[2] - moments[0] - moments[1]
@@ -218,7 +230,7 @@ def _add_couplings(model: Model, spec: mujoco.MjSpec, conversion: Conversion) ->
         eq = spec.add_equality(name=f"couple:{coupling.joint}", type=mujoco.mjtEq.mjEQ_JOINT,
                                name1=coupling.joint, name2=coupling.root_joint)
         eq.objtype = mujoco.mjtObj.mjOBJ_JOINT
-        data = np.zeros(len(eq.data))
+        data = np.array(eq.data, dtype=float)
         data[:5] = coupling.coefficients
         eq.data = data
         eq.solref = EQUALITY_SOLREF

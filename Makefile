@@ -1,0 +1,86 @@
+# upexdyn-mj: GNU make entry points. `make setup` then `make test` on a fresh machine.
+#
+# The MoBL-ARMS data are never copied into the repository: RELEASE and TUTORIAL33 point at them and are
+# exported to the Python code as UPEXDYN_RELEASE / UPEXDYN_TUTORIAL33 (absolute paths when the folders exist).
+# Both paths contain spaces; every recipe quotes them.
+
+PYTHON ?= .venv/bin/python
+# An UPEXDYN_* variable already in the environment wins over the default location.
+ifneq ($(UPEXDYN_RELEASE),)
+RELEASE ?= $(UPEXDYN_RELEASE)
+RELEASE := $(RELEASE)
+endif
+ifneq ($(UPEXDYN_TUTORIAL33),)
+TUTORIAL33 ?= $(UPEXDYN_TUTORIAL33)
+TUTORIAL33 := $(TUTORIAL33)
+endif
+RELEASE ?= ../shared/upstream/MoBL-ARMS Upper Extremity Model
+TUTORIAL33 ?= ../shared/upstream/MoBL_ARMS_OpenSim_tutorial_33
+OUT ?= results
+FAMILY ?= ms41
+
+# The console script next to $(PYTHON) (from `pip install -e .`), else the one on PATH.
+UPEXDYN_RUN ?= $(if $(findstring /,$(PYTHON)),$(dir $(PYTHON)),)upexdyn-run
+CLI = $(PYTHON) -m upexdyn_mj.cli
+
+# Absolute if the folder exists (recipes and tests may change directory), else as given.
+export UPEXDYN_RELEASE := $(shell cd "$(RELEASE)" 2>/dev/null && pwd || printf '%s' "$(RELEASE)")
+export UPEXDYN_TUTORIAL33 := $(shell cd "$(TUTORIAL33)" 2>/dev/null && pwd || printf '%s' "$(TUTORIAL33)")
+
+MS41_DIR = $(UPEXDYN_RELEASE)/Benchmarking Simulations/4.1 Model with Millard-Schutte Matched Curves
+MJCF_DIR = assets/mjcf
+
+.PHONY: setup test test-all lint convert gravity-shoulder gravity-elbow gravity-wrist gravity-all demo \
+        references benchmark clean
+
+setup:
+	test -x .venv/bin/python || python3 -m venv .venv
+	.venv/bin/python -m pip install --upgrade pip
+	.venv/bin/python -m pip install -e '.[opensim,dev]'
+
+test:
+	$(PYTHON) -m pytest -q -m "not slow"
+
+test-all:
+	$(PYTHON) -m pytest -q
+
+lint:
+	$(PYTHON) -m ruff check .
+
+convert:
+	"$(UPEXDYN_RUN)" convert "$(MS41_DIR)/MOBL_ARMS_module1_nomuscles.osim" \
+		-o $(MJCF_DIR)/ms41_module1_nomuscles.xml --report $(MJCF_DIR)/ms41_module1_nomuscles.report.json --overwrite
+	"$(UPEXDYN_RUN)" convert "$(MS41_DIR)/MOBL_ARMS_module6_7_CMC.osim" \
+		-o $(MJCF_DIR)/ms41_module6_7_CMC.xml --report $(MJCF_DIR)/ms41_module6_7_CMC.report.json --overwrite
+	"$(UPEXDYN_RUN)" convert assets/osim/demo_arm.osim \
+		-o $(MJCF_DIR)/demo_arm.xml --report $(MJCF_DIR)/demo_arm.report.json --overwrite
+
+# Results are regenerated on every run: --overwrite replaces an earlier run's files in $(OUT)/<run>/.
+gravity-shoulder:
+	$(CLI) gravity --joint shoulder --family $(FAMILY) --out "$(OUT)" --overwrite
+
+gravity-elbow:
+	$(CLI) gravity --joint elbow --family $(FAMILY) --out "$(OUT)" --overwrite
+
+gravity-wrist:
+	$(CLI) gravity --joint wrist --family $(FAMILY) --out "$(OUT)" --overwrite
+
+gravity-all:
+	$(MAKE) gravity-shoulder gravity-elbow gravity-wrist FAMILY=ms41
+	$(MAKE) gravity-shoulder gravity-elbow gravity-wrist FAMILY=schutte2014
+
+demo:
+	$(CLI) gravity --joint elbow --model demo --out "$(OUT)" --overwrite
+
+# Regenerates the committed OpenSim 4.6 runs in reference_results/opensim46/ (needs the data and OpenSim).
+references:
+	$(PYTHON) -m upexdyn_mj.references --family ms41 --family schutte2014 --overwrite
+
+benchmark:
+	$(PYTHON) benchmarks/module1_speed.py
+
+# Results and caches only: never assets/ (assets/osim is source; assets/mjcf holds the committed demo MJCF).
+clean:
+	rm -rf results build .pytest_cache .ruff_cache .mypy_cache
+	rm -rf *.egg-info
+	find . -path ./.venv -prune -o -type d -name __pycache__ -prune -exec rm -rf {} +

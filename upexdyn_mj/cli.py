@@ -1,0 +1,140 @@
+"""``upexdyn-run``: run benchmark simulations and convert models."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from converters.errors import ConversionError
+from upexdyn_mj.data import REPO, DataNotFound
+from upexdyn_mj.experiment import JOINT_EXPERIMENTS, load_experiment, load_family
+
+__all__ = ["main"]
+
+DEMO_MODEL = REPO / "assets" / "osim" / "demo_arm.osim"
+
+
+def _parse_set(items: list[str]) -> dict[str, float]:
+    values = {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        try:
+            values[name.strip()] = float(value)
+        except ValueError:
+            sep = ""
+        if not sep or not name.strip():
+            raise SystemExit(f"--set expects COORD=VALUE (degrees, or the coordinate's own unit), got {item!r}")
+    return values
+
+
+def _data_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--release", help="folder 'MoBL-ARMS Upper Extremity Model' (else $UPEXDYN_RELEASE)")
+    parser.add_argument("--tutorial33", help="folder holding ModelFiles/ of the 2014 tutorial (else $UPEXDYN_TUTORIAL33)")
+
+
+def _gravity(args: argparse.Namespace) -> int:
+    from upexdyn_mj.runner import Request, run, write_outputs
+
+    if args.muscles != "none":
+        raise SystemExit("--muscles passive/identical comes with the muscle issue; only 'none' (module 1) runs now")
+    experiment = load_experiment(JOINT_EXPERIMENTS[args.joint])
+    model_file = None
+    family = load_family(args.family)
+    if args.model == "demo":
+        family = load_family("demo")
+        experiment = experiment.for_family(family)
+    elif args.model:
+        model_file = Path(args.model)
+    request = Request(
+        experiment=experiment, family=family, engine=args.engine, set_values=_parse_set(args.set),
+        free=tuple(c for c in args.free.split(",") if c) if args.free else None,
+        duration_s=args.duration, model_file=model_file, release=args.release, tutorial33=args.tutorial33,
+        timestep_s=args.timestep,
+    )
+    outcome = run(request)
+    directory = write_outputs(outcome, Path(args.out) / request.label, overwrite=args.overwrite)
+    _summarise(outcome.metrics, directory)
+    return 0
+
+
+def _summarise(metrics: dict, directory: Path) -> None:
+    print(f"{metrics['experiment']} [{metrics['family']}, {metrics['engine']}]: "
+          f"{metrics['sim_time_s']:g} s simulated in {metrics['wall_s']:.3f} s wall -> {directory}")
+    for name, scores in metrics["scores"].items():
+        for key, s in scores.items():
+            if s is None:
+                print(f"  {name} vs {key}: no reference")
+            else:
+                print(f"  {name} vs {key}: RMSE {s['rmse_deg']:.4f} deg, max {s['max_abs_deg']:.4f} deg, "
+                      f"final {s['final_mean_deg']:.3f} vs {s['reference_final_mean_deg']:.3f} deg")
+
+
+def _convert(args: argparse.Namespace) -> int:
+    from converters.mjcf import write_mjcf
+    from converters.osim import read_osim
+    from upexdyn_mj.mjcf_file import save_mjcf
+
+    out = Path(args.output)
+    targets = [out] + ([Path(args.report)] if args.report else [])
+    for target in targets:
+        if target.exists() and not args.overwrite:
+            raise SystemExit(f"{target} exists; pass --overwrite to replace it")
+    model = read_osim(args.model)
+    conversion = write_mjcf(model)
+    save_mjcf(conversion.spec, out)
+    print(f"wrote {out}: {len(model.bodies)} bodies, {len(conversion.coordinates)} coordinates, "
+          f"{len(conversion.couplings)} couplings, {len(model.limit_forces)} restraints")
+    if args.report:
+        from upexdyn_mj.conversion_report import conversion_report
+
+        report = conversion_report(Path(args.model), out, conversion, poses=args.poses, seed=args.seed)
+        Path(args.report).write_text(json.dumps(report, indent=2) + "\n")
+        k = report["kinematics"]
+        print(f"wrote {args.report}: {k['poses']} poses, max position error {k['max_position_error_mm']:.2e} mm, "
+              f"max orientation error {k['max_orientation_error_deg']:.2e} deg")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="upexdyn-run", description=__doc__)
+    commands = parser.add_subparsers(dest="command", required=True)
+    gravity = commands.add_parser("gravity", help="modules 1-3: gravity-driven simulations")
+    gravity.add_argument("--joint", choices=sorted(JOINT_EXPERIMENTS), required=True)
+    gravity.add_argument("--family", default="ms41", choices=["ms41", "ms33", "millard41", "schutte2014"])
+    gravity.add_argument("--engine", default="mujoco", choices=["mujoco", "opensim"])
+    gravity.add_argument("--muscles", default="none", choices=["none", "passive", "identical"])
+    gravity.add_argument("--set", action="append", default=[], metavar="COORD=VALUE",
+                         help="initial value: degrees for rotational coordinates, else the coordinate's unit")
+    gravity.add_argument("--free", help="comma-separated unlocked coordinates (default: the experiment's)")
+    gravity.add_argument("--duration", type=float, help="simulated time [s]")
+    gravity.add_argument("--model", help="an .osim file, or 'demo' for the demo arm")
+    gravity.add_argument("--timestep", type=float, help="MuJoCo timestep [s] (default: the model's, 1 ms)")
+    gravity.add_argument("--out", default="results")
+    gravity.add_argument("--overwrite", action="store_true")
+    _data_options(gravity)
+    gravity.set_defaults(handler=_gravity)
+    convert = commands.add_parser("convert", help="convert an .osim model to MJCF")
+    convert.add_argument("model")
+    convert.add_argument("-o", "--output", required=True)
+    convert.add_argument("--report", help="write a conversion report (JSON) comparing with OpenSim 4.6")
+    convert.add_argument("--poses", type=int, default=500)
+    convert.add_argument("--seed", type=int, default=0)
+    convert.add_argument("--overwrite", action="store_true")
+    convert.set_defaults(handler=_convert)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.handler(args)
+    except (DataNotFound, ConversionError, KeyError, FileExistsError) as exc:
+        message = exc.args[0] if isinstance(exc, KeyError) and exc.args else str(exc)
+        print(f"upexdyn-run: error: {message}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

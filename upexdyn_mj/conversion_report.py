@@ -1,0 +1,121 @@
+"""Conversion report: the MJCF measured against OpenSim 4.6 (``upexdyn-run convert --report``)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from converters.mjcf import Conversion, compile_spec
+from converters.model import Model
+from converters.osim import read_osim
+from upexdyn_mj import opensim_runner
+from upexdyn_mj.converted import describe
+
+__all__ = ["conversion_report", "sample_poses", "mujoco_body_frames"]
+
+
+def sample_poses(model: Model, n: int, seed: int) -> list[dict[str, float]]:
+    """``n`` uniform random poses of the independent coordinates within their ranges [rad or m]."""
+    rng = np.random.default_rng(seed)
+    names = model.independent_coordinates
+    ranges = np.array([model.coordinate(c).range for c in names])
+    ranges = np.clip(ranges, -np.pi, np.pi)
+    values = rng.uniform(ranges[:, 0], ranges[:, 1], size=(n, len(names)))
+    return [dict(zip(names, row)) for row in values]
+
+
+def mujoco_body_frames(mj_model: mujoco.MjModel, spec: mujoco.MjSpec, bodies: list[str],
+                       poses: list[dict[str, float]]) -> tuple[np.ndarray, np.ndarray]:
+    """Positions (n, b, 3) [m] and rotations (n, b, 3, 3) of OpenSim body frames (sites) in MuJoCo."""
+    info = describe(spec)
+    data = mujoco.MjData(mj_model)
+    positions = np.zeros((len(poses), len(bodies), 3))
+    rotations = np.tile(np.eye(3), (len(poses), len(bodies), 1, 1))
+    for i, pose in enumerate(poses):
+        for joint, value in info.joint_values(pose).items():
+            data.qpos[mj_model.joint(joint).qposadr[0]] = value
+        mujoco.mj_kinematics(mj_model, data)
+        for j, body in enumerate(bodies):
+            if mj_model.site(body).id >= 0 if body in _site_names(mj_model) else False:
+                positions[i, j] = data.site(body).xpos
+                rotations[i, j] = data.site(body).xmat.reshape(3, 3)
+    return positions, rotations
+
+
+def _site_names(model: mujoco.MjModel) -> set[str]:
+    return {model.site(i).name for i in range(model.nsite)}
+
+
+def _angle_deg(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    relative = np.einsum("...ji,...jk->...ik", a, b)
+    cos = (np.trace(relative, axis1=-2, axis2=-1) - 1.0) / 2.0
+    return np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
+
+
+def conversion_report(osim_path: Path, mjcf_path: Path, conversion: Conversion, *, poses: int = 500,
+                      seed: int = 0) -> dict:
+    """Kinematics at ``poses`` random poses, mass properties, approximations and omissions."""
+    model = read_osim(osim_path)
+    spec = mujoco.MjSpec.from_file(str(mjcf_path))  # the file as written, not the in-memory spec
+    mj_model = compile_spec(spec)
+    samples = sample_poses(model, poses, seed)
+    report: dict = {"model": str(osim_path), "mjcf": str(mjcf_path), "seed": seed}
+    try:
+        frames = opensim_runner.sample_body_frames(osim_path, samples)
+    except RuntimeError as exc:
+        report["kinematics"] = {"poses": 0, "note": str(exc)}
+        return report
+    bodies = [b for b in frames["bodies"] if b != model.ground]
+    index = [frames["bodies"].index(b) for b in bodies]
+    positions, rotations = mujoco_body_frames(mj_model, spec, bodies, samples)
+    pos_err_mm = 1e3 * np.linalg.norm(positions - frames["position_m"][:, index], axis=-1)
+    rot_err_deg = _angle_deg(rotations, frames["rotation"][:, index])
+    report["kinematics"] = {
+        "poses": poses,
+        "max_position_error_mm": float(pos_err_mm.max()),
+        "rms_position_error_mm": float(np.sqrt(np.mean(pos_err_mm**2))),
+        "max_orientation_error_deg": float(rot_err_deg.max()),
+        "rms_orientation_error_deg": float(np.sqrt(np.mean(rot_err_deg**2))),
+        "per_body": {
+            b: {"max_position_error_mm": float(pos_err_mm[:, j].max()),
+                "max_orientation_error_deg": float(rot_err_deg[:, j].max())}
+            for j, b in enumerate(bodies)
+        },
+    }
+    report["mass"] = _mass_report(osim_path, mj_model, bodies)
+    report["approximations"] = [
+        {"what": a.what, "source": a.source, "max_error": a.max_error, "unit": a.unit} for a in conversion.approximations
+    ]
+    report["omitted"] = [{"kind": k, "name": n, "source": s} for k, n, s in conversion.omitted]
+    report["not_converted_by_design"] = ["display geometry (mesh files): MuJoCo bodies carry no geoms; "
+                                         "contacts are disabled as in the benchmark"]
+    return report
+
+
+def _mass_report(osim_path: Path, mj_model: mujoco.MjModel, bodies: list[str]) -> dict:
+    reference = opensim_runner.mass_properties(osim_path)
+    max_inertia = 0.0
+    max_com = 0.0
+    for body in bodies:
+        b = mj_model.body(body)
+        site = mj_model.site(body)
+        r_site = np.empty(9)
+        mujoco.mju_quat2Mat(r_site, site.quat)
+        r_site = r_site.reshape(3, 3)  # OpenSim body frame in MuJoCo body frame
+        r_inertia = np.empty(9)
+        mujoco.mju_quat2Mat(r_inertia, mj_model.body_iquat[b.id])
+        r_inertia = r_inertia.reshape(3, 3)
+        tensor_mj = r_inertia @ np.diag(mj_model.body_inertia[b.id]) @ r_inertia.T
+        tensor = r_site.T @ tensor_mj @ r_site
+        com = r_site.T @ (mj_model.body_ipos[b.id] - site.pos)
+        max_inertia = max(max_inertia, float(np.abs(tensor - reference[body]["inertia_about_com"]).max()))
+        max_com = max(max_com, float(np.abs(com - reference[body]["mass_center_m"]).max()))
+    total = float(sum(r["mass_kg"] for r in reference.values()))
+    return {
+        "total_mass_kg": {"opensim": total, "mujoco": float(mj_model.body_mass.sum())},
+        "total_mass_difference_kg": abs(total - float(mj_model.body_mass.sum())),
+        "max_inertia_difference_kg_m2": max_inertia,
+        "max_mass_center_difference_m": max_com,
+    }

@@ -1,0 +1,38 @@
+"""Regenerate the committed OpenSim 4.6 reference runs (``make references``).
+
+For every stock experiment and family, run OpenSim 4.6 and write
+``reference_results/opensim46/<family>/<experiment>.sto`` (degrees for every
+angle). These are simulation outputs of ours, not copies of release files.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from upexdyn_mj.experiment import JOINT_EXPERIMENTS, load_experiment, load_family
+from upexdyn_mj.runner import Request, run, write_reference
+
+__all__ = ["main"]
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--family", action="append", default=[])
+    parser.add_argument("--experiment", action="append", default=[])
+    parser.add_argument("--overwrite", action="store_true")
+    args = parser.parse_args(argv)
+    families = args.family or ["ms41", "schutte2014", "demo"]
+    experiments = args.experiment or list(JOINT_EXPERIMENTS.values())
+    for family_name in families:
+        family = load_family(family_name)
+        for name in experiments:
+            experiment = load_experiment(name).for_family(family)
+            outcome = run(Request(experiment=experiment, family=family, engine="opensim"))
+            path = write_reference(outcome, family_name, name, overwrite=args.overwrite)
+            print(f"{path}: {outcome.metrics['wall_s']:.2f} s wall")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
