@@ -14,9 +14,9 @@ import numpy as np
 from converters.mjcf import write_mjcf
 from converters.osim import read_osim
 from upexdyn_mj import opensim_runner
+from upexdyn_mj.converted import describe
 from upexdyn_mj.experiment import JOINT_EXPERIMENTS, load_experiment, load_family
 from upexdyn_mj.runner import to_internal
-from upexdyn_mj.converted import describe
 from upexdyn_mj.simulation import prepare, simulate
 
 TARGET_WALL_S = 0.2

@@ -26,8 +26,15 @@ import numpy as np
 from numpy.typing import NDArray
 
 from converters.errors import ModelError
-from converters.mjcf.coupling import AxisJoint, CoordinateJoint, JointCoupling, chain_value, coordinate_chain, plan_joints
 from converters.mjcf.compile import compile_spec
+from converters.mjcf.coupling import (
+    AxisJoint,
+    CoordinateJoint,
+    JointCoupling,
+    chain_value,
+    coordinate_chain,
+    plan_joints,
+)
 from converters.mjcf.transforms import quat_from_matrix
 from converters.model import Body, CoordinateLimitForce, Frame, Joint, Model, MotionType
 from converters.rotations import axis_angle
