@@ -1,0 +1,89 @@
+"""upexdyn_mj.cli.main: outputs, refusal to overwrite, data-location errors, convert."""
+
+from __future__ import annotations
+
+import json
+
+import mujoco
+import pytest
+
+from upexdyn_mj.cli import main
+
+METRIC_KEYS = {"experiment", "family", "engine", "coordinates", "sim_time_s", "wall_s", "scores"}
+
+
+def test_gravity_elbow_demo_writes_trajectory_metrics_and_plot(tmp_path, capsys):
+    assert main(["gravity", "--joint", "elbow", "--model", "demo", "--out", str(tmp_path)]) == 0
+    out = tmp_path / "module1_elbow_demo"
+    for name in ("trajectory.csv", "metrics.json", "plot.png"):
+        assert (out / name).is_file() and (out / name).stat().st_size > 0, name
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert METRIC_KEYS <= set(metrics)
+    assert metrics["experiment"] == "module1_elbow"
+    assert metrics["family"] == "demo"
+    assert metrics["engine"] == "mujoco"
+    assert metrics["sim_time_s"] > 0 and metrics["wall_s"] > 0
+    header = (out / "trajectory.csv").read_text().splitlines()[0]
+    for coordinate in metrics["coordinates"]:
+        assert coordinate in header
+    assert "RMSE" in capsys.readouterr().out
+
+
+def test_gravity_second_run_without_overwrite_returns_2_and_keeps_the_first(tmp_path, capsys):
+    argv = ["gravity", "--joint", "elbow", "--model", "demo", "--out", str(tmp_path)]
+    assert main(argv) == 0
+    metrics = tmp_path / "module1_elbow_demo" / "metrics.json"
+    first = metrics.read_text()
+    capsys.readouterr()
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert "upexdyn-run: error" in err
+    assert metrics.read_text() == first
+    assert main(argv + ["--overwrite"]) == 0
+
+
+def test_gravity_without_the_release_returns_2_and_explains_where_to_get_it(tmp_path, monkeypatch, capsys):
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    monkeypatch.setenv("UPEXDYN_RELEASE", str(empty))
+    assert main(["gravity", "--joint", "wrist", "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert "UPEXDYN_RELEASE" in err
+    assert "--model demo" in err
+    assert not (tmp_path / "out").exists()
+
+
+def test_gravity_with_release_unset_returns_2_and_names_the_variable(tmp_path, monkeypatch, capsys):
+    monkeypatch.delenv("UPEXDYN_RELEASE", raising=False)
+    assert main(["gravity", "--joint", "wrist", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert "UPEXDYN_RELEASE" in err and "--release" in err
+
+
+def test_convert_demo_writes_mjcf_that_mujoco_loads_with_all_coordinates(tmp_path, demo_osim, capsys):
+    from converters.osim import read_osim
+
+    target = tmp_path / "demo.xml"
+    assert main(["convert", str(demo_osim), "-o", str(target)]) == 0
+    model = mujoco.MjModel.from_xml_path(str(target))
+    source = read_osim(demo_osim)
+    for body in source.bodies:
+        assert model.body(body.name).id > 0
+        assert model.body_mass[model.body(body.name).id] == pytest.approx(body.mass_kg, rel=0, abs=1e-9)
+    assert "wrote" in capsys.readouterr().out
+
+
+def test_convert_refuses_to_overwrite_an_existing_file(tmp_path, demo_osim):
+    target = tmp_path / "demo.xml"
+    target.write_text("keep")
+    with pytest.raises(SystemExit, match="--overwrite"):
+        main(["convert", str(demo_osim), "-o", str(target)])
+    assert target.read_text() == "keep"
+
+
+def test_convert_broken_model_returns_2_naming_the_file(tmp_path, capsys):
+    from conftest import BROKEN
+
+    assert main(["convert", str(BROKEN / "unknown_joint.osim"), "-o", str(tmp_path / "x.xml")]) == 2
+    err = capsys.readouterr().err
+    assert "unknown_joint.osim" in err and "FooJoint" in err
