@@ -33,12 +33,13 @@ def mujoco_body_frames(mj_model: mujoco.MjModel, spec: mujoco.MjSpec, bodies: li
     data = mujoco.MjData(mj_model)
     positions = np.zeros((len(poses), len(bodies), 3))
     rotations = np.tile(np.eye(3), (len(poses), len(bodies), 1, 1))
+    sites = _site_names(mj_model)  # every converted body has a site of its name; ground has none
     for i, pose in enumerate(poses):
         for joint, value in info.joint_values(pose).items():
             data.qpos[mj_model.joint(joint).qposadr[0]] = value
         mujoco.mj_kinematics(mj_model, data)
         for j, body in enumerate(bodies):
-            if mj_model.site(body).id >= 0 if body in _site_names(mj_model) else False:
+            if body in sites:
                 positions[i, j] = data.site(body).xpos
                 rotations[i, j] = data.site(body).xmat.reshape(3, 3)
     return positions, rotations

@@ -156,16 +156,12 @@ def _published(request: Request, info, free) -> tuple[np.ndarray, dict] | None: 
 
 def _opensim_reference(request, info, model_path, free, values, duration):  # type: ignore[no-untyped-def]
     """The committed OpenSim 4.6 run for stock experiments, else a live run when OpenSim is installed."""
-    if request.engine == "opensim":
-        stored = reference_path(request.family.name, request.experiment.name)
-        if request.stock and stored.exists():
-            table = read_storage(stored)
-            return (table.time_s, {c: np.asarray(table.coordinate(c)) for c in free}), f"committed {stored.name}"
-        return None, "engine is opensim"
     stored = reference_path(request.family.name, request.experiment.name)
     if request.stock and stored.exists():
         table = read_storage(stored)
         return (table.time_s, {c: np.asarray(table.coordinate(c)) for c in free}), f"committed {stored}"
+    if request.engine == "opensim":
+        return None, "engine is opensim"
     try:
         start = time.perf_counter()
         os_run = opensim_runner.run_forward(model_path, free=free, pose=values, duration_s=duration)
