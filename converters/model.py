@@ -27,6 +27,12 @@ __all__ = [
     "CoordinateCoupler",
     "CoordinateLimitForce",
     "RawComponent",
+    "LocationFunction",
+    "ActiveRange",
+    "PathPoint",
+    "WrapObject",
+    "PathWrap",
+    "GeometryPath",
     "Model",
 ]
 
@@ -169,6 +175,102 @@ class RawComponent:
 
 
 @dataclass(frozen=True)
+class LocationFunction:
+    """One coordinate of a MovingPathPoint's location: ``function(coordinate)`` [m]."""
+
+    coordinate: str
+    function: Function
+
+
+@dataclass(frozen=True)
+class ActiveRange:
+    """A ConditionalPathPoint takes part in the path while ``lo <= coordinate <= hi`` (rad or m)."""
+
+    coordinate: str
+    lo: float
+    hi: float
+
+
+@dataclass(frozen=True)
+class PathPoint:
+    """A point of a muscle path, fixed to ``frame`` (a body or an offset frame on one).
+
+    A plain PathPoint sits at ``location_m`` in ``frame``. A MovingPathPoint has
+    ``moving`` set: its x, y and z in ``frame`` are functions of coordinates
+    (``location_m`` is then its location at the default pose, for display). A
+    ConditionalPathPoint has ``active_range`` set.
+    """
+
+    name: str
+    frame: Frame
+    location_m: tuple[float, float, float]
+    moving: tuple[LocationFunction, LocationFunction, LocationFunction] | None = None
+    active_range: ActiveRange | None = None
+    source: str = ""
+
+    @property
+    def body(self) -> str:
+        return self.frame.body
+
+
+WRAP_KINDS = ("sphere", "cylinder", "ellipsoid", "torus")
+
+
+@dataclass(frozen=True)
+class WrapObject:
+    """An OpenSim wrap object fixed to ``body``.
+
+    ``dimensions_m`` by kind: sphere ``(radius,)``; cylinder ``(radius, length)``;
+    ellipsoid ``(a, b, c)`` semi-axes along its x, y, z; torus
+    ``(inner_radius, outer_radius)``. ``quadrant`` is OpenSim's string:
+    ``"all"`` or a signed axis such as ``"+x"``, ``"-y"`` (``"x"`` means ``"+x"``).
+    """
+
+    name: str
+    kind: str
+    body: str
+    translation_m: tuple[float, float, float]
+    orientation_xyz_rad: tuple[float, float, float]
+    dimensions_m: tuple[float, ...]
+    quadrant: str = "all"
+    active: bool = True
+    source: str = ""
+
+    @property
+    def rotation(self) -> NDArray[np.float64]:
+        """Orientation in ``body``'s frame (OpenSim's xyz_body_rotation), shape (3, 3)."""
+        return rotation_xyz(self.orientation_xyz_rad)
+
+
+@dataclass(frozen=True)
+class PathWrap:
+    """Use of a wrap object by a path.
+
+    ``point_range`` is OpenSim's ``range``: 1-based indices of the first and
+    last path point between which the object may wrap; ``(-1, -1)`` is the
+    whole path.
+    """
+
+    wrap_object: str
+    method: str = "hybrid"
+    point_range: tuple[int, int] = (-1, -1)
+    source: str = ""
+
+
+@dataclass(frozen=True)
+class GeometryPath:
+    """The path of one path actuator (a muscle, usually): points in order and wraps in order."""
+
+    name: str
+    """name of the force that owns the path (the muscle's name)"""
+    owner_kind: str
+    """OpenSim class of the owner, e.g. ``Millard2012EquilibriumMuscle``"""
+    points: tuple[PathPoint, ...]
+    wraps: tuple[PathWrap, ...] = ()
+    source: str = ""
+
+
+@dataclass(frozen=True)
 class Model:
     """A musculoskeletal model, independent of file format and engine."""
 
@@ -182,8 +284,10 @@ class Model:
     coordinates: tuple[Coordinate, ...]
     couplers: tuple[CoordinateCoupler, ...] = ()
     limit_forces: tuple[CoordinateLimitForce, ...] = ()
+    wrap_objects: tuple[WrapObject, ...] = ()
+    paths: tuple[GeometryPath, ...] = ()
     unconverted: tuple[RawComponent, ...] = ()
-    """Components read but not converted yet (muscles, paths, wrap objects)."""
+    """Components read but not converted yet (muscle dynamics, other forces)."""
 
     def body(self, name: str) -> Body:
         return _find(self.bodies, name, "body")
@@ -193,6 +297,12 @@ class Model:
 
     def coordinate(self, name: str) -> Coordinate:
         return _find(self.coordinates, name, "coordinate")
+
+    def wrap_object(self, name: str) -> WrapObject:
+        return _find(self.wrap_objects, name, "wrap object")
+
+    def path(self, name: str) -> GeometryPath:
+        return _find(self.paths, name, "path")
 
     @property
     def dependent_coordinates(self) -> dict[str, CoordinateCoupler]:

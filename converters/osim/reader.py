@@ -32,6 +32,7 @@ from converters.model import (
     TransformAxis,
 )
 from converters.osim.functions import find_function
+from converters.osim.paths import read_paths, read_wrap_objects
 from converters.osim.xml import Source, element_path, parse_document
 
 __all__ = ["read_osim", "SUPPORTED_JOINTS"]
@@ -79,6 +80,11 @@ def read_osim(path: str | Path) -> Model:
         joints.append(joint)
         coordinates.extend(coords)
     couplers, limit_forces, unconverted = _read_constraints_and_forces(src, model_el)
+    # Muscles stay in ``unconverted`` for their dynamics; only their paths are read here.
+    body_names = [b.name for b in bodies]
+    wrap_objects = read_wrap_objects(src, model_el, body_names, ground)
+    paths = read_paths(src, model_el, body_names, ground, {c.name: c.default_value for c in coordinates},
+                       [w.name for w in wrap_objects])
     gravity = src.floats(model_el, "gravity", 3, default=(0.0, -9.80665, 0.0))
     model = Model(
         name=model_el.get("name", path.stem),
@@ -91,6 +97,8 @@ def read_osim(path: str | Path) -> Model:
         coordinates=tuple(coordinates),
         couplers=tuple(couplers),
         limit_forces=tuple(limit_forces),
+        wrap_objects=tuple(wrap_objects),
+        paths=tuple(paths),
         unconverted=tuple(unconverted),
     )
     _check_references(src, model)
