@@ -16,15 +16,22 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import mujoco
+
 import numpy as np
 from numpy.typing import NDArray
 
 from converters.errors import ModelError, UnsupportedElement
-from converters.functions import linear_coefficients
+from converters.functions import Function, linear_coefficients
 from converters.model import Joint, Model, TransformAxis
 
-__all__ = ["AxisJoint", "CoordinateJoint", "JointCoupling", "plan_joints", "coordinate_chain"]
+__all__ = ["AxisJoint", "CoordinateJoint", "JointCoupling", "plan_joints", "coordinate_chain", "follow_root", "add_joint_equality",
+           "EQUALITY_SOLIMP", "EQUALITY_SOLREF"]
 
+# Joint couplings are holonomic constraints in OpenSim; MuJoCo's are soft, so make them as hard as
+# MuJoCo allows: impedance 0.9999 and a time constant at the stability floor (2 timesteps).
+EQUALITY_SOLIMP = (0.9999, 0.9999, 0.001, 0.5, 2.0)
+EQUALITY_SOLREF = (0.001, 1.0)
 _SAMPLES = 401
 _EXACT_TOLERANCE = 1e-11
 _WIDE_RANGE = 1e3  # coordinates with ranges like +-99999.9 are effectively unbounded
@@ -139,15 +146,30 @@ def _ends(xs: NDArray[np.float64]) -> tuple[float, float]:
 def _couple(model: Model, aj: AxisJoint, primaries: dict[str, CoordinateJoint]) -> JointCoupling:
     assert aj.axis.coordinate is not None
     root, chain = coordinate_chain(model, aj.axis.coordinate)
+    root_joint, coefficients, max_error = follow_root(model, aj.axis.coordinate, aj.axis.function, primaries,
+                                                      aj.axis.source)
+    source = chain[-1].source if chain else aj.axis.source
+    return JointCoupling(aj.name, root_joint, root, coefficients, max_error, source)
+
+
+def follow_root(
+    model: Model, coordinate: str, function: Function, primaries: dict[str, CoordinateJoint], source: str = "",
+    shift: float = 0.0,
+) -> tuple[str, tuple[float, float, float, float, float], float]:
+    """``function(coordinate) - shift`` as a polynomial of its root coordinate's joint qpos.
+
+    Returns the root joint, MuJoCo polycoef coefficients and the largest fit
+    error over the root coordinate's range (0 when exact).
+    """
+    root, chain = coordinate_chain(model, coordinate)
     if root not in primaries:
-        raise ModelError(model.source_file, aj.axis.source, f"root coordinate {root!r} has no joint")
+        raise ModelError(model.source_file, source, f"root coordinate {root!r} has no joint")
     q_root = sample_range(model, root)
     root_joint = primaries[root]
     x = root_joint.slope * q_root + root_joint.offset
-    y = aj.axis.function.value(chain_value(chain, q_root))
+    y = function.value(chain_value(chain, q_root)) - shift
     coefficients, max_error = _lowest_exact_polynomial(x, y)
-    source = chain[-1].source if chain else aj.axis.source
-    return JointCoupling(aj.name, root_joint.joint, root, coefficients, max_error, source)
+    return root_joint.joint, coefficients, max_error
 
 
 def _lowest_exact_polynomial(
@@ -167,3 +189,17 @@ def _lowest_exact_polynomial(
     padded[: len(fit)] = np.where(np.abs(fit) < 1e-14 * scale, 0.0, fit)  # drop round-off terms
     exact = error <= _EXACT_TOLERANCE * scale
     return tuple(float(c) for c in padded), 0.0 if exact else error  # type: ignore[return-value]
+
+
+def add_joint_equality(spec: mujoco.MjSpec, joint: str, root_joint: str,
+                       coefficients: tuple[float, ...], source: str) -> mujoco.MjsEquality:
+    """Equality ``couple:<joint>``: ``qpos[joint] = sum_i coefficients[i] qpos[root_joint]**i``."""
+    eq = spec.add_equality(name=f"couple:{joint}", type=mujoco.mjtEq.mjEQ_JOINT, name1=joint, name2=root_joint)
+    eq.objtype = mujoco.mjtObj.mjOBJ_JOINT
+    data = np.array(eq.data, dtype=float)
+    data[:5] = coefficients
+    eq.data = data
+    eq.solref = EQUALITY_SOLREF
+    eq.solimp = EQUALITY_SOLIMP
+    eq.info = source
+    return eq

@@ -13,7 +13,9 @@ Layout of the result:
   coordinates map to joints (``coordinate:<name>``) and every
   CoordinateLimitForce in SI units (``restraint:<name>``), with the coordinate
   it acts on in a ``<text>`` of the same name;
-- no joint limits, armature, damping, contacts or geoms that OpenSim lacks.
+- one spatial tendon per muscle path (:mod:`converters.mjcf.muscle_paths`);
+- no joint limits, armature, damping, contacts or geoms that OpenSim lacks
+  (wrap geoms collide with nothing; moving-point slides carry a tiny armature).
 """
 
 from __future__ import annotations
@@ -28,13 +30,18 @@ from numpy.typing import NDArray
 from converters.errors import ModelError
 from converters.mjcf.compile import compile_spec
 from converters.mjcf.coupling import (
+    EQUALITY_SOLIMP,
+    EQUALITY_SOLREF,
     AxisJoint,
     CoordinateJoint,
     JointCoupling,
+    add_joint_equality,
     chain_value,
     coordinate_chain,
     plan_joints,
 )
+from converters.mjcf.muscle_paths import PathNote, PathOptions, add_paths
+from converters.mjcf.tendons import MovingAxis, TendonPlan
 from converters.mjcf.transforms import quat_from_matrix
 from converters.model import Body, CoordinateLimitForce, Frame, Joint, Model, MotionType
 from converters.rotations import axis_angle
@@ -42,10 +49,6 @@ from converters.rotations import axis_angle
 __all__ = ["Approximation", "Conversion", "write_mjcf", "restraint_si", "MOTION_CODES", "EQUALITY_SOLREF", "EQUALITY_SOLIMP"]
 
 MOTION_CODES = {MotionType.ROTATIONAL: 0.0, MotionType.TRANSLATIONAL: 1.0, MotionType.COUPLED: 2.0}
-# Joint couplings are holonomic constraints in OpenSim; MuJoCo's are soft, so make them as hard as
-# MuJoCo allows: impedance 0.9999 and a time constant at the stability floor (2 timesteps).
-EQUALITY_SOLIMP = (0.9999, 0.9999, 0.001, 0.5, 2.0)
-EQUALITY_SOLREF = (0.001, 1.0)
 _MIN_MASS_KG = 1e-12
 _MIN_INERTIA = 1e-14
 
@@ -67,9 +70,14 @@ class Conversion:
     spec: mujoco.MjSpec
     coordinates: dict[str, CoordinateJoint]
     couplings: list[JointCoupling]
+    body_frames: dict[str, NDArray[np.float64]] = field(default_factory=dict)
+    """4x4 pose of each OpenSim body frame in its MuJoCo body's frame"""
     approximations: list[Approximation] = field(default_factory=list)
     omitted: list[tuple[str, str, str]] = field(default_factory=list)
     """(kind, name, source) of components not converted"""
+    tendons: list[TendonPlan] = field(default_factory=list)
+    moving_axes: list[MovingAxis] = field(default_factory=list)
+    path_notes: list[PathNote] = field(default_factory=list)
 
 
 def restraint_si(force: CoordinateLimitForce, motion: MotionType) -> tuple[float, ...]:
@@ -89,8 +97,8 @@ def restraint_si(force: CoordinateLimitForce, motion: MotionType) -> tuple[float
     )
 
 
-def write_mjcf(model: Model, *, timestep_s: float = 0.001) -> Conversion:
-    """Build an MjSpec of ``model``: skeleton, coordinate couplings and restraints."""
+def write_mjcf(model: Model, *, timestep_s: float = 0.001, paths: PathOptions | None = None) -> Conversion:
+    """Build an MjSpec of ``model``: skeleton, coordinate couplings, restraints and muscle paths."""
     axis_joints, coordinates, couplings = plan_joints(model)
     spec = mujoco.MjSpec()
     spec.modelname = model.name
@@ -107,11 +115,18 @@ def write_mjcf(model: Model, *, timestep_s: float = 0.001) -> Conversion:
     by_joint: dict[str, list[AxisJoint]] = {}
     for aj in axis_joints:
         by_joint.setdefault(aj.joint, []).append(aj)
-    _add_bodies(model, spec, by_joint, conversion.approximations)
+    conversion.body_frames = _add_bodies(model, spec, by_joint, conversion.approximations)
     _add_couplings(model, spec, conversion)
     _add_coordinate_data(model, spec, coordinates)
     _add_restraints(model, spec)
-    _add_default_keyframe(model, spec, axis_joints)
+
+    def default_qpos(compiled: mujoco.MjModel, moving: list[MovingAxis]) -> NDArray[np.float64]:
+        return _default_qpos(model, compiled, axis_joints, moving)
+
+    conversion.tendons, conversion.moving_axes, conversion.path_notes = add_paths(
+        model, spec, conversion.body_frames, coordinates, default_qpos, paths)
+    compiled = compile_spec(spec)
+    spec.add_key(name="default", qpos=default_qpos(compiled, conversion.moving_axes))
     conversion.omitted.extend((c.kind, c.name, c.source) for c in model.unconverted)
     return conversion
 
@@ -125,7 +140,7 @@ def _frame_matrix(frame: Frame) -> NDArray[np.float64]:
 
 def _add_bodies(
     model: Model, spec: mujoco.MjSpec, by_joint: dict[str, list[AxisJoint]], approximations: list[Approximation]
-) -> None:
+) -> dict[str, NDArray[np.float64]]:
     children: dict[str, list[Joint]] = {}
     for joint in model.joints:
         children.setdefault(joint.parent.body, []).append(joint)
@@ -154,6 +169,7 @@ def _add_bodies(
     if len(mj_bodies) != len(model.bodies) + 1:
         missing = sorted({b.name for b in model.bodies} - set(mj_bodies))
         raise ModelError(model.source_file, "/", f"bodies not connected to ground: {', '.join(missing)}")
+    return body_in_mj
 
 
 def _add_axes(mj_body: mujoco.MjsBody, frame: NDArray[np.float64], moving: list[AxisJoint], joint: Joint) -> None:
@@ -234,15 +250,7 @@ def _set_inertia(
 
 def _add_couplings(model: Model, spec: mujoco.MjSpec, conversion: Conversion) -> None:
     for coupling in conversion.couplings:
-        eq = spec.add_equality(name=f"couple:{coupling.joint}", type=mujoco.mjtEq.mjEQ_JOINT,
-                               name1=coupling.joint, name2=coupling.root_joint)
-        eq.objtype = mujoco.mjtObj.mjOBJ_JOINT
-        data = np.array(eq.data, dtype=float)
-        data[:5] = coupling.coefficients
-        eq.data = data
-        eq.solref = EQUALITY_SOLREF
-        eq.solimp = EQUALITY_SOLIMP
-        eq.info = coupling.source
+        add_joint_equality(spec, coupling.joint, coupling.root_joint, coupling.coefficients, coupling.source)
         if coupling.max_error > 0.0:
             conversion.approximations.append(
                 Approximation(
@@ -270,13 +278,17 @@ def _add_restraints(model: Model, spec: mujoco.MjSpec) -> None:
         spec.add_text(name=f"restraint:{force.name}", data=force.coordinate)
 
 
-def _add_default_keyframe(model: Model, spec: mujoco.MjSpec, axis_joints: list[AxisJoint]) -> None:
-    """Keyframe ``default``: OpenSim's default values, every axis computed exactly from its functions."""
-    compiled = compile_spec(spec)
+def _default_qpos(model: Model, compiled: mujoco.MjModel, axis_joints: list[AxisJoint],
+                  moving: list[MovingAxis]) -> NDArray[np.float64]:
+    """OpenSim's default pose, every axis and moving point computed exactly from its functions."""
     qpos = compiled.qpos0.copy()
     for aj in axis_joints:
         assert aj.axis.coordinate is not None
         root, chain = coordinate_chain(model, aj.axis.coordinate)
         q = chain_value(chain, np.array(model.coordinate(root).default_value))
         qpos[compiled.joint(aj.name).qposadr[0]] = float(aj.axis.function.value(q))
-    spec.add_key(name="default", qpos=qpos)
+    for axis in moving:
+        root, chain = coordinate_chain(model, axis.coordinate)
+        q = chain_value(chain, np.array(model.coordinate(root).default_value))
+        qpos[compiled.joint(axis.joint).qposadr[0]] = float(axis.function.value(q)) - axis.shift_m
+    return qpos

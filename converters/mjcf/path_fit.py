@@ -1,0 +1,153 @@
+"""Fit a tendon's stand-in wrap geoms to reference lengths and moment arms.
+
+Where MuJoCo cannot reproduce an OpenSim wrap object (an ellipsoid, a torus,
+two objects on one segment), the writer places a sphere or cylinder. Here each
+such geom of one tendon gets a centre offset, a radius scale and (cylinders) a
+tilt, found by least squares on reference samples: lengths and moment arms at
+given poses, computed by the reference platform. Only that tendon's private
+geoms and side sites move, so muscles are fitted one at a time.
+
+The reference is plain arrays (this module knows nothing of OpenSim); the
+residual is in millimetres, lengths and moment arms weighted alike.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+from numpy.typing import NDArray
+from scipy.optimize import least_squares
+
+from converters.mjcf.transforms import matrix_from_quat, quat_from_matrix
+
+__all__ = ["FitTarget", "FitResult", "fit_tendon", "tendon_lengths_and_arms"]
+
+_MM = 1e3
+_SHIFT_SCALE_M = 0.01  # prior: stand-ins move by about a centimetre at most
+_PRIOR_WEIGHT = 0.05
+
+
+@dataclass(frozen=True)
+class FitTarget:
+    """Reference samples for one tendon.
+
+    ``qpos`` (n, nq) are the poses in the MuJoCo model, ``velocity_maps``
+    (n, n_coordinate, nv) the joint velocities per unit coordinate velocity
+    at each pose, ``length_m`` (n,) and ``moment_arm_m`` (n, n_coordinate) the
+    reference values (NaN where the coordinate is not crossed or the
+    reference is not valid at that pose: such samples do not count).
+    """
+
+    qpos: NDArray[np.float64]
+    velocity_maps: NDArray[np.float64]
+    length_m: NDArray[np.float64]
+    moment_arm_m: NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class FitResult:
+    geoms: dict[str, dict[str, list[float]]]
+    """per geom: pos, quat, size; per side site (key ``site:<name>``): pos"""
+    rms_before_mm: float
+    rms_after_mm: float
+    evaluations: int
+
+
+def tendon_lengths_and_arms(model: mujoco.MjModel, data: mujoco.MjData, tendon: int, target: FitTarget
+                            ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Length (n,) and moment arms (n, n_coordinate) of ``tendon`` at the target's poses."""
+    n = target.qpos.shape[0]
+    lengths = np.zeros(n)
+    arms = np.zeros((n, target.velocity_maps.shape[1]))
+    start, count = model.ten_J_rowadr[tendon], model.ten_J_rownnz[tendon]
+    columns = model.ten_J_colind[start:start + count]
+    for i in range(n):
+        data.qpos[:] = target.qpos[i]
+        mujoco.mj_kinematics(model, data)
+        mujoco.mj_comPos(model, data)
+        mujoco.mj_tendon(model, data)
+        lengths[i] = data.ten_length[tendon]
+        row = data.ten_J[start:start + count]
+        arms[i] = -(target.velocity_maps[i][:, columns] @ row)
+    return lengths, arms
+
+
+@dataclass
+class _Geom:
+    id: int
+    pos0: NDArray[np.float64]
+    rot0: NDArray[np.float64]
+    radius0: float
+    cylinder: bool
+    side: int | None
+    side_offset0: NDArray[np.float64] | None
+
+
+def _residual(model: mujoco.MjModel, data: mujoco.MjData, tendon: int, target: FitTarget) -> NDArray[np.float64]:
+    lengths, arms = tendon_lengths_and_arms(model, data, tendon, target)
+    r_length = np.nan_to_num(lengths - target.length_m) * _MM
+    mask = np.isfinite(target.moment_arm_m)
+    r_arm = (arms - np.nan_to_num(target.moment_arm_m))[mask] * _MM
+    return np.concatenate([r_length, r_arm])
+
+
+def _apply(model: mujoco.MjModel, geoms: list[_Geom], x: NDArray[np.float64]) -> None:
+    k = 0
+    for g in geoms:
+        shift = x[k:k + 3] * _SHIFT_SCALE_M
+        scale = float(np.exp(x[k + 3]))
+        k += 4
+        rot = g.rot0
+        if g.cylinder:
+            tilt = np.array([x[k], x[k + 1], 0.0])
+            k += 2
+            rot = g.rot0 @ _rotvec(tilt)
+        model.geom_pos[g.id] = g.pos0 + g.rot0 @ shift
+        model.geom_quat[g.id] = quat_from_matrix(rot)
+        model.geom_size[g.id, 0] = g.radius0 * scale
+        if g.side is not None and g.side_offset0 is not None:
+            model.site_pos[g.side] = model.geom_pos[g.id] + rot @ (g.rot0.T @ g.side_offset0) * scale
+
+
+def _rotvec(w: NDArray[np.float64]) -> NDArray[np.float64]:
+    angle = float(np.linalg.norm(w))
+    if angle < 1e-12:
+        return np.eye(3)
+    quat = np.empty(4)
+    mujoco.mju_axisAngle2Quat(quat, w / angle, angle)
+    return matrix_from_quat(quat)
+
+
+def fit_tendon(model: mujoco.MjModel, tendon: str, geoms: list[tuple[str, str | None]], target: FitTarget,
+               *, max_evaluations: int = 400) -> FitResult:
+    """Fit ``geoms`` (geom name, side site name or None) of ``tendon``; ``model`` is updated in place."""
+    data = mujoco.MjData(model)
+    t_id = model.tendon(tendon).id
+    state: list[_Geom] = []
+    for geom_name, side_name in geoms:
+        g = model.geom(geom_name).id
+        side = model.site(side_name).id if side_name else None
+        state.append(_Geom(g, model.geom_pos[g].copy(), matrix_from_quat(model.geom_quat[g]),
+                           float(model.geom_size[g, 0]), int(model.geom_type[g]) == int(mujoco.mjtGeom.mjGEOM_CYLINDER),
+                           side, None if side is None else model.site_pos[side] - model.geom_pos[g]))
+    n_params = sum(6 if g.cylinder else 4 for g in state)
+    before = _residual(model, data, t_id, target)
+
+    def fun(x: NDArray[np.float64]) -> NDArray[np.float64]:
+        _apply(model, state, x)
+        return np.concatenate([_residual(model, data, t_id, target), _PRIOR_WEIGHT * x * np.sqrt(len(before))])
+
+    x0 = np.zeros(n_params)
+    solution = least_squares(fun, x0, method="trf", diff_step=1e-3, max_nfev=max_evaluations, x_scale=1.0)
+    best = solution.x if solution.cost < 0.5 * float(fun(x0) @ fun(x0)) else x0
+    _apply(model, state, best)
+    after = _residual(model, data, t_id, target)
+    out: dict[str, dict[str, list[float]]] = {}
+    for (geom_name, side_name), g in zip(geoms, state, strict=True):
+        out[geom_name] = {"pos": model.geom_pos[g.id].tolist(), "quat": model.geom_quat[g.id].tolist(),
+                          "size": model.geom_size[g.id].tolist()}
+        if side_name and g.side is not None:
+            out[f"site:{side_name}"] = {"pos": model.site_pos[g.side].tolist()}
+    return FitResult(out, float(np.sqrt(np.mean(before**2))), float(np.sqrt(np.mean(after**2))), solution.nfev)
