@@ -73,11 +73,11 @@ def test_convert_demo_writes_mjcf_that_mujoco_loads_with_all_coordinates(tmp_pat
     assert "wrote" in capsys.readouterr().out
 
 
-def test_convert_refuses_to_overwrite_an_existing_file(tmp_path, demo_osim):
+def test_convert_refuses_to_overwrite_an_existing_file(tmp_path, demo_osim, capsys):
     target = tmp_path / "demo.xml"
     target.write_text("keep")
-    with pytest.raises(SystemExit, match="--overwrite"):
-        main(["convert", str(demo_osim), "-o", str(target)])
+    assert main(["convert", str(demo_osim), "-o", str(target)]) == 2
+    assert "--overwrite" in capsys.readouterr().err
     assert target.read_text() == "keep"
 
 

@@ -71,30 +71,67 @@ def _summarise(metrics: dict, directory: Path) -> None:
                       f"final {s['final_mean_deg']:.3f} vs {s['reference_final_mean_deg']:.3f} deg")
 
 
+def _refuse_overwrite(targets: list[Path], overwrite: bool) -> None:
+    for target in targets:
+        if target.exists() and not overwrite:
+            raise FileExistsError(f"{target} exists; pass --overwrite to replace it")
+
+
+def _conversion(args: argparse.Namespace):  # noqa: ANN202 (Conversion, PathFit)
+    from upexdyn_mj.path_conversion import convert_with_reference
+
+    cache = Path(args.cache) if args.cache else None
+    return convert_with_reference(Path(args.model), cache_dir=cache, fit=not args.no_fit,
+                                  progress=(lambda line: print(f"  {line}")) if args.verbose else None)
+
+
 def _convert(args: argparse.Namespace) -> int:
-    from converters.mjcf import write_mjcf
-    from converters.osim import read_osim
     from upexdyn_mj.mjcf_file import save_mjcf
 
     out = Path(args.output)
-    targets = [out] + ([Path(args.report)] if args.report else [])
-    for target in targets:
-        if target.exists() and not args.overwrite:
-            raise SystemExit(f"{target} exists; pass --overwrite to replace it")
-    model = read_osim(args.model)
-    conversion = write_mjcf(model)
+    _refuse_overwrite([out] + ([Path(args.report)] if args.report else []), args.overwrite)
+    conversion, fit = _conversion(args)
     save_mjcf(conversion.spec, out)
-    print(f"wrote {out}: {len(model.bodies)} bodies, {len(conversion.coordinates)} coordinates, "
-          f"{len(conversion.couplings)} couplings, {len(model.limit_forces)} restraints")
+    print(f"wrote {out}: {len(conversion.coordinates)} coordinates, {len(conversion.couplings)} couplings, "
+          f"{len(conversion.tendons)} tendons ({len(fit.muscles)} muscles with choices or fits, "
+          f"OpenSim {fit.opensim_s:.0f} s, fitting {fit.fit_s:.0f} s)")
     if args.report:
         from upexdyn_mj.conversion_report import conversion_report
 
         report = conversion_report(Path(args.model), out, conversion, poses=args.poses, seed=args.seed)
+        report["path_fit"] = {"poses": fit.poses, "opensim_s": fit.opensim_s, "fit_s": fit.fit_s,
+                              "muscles": fit.muscles}
         Path(args.report).write_text(json.dumps(report, indent=2) + "\n")
         k = report["kinematics"]
         print(f"wrote {args.report}: {k['poses']} poses, max position error {k['max_position_error_mm']:.2e} mm, "
               f"max orientation error {k['max_orientation_error_deg']:.2e} deg")
     return 0
+
+
+def _paths(args: argparse.Namespace) -> int:
+    from converters.osim import read_osim
+    from upexdyn_mj.path_report import path_report, write_path_report
+
+    out = Path(args.out)
+    _refuse_overwrite([out / "paths.json", out / "paths.md"], args.overwrite)
+    conversion, _ = _conversion(args)
+    report, arrays = path_report(Path(args.model), read_osim(args.model), conversion,
+                                 cache_dir=Path(args.cache) if args.cache else None,
+                                 sweep_points=args.sweep_points, random_poses=args.random_poses)
+    write_path_report(report, arrays, out, plots=not args.no_plots, overwrite=args.overwrite)
+    s = report["summary"]
+    print(f"wrote {out}/paths.json, paths.md: length RMS median {s['length_rms_median_mm']:.3f} mm "
+          f"(worst {s['length_rms_worst_mm']:.2f}), moment arm RMS median {s['moment_arm_rms_median_mm']:.3f} mm "
+          f"(worst {s['moment_arm_rms_worst_mm']:.2f}); {s['muscles_length_rms_over_1mm']} muscles and "
+          f"{s['pairs_moment_arm_rms_over_1mm']} pairs over 1 mm")
+    return 0
+
+
+def _conversion_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--no-fit", action="store_true",
+                        help="write paths without OpenSim: no segment choices, no fitted stand-ins")
+    parser.add_argument("--cache", help="directory to cache OpenSim path samples in")
+    parser.add_argument("--verbose", action="store_true", help="print each muscle's fit")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -122,7 +159,17 @@ def build_parser() -> argparse.ArgumentParser:
     convert.add_argument("--poses", type=int, default=500)
     convert.add_argument("--seed", type=int, default=0)
     convert.add_argument("--overwrite", action="store_true")
+    _conversion_options(convert)
     convert.set_defaults(handler=_convert)
+    paths = commands.add_parser("paths", help="muscle-path fidelity report: MuJoCo vs OpenSim 4.6")
+    paths.add_argument("model")
+    paths.add_argument("--out", required=True, help="directory for paths.json, paths.md and plots/")
+    paths.add_argument("--sweep-points", type=int, help="points per sweep (default: experiments/paths.toml)")
+    paths.add_argument("--random-poses", type=int, help="random poses (default: experiments/paths.toml)")
+    paths.add_argument("--no-plots", action="store_true")
+    paths.add_argument("--overwrite", action="store_true")
+    _conversion_options(paths)
+    paths.set_defaults(handler=_paths)
     return parser
 
 

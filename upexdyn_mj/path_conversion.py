@@ -1,0 +1,211 @@
+"""Convert a model's muscle paths with OpenSim 4.6 as the reference (``upexdyn-run convert``).
+
+The writer alone places every wrap it can (:mod:`converters.mjcf.muscle_paths`).
+With OpenSim available this module makes the choices the writer cannot:
+
+1. *which segment* a wrap applies to: the one it wraps most often in OpenSim
+   over the fitting poses; a wrap that never wraps there is left out, and of
+   two wraps on one segment the one that wraps more often is kept;
+2. *conditional points*: kept or left out, whichever matches OpenSim's
+   lengths better for that muscle;
+3. *stand-ins* (ellipsoids, tori, a wrap standing in for several): their side
+   site kept or dropped, then centre, radius and tilt fitted to OpenSim's
+   lengths and moment arms (``-dL/dq``) by :func:`converters.mjcf.path_fit.fit_tendon`.
+
+Fitting poses are drawn with their own seed, apart from the report's poses.
+"""
+
+from __future__ import annotations
+
+import itertools
+import time
+from collections import Counter
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from converters.mjcf import Conversion, compile_spec, write_mjcf
+from converters.mjcf.muscle_paths import PathOptions
+from converters.mjcf.path_fit import FitTarget, tendon_lengths_and_arms
+from converters.model import Model
+from converters.osim import read_osim
+from upexdyn_mj import mujoco_paths, opensim_paths
+from upexdyn_mj.converted import describe
+from upexdyn_mj.mujoco_paths import joint_velocity_maps, valid_reference
+from upexdyn_mj.stand_ins import fit_stand_ins
+
+__all__ = ["PathFit", "convert_with_reference", "fitting_poses", "FIT_SEED"]
+
+FIT_SEED = 1000
+_MM = 1e3
+_MIN_SHARE = 0.1  # a wrap goes on every segment that gets at least this share of its wraps in OpenSim
+
+
+@dataclass
+class PathFit:
+    """What the reference-driven conversion chose and fitted, per muscle."""
+
+    muscles: dict[str, dict] = field(default_factory=dict)
+    poses: int = 0
+    opensim_s: float = 0.0
+    fit_s: float = 0.0
+
+
+def fitting_poses(osim_path: Path, model: Model, n_random: int = 150, sweep_points: int = 15,
+                  seed: int = FIT_SEED) -> list[dict[str, float]]:
+    """Random poses plus a sweep of every coordinate about the default pose [rad or m]."""
+    base = {c: model.coordinate(c).default_value for c in model.independent_coordinates}
+    poses = opensim_paths.random_poses(osim_path, n_random, seed)
+    poses += [pose for _, pose in opensim_paths.sweep_poses(osim_path, base, sweep_points)]
+    return poses
+
+
+def _choose_segments(model: Model, reference: opensim_paths.PathSamples) -> PathOptions:
+    """Segments of each wrap from where OpenSim wraps it; one wrap per segment, the most frequent."""
+    options = PathOptions()
+    assert reference.wrapping is not None
+    n = len(reference.wrapping)
+    for k, name in enumerate(reference.muscles):
+        path = model.path(name)
+        counts: dict[str, Counter] = {w.wrap_object: Counter() for w in path.wraps}
+        for pose in reference.wrapping:
+            for wrap, segment in pose[k]:
+                counts.setdefault(wrap, Counter())[segment] += 1
+        owner: dict[int, tuple[int, str]] = {}
+        for wrap, counter in counts.items():
+            for segment, hits in counter.items():
+                if hits >= max(2, _MIN_SHARE * sum(counter.values())) and hits > owner.get(segment, (0, ""))[0]:
+                    owner[segment] = (hits, wrap)
+        for wrap, counter in counts.items():
+            mine = sorted((s for s, (_, w) in owner.items() if w == wrap), key=lambda s: -counter[s])
+            if not counter:
+                options.leave_out[(name, wrap)] = f"never wraps at the {n} fitting poses"
+            elif not mine:
+                segment, hits = counter.most_common(1)[0]
+                other = owner.get(segment, (0, "nothing"))[1]
+                options.leave_out[(name, wrap)] = (f"wraps segment {segment + 1}-{segment + 2} at {hits} of {n} "
+                                                   f"poses, where {other} wraps more often; {other}'s fitted "
+                                                   "stand-in absorbs it")
+                if other != "nothing":
+                    options.fit.add((name, other))
+            else:
+                options.segments[(name, wrap)] = mine
+    return options
+
+
+def _targets(conversion: Conversion, mj_model: mujoco.MjModel, poses: list[dict[str, float]],
+             reference: opensim_paths.PathSamples) -> tuple[np.ndarray, np.ndarray]:
+    """qpos (n, nq) and velocity maps (n, n_coordinate, nv) of the poses in the MuJoCo model."""
+    info = describe(conversion.spec)
+    qpos = np.zeros((len(poses), mj_model.nq))
+    maps = np.zeros((len(poses), len(reference.coordinates), mj_model.nv))
+    for i, pose in enumerate(poses):
+        joints = info.joint_values(dict(pose))
+        for joint, value in joints.items():
+            qpos[i, mj_model.jnt_qposadr[mj_model.joint(joint).id]] = value
+        maps[i] = joint_velocity_maps(mj_model, info, joints, reference.coordinates)
+    return qpos, maps
+
+
+def _length_errors_mm(conversion: Conversion, poses: list[dict[str, float]],
+                      reference: opensim_paths.PathSamples) -> dict[str, float]:
+    mj_model = compile_spec(conversion.spec)
+    qpos, maps = _targets(conversion, mj_model, poses, reference)
+    data = mujoco.MjData(mj_model)
+    out = {}
+    for k, name in enumerate(reference.muscles):
+        target = FitTarget(qpos, maps, reference.length_m[:, k], reference.moment_arm_m[:, k])
+        lengths, _ = tendon_lengths_and_arms(mj_model, data, mj_model.tendon(name).id, target)
+        out[name] = float(np.sqrt(np.nanmean((lengths - target.length_m) ** 2)) * _MM)
+    return out
+
+
+def _choose_conditionals(model: Model, options: PathOptions, poses: list[dict[str, float]],
+                         reference: opensim_paths.PathSamples) -> dict[str, dict]:
+    """Per muscle, keep or omit each conditional point: every combination is built and the best kept."""
+    conditional = {p.name: [pt.name for pt in p.points if pt.active_range is not None] for p in model.paths}
+    most = max((len(v) for v in conditional.values()), default=0)
+    if most == 0:
+        return {}
+    errors: dict[tuple[str, ...], dict[str, float]] = {}
+    for combo in itertools.product(("active", "omit"), repeat=most):
+        trial = PathOptions(options.segments, options.constructions, dict(options.conditionals),
+                            options.leave_out)
+        for path, points in conditional.items():
+            for j, point in enumerate(points):
+                trial.conditionals[(path, point)] = combo[j]
+        errors[combo] = _length_errors_mm(write_mjcf(model, paths=trial), poses, reference)
+    chosen = {}
+    for path, points in conditional.items():
+        if not points:
+            continue
+        combos = {c[:len(points)]: e[path] for c, e in errors.items()}
+        best = min(combos, key=combos.__getitem__)
+        for point, choice in zip(points, best, strict=True):
+            options.conditionals[(path, point)] = choice
+        chosen[path] = {"conditionals": dict(zip(points, best, strict=True)),
+                        "length_rms_mm_by_choice": {"/".join(c): round(v, 3) for c, v in combos.items()}}
+    return chosen
+
+
+def _fit(model: Model, conversion: Conversion, poses: list[dict[str, float]],
+         reference: opensim_paths.PathSamples, constructions: dict,
+         progress: Callable[[str], None] | None) -> dict[str, dict]:
+    """Choose and fit every stand-in; the fitted constructions go into ``constructions``."""
+    mj_model = compile_spec(conversion.spec)
+    qpos, maps = _targets(conversion, mj_model, poses, reference)
+    out = {}
+    for plan in conversion.tendons:
+        if not any(w["fit"] for w in plan.wraps):
+            continue
+        k = reference.muscles.index(plan.tendon)
+        target = FitTarget(qpos, maps, reference.length_m[:, k], reference.moment_arm_m[:, k])
+        out[plan.tendon] = fit_stand_ins(model, conversion.body_frames, mj_model, plan, target, constructions)
+        if progress:
+            e = out[plan.tendon]
+            progress(f"{plan.tendon}: {e['error_writer_mm']:.2f} -> {e['error_chosen_mm']:.2f} -> "
+                     f"{e['error_fitted_mm']:.2f} mm")
+    return out
+
+
+def _mask_invalid(conversion: Conversion, poses: list[dict[str, float]], reference: opensim_paths.PathSamples
+                  ) -> dict[str, int]:
+    """Set reference samples OpenSim got wrong to NaN (see :func:`valid_reference`); counts per muscle."""
+    mj_model = compile_spec(conversion.spec)
+    mine = mujoco_paths.path_samples(mj_model, describe(conversion.spec), poses, reference.muscles,
+                                     reference.coordinates)
+    valid = valid_reference(reference.length_m, mine.straight_m)
+    reference.length_m[~valid] = np.nan
+    reference.moment_arm_m[~valid] = np.nan
+    return {name: int((~valid[:, k]).sum()) for k, name in enumerate(reference.muscles) if (~valid[:, k]).any()}
+
+
+def convert_with_reference(osim_path: Path, *, cache_dir: Path | None = None, fit: bool = True,
+                           progress: Callable[[str], None] | None = None) -> tuple[Conversion, PathFit]:
+    """Read ``osim_path`` and write its MJCF, paths chosen and fitted against OpenSim 4.6."""
+    model = read_osim(osim_path)
+    report = PathFit()
+    if not model.paths or not fit:
+        return write_mjcf(model), report
+    start = time.perf_counter()
+    poses = fitting_poses(osim_path, model)
+    reference = opensim_paths.path_samples(osim_path, poses, wrapping=True, method="finite_difference",
+                                           cache_dir=cache_dir)
+    report.poses, report.opensim_s = len(poses), time.perf_counter() - start
+    start = time.perf_counter()
+    options = _choose_segments(model, reference)
+    invalid = _mask_invalid(write_mjcf(model, paths=options), poses, reference)
+    chosen = _choose_conditionals(model, options, poses, reference)
+    fitted = _fit(model, write_mjcf(model, paths=options), poses, reference, options.constructions, progress)
+    conversion = write_mjcf(model, paths=options)
+    for name in reference.muscles:
+        entry = {**chosen.get(name, {}), **fitted.get(name, {})}
+        if name in invalid:
+            entry["invalid_reference_poses"] = invalid[name]
+        if entry:
+            report.muscles[name] = entry
+    report.fit_s = time.perf_counter() - start
+    return conversion, report

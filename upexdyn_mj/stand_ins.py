@@ -1,0 +1,153 @@
+"""Choose and fit the MuJoCo stand-ins of one tendon's wrap objects, against reference samples.
+
+A stand-in (a sphere or cylinder for an ellipsoid, a sphere for a torus, a
+native wrap that also stands in for wraps MuJoCo could not place) is first
+chosen among a few candidate constructions, with and without a side site, by
+its error before fitting; then :func:`converters.mjcf.path_fit.fit_tendon`
+fits its centre, radius and tilt. Everything happens on the compiled model
+(geom, wrap and site arrays), and the result is expressed as
+:class:`~converters.mjcf.wraps.Construction` in the wrap object's frame, so
+the writer rebuilds the MJCF with it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import mujoco
+import numpy as np
+from numpy.typing import NDArray
+
+from converters.mjcf.path_fit import FitTarget, fit_tendon, tendon_lengths_and_arms
+from converters.mjcf.tendons import TendonPlan, frame_in_body
+from converters.mjcf.transforms import matrix_from_quat, quat_from_matrix
+from converters.mjcf.wraps import SIDE_DISTANCE, Construction, native_construction, quadrant_side
+from converters.model import Frame, Model, WrapObject
+
+__all__ = ["candidates", "fit_stand_ins"]
+
+_MM = 1e3
+
+
+def candidates(wrap: WrapObject, current: Construction) -> list[Construction]:
+    """Constructions to try for ``wrap``; ``current`` is the writer's own choice."""
+    if wrap.kind in ("sphere", "cylinder"):
+        return [native_construction(wrap)]
+    if wrap.kind == "torus":
+        return [current]
+    dims = np.asarray(wrap.dimensions_m, dtype=float)
+    side = quadrant_side(wrap.quadrant)
+    eye = np.eye(3)
+    out = []
+    for radius, label in ((float(dims.mean()), "mean"), (float(dims.min()), "smallest")):
+        rotation = tuple(tuple(r) for r in eye)
+        out.append(Construction("sphere", (0.0, 0.0, 0.0), rotation, radius, 0.0, None,
+                                f"sphere of the {label} semi-axis for an ellipsoid"))
+    for axis in range(3):
+        frame = np.column_stack([eye[(axis + 1) % 3], eye[(axis + 2) % 3], eye[axis]])
+        radius = float(np.delete(dims, axis).mean())
+        out.append(Construction("cylinder", (0.0, 0.0, 0.0), tuple(tuple(r) for r in frame), radius, float(dims[axis]),
+                                None, f"cylinder along ellipsoid axis {'xyz'[axis]}, radius the mean of the others"))
+    if side is None:
+        return out
+    with_side = []
+    for c in out:
+        axis = c.rotation_matrix[:, 2]
+        if c.kind == "cylinder" and abs(float(side @ axis)) > 0.99:
+            continue
+        offset = side * c.radius_m * SIDE_DISTANCE
+        with_side.append(replace(c, side_m=(float(offset[0]), float(offset[1]), float(offset[2])),
+                                 description=f"{c.description}, side site on the {wrap.quadrant} side"))
+    return out + with_side
+
+
+@dataclass
+class _Slot:
+    """One stand-in in the compiled model."""
+
+    wrap: WrapObject
+    geom: int
+    side_site: int | None
+    """None when the geom sits on several segments: a side site would act on all of them"""
+    entries: list[int]
+    local: NDArray[np.float64]
+    """wrap frame in the geom's body"""
+
+
+def _apply(model: mujoco.MjModel, slot: _Slot, c: Construction) -> None:
+    rotation, origin = slot.local[:3, :3], slot.local[:3, 3]
+    model.geom_pos[slot.geom] = rotation @ np.asarray(c.center_m) + origin
+    model.geom_quat[slot.geom] = quat_from_matrix(rotation @ c.rotation_matrix)
+    model.geom_size[slot.geom, :2] = [c.radius_m, max(c.half_length_m, c.radius_m)]
+    cylinder = c.kind == "cylinder"
+    model.geom_type[slot.geom] = mujoco.mjtGeom.mjGEOM_CYLINDER if cylinder else mujoco.mjtGeom.mjGEOM_SPHERE
+    for entry in slot.entries:
+        model.wrap_type[entry] = mujoco.mjtWrap.mjWRAP_CYLINDER if cylinder else mujoco.mjtWrap.mjWRAP_SPHERE
+        if c.side_m is None or slot.side_site is None:
+            model.wrap_prm[entry] = -1
+        else:
+            model.wrap_prm[entry] = slot.side_site
+            model.site_pos[slot.side_site] = rotation @ (np.asarray(c.center_m) + np.asarray(c.side_m)) + origin
+
+
+def _as_construction(model: mujoco.MjModel, slot: _Slot, kind: str, description: str) -> Construction:
+    rotation_t, origin = slot.local[:3, :3].T, slot.local[:3, 3]
+    center = rotation_t @ (model.geom_pos[slot.geom] - origin)
+    rotation = rotation_t @ matrix_from_quat(model.geom_quat[slot.geom])
+    side = None
+    if model.wrap_prm[slot.entries[0]] >= 0 and slot.side_site is not None:
+        side = tuple(float(v) for v in rotation_t @ (model.site_pos[slot.side_site] - origin) - center)
+    return Construction(kind, tuple(float(v) for v in center), tuple(tuple(float(v) for v in r) for r in rotation),
+                        float(model.geom_size[slot.geom, 0]), float(model.geom_size[slot.geom, 1]), side,
+                        f"{description}; fitted to OpenSim 4.6")
+
+
+def _error(model: mujoco.MjModel, data: mujoco.MjData, tendon: int, target: FitTarget) -> float:
+    lengths, arms = tendon_lengths_and_arms(model, data, tendon, target)
+    r_length = np.nan_to_num(lengths - target.length_m)
+    mask = np.isfinite(target.moment_arm_m)
+    r_arm = (arms - np.nan_to_num(target.moment_arm_m))[mask]
+    return float(np.sqrt(np.mean(np.concatenate([r_length, r_arm]) ** 2)) * _MM)
+
+
+def fit_stand_ins(model: Model, body_frames: dict, mj_model: mujoco.MjModel, plan: TendonPlan,
+                  target: FitTarget, constructions: dict) -> dict:
+    """Choose, fit and store (in ``constructions``) the stand-ins of ``plan``; returns a report entry."""
+    data = mujoco.MjData(mj_model)
+    tendon = mj_model.tendon(plan.tendon).id
+    adr, num = mj_model.tendon_adr[tendon], mj_model.tendon_num[tendon]
+    geom_types = (int(mujoco.mjtWrap.mjWRAP_SPHERE), int(mujoco.mjtWrap.mjWRAP_CYLINDER))
+    entries_of: dict[int, list[int]] = {}
+    for i in range(adr, adr + num):
+        if int(mj_model.wrap_type[i]) in geom_types:
+            entries_of.setdefault(int(mj_model.wrap_objid[i]), []).append(i)
+    slots, chosen = [], []
+    start_error = _error(mj_model, data, tendon, target)
+    for wrap_plan in (w for w in plan.wraps if w["fit"]):
+        wrap = model.wrap_object(wrap_plan["wrap_object"])
+        geom = mj_model.geom(wrap_plan["geom"]).id
+        side_name = f"{wrap_plan['geom']}/side"
+        side = mj_model.site(side_name).id if mujoco.mj_name2id(mj_model, mujoco.mjtObj.mjOBJ_SITE, side_name) >= 0 \
+            else None
+        local = frame_in_body(body_frames, Frame(wrap.body, wrap.translation_m, wrap.orientation_xyz_rad))
+        slot = _Slot(wrap, geom, side if len(entries_of[geom]) == 1 else None, entries_of[geom], local)
+        current = _as_construction(mj_model, slot, "cylinder" if int(mj_model.geom_type[geom]) ==
+                                   int(mujoco.mjtGeom.mjGEOM_CYLINDER) else "sphere", wrap_plan["construction"])
+        trials = [current] + [c for c in candidates(wrap, current) if c.side_m is None or slot.side_site is not None]
+        scored = []
+        for c in trials:
+            _apply(mj_model, slot, c)
+            scored.append((_error(mj_model, data, tendon, target), c))
+        best = min(scored, key=lambda s: s[0])[1]
+        _apply(mj_model, slot, best)
+        slots.append(slot)
+        chosen.append(best)
+    geoms = [(mj_model.geom(s.geom).name, mj_model.site(s.side_site).name
+              if s.side_site is not None and mj_model.wrap_prm[s.entries[0]] >= 0 else None) for s in slots]
+    result = fit_tendon(mj_model, plan.tendon, geoms, target)
+    for slot, c in zip(slots, chosen, strict=True):
+        constructions[(plan.tendon, slot.wrap.name)] = _as_construction(mj_model, slot, c.kind,
+                                                                        c.description.split("; fitted")[0])
+    return {"stand_ins": {s.wrap.name: c.description for s, c in zip(slots, chosen, strict=True)},
+            "error_writer_mm": round(start_error, 3), "error_chosen_mm": round(result.rms_before_mm, 3),
+            "error_fitted_mm": round(result.rms_after_mm, 3), "evaluations": result.evaluations}
