@@ -101,11 +101,33 @@ def _convert(args: argparse.Namespace) -> int:
         report = conversion_report(Path(args.model), out, conversion, poses=args.poses, seed=args.seed)
         report["path_fit"] = {"poses": fit.poses, "opensim_s": fit.opensim_s, "fit_s": fit.fit_s,
                               "muscles": fit.muscles}
+        if conversion.tendons:
+            report["paths"] = _path_approximations(args, conversion)
         Path(args.report).write_text(json.dumps(report, indent=2) + "\n")
         k = report["kinematics"]
         print(f"wrote {args.report}: {k['poses']} poses, max position error {k['max_position_error_mm']:.2e} mm, "
               f"max orientation error {k['max_orientation_error_deg']:.2e} deg")
     return 0
+
+
+def _path_approximations(args: argparse.Namespace, conversion) -> dict:  # noqa: ANN001
+    """Each path's approximations with their measured effect (a short path check: 10-point sweeps, 100 poses)."""
+    from converters.osim import read_osim
+    from upexdyn_mj.path_report import path_report
+
+    report, _ = path_report(Path(args.model), read_osim(args.model), conversion,
+                            cache_dir=Path(args.cache) if args.cache else None, sweep_points=10, random_poses=100)
+    muscles = {}
+    for name, m in report["muscles"].items():
+        if not m["causes"]:
+            continue
+        worst = max(m["coordinates"].items(), key=lambda kv: kv[1]["moment_arm_rms_mm"], default=(None, {}))
+        muscles[name] = {"approximations": m["causes"], "length_rms_mm": m["length_rms_mm"],
+                         "length_max_mm": m["length_max_mm"], "worst_moment_arm": worst[0],
+                         "moment_arm_rms_mm": worst[1].get("moment_arm_rms_mm"),
+                         "invalid_reference_poses": m["invalid_reference_poses"]}
+    return {"check": "upexdyn-run paths for the full report", "poses": report["poses"],
+            "summary": report["summary"], "muscles": muscles}
 
 
 def _paths(args: argparse.Namespace) -> int:

@@ -94,19 +94,19 @@ def _tendon_sites(model: mujoco.MjModel, tendon: int) -> list[int]:
     return [int(model.wrap_objid[i]) for i in range(adr, adr + num) if int(model.wrap_type[i]) == int(mujoco.mjtWrap.mjWRAP_SITE)]
 
 
-MAX_DETOUR_M = 0.05
+MAX_DETOUR_M = 0.07
 
 
 def valid_reference(reference_length_m: np.ndarray, straight_m: np.ndarray) -> np.ndarray:
-    """Where a reference length is believable: finite and at most 5 cm longer than the straight path.
+    """Where a reference length is believable: finite and at most 7 cm longer than the straight path.
 
     OpenSim 4.6's wrapping sometimes fails: an ellipsoid returns wrap points
     metres away (TMIN reaches 97 m at extreme shoulder elevation) or NaN, and a
     torus, which always "wraps", can be applied to a segment far from its ring
     and pull the path there and back (EDCM: +85 mm at zero wrist deviation,
-    jumping back at -10 and +2 deg). The longest real wrap of MoBL-ARMS (SUP,
-    about 280 deg round the radius in supination) adds 4 cm, so a reference
-    more than 5 cm beyond the straight path counts as a reference failure,
-    not as a conversion error; the report states how many there are.
+    jumping back at -10 and +2 deg). The longest wrap of MoBL-ARMS that is
+    not such a failure (SUP, up to about 300 deg round the radius) adds 6 cm,
+    so a reference more than 7 cm beyond the straight path counts as a
+    reference failure, not as a conversion error; the report says how many.
     """
     return np.isfinite(reference_length_m) & (reference_length_m <= straight_m + MAX_DETOUR_M)

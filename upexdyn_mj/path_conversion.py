@@ -41,6 +41,8 @@ __all__ = ["PathFit", "convert_with_reference", "fitting_poses", "FIT_SEED"]
 
 FIT_SEED = 1000
 _MM = 1e3
+_FIT_ABOVE_MM = 0.5
+_MAX_MOMENT_ARM_M = 0.08
 _MIN_SHARE = 0.1  # a wrap goes on every segment that gets at least this share of its wraps in OpenSim
 
 
@@ -52,6 +54,7 @@ class PathFit:
     poses: int = 0
     opensim_s: float = 0.0
     fit_s: float = 0.0
+    stages_s: dict[str, float] = field(default_factory=dict)
 
 
 def fitting_poses(osim_path: Path, model: Model, n_random: int = 150, sweep_points: int = 15,
@@ -125,13 +128,13 @@ def _length_errors_mm(conversion: Conversion, poses: list[dict[str, float]],
 
 def _choose_conditionals(model: Model, options: PathOptions, poses: list[dict[str, float]],
                          reference: opensim_paths.PathSamples) -> dict[str, dict]:
-    """Per muscle, keep or omit each conditional point: every combination is built and the best kept."""
+    """Per muscle, keep, omit or slide each conditional point: every combination is built, the best kept."""
     conditional = {p.name: [pt.name for pt in p.points if pt.active_range is not None] for p in model.paths}
     most = max((len(v) for v in conditional.values()), default=0)
     if most == 0:
         return {}
     errors: dict[tuple[str, ...], dict[str, float]] = {}
-    for combo in itertools.product(("active", "omit"), repeat=most):
+    for combo in itertools.product(("active", "omit", "slide"), repeat=most):
         trial = PathOptions(options.segments, options.constructions, dict(options.conditionals),
                             options.leave_out)
         for path, points in conditional.items():
@@ -152,23 +155,53 @@ def _choose_conditionals(model: Model, options: PathOptions, poses: list[dict[st
 
 
 def _fit(model: Model, conversion: Conversion, poses: list[dict[str, float]],
-         reference: opensim_paths.PathSamples, constructions: dict,
+         reference: opensim_paths.PathSamples, options: PathOptions,
          progress: Callable[[str], None] | None) -> dict[str, dict]:
-    """Choose and fit every stand-in; the fitted constructions go into ``constructions``."""
+    """Choose and fit every stand-in and kept conditional point; the results go into ``options``."""
     mj_model = compile_spec(conversion.spec)
     qpos, maps = _targets(conversion, mj_model, poses, reference)
     out = {}
     for plan in conversion.tendons:
-        if not any(w["fit"] for w in plan.wraps):
+        path = model.path(plan.tendon)
+        conditional = any(p.active_range is not None and p.name in plan.points for p in path.points)
+        if not any(w["fit"] for w in plan.wraps) and not conditional:
             continue
         k = reference.muscles.index(plan.tendon)
-        target = FitTarget(qpos, maps, reference.length_m[:, k], reference.moment_arm_m[:, k])
-        out[plan.tendon] = fit_stand_ins(model, conversion.body_frames, mj_model, plan, target, constructions)
+        target = FitTarget(qpos.copy(), maps.copy(), reference.length_m[:, k], reference.moment_arm_m[:, k],
+                           {c: reference.poses[:, j] for j, c in enumerate(reference.coordinates)},
+                           tuple(reference.coordinates))
+        out[plan.tendon] = fit_stand_ins(model, conversion.body_frames, _only_tendon(conversion.spec, plan.tendon),
+                                         plan, target, options)
         if progress:
             e = out[plan.tendon]
             progress(f"{plan.tendon}: {e['error_writer_mm']:.2f} -> {e['error_chosen_mm']:.2f} -> "
                      f"{e['error_fitted_mm']:.2f} mm")
     return out
+
+
+def _fit_native_where_needed(model: Model, options: PathOptions, poses: list[dict[str, float]],
+                             reference: opensim_paths.PathSamples) -> None:
+    """Also fit the native wraps of muscles the writer leaves more than 0.5 mm off.
+
+    Their geometry is exact, but OpenSim wraps several objects on one segment,
+    or moves a wrap between segments, which one MuJoCo geom per segment cannot
+    follow; moving the geom absorbs part of that.
+    """
+    errors = _length_errors_mm(write_mjcf(model, paths=options), poses, reference)
+    for path in model.paths:
+        if errors.get(path.name, 0.0) > _FIT_ABOVE_MM:
+            for wrap in path.wraps:
+                if (path.name, wrap.wrap_object) not in options.leave_out:
+                    options.fit.add((path.name, wrap.wrap_object))
+
+
+def _only_tendon(spec: mujoco.MjSpec, tendon: str) -> mujoco.MjModel:
+    """The model with one tendon: mj_tendon then costs a fiftieth, and the fit is about that tendon only."""
+    single = spec.copy()
+    for other in list(single.tendons):
+        if other.name != tendon:
+            single.delete(other)
+    return compile_spec(single)
 
 
 def _mask_invalid(conversion: Conversion, poses: list[dict[str, float]], reference: opensim_paths.PathSamples
@@ -180,6 +213,9 @@ def _mask_invalid(conversion: Conversion, poses: list[dict[str, float]], referen
     valid = valid_reference(reference.length_m, mine.straight_m)
     reference.length_m[~valid] = np.nan
     reference.moment_arm_m[~valid] = np.nan
+    # -dL/dq across a jump of OpenSim's wrapping is the jump over the step, not a moment arm (up to 1 m
+    # seen); no MoBL-ARMS moment arm exceeds 8 cm.
+    reference.moment_arm_m[np.abs(np.nan_to_num(reference.moment_arm_m)) > _MAX_MOMENT_ARM_M] = np.nan
     return {name: int((~valid[:, k]).sum()) for k, name in enumerate(reference.muscles) if (~valid[:, k]).any()}
 
 
@@ -198,8 +234,12 @@ def convert_with_reference(osim_path: Path, *, cache_dir: Path | None = None, fi
     start = time.perf_counter()
     options = _choose_segments(model, reference)
     invalid = _mask_invalid(write_mjcf(model, paths=options), poses, reference)
+    report.stages_s["segments and reference check"] = time.perf_counter() - start
     chosen = _choose_conditionals(model, options, poses, reference)
-    fitted = _fit(model, write_mjcf(model, paths=options), poses, reference, options.constructions, progress)
+    report.stages_s["conditional points"] = time.perf_counter() - start - sum(report.stages_s.values())
+    _fit_native_where_needed(model, options, poses, reference)
+    fitted = _fit(model, write_mjcf(model, paths=options), poses, reference, options, progress)
+    report.stages_s["fitting"] = time.perf_counter() - start - sum(report.stages_s.values())
     conversion = write_mjcf(model, paths=options)
     for name in reference.muscles:
         entry = {**chosen.get(name, {}), **fitted.get(name, {})}

@@ -18,6 +18,8 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
+from converters.mjcf.conditional import anchor_of, step_fit
+from converters.mjcf.muscle_paths import PathOptions
 from converters.mjcf.path_fit import FitTarget, fit_tendon, tendon_lengths_and_arms
 from converters.mjcf.tendons import TendonPlan, frame_in_body
 from converters.mjcf.transforms import matrix_from_quat, quat_from_matrix
@@ -110,9 +112,64 @@ def _error(model: mujoco.MjModel, data: mujoco.MjData, tendon: int, target: FitT
     return float(np.sqrt(np.mean(np.concatenate([r_length, r_arm]) ** 2)) * _MM)
 
 
+_SLIDE_SCALE = 0.1
+
+
+@dataclass
+class _Slide:
+    """A conditional point written as a point sliding onto its neighbour: its slides in the compiled model."""
+
+    point: object
+    coordinate: str
+    s0: NDArray[np.float64]
+    offset: NDArray[np.float64]
+    active: NDArray[np.float64]
+    joints: list[tuple[int, int, int, float]]
+    """(axis k, qpos address, dof address, shift) per slide joint"""
+
+    @staticmethod
+    def of(model: Model, mj_model: mujoco.MjModel, path, plan: TendonPlan, point, options: PathOptions,
+           target: FitTarget) -> _Slide:
+        index = [p.name for p in path.points].index(point.name)
+        kept = {[p.name for p in path.points].index(n) for n in plan.points}
+        anchor = anchor_of(path, index, kept)
+        assert anchor is not None and point.active_range is not None
+        s0 = np.asarray(options.slides.get((path.name, point.name)) or step_fit(model, point), dtype=float)
+        active = np.asarray(point.location_m, dtype=float)
+        offset = np.asarray(anchor.location_m, dtype=float) - active
+        q = target.coordinate_values[point.active_range.coordinate]
+        joints = []
+        for k, axis in enumerate("xyz"):
+            name = f"{path.name}/{point.name}/{axis}"
+            if mujoco.mj_name2id(mj_model, mujoco.mjtObj.mjOBJ_JOINT, name) < 0:
+                continue
+            j = mj_model.joint(name).id
+            adr, dof = int(mj_model.jnt_qposadr[j]), int(mj_model.jnt_dofadr[j])
+            shift = float(np.polyval(s0 * offset[k], q[0]) + active[k] - target.qpos[0, adr])
+            joints.append((k, adr, dof, shift))
+        return _Slide(point, point.active_range.coordinate, s0, offset, active, joints)
+
+
+def _slides_hook(mj_model: mujoco.MjModel, slides: list[_Slide], target: FitTarget):  # noqa: ANN202
+    """``extra`` for fit_tendon: 5 polynomial coefficients per sliding point update the target's poses."""
+    def apply(x: NDArray[np.float64]) -> None:
+        for n, slide in enumerate(slides):
+            s = slide.s0 + x[5 * n:5 * n + 5] * _SLIDE_SCALE
+            q = target.coordinate_values[slide.coordinate]
+            column = target.coordinates.index(slide.coordinate)
+            value, slope = np.polyval(s, q), np.polyval(np.polyder(s), q)
+            for k, adr, dof, shift in slide.joints:
+                target.qpos[:, adr] = value * slide.offset[k] + slide.active[k] - shift
+                target.velocity_maps[:, column, dof] = slope * slide.offset[k]
+    return 5 * len(slides), apply
+
+
 def fit_stand_ins(model: Model, body_frames: dict, mj_model: mujoco.MjModel, plan: TendonPlan,
-                  target: FitTarget, constructions: dict) -> dict:
-    """Choose, fit and store (in ``constructions``) the stand-ins of ``plan``; returns a report entry."""
+                  target: FitTarget, options: PathOptions) -> dict:
+    """Choose and fit the stand-ins and kept conditional points of ``plan``; returns a report entry.
+
+    The fitted constructions and locations go into ``options`` for the writer.
+    """
     data = mujoco.MjData(mj_model)
     tendon = mj_model.tendon(plan.tendon).id
     adr, num = mj_model.tendon_adr[tendon], mj_model.tendon_num[tendon]
@@ -144,10 +201,35 @@ def fit_stand_ins(model: Model, body_frames: dict, mj_model: mujoco.MjModel, pla
         chosen.append(best)
     geoms = [(mj_model.geom(s.geom).name, mj_model.site(s.side_site).name
               if s.side_site is not None and mj_model.wrap_prm[s.entries[0]] >= 0 else None) for s in slots]
-    result = fit_tendon(mj_model, plan.tendon, geoms, target)
+    path = model.path(plan.tendon)
+    conditional, sliding = [], []
+    for point_name, site in zip(plan.points, plan.sites, strict=True):
+        point = next(p for p in path.points if p.name == point_name)
+        if point.active_range is None:
+            continue
+        if mujoco.mj_name2id(mj_model, mujoco.mjtObj.mjOBJ_BODY, site) >= 0:
+            sliding.append(_Slide.of(model, mj_model, path, plan, point, options, target))
+        else:
+            conditional.append((point_name, site))
+    extra = _slides_hook(mj_model, sliding, target) if sliding else None
+    result = fit_tendon(mj_model, plan.tendon, geoms, target, sites=[site for _, site in conditional], extra=extra)
+    for k, slide in enumerate(sliding):
+        coefficients = slide.s0 + np.asarray(result.extra[5 * k:5 * k + 5]) * _SLIDE_SCALE
+        options.slides[(plan.tendon, slide.point.name)] = tuple(float(c) for c in coefficients)
     for slot, c in zip(slots, chosen, strict=True):
-        constructions[(plan.tendon, slot.wrap.name)] = _as_construction(mj_model, slot, c.kind,
-                                                                        c.description.split("; fitted")[0])
+        options.constructions[(plan.tendon, slot.wrap.name)] = _as_construction(mj_model, slot, c.kind,
+                                                                                c.description.split("; fitted")[0])
+    moved = {}
+    for point_name, site in conditional:
+        point = next(p for p in path.points if p.name == point_name)
+        offset = np.asarray(result.geoms[f"site:{site}"]["offset"])
+        rotation = frame_in_body(body_frames, point.frame)[:3, :3]
+        location = np.asarray(point.location_m) + rotation.T @ offset
+        options.locations[(plan.tendon, point_name)] = (float(location[0]), float(location[1]), float(location[2]))
+        moved[point_name] = round(float(np.linalg.norm(offset)) * _MM, 2)
     return {"stand_ins": {s.wrap.name: c.description for s, c in zip(slots, chosen, strict=True)},
+            "conditional_points_moved_mm": moved,
+            "sliding_points": {sl.point.name: [round(c, 4) for c in options.slides[(plan.tendon, sl.point.name)]]
+                               for sl in sliding},
             "error_writer_mm": round(start_error, 3), "error_chosen_mm": round(result.rms_before_mm, 3),
             "error_fitted_mm": round(result.rms_after_mm, 3), "evaluations": result.evaluations}

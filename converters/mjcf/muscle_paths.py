@@ -21,6 +21,7 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
+from converters.mjcf.conditional import anchor_of, sliding_point, step_fit
 from converters.mjcf.coupling import CoordinateJoint
 from converters.mjcf.tendons import MovingAxis, TendonPlan, add_point_sites, frame_in_body
 from converters.mjcf.wraps import (
@@ -44,11 +45,16 @@ class PathOptions:
     constructions: dict[tuple[str, str], Construction | None] = field(default_factory=dict)
     """stand-in for a wrap object (None: leave the wrap out)"""
     conditionals: dict[tuple[str, str], str] = field(default_factory=dict)
-    """``"active"`` (a fixed point, the default) or ``"omit"`` for a ConditionalPathPoint"""
+    """``"active"`` (a fixed point, the default), ``"omit"``, or ``"slide"`` onto a same-body
+    neighbour (:mod:`converters.mjcf.conditional`) for a ConditionalPathPoint"""
     leave_out: dict[tuple[str, str], str] = field(default_factory=dict)
     """wraps to leave out, with the reason (e.g. it never wraps in the reference)"""
     fit: set[tuple[str, str]] = field(default_factory=set)
     """native wraps to fit all the same (they stand in for others left out of their segment)"""
+    locations: dict[tuple[str, str], tuple[float, float, float]] = field(default_factory=dict)
+    """fitted location of a kept conditional point, in its frame [m]"""
+    slides: dict[tuple[str, str], tuple[float, ...]] = field(default_factory=dict)
+    """fitted quartic s(q) (highest degree first) of a ``"slide"`` conditional point"""
 
 
 @dataclass(frozen=True)
@@ -93,18 +99,7 @@ def add_paths(
     plans: list[TendonPlan] = []
     kept_points: list[list[int]] = []
     for path in model.paths:
-        kept = []
-        for index, point in enumerate(path.points):
-            if point.active_range is not None:
-                choice = options.conditionals.get((path.name, point.name), "active")
-                r = point.active_range
-                notes.append(PathNote(path.name, f"conditional point {point.name} ({r.coordinate} in "
-                                      f"[{r.lo:.4g}, {r.hi:.4g}]) is {'always there' if choice == 'active' else 'left out'}",
-                                      point.source))
-                if choice == "omit":
-                    continue
-            kept.append(index)
-        points = [_as_fixed_if_conditional(path.points[i]) for i in kept]
+        kept, points = _kept_points(model, path, options, notes)
         sites = add_point_sites(model, spec, path, points, body_frames, primaries, moving)
         plans.append(TendonPlan(path.name, [p.name for p in points], sites))
         kept_points.append(kept)
@@ -122,8 +117,39 @@ def add_paths(
     return plans, moving, notes
 
 
-def _as_fixed_if_conditional(point: PathPoint) -> PathPoint:
-    return point
+def _kept_points(model: Model, path: GeometryPath, options: PathOptions, notes: list[PathNote]
+                 ) -> tuple[list[int], list[PathPoint]]:
+    """Indices of the points that get a site, and the points as written (conditionals resolved)."""
+    choices = {p.name: options.conditionals.get((path.name, p.name), "active")
+               for p in path.points if p.active_range is not None}
+    kept = {i for i, p in enumerate(path.points) if choices.get(p.name, "active") != "omit"}
+    points = []
+    for index in sorted(kept):
+        point = path.points[index]
+        key = (path.name, point.name)
+        if point.active_range is None:
+            points.append(point)
+            continue
+        r, choice = point.active_range, choices[point.name]
+        anchor = anchor_of(path, index, kept) if choice == "slide" else None
+        if anchor is not None:
+            coefficients = options.slides.get(key) or step_fit(model, point)
+            point = sliding_point(point, anchor, coefficients)
+            what = f"slides onto {anchor.name} by a quartic of {r.coordinate} (OpenSim: a step)"
+        else:
+            what = "is always there"
+            if key in options.locations:
+                point = replace(point, location_m=options.locations[key])
+                what += ", at a fitted location"
+        notes.append(PathNote(path.name, f"conditional point {point.name} ({r.coordinate} in "
+                              f"[{r.lo:.4g}, {r.hi:.4g}]) {what}", point.source))
+        points.append(point)
+    for point in path.points:
+        if point.active_range is not None and choices[point.name] == "omit":
+            r = point.active_range
+            notes.append(PathNote(path.name, f"conditional point {point.name} ({r.coordinate} in "
+                                  f"[{r.lo:.4g}, {r.hi:.4g}]) is left out", point.source))
+    return sorted(kept), points
 
 
 def _wrap_pose_in_ground(compiled: mujoco.MjModel, data: mujoco.MjData, body_frames: dict, model: Model,

@@ -13,7 +13,8 @@ residual is in millimetres, lengths and moment arms weighted alike.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
@@ -44,6 +45,9 @@ class FitTarget:
     velocity_maps: NDArray[np.float64]
     length_m: NDArray[np.float64]
     moment_arm_m: NDArray[np.float64]
+    coordinate_values: dict[str, NDArray[np.float64]] = field(default_factory=dict)
+    """(n,) value of each independent coordinate at the poses, and ``coordinates`` their map columns"""
+    coordinates: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -53,6 +57,8 @@ class FitResult:
     rms_before_mm: float
     rms_after_mm: float
     evaluations: int
+    extra: tuple[float, ...] = ()
+    """the fitted ``extra`` parameters"""
 
 
 def tendon_lengths_and_arms(model: mujoco.MjModel, data: mujoco.MjData, tendon: int, target: FitTarget
@@ -111,6 +117,11 @@ def _apply(model: mujoco.MjModel, geoms: list[_Geom], x: NDArray[np.float64]) ->
             model.site_pos[g.side] = model.geom_pos[g.id] + rot @ (g.rot0.T @ g.side_offset0) * scale
 
 
+def _cost(r: NDArray[np.float64]) -> float:
+    """soft-L1 cost with a 1 mm scale, as least_squares minimises it"""
+    return float(np.sum(2.0 * (np.sqrt(1.0 + r**2) - 1.0)))
+
+
 def _rotvec(w: NDArray[np.float64]) -> NDArray[np.float64]:
     angle = float(np.linalg.norm(w))
     if angle < 1e-12:
@@ -121,8 +132,16 @@ def _rotvec(w: NDArray[np.float64]) -> NDArray[np.float64]:
 
 
 def fit_tendon(model: mujoco.MjModel, tendon: str, geoms: list[tuple[str, str | None]], target: FitTarget,
-               *, max_evaluations: int = 400) -> FitResult:
-    """Fit ``geoms`` (geom name, side site name or None) of ``tendon``; ``model`` is updated in place."""
+               *, sites: list[str] = (), extra: tuple[int, Callable[[NDArray[np.float64]], None]] | None = None,
+               max_evaluations: int = 400) -> FitResult:
+    """Fit ``geoms`` (geom name, side site name or None) and the positions of ``sites`` of ``tendon``.
+
+    ``extra`` is ``(n, apply)``: n more parameters, which ``apply`` turns into
+    changes of ``target.qpos`` and ``target.velocity_maps`` (a moving point's
+    polynomial, for example). ``model`` is updated in place. The loss is soft-L1 with a 1 mm scale, so
+    the few reference samples where OpenSim's own wrapping jumps do not pull
+    the fit away from the many where it is smooth.
+    """
     data = mujoco.MjData(model)
     t_id = model.tendon(tendon).id
     state: list[_Geom] = []
@@ -132,17 +151,30 @@ def fit_tendon(model: mujoco.MjModel, tendon: str, geoms: list[tuple[str, str | 
         state.append(_Geom(g, model.geom_pos[g].copy(), matrix_from_quat(model.geom_quat[g]),
                            float(model.geom_size[g, 0]), int(model.geom_type[g]) == int(mujoco.mjtGeom.mjGEOM_CYLINDER),
                            side, None if side is None else model.site_pos[side] - model.geom_pos[g]))
-    n_params = sum(6 if g.cylinder else 4 for g in state)
+    site_ids = [model.site(name).id for name in sites]
+    site_pos0 = model.site_pos[site_ids].copy()
+    n_geom = sum(6 if g.cylinder else 4 for g in state)
+    n_sites = 3 * len(site_ids)
+    n_extra, apply_extra = extra if extra is not None else (0, None)
+    n_params = n_geom + n_sites + n_extra
     before = _residual(model, data, t_id, target)
 
+    def apply(x: NDArray[np.float64]) -> None:
+        _apply(model, state, x[:n_geom])
+        if site_ids:
+            model.site_pos[site_ids] = site_pos0 + x[n_geom:n_geom + n_sites].reshape(-1, 3) * _SHIFT_SCALE_M
+        if apply_extra is not None:
+            apply_extra(x[n_geom + n_sites:])
+
     def fun(x: NDArray[np.float64]) -> NDArray[np.float64]:
-        _apply(model, state, x)
+        apply(x)
         return np.concatenate([_residual(model, data, t_id, target), _PRIOR_WEIGHT * x * np.sqrt(len(before))])
 
     x0 = np.zeros(n_params)
-    solution = least_squares(fun, x0, method="trf", diff_step=1e-3, max_nfev=max_evaluations, x_scale=1.0)
-    best = solution.x if solution.cost < 0.5 * float(fun(x0) @ fun(x0)) else x0
-    _apply(model, state, best)
+    solution = least_squares(fun, x0, method="trf", diff_step=1e-3, max_nfev=max_evaluations, x_scale=1.0,
+                             loss="soft_l1", f_scale=1.0)
+    best = solution.x if _cost(fun(solution.x)) < _cost(fun(x0)) else x0
+    apply(best)
     after = _residual(model, data, t_id, target)
     out: dict[str, dict[str, list[float]]] = {}
     for (geom_name, side_name), g in zip(geoms, state, strict=True):
@@ -150,4 +182,7 @@ def fit_tendon(model: mujoco.MjModel, tendon: str, geoms: list[tuple[str, str | 
                           "size": model.geom_size[g.id].tolist()}
         if side_name and g.side is not None:
             out[f"site:{side_name}"] = {"pos": model.site_pos[g.side].tolist()}
-    return FitResult(out, float(np.sqrt(np.mean(before**2))), float(np.sqrt(np.mean(after**2))), solution.nfev)
+    for name, i, p0 in zip(sites, site_ids, site_pos0, strict=True):
+        out[f"site:{name}"] = {"pos": model.site_pos[i].tolist(), "offset": (model.site_pos[i] - p0).tolist()}
+    return FitResult(out, float(np.sqrt(np.mean(before**2))), float(np.sqrt(np.mean(after**2))), solution.nfev,
+                     tuple(float(v) for v in best[n_geom + n_sites:]))

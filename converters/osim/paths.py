@@ -14,6 +14,8 @@ before 40000 by bare name (``<body>humerus</body>``, ``<x_coordinate>``,
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from collections.abc import Collection, Iterator, Mapping
 from dataclasses import dataclass
 
@@ -127,6 +129,20 @@ class _Names:
     wraps: frozenset[str]
 
 
+def _unique_names(points: list[PathPoint]) -> tuple[PathPoint, ...]:
+    """Points named as OpenSim 4.6 names them: a repeated name gets ``_0``, ``_1``, ... (3.x files repeat
+    ``default``), so MuJoCo site names are unique and match OpenSim's."""
+    seen: set[str] = set()
+    out = []
+    for point in points:
+        name, k = point.name, 0
+        while name in seen:
+            name, k = f"{point.name}_{k}", k + 1
+        seen.add(name)
+        out.append(point if name == point.name else replace(point, name=name))
+    return tuple(out)
+
+
 def read_paths(
     src: Source,
     model_el: _Element,
@@ -153,7 +169,7 @@ def read_paths(
         path_el = force.find("GeometryPath")
         if path_el is None:
             continue
-        points = tuple(_read_point(names, el) for el in _children(path_el, "PathPointSet/objects"))
+        points = _unique_names([_read_point(names, el) for el in _children(path_el, "PathPointSet/objects")])
         if len(points) < 2:
             raise ModelError(src.file, element_path(path_el), f"a path needs at least 2 points, got {len(points)}")
         wraps = tuple(_read_path_wrap(names, el) for el in _children(path_el, "PathWrapSet/objects"))
