@@ -29,8 +29,17 @@ export UPEXDYN_TUTORIAL33 := $(shell cd "$(TUTORIAL33)" 2>/dev/null && pwd || pr
 
 MS41_DIR = $(UPEXDYN_RELEASE)/Benchmarking Simulations/4.1 Model with Millard-Schutte Matched Curves
 MJCF_DIR = assets/mjcf
+# OpenSim path samples, shared by `make convert` and `make paths` (keyed by model file, poses and options).
+CACHE = $(OUT)/cache
 
-.PHONY: setup test test-all lint convert gravity-shoulder gravity-elbow gravity-wrist gravity-all demo \
+# Each family's module 6/7 model (all 50 muscles), as in experiments/families.toml; `make paths FAMILY=...`.
+MODULE6_7_ms41 = $(MS41_DIR)/MOBL_ARMS_module6_7_CMC.osim
+MODULE6_7_ms33 = $(UPEXDYN_RELEASE)/Benchmarking Simulations/3.3 Model with Millard-Schutte Matched Curves/MOBL_ARMS_module6_7_CMC.osim
+MODULE6_7_millard41 = $(UPEXDYN_RELEASE)/Benchmarking Simulations/4.1 Model with Millard/MOBL_ARMS_module6_7_CMC.osim
+MODULE6_7_schutte2014 = $(UPEXDYN_TUTORIAL33)/ModelFiles/MoBL_ARMS_module6_7_CMC.osim
+MODULE6_7_demo = assets/osim/demo_arm.osim
+
+.PHONY: setup test test-all lint convert paths gravity-shoulder gravity-elbow gravity-wrist gravity-all demo \
         references benchmark clean
 
 setup:
@@ -47,13 +56,19 @@ test-all:
 lint:
 	$(PYTHON) -m ruff check .
 
+# Muscle paths are fitted against OpenSim 4.6 (segments, conditional points, stand-ins; never --no-fit).
 convert:
 	"$(UPEXDYN_RUN)" convert "$(MS41_DIR)/MOBL_ARMS_module1_nomuscles.osim" \
 		-o $(MJCF_DIR)/ms41_module1_nomuscles.xml --report $(MJCF_DIR)/ms41_module1_nomuscles.report.json --overwrite
-	"$(UPEXDYN_RUN)" convert "$(MS41_DIR)/MOBL_ARMS_module6_7_CMC.osim" \
+	"$(UPEXDYN_RUN)" convert "$(MODULE6_7_ms41)" --cache "$(CACHE)" \
 		-o $(MJCF_DIR)/ms41_module6_7_CMC.xml --report $(MJCF_DIR)/ms41_module6_7_CMC.report.json --overwrite
-	"$(UPEXDYN_RUN)" convert assets/osim/demo_arm.osim \
+	"$(UPEXDYN_RUN)" convert assets/osim/demo_arm.osim --cache "$(CACHE)" \
 		-o $(MJCF_DIR)/demo_arm.xml --report $(MJCF_DIR)/demo_arm.report.json --overwrite
+
+# Muscle-path fidelity report of FAMILY's module 6/7 model: $(OUT)/paths/$(FAMILY)/paths.json, paths.md, plots/.
+paths:
+	$(if $(MODULE6_7_$(FAMILY)),,$(error FAMILY=$(FAMILY): paths knows ms41, ms33, millard41, schutte2014 and demo))
+	"$(UPEXDYN_RUN)" paths "$(MODULE6_7_$(FAMILY))" --out "$(OUT)/paths/$(FAMILY)" --cache "$(CACHE)" --overwrite
 
 # Results are regenerated on every run: --overwrite replaces an earlier run's files in $(OUT)/<run>/.
 gravity-shoulder:
@@ -78,6 +93,7 @@ references:
 
 benchmark:
 	$(PYTHON) benchmarks/module1_speed.py
+	$(PYTHON) benchmarks/paths_speed.py
 
 # Results and caches only: never assets/ (assets/osim is source; assets/mjcf holds the committed demo MJCF).
 clean:

@@ -27,6 +27,6 @@ def axis_angle(axis: Sequence[float] | NDArray[np.float64], angle_rad: float) ->
 def rotation_xyz(angles_rad: Sequence[float]) -> NDArray[np.float64]:
     """OpenSim's body-fixed X-Y-Z sequence (a frame's ``orientation``), shape (3, 3)."""
     out = np.eye(3)
-    for axis, angle in zip(np.eye(3), angles_rad):
+    for axis, angle in zip(np.eye(3), angles_rad, strict=True):
         out = out @ axis_angle(axis, float(angle))
     return out

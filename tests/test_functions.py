@@ -48,7 +48,7 @@ def test_cubic_spline_value_and_derivative_match_opensim_inside_and_beyond_knots
     # OpenSim 4.6 registers NaturalCubicSpline as a renamed SimmSpline (checked below), and the
     # python bindings only expose SimmSpline, so both kinds are compared with SimmSpline.
     reference = osim.SimmSpline()
-    for xi, yi in zip(x, y):
+    for xi, yi in zip(x, y, strict=True):
         reference.addPoint(float(xi), float(yi))
     ours = CubicSpline(tuple(x), tuple(y), kind=kind)
     xq = _queries(x)
@@ -67,7 +67,7 @@ def test_opensim_reads_natural_cubic_spline_as_simm_spline(osim):
 def test_piecewise_linear_value_and_derivative_match_opensim_within_1e_12(osim, n):
     x, y = _knots(n)
     reference = osim.PiecewiseLinearFunction()
-    for xi, yi in zip(x, y):
+    for xi, yi in zip(x, y, strict=True):
         reference.addPoint(float(xi), float(yi))
     ours = PiecewiseLinear(tuple(x), tuple(y))
     # Derivatives exactly on a knot are one-sided by convention; compare away from knots.

@@ -6,8 +6,8 @@ import re
 from pathlib import Path
 
 import pytest
-
 from conftest import BROKEN, DEMO_OSIM, DEMO_OSIM_30000, osim_id, release_osim_files
+
 from converters.errors import ConversionError, ModelError, ParseError, UnsupportedElement
 from converters.model import Model, MotionType
 from converters.osim import read_osim
@@ -46,7 +46,7 @@ def test_demo_arm_reads_in_both_file_formats_with_the_same_coordinates(path: Pat
     reference = read_osim(DEMO_OSIM)
     assert [c.name for c in model.coordinates] == [c.name for c in reference.coordinates]
     assert [b.name for b in model.bodies] == [b.name for b in reference.bodies]
-    for a, b in zip(model.bodies, reference.bodies):
+    for a, b in zip(model.bodies, reference.bodies, strict=True):
         assert a.mass_kg == pytest.approx(b.mass_kg, rel=0, abs=1e-12)
 
 

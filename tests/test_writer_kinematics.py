@@ -7,8 +7,8 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import pytest
-
 from conftest import DEMO_OSIM, DEMO_OSIM_30000, MS41
+
 from converters.mjcf import compile_spec, write_mjcf
 from converters.osim import read_osim
 from upexdyn_mj.converted import describe

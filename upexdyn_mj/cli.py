@@ -31,7 +31,9 @@ def _parse_set(items: list[str]) -> dict[str, float]:
 
 def _data_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--release", help="folder 'MoBL-ARMS Upper Extremity Model' (else $UPEXDYN_RELEASE)")
-    parser.add_argument("--tutorial33", help="folder holding ModelFiles/ of the 2014 tutorial (else $UPEXDYN_TUTORIAL33)")
+    parser.add_argument(
+        "--tutorial33", help="folder holding ModelFiles/ of the 2014 tutorial (else $UPEXDYN_TUTORIAL33)"
+    )
 
 
 def _gravity(args: argparse.Namespace) -> int:

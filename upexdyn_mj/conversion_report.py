@@ -23,7 +23,7 @@ def sample_poses(model: Model, n: int, seed: int) -> list[dict[str, float]]:
     ranges = np.array([model.coordinate(c).range for c in names])
     ranges = np.clip(ranges, -np.pi, np.pi)
     values = rng.uniform(ranges[:, 0], ranges[:, 1], size=(n, len(names)))
-    return [dict(zip(names, row)) for row in values]
+    return [dict(zip(names, row, strict=True)) for row in values]
 
 
 def mujoco_body_frames(mj_model: mujoco.MjModel, spec: mujoco.MjSpec, bodies: list[str],
@@ -87,7 +87,8 @@ def conversion_report(osim_path: Path, mjcf_path: Path, conversion: Conversion, 
     }
     report["mass"] = _mass_report(osim_path, mj_model, bodies)
     report["approximations"] = [
-        {"what": a.what, "source": a.source, "max_error": a.max_error, "unit": a.unit} for a in conversion.approximations
+        {"what": a.what, "source": a.source, "max_error": a.max_error, "unit": a.unit}
+        for a in conversion.approximations
     ]
     report["omitted"] = [{"kind": k, "name": n, "source": s} for k, n, s in conversion.omitted]
     report["not_converted_by_design"] = ["display geometry (mesh files): MuJoCo bodies carry no geoms; "

@@ -35,7 +35,9 @@ class Family:
             raise KeyError(f"family {self.name} has no {role!r} model; it has {sorted(self.models)}")
         return self._base(release, tutorial33) / self.models[role]
 
-    def published_path(self, relative: str, *, release: str | None = None, tutorial33: str | None = None) -> Path | None:
+    def published_path(
+        self, relative: str, *, release: str | None = None, tutorial33: str | None = None
+    ) -> Path | None:
         if not self.results or not relative:
             return None
         return self._base(release, tutorial33) / self.results / relative

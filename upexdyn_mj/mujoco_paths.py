@@ -91,13 +91,18 @@ def path_samples(model: mujoco.MjModel, info: ModelInfo, poses: Sequence[Mapping
 
 def _tendon_sites(model: mujoco.MjModel, tendon: int) -> list[int]:
     adr, num = model.tendon_adr[tendon], model.tendon_num[tendon]
-    return [int(model.wrap_objid[i]) for i in range(adr, adr + num) if int(model.wrap_type[i]) == int(mujoco.mjtWrap.mjWRAP_SITE)]
+    return [
+        int(model.wrap_objid[i])
+        for i in range(adr, adr + num)
+        if int(model.wrap_type[i]) == int(mujoco.mjtWrap.mjWRAP_SITE)
+    ]
 
 
 MAX_DETOUR_M = 0.07
 
 
-def valid_reference(reference_length_m: np.ndarray, straight_m: np.ndarray) -> np.ndarray:
+def valid_reference(reference_length_m: np.ndarray, straight_m: np.ndarray,
+                    suspect: np.ndarray | None = None) -> np.ndarray:
     """Where a reference length is believable: finite and at most 7 cm longer than the straight path.
 
     OpenSim 4.6's wrapping sometimes fails: an ellipsoid returns wrap points
@@ -108,5 +113,10 @@ def valid_reference(reference_length_m: np.ndarray, straight_m: np.ndarray) -> n
     not such a failure (SUP, up to about 300 deg round the radius) adds 6 cm,
     so a reference more than 7 cm beyond the straight path counts as a
     reference failure, not as a conversion error; the report says how many.
+    ``suspect`` adds the reference's own flags
+    (:attr:`upexdyn_mj.opensim_paths.PathSamples.suspect`: lengths beyond fibre
+    plus tendon slack length, moment arms beyond 10 cm, and lengths shorter
+    than the polyline through OpenSim's own path points).
     """
-    return np.isfinite(reference_length_m) & (reference_length_m <= straight_m + MAX_DETOUR_M)
+    valid = np.isfinite(reference_length_m) & (reference_length_m <= straight_m + MAX_DETOUR_M)
+    return valid if suspect is None else valid & ~suspect

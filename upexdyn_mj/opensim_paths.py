@@ -54,9 +54,10 @@ __all__ = ["PathSamples", "coordinate_ranges", "crossed_coordinates", "path_poin
 
 METHODS = ("computeMomentArm", "finite_difference")
 SUSPECT_ARM_M = 0.1  # m: no upper-limb moment arm is this long
+CHORD_TOLERANCE_M = 1e-4  # m: OpenSim refines wrap tangents to 0.1 deg, far below this
 SUSPECT_LENGTH = 2.0  # longest plausible path / (optimal fiber length + tendon slack length)
 _FD_TOL = 1e-4  # m: allowed difference between one-sided slopes
-_CACHE_FORMAT = 2
+_CACHE_FORMAT = 3
 Ranges = Mapping[str, tuple[float, float]]
 Wrapping = list[list[list[tuple[str, int]]]]
 
@@ -74,7 +75,11 @@ class PathSamples:
     PathPointSet point i (0-based) to the next; ``wall_s``: compute time, s;
     ``suspect`` (n_pose, n_muscle): failed wrapping or jumps: the length is
     NaN or above ``SUSPECT_LENGTH`` (optimal fiber + tendon slack length), or
-    a requested moment arm is NaN or longer than ``SUSPECT_ARM_M``.
+    a requested moment arm is NaN or longer than ``SUSPECT_ARM_M``, or the
+    length is shorter than ``chord_m``, the polyline through OpenSim's own
+    current path points (with several wraps on one segment OpenSim 4.6 can
+    report a length up to 5 cm shorter than that polyline, which no path
+    through those points can be).
     """
 
     muscles: list[str]
@@ -86,6 +91,8 @@ class PathSamples:
     opensim_version: str
     wall_s: float
     suspect: np.ndarray | None = None
+    chord_m: np.ndarray | None = None
+    """(n_pose, n_muscle) polyline length through the current path's points, wrap points included"""
 
 
 class _Session:
@@ -251,11 +258,13 @@ def path_samples(
     by_coord = {c: [m for m in names if c in spec.get(m, ())] for c in coords}
     row = {m: i for i, m in enumerate(names)}
     length = np.zeros((len(poses), len(names)))
+    chord = np.zeros((len(poses), len(names)))
     arms = np.full((len(poses), len(names), len(coords)), np.nan)
     wraps: Wrapping = []
     for k, pose in enumerate(poses):
         ses.set_pose(pose)
         length[k] = [ses.paths[m].getLength(ses.state) for m in names]
+        chord[k] = [_chord(ses, m) for m in names]
         if wrapping:
             wraps.append([_wraps(ses, m) for m in names])
         for j, c in enumerate(coords):
@@ -272,12 +281,22 @@ def path_samples(
         asked[:, row[m], [coords.index(c) for c in cs]] = True
     suspect = (asked & ~(np.abs(np.nan_to_num(arms, nan=np.inf)) <= SUSPECT_ARM_M)).any(axis=2)
     suspect |= ~(length <= np.array([ses.max_length[m] for m in names]))
+    suspect |= length < chord - CHORD_TOLERANCE_M
     out = PathSamples(names, list(coords), np.array([[p.get(c, 0.0) for c in coords] for p in poses]),
                       length, arms, wraps if wrapping else None, ses.osim.GetVersion(),
-                      time.perf_counter() - start, suspect)
+                      time.perf_counter() - start, suspect, chord)
     if cache_dir is not None:
         _save_cache(file, out)
     return out
+
+
+def _chord(ses: _Session, muscle: str) -> float:
+    geometry = ses.geometry(muscle)
+    if geometry is None:
+        return 0.0
+    path = geometry.getCurrentPath(ses.state)
+    points = np.array([path.get(i).getLocationInGround(ses.state).to_numpy() for i in range(path.getSize())])
+    return float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
 
 
 def _cache_file(cache_dir: str | os.PathLike[str], model_path: str | os.PathLike[str], key: Mapping) -> Path:
@@ -289,7 +308,7 @@ def _save_cache(file: Path, s: PathSamples) -> None:
     file.parent.mkdir(parents=True, exist_ok=True)
     tmp = file.with_suffix(".tmp.npz")
     np.savez(tmp, muscles=np.array(s.muscles, dtype=str), coordinates=np.array(s.coordinates, dtype=str),
-             poses=s.poses, length_m=s.length_m, moment_arm_m=s.moment_arm_m, suspect=s.suspect,
+             poses=s.poses, length_m=s.length_m, moment_arm_m=s.moment_arm_m, suspect=s.suspect, chord_m=s.chord_m,
              wrapping=np.array(json.dumps(s.wrapping)), opensim_version=np.array(s.opensim_version),
              wall_s=np.array(s.wall_s))
     os.replace(tmp, file)
@@ -301,7 +320,8 @@ def _load_cache(file: Path) -> PathSamples:
         if wraps is not None:
             wraps = [[[(str(n), int(i)) for n, i in per_m] for per_m in per_pose] for per_pose in wraps]
         return PathSamples(z["muscles"].tolist(), z["coordinates"].tolist(), z["poses"], z["length_m"],
-                           z["moment_arm_m"], wraps, str(z["opensim_version"]), float(z["wall_s"]), z["suspect"])
+                           z["moment_arm_m"], wraps, str(z["opensim_version"]), float(z["wall_s"]), z["suspect"],
+                           z["chord_m"])
 
 
 def path_points_in_ground(model_path: str | os.PathLike[str], poses: Sequence[Mapping[str, float]],

@@ -156,12 +156,14 @@ def _choose_conditionals(model: Model, options: PathOptions, poses: list[dict[st
 
 def _fit(model: Model, conversion: Conversion, poses: list[dict[str, float]],
          reference: opensim_paths.PathSamples, options: PathOptions,
-         progress: Callable[[str], None] | None) -> dict[str, dict]:
+         progress: Callable[[str], None] | None, only: set[str] | None = None) -> dict[str, dict]:
     """Choose and fit every stand-in and kept conditional point; the results go into ``options``."""
     mj_model = compile_spec(conversion.spec)
     qpos, maps = _targets(conversion, mj_model, poses, reference)
     out = {}
     for plan in conversion.tendons:
+        if only is not None and plan.tendon not in only:
+            continue
         path = model.path(plan.tendon)
         conditional = any(p.active_range is not None and p.name in plan.points for p in path.points)
         if not any(w["fit"] for w in plan.wraps) and not conditional:
@@ -170,8 +172,11 @@ def _fit(model: Model, conversion: Conversion, poses: list[dict[str, float]],
         target = FitTarget(qpos.copy(), maps.copy(), reference.length_m[:, k], reference.moment_arm_m[:, k],
                            {c: reference.poses[:, j] for j, c in enumerate(reference.coordinates)},
                            tuple(reference.coordinates))
+        assert reference.wrapping is not None
+        wraps = {w.wrap_object: np.array([any(o == w.wrap_object for o, _ in pose[k]) for pose in reference.wrapping])
+                 for w in path.wraps}
         out[plan.tendon] = fit_stand_ins(model, conversion.body_frames, _only_tendon(conversion.spec, plan.tendon),
-                                         plan, target, options)
+                                         plan, target, options, wraps)
         if progress:
             e = out[plan.tendon]
             progress(f"{plan.tendon}: {e['error_writer_mm']:.2f} -> {e['error_chosen_mm']:.2f} -> "
@@ -195,6 +200,43 @@ def _fit_native_where_needed(model: Model, options: PathOptions, poses: list[dic
                     options.fit.add((path.name, wrap.wrap_object))
 
 
+def _copy(options: PathOptions) -> PathOptions:
+    return PathOptions(dict(options.segments), dict(options.constructions), dict(options.conditionals),
+                       dict(options.leave_out), set(options.fit), dict(options.locations), dict(options.slides))
+
+
+def _try_sliding(model: Model, options: PathOptions, poses: list[dict[str, float]],
+                 reference: opensim_paths.PathSamples, fitted: dict[str, dict], chosen: dict[str, dict],
+                 progress: Callable[[str], None] | None) -> None:
+    """Refit every muscle with conditional points as sliding points; keep that where it fits better.
+
+    The choice among keep/omit/slide is made before fitting, when a slide is
+    still OpenSim's step fitted by a quartic; only its fit to the lengths shows
+    what sliding can do (BRA: 8 mm before, 0.2 mm after).
+    """
+    sliding = _copy(options)
+    muscles = [p.name for p in model.paths if any(pt.active_range is not None for pt in p.points)]
+    for path in model.paths:
+        if path.name in muscles:
+            for point in path.points:
+                if point.active_range is not None:
+                    sliding.conditionals[(path.name, point.name)] = "slide"
+    trial = _fit(model, write_mjcf(model, paths=sliding), poses, reference, sliding, None, only=set(muscles))
+    for name in muscles:
+        before = fitted.get(name, {}).get("error_fitted_mm", chosen.get(name, {}).get("length_rms_mm", np.inf))
+        if name in trial and trial[name]["error_fitted_mm"] < before:
+            for store in ("constructions", "conditionals", "locations", "slides"):
+                mine, theirs = getattr(options, store), getattr(sliding, store)
+                for key in [k for k in mine if k[0] == name]:
+                    del mine[key]
+                mine.update({k: v for k, v in theirs.items() if k[0] == name})
+            fitted[name] = {**trial[name], "chosen_over": f"{before:.3f} mm fitted without sliding"}
+            chosen.setdefault(name, {})["conditionals"] = {k[1]: v for k, v in sliding.conditionals.items()
+                                                           if k[0] == name}
+            if progress:
+                progress(f"{name}: sliding conditional points fit better ({trial[name]['error_fitted_mm']:.2f} mm)")
+
+
 def _only_tendon(spec: mujoco.MjSpec, tendon: str) -> mujoco.MjModel:
     """The model with one tendon: mj_tendon then costs a fiftieth, and the fit is about that tendon only."""
     single = spec.copy()
@@ -210,7 +252,7 @@ def _mask_invalid(conversion: Conversion, poses: list[dict[str, float]], referen
     mj_model = compile_spec(conversion.spec)
     mine = mujoco_paths.path_samples(mj_model, describe(conversion.spec), poses, reference.muscles,
                                      reference.coordinates)
-    valid = valid_reference(reference.length_m, mine.straight_m)
+    valid = valid_reference(reference.length_m, mine.straight_m, reference.suspect)
     reference.length_m[~valid] = np.nan
     reference.moment_arm_m[~valid] = np.nan
     # -dL/dq across a jump of OpenSim's wrapping is the jump over the step, not a moment arm (up to 1 m
@@ -239,6 +281,7 @@ def convert_with_reference(osim_path: Path, *, cache_dir: Path | None = None, fi
     report.stages_s["conditional points"] = time.perf_counter() - start - sum(report.stages_s.values())
     _fit_native_where_needed(model, options, poses, reference)
     fitted = _fit(model, write_mjcf(model, paths=options), poses, reference, options, progress)
+    _try_sliding(model, options, poses, reference, fitted, chosen, progress)
     report.stages_s["fitting"] = time.perf_counter() - start - sum(report.stages_s.values())
     conversion = write_mjcf(model, paths=options)
     for name in reference.muscles:

@@ -15,11 +15,11 @@ Jacobian keeps it (so MuJoCo follows ``-dL/dq``; the report gives both).
 from __future__ import annotations
 
 import json
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import tomllib
 
 from converters.mjcf import Conversion, compile_spec
 from converters.model import Model
@@ -91,7 +91,7 @@ def path_report(osim_path: Path, model: Model, conversion: Conversion, *, cache_
     random = plan.poses[plan.random]
     derivative = opensim_paths.path_samples(osim_path, random, method="finite_difference", cache_dir=cache_dir)
     mine = mujoco_paths.path_samples(mj_model, info, plan.poses, reference.muscles, reference.coordinates)
-    valid = mujoco_paths.valid_reference(reference.length_m, mine.straight_m)
+    valid = mujoco_paths.valid_reference(reference.length_m, mine.straight_m, reference.suspect)
     length_error = np.where(valid, mine.length_m - reference.length_m, np.nan) * _MM
     arm_error = np.where(valid[..., None], mine.moment_arm_m - reference.moment_arm_m, np.nan) * _MM
     arm_error_dl = (mine.moment_arm_m[plan.random] - derivative.moment_arm_m) * _MM
@@ -132,15 +132,29 @@ def _max(x: np.ndarray) -> float:
 
 
 def _jumps(mine: np.ndarray, reference: np.ndarray, valid: np.ndarray, plan: PathPoses) -> list[dict]:
-    """Sweep steps where MuJoCo's length changes by more than 1 mm beyond OpenSim's change."""
+    """Sweep steps where MuJoCo's length jumps by more than 1 mm and OpenSim's does not.
+
+    A jump is a step that differs from the mean of its neighbouring steps by
+    more than 1 mm: a smooth length changes its step slowly, however steep.
+    """
     out = []
     for posture, coordinate, s in plan.sweeps:
-        dm, dr = np.diff(mine[s]) * _MM, np.diff(reference[s]) * _MM
         ok = valid[s][1:] & valid[s][:-1]
-        for i in np.flatnonzero(ok & (np.abs(dm - dr) > _JUMP_MM) & (np.abs(dm) > _JUMP_MM)):
+        jm, jr = _step_anomaly(mine[s]) * _MM, _step_anomaly(reference[s]) * _MM
+        # a jump also shows, halved, in its neighbours' anomalies: keep the peak only
+        peak = np.abs(jm) >= np.maximum(np.abs(np.roll(jm, 1)), np.abs(np.roll(jm, -1)))
+        for i in np.flatnonzero(ok & peak & (np.abs(jm) > _JUMP_MM) & (np.abs(jr) <= _JUMP_MM)):
             out.append({"posture": posture, "coordinate": coordinate, "step": int(i),
-                        "mujoco_mm": round(float(dm[i]), 3), "opensim_mm": round(float(dr[i]), 3)})
+                        "mujoco_mm": round(float(np.diff(mine[s])[i] * _MM), 3),
+                        "opensim_mm": round(float(np.diff(reference[s])[i] * _MM), 3)})
     return out
+
+
+def _step_anomaly(length: np.ndarray) -> np.ndarray:
+    """Each step minus the mean of its neighbouring steps (one neighbour at the ends)."""
+    steps = np.diff(length)
+    padded = np.concatenate([steps[1:2], steps, steps[-2:-1]])
+    return steps - 0.5 * (padded[:-2] + padded[2:])
 
 
 def _summary(muscles: dict) -> dict:
@@ -148,12 +162,15 @@ def _summary(muscles: dict) -> dict:
     pairs = [(n, c, v) for n, m in muscles.items() for c, v in m["coordinates"].items()]
     arms = np.array([v["moment_arm_rms_mm"] for _, _, v in pairs])
     arms_dl = np.array([v["moment_arm_rms_mm_vs_dLdq"] for _, _, v in pairs])
+    sound = np.array([not v["opensim_drops_moving_point"] for _, _, v in pairs], dtype=bool)
     return {
         "muscles": len(muscles), "pairs": len(pairs),
         "length_rms_median_mm": float(np.nanmedian(lengths)), "length_rms_worst_mm": float(np.nanmax(lengths)),
         "muscles_length_rms_over_1mm": int((lengths > 1).sum()),
         "moment_arm_rms_median_mm": float(np.nanmedian(arms)), "moment_arm_rms_worst_mm": float(np.nanmax(arms)),
         "pairs_moment_arm_rms_over_1mm": int((arms > 1).sum()),
+        "pairs_where_opensim_drops_moving_point": int((~sound).sum()),
+        "moment_arm_rms_median_mm_other_pairs": float(np.nanmedian(arms[sound])) if sound.any() else float("nan"),
         "moment_arm_rms_median_mm_vs_dLdq": float(np.nanmedian(arms_dl)),
         "pairs_moment_arm_rms_over_1mm_vs_dLdq": int((arms_dl > 1).sum()),
         "muscles_with_jumps": sorted(n for n, m in muscles.items() if m["jumps"]),
@@ -170,6 +187,8 @@ def _markdown(report: dict) -> str:
              f"- moment-arm RMS vs computeMomentArm: median {s['moment_arm_rms_median_mm']:.3f} mm, worst "
              f"{s['moment_arm_rms_worst_mm']:.2f} mm, {s['pairs_moment_arm_rms_over_1mm']} of {s['pairs']} pairs "
              "over 1 mm",
+             f"- the same without the {s['pairs_where_opensim_drops_moving_point']} pairs where computeMomentArm drops "
+             f"a moving point's motion: median {s['moment_arm_rms_median_mm_other_pairs']:.3f} mm",
              f"- moment-arm RMS vs OpenSim's -dL/dq (random poses): median {s['moment_arm_rms_median_mm_vs_dLdq']:.3f}"
              f" mm, {s['pairs_moment_arm_rms_over_1mm_vs_dLdq']} pairs over 1 mm",
              f"- muscles with length jumps OpenSim does not have: {', '.join(s['muscles_with_jumps']) or 'none'}",

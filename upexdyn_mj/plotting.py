@@ -23,7 +23,7 @@ def plot_run(outcome: Outcome, path: Path) -> None:
     names = list(outcome.trajectory_deg)
     fig, axes = plt.subplots(len(names), 1, figsize=(7, 3.2 * len(names)), squeeze=False)
     m = outcome.metrics
-    for ax, name in zip(axes[:, 0], names):
+    for ax, name in zip(axes[:, 0], names, strict=True):
         ax.plot(outcome.time_s, outcome.trajectory_deg[name], color="tab:blue", lw=1.5, label=m["engine"])
         for key, ref in outcome.references[name].items():
             if ref is not None:

@@ -41,15 +41,18 @@ def candidates(wrap: WrapObject, current: Construction) -> list[Construction]:
     side = quadrant_side(wrap.quadrant)
     eye = np.eye(3)
     out = []
-    for radius, label in ((float(dims.mean()), "mean"), (float(dims.min()), "smallest")):
+    for radius, label in ((float(dims.mean()), "mean"), (float(dims.min()), "smallest"),
+                          (float(dims.max()), "largest")):
         rotation = tuple(tuple(r) for r in eye)
         out.append(Construction("sphere", (0.0, 0.0, 0.0), rotation, radius, 0.0, None,
                                 f"sphere of the {label} semi-axis for an ellipsoid"))
     for axis in range(3):
         frame = np.column_stack([eye[(axis + 1) % 3], eye[(axis + 2) % 3], eye[axis]])
-        radius = float(np.delete(dims, axis).mean())
-        out.append(Construction("cylinder", (0.0, 0.0, 0.0), tuple(tuple(r) for r in frame), radius, float(dims[axis]),
-                                None, f"cylinder along ellipsoid axis {'xyz'[axis]}, radius the mean of the others"))
+        others = np.delete(dims, axis)
+        for radius, label in ((float(others.mean()), "mean"), (float(others.max()), "larger")):
+            out.append(Construction("cylinder", (0.0, 0.0, 0.0), tuple(tuple(r) for r in frame), radius,
+                                    float(dims[axis]), None,
+                                    f"cylinder along ellipsoid axis {'xyz'[axis]}, radius the {label} of the others"))
     if side is None:
         return out
     with_side = []
@@ -113,6 +116,7 @@ def _error(model: mujoco.MjModel, data: mujoco.MjData, tendon: int, target: FitT
 
 
 _SLIDE_SCALE = 0.1
+_MIN_RECALL = 0.5
 
 
 @dataclass
@@ -164,12 +168,31 @@ def _slides_hook(mj_model: mujoco.MjModel, slides: list[_Slide], target: FitTarg
     return 5 * len(slides), apply
 
 
+def _recall(model: mujoco.MjModel, data: mujoco.MjData, tendon: int, geom: int, target: FitTarget,
+            opensim: NDArray[np.bool_] | None) -> float:
+    """Share of the poses where OpenSim wraps the object at which MuJoCo wraps ``geom`` (1 if none)."""
+    if opensim is None or opensim.sum() < max(2, 0.05 * len(opensim)):
+        return 1.0
+    hits = 0
+    for i in np.flatnonzero(opensim):
+        data.qpos[:] = target.qpos[i]
+        mujoco.mj_kinematics(model, data)
+        mujoco.mj_comPos(model, data)
+        mujoco.mj_tendon(model, data)
+        adr, num = data.ten_wrapadr[tendon], data.ten_wrapnum[tendon]
+        hits += bool(np.any(data.wrap_obj.ravel()[adr:adr + num] == geom))
+    return hits / int(opensim.sum())
+
+
 def fit_stand_ins(model: Model, body_frames: dict, mj_model: mujoco.MjModel, plan: TendonPlan,
-                  target: FitTarget, options: PathOptions) -> dict:
+                  target: FitTarget, options: PathOptions,
+                  opensim_wraps: dict[str, NDArray[np.bool_]] | None = None) -> dict:
     """Choose and fit the stand-ins and kept conditional points of ``plan``; returns a report entry.
 
     The fitted constructions and locations go into ``options`` for the writer.
+    ``opensim_wraps`` gives, per wrap object, the poses at which OpenSim wraps it.
     """
+    opensim_wraps = opensim_wraps or {}
     data = mujoco.MjData(mj_model)
     tendon = mj_model.tendon(plan.tendon).id
     adr, num = mj_model.tendon_adr[tendon], mj_model.tendon_num[tendon]
@@ -192,10 +215,15 @@ def fit_stand_ins(model: Model, body_frames: dict, mj_model: mujoco.MjModel, pla
                                    int(mujoco.mjtGeom.mjGEOM_CYLINDER) else "sphere", wrap_plan["construction"])
         trials = [current] + [c for c in candidates(wrap, current) if c.side_m is None or slot.side_site is not None]
         scored = []
+        wraps_in_opensim = opensim_wraps.get(wrap.name)
         for c in trials:
             _apply(mj_model, slot, c)
-            scored.append((_error(mj_model, data, tendon, target), c))
-        best = min(scored, key=lambda s: s[0])[1]
+            recall = _recall(mj_model, data, tendon, geom, target, wraps_in_opensim)
+            scored.append((_error(mj_model, data, tendon, target), recall, c))
+        # A stand-in that never wraps where OpenSim does scores well on a muscle that is mostly straight,
+        # but then the fit sees no gradient: prefer candidates that wrap at half of OpenSim's wrapping poses.
+        wrapping = [t for t in scored if t[1] >= _MIN_RECALL] or scored
+        best = min(wrapping, key=lambda t: t[0])[2]
         _apply(mj_model, slot, best)
         slots.append(slot)
         chosen.append(best)

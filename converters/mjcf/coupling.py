@@ -17,7 +17,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import mujoco
-
 import numpy as np
 from numpy.typing import NDArray
 
@@ -25,8 +24,17 @@ from converters.errors import ModelError, UnsupportedElement
 from converters.functions import Function, linear_coefficients
 from converters.model import Joint, Model, TransformAxis
 
-__all__ = ["AxisJoint", "CoordinateJoint", "JointCoupling", "plan_joints", "coordinate_chain", "follow_root", "add_joint_equality",
-           "EQUALITY_SOLIMP", "EQUALITY_SOLREF"]
+__all__ = [
+    "AxisJoint",
+    "CoordinateJoint",
+    "JointCoupling",
+    "plan_joints",
+    "coordinate_chain",
+    "follow_root",
+    "add_joint_equality",
+    "EQUALITY_SOLIMP",
+    "EQUALITY_SOLREF",
+]
 
 # Joint couplings are holonomic constraints in OpenSim; MuJoCo's are soft, so make them as hard as
 # MuJoCo allows: impedance 0.9999 and a time constant at the stability floor (2 timesteps).

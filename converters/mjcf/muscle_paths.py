@@ -184,7 +184,9 @@ def _place_wraps(model: Model, spec: mujoco.MjSpec, compiled: mujoco.MjModel, da
         if key in options.segments:
             wanted = options.segments[key]
             wanted = [wanted] if isinstance(wanted, int) else list(wanted)
-            segments = [k for k in candidates if kept[k] in wanted] or candidates[:1]
+            # OpenSim's segment s starts at point s; with points left out it lies in the segment spanning it
+            segments = sorted({k for k in candidates for w in wanted if kept[k] <= w < kept[k + 1]}) \
+                or candidates[:1]
         else:
             segments = [min(candidates,
                             key=lambda k: _segment_distance(pose[:3, 3], site_xpos[k], site_xpos[k + 1]))]

@@ -46,7 +46,15 @@ from converters.mjcf.transforms import quat_from_matrix
 from converters.model import Body, CoordinateLimitForce, Frame, Joint, Model, MotionType
 from converters.rotations import axis_angle
 
-__all__ = ["Approximation", "Conversion", "write_mjcf", "restraint_si", "MOTION_CODES", "EQUALITY_SOLREF", "EQUALITY_SOLIMP"]
+__all__ = [
+    "Approximation",
+    "Conversion",
+    "write_mjcf",
+    "restraint_si",
+    "MOTION_CODES",
+    "EQUALITY_SOLREF",
+    "EQUALITY_SOLIMP",
+]
 
 MOTION_CODES = {MotionType.ROTATIONAL: 0.0, MotionType.TRANSLATIONAL: 1.0, MotionType.COUPLED: 2.0}
 _MIN_MASS_KG = 1e-12

@@ -22,7 +22,13 @@ FUNCTION_TAGS = (
     "PolynomialFunction",
 )
 # Tags that look like functions but that we do not evaluate: an error, never a silent zero.
-_KNOWN_UNSUPPORTED = ("GCVSpline", "StepFunction", "Sine", "PiecewiseConstantFunction", "MultivariatePolynomialFunction")
+_KNOWN_UNSUPPORTED = (
+    "GCVSpline",
+    "StepFunction",
+    "Sine",
+    "PiecewiseConstantFunction",
+    "MultivariatePolynomialFunction",
+)
 
 
 def find_function(src: Source, owner: _Element, wrapper: str | None = None) -> fn.Function:
@@ -52,7 +58,7 @@ def read_function(src: Source, element: _Element) -> fn.Function:
         y = src.floats(element, "y")
         if len(x) != len(y) or len(x) < 2:
             raise src.error(element, f"needs at least 2 points and as many x as y, got {len(x)} x and {len(y)} y")
-        if any(b <= a for a, b in zip(x, x[1:])):
+        if any(b <= a for a, b in zip(x, x[1:], strict=False)):
             raise src.error(element, "x values must increase strictly")
         if tag == "PiecewiseLinearFunction":
             return fn.PiecewiseLinear(x, y)

@@ -14,10 +14,8 @@ before 40000 by bare name (``<body>humerus</body>``, ``<x_coordinate>``,
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 from collections.abc import Collection, Iterator, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from lxml import etree
 
