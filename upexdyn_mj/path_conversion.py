@@ -201,8 +201,9 @@ def _fit_native_where_needed(model: Model, options: PathOptions, poses: list[dic
 
 
 def _copy(options: PathOptions) -> PathOptions:
-    return PathOptions(dict(options.segments), dict(options.constructions), dict(options.conditionals),
-                       dict(options.leave_out), set(options.fit), dict(options.locations), dict(options.slides))
+    return PathOptions(segments=dict(options.segments), constructions=dict(options.constructions),
+                       conditionals=dict(options.conditionals), leave_out=dict(options.leave_out),
+                       fit=set(options.fit), locations=dict(options.locations), slides=dict(options.slides))
 
 
 def _try_sliding(model: Model, options: PathOptions, poses: list[dict[str, float]],
@@ -214,27 +215,43 @@ def _try_sliding(model: Model, options: PathOptions, poses: list[dict[str, float
     still OpenSim's step fitted by a quartic; only its fit to the lengths shows
     what sliding can do (BRA: 8 mm before, 0.2 mm after).
     """
-    sliding = _copy(options)
-    muscles = [p.name for p in model.paths if any(pt.active_range is not None for pt in p.points)]
+    trial = _copy(options)
+    muscles = set()
     for path in model.paths:
-        if path.name in muscles:
-            for point in path.points:
-                if point.active_range is not None:
-                    sliding.conditionals[(path.name, point.name)] = "slide"
-    trial = _fit(model, write_mjcf(model, paths=sliding), poses, reference, sliding, None, only=set(muscles))
-    for name in muscles:
-        before = fitted.get(name, {}).get("error_fitted_mm", chosen.get(name, {}).get("length_rms_mm", np.inf))
-        if name in trial and trial[name]["error_fitted_mm"] < before:
-            for store in ("constructions", "conditionals", "locations", "slides"):
-                mine, theirs = getattr(options, store), getattr(sliding, store)
-                for key in [k for k in mine if k[0] == name]:
-                    del mine[key]
-                mine.update({k: v for k, v in theirs.items() if k[0] == name})
-            fitted[name] = {**trial[name], "chosen_over": f"{before:.3f} mm fitted without sliding"}
-            chosen.setdefault(name, {})["conditionals"] = {k[1]: v for k, v in sliding.conditionals.items()
-                                                           if k[0] == name}
-            if progress:
-                progress(f"{name}: sliding conditional points fit better ({trial[name]['error_fitted_mm']:.2f} mm)")
+        for point in path.points:
+            if point.active_range is not None:
+                trial.conditionals[(path.name, point.name)] = "slide"
+                muscles.add(path.name)
+    kept = _keep_if_better(model, options, trial, muscles, poses, reference, fitted, "sliding conditional points",
+                           progress)
+    for name in kept:
+        chosen.setdefault(name, {})["conditionals"] = {k[1]: v for k, v in trial.conditionals.items() if k[0] == name}
+
+
+def _keep_if_better(model: Model, options: PathOptions, trial: PathOptions, muscles: set[str],
+                    poses: list[dict[str, float]], reference: opensim_paths.PathSamples, fitted: dict[str, dict],
+                    label: str, progress: Callable[[str], None] | None) -> list[str]:
+    """Fit ``muscles`` under ``trial``; copy a muscle's choices into ``options`` where they fit better."""
+    if not muscles:
+        return []
+    results = _fit(model, write_mjcf(model, paths=trial), poses, reference, trial, None, only=muscles)
+    errors = _length_errors_mm(write_mjcf(model, paths=options), poses, reference)
+    kept = []
+    for name in sorted(muscles):
+        before = fitted.get(name, {}).get("error_fitted_mm", errors.get(name, np.inf))
+        if name not in results or results[name]["error_fitted_mm"] >= before:
+            continue
+        for store in ("constructions", "conditionals", "locations", "slides"):
+            mine, theirs = getattr(options, store), getattr(trial, store)
+            for key in [k for k in mine if k[0] == name]:
+                del mine[key]
+            mine.update({k: v for k, v in theirs.items() if k[0] == name})
+        options.fit |= {k for k in trial.fit if k[0] == name}
+        fitted[name] = {**results[name], "chosen_over": f"{before:.3f} mm fitted without {label}"}
+        kept.append(name)
+        if progress:
+            progress(f"{name}: {label} fit better ({results[name]['error_fitted_mm']:.2f} mm)")
+    return kept
 
 
 def _only_tendon(spec: mujoco.MjSpec, tendon: str) -> mujoco.MjModel:
