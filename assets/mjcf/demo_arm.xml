@@ -10,7 +10,7 @@
   <worldbody>
     <body name="thorax_link" pos="0.018 1.36 -0.024" quat="0.9973513752080986 0.016685957383311766 -0.07011992165458099 0.009747296233951248">
       <inertial pos="-0.05096751718724742 -0.19650015824870892 0.006" mass="16.8" fullinertia="0.2451122921234934 0.12788770787650658 0.221 0.005028838039772797 -0.003051845801287662 0.00483075948533591"/>
-      <geom name="DEM_PEC/thorax_ellipsoid" size="0.133333" pos="-0.0357183 -0.171651 0.022" quat="0.999988 0 0 -0.00499998" contype="0" conaffinity="0" group="3" rgba="0.3 0.5 0.9 0.3"/>
+      <geom name="DEM_PEC/thorax_ellipsoid" size="0.110726 0.17" pos="-0.0364199 -0.171258 0.0221909" quat="-0.179111 0.700773 0.654268 0.22084" type="cylinder" contype="0" conaffinity="0" group="3" rgba="0.3 0.5 0.9 0.3"/>
       <site name="thorax_link" pos="-0.0041197980016766615 -0.011959400671663319 0.002" quat="0.9999875000260416 0.0 0.0 -0.004999979166692708"/>
       <site name="DEM_PEC/DEM_PEC-P1" pos="0.07967597203363988 -0.13280338655506732 0.017" group="4" quat="1.0 0.0 0.0 0.0"/>
       <body name="shoulder_link" pos="-0.02519874667709996 -0.019749004174979143 0.17" quat="0.997751383380491 -0.0011992001791792776 0.05995201407790342 -0.02994152449775769">
@@ -36,12 +36,12 @@
           <body name="forearm" pos="0.0058 -0.2915 -0.0124" quat="0.9958375717528858 0.03148424070495041 -0.0851881245652681 0.007697837722439516">
             <inertial pos="0.011189117005046835 -0.13083408404267718 0.015347511634172306" mass="1.27" fullinertia="0.007082439189698448 0.0012405826053063364 0.006526978204995214 0.00047007566075188417 -0.00018540960442178404 0.0006976280307821773"/>
             <joint name="elbow_flexion" limited="false" axis="0.0 0.0 1.0"/>
-            <geom name="DEM_ECR/wrist_torus" size="0.0147405" pos="-0.00160401 -0.260154 0.0250511" quat="0.720549 0.691917 0.0365909 -0.0268438" contype="0" conaffinity="0" group="3" rgba="0.3 0.5 0.9 0.3"/>
+            <geom name="DEM_ECR/wrist_torus" size="0.0145552" pos="-0.00164937 -0.259715 0.0250136" quat="0.720549 0.691917 0.0365909 -0.0268438" contype="0" conaffinity="0" group="3" rgba="0.3 0.5 0.9 0.3"/>
             <site name="forearm" pos="-0.0012602299974899932 -0.013673263503691944 -0.00354311804940681" quat="0.9987645040601705 -0.020247915134649665 0.04485513800292507 0.006892311432337934"/>
             <site name="DEM_TRI/DEM_TRI-P2" pos="-0.022092778996821973 -0.0018120248105235274 0.0008518698748219544" group="4" quat="1.0 0.0 0.0 0.0"/>
             <site name="DEM_BRA/DEM_BRA-P3" pos="0.008259540701672619 -0.04349719015957039 -0.0021620443148987843" group="4" quat="1.0 0.0 0.0 0.0"/>
             <site name="DEM_ECR/DEM_ECR-P1" pos="-0.009489671874754331 -0.18316836405908052 0.016247970200294254" group="4" quat="1.0 0.0 0.0 0.0"/>
-            <site name="DEM_ECR/wrist_torus/side" pos="-0.0016040136755396494 -0.260153581340953 0.02505105840680764" group="4" quat="1.0 0.0 0.0 0.0"/>
+            <site name="DEM_ECR/wrist_torus/side" pos="-0.0016493723523833452 -0.2597145161121988 0.025013605532035584" group="4" quat="1.0 0.0 0.0 0.0"/>
             <body name="hand" pos="0.01839771131889687 -0.2593098452656388 0.023619448904176277" quat="0.9985763847073198 -0.021473620200739542 0.044281430736097714 -0.020572856687814292">
               <inertial pos="0.0038 -0.068 0.0024" mass="0.46" fullinertia="0.00094 0.00027 0.00081 4.2e-05 1.5e-05 -6.6e-05"/>
               <joint name="wrist_dev" axis="0.9016243864569252 -0.100180489606325 -0.42075804834656505" limited="false"/>
@@ -57,6 +57,13 @@
               <joint name="DEM_BIC/DEM_BIC-P4/z" type="slide" armature="0.001" limited="false" axis="0.0 0.0 1.0"/>
               <site name="DEM_BIC/DEM_BIC-P4" group="4" pos="0.0 0.0 0.0" quat="1.0 0.0 0.0 0.0"/>
             </body>
+          </body>
+          <body name="DEM_BRA/DEM_BRA-P2" pos="0.02814371556032958 -0.2557634889142509 -0.010053893335123593" quat="1.0 0.0 0.0 0.0">
+            <inertial pos="0.0 0.0 0.0" mass="1e-12" diaginertia="1e-14 1e-14 1e-14" quat="1.0 0.0 0.0 0.0"/>
+            <joint name="DEM_BRA/DEM_BRA-P2/x" type="slide" armature="0.001" axis="1.0 0.0 0.0" limited="false"/>
+            <joint name="DEM_BRA/DEM_BRA-P2/y" type="slide" armature="0.001" axis="0.0 1.0 0.0" limited="false"/>
+            <joint name="DEM_BRA/DEM_BRA-P2/z" type="slide" armature="0.001" limited="false" axis="0.0 0.0 1.0"/>
+            <site name="DEM_BRA/DEM_BRA-P2" group="4" pos="0.0 0.0 0.0" quat="1.0 0.0 0.0 0.0"/>
           </body>
         </body>
       </body>
@@ -80,13 +87,14 @@
       <geom geom="DEM_DELT/humeral_head"/>
       <site site="DEM_DELT/DEM_DELT-P2"/>
     </spatial>
-    <spatial name="DEM_PEC" springlength="0.195089">
+    <spatial name="DEM_PEC" springlength="0.197148">
       <site site="DEM_PEC/DEM_PEC-P1"/>
       <geom geom="DEM_PEC/thorax_ellipsoid"/>
       <site site="DEM_PEC/DEM_PEC-P2"/>
     </spatial>
-    <spatial name="DEM_BRA" springlength="0.165138">
+    <spatial name="DEM_BRA" springlength="0.16766">
       <site site="DEM_BRA/DEM_BRA-P1"/>
+      <site site="DEM_BRA/DEM_BRA-P2"/>
       <site site="DEM_BRA/DEM_BRA-P3"/>
     </spatial>
     <spatial name="DEM_ECR" springlength="0.137189">
@@ -103,6 +111,9 @@
     <joint name="couple:DEM_BIC/DEM_BIC-P4/x" joint1="DEM_BIC/DEM_BIC-P4/x" joint2="elbow_flexion" polycoef="0.0 0.003000000000000001 -0.0006000000000000022 2.00000000000009e-05 0.0" solref="0.001" solimp="0.9999 0.9999"/>
     <joint name="couple:DEM_BIC/DEM_BIC-P4/y" joint1="DEM_BIC/DEM_BIC-P4/y" joint2="elbow_flexion" polycoef="0.0 0.0010000000000000013 0.0004 0.0 0.0" solref="0.001" solimp="0.9999 0.9999"/>
     <joint name="couple:DEM_BIC/DEM_BIC-P4/z" joint1="DEM_BIC/DEM_BIC-P4/z" joint2="elbow_flexion" polycoef="0.0 0.0016000000000000007 0.0 0.0 0.0" solref="0.001" solimp="0.9999 0.9999"/>
+    <joint name="couple:DEM_BRA/DEM_BRA-P2/x" joint1="DEM_BRA/DEM_BRA-P2/x" joint2="elbow_flexion" polycoef="0.0 0.0006746443171751016 -0.006313990061377539 4.88902744675934e-05 0.0006477712093575759" solref="0.001" solimp="0.9999 0.9999"/>
+    <joint name="couple:DEM_BRA/DEM_BRA-P2/y" joint1="DEM_BRA/DEM_BRA-P2/y" joint2="elbow_flexion" polycoef="0.0 -0.003584047934992663 0.03354307220106801 -0.00025972958310897364 -0.0034412845497121475" solref="0.001" solimp="0.9999 0.9999"/>
+    <joint name="couple:DEM_BRA/DEM_BRA-P2/z" joint1="DEM_BRA/DEM_BRA-P2/z" joint2="elbow_flexion" polycoef="0.0 -0.00025299161894066363 0.002367746273016576 -1.8333852925346713e-05 -0.0002429142035090911" solref="0.001" solimp="0.9999 0.9999"/>
   </equality>
 
   <custom>
@@ -132,6 +143,6 @@
   </custom>
 
   <keyframe>
-    <key name="default" qpos="-0.08076923076923076 0.08 0.5 0.0 0.0 0.0 0.0 0.0 0.0 0.0"/>
+    <key name="default" qpos="-0.08076923076923076 0.08 0.5 0.0 0.0 0.0 0.0 0.0 0.0 0.0 0.0 0.0 0.0"/>
   </keyframe>
 </mujoco>
