@@ -87,7 +87,7 @@ def path_report(osim_path: Path, model: Model, conversion: Conversion, *, cache_
     info = describe(conversion.spec)
     mj_model = compile_spec(conversion.spec)
     plan = load_poses(osim_path, info, sweep_points=sweep_points, random_poses=random_poses)
-    reference = opensim_paths.path_samples(osim_path, plan.poses, cache_dir=cache_dir)
+    reference = opensim_paths.path_samples(osim_path, plan.poses, wrapping=True, cache_dir=cache_dir)
     random = plan.poses[plan.random]
     derivative = opensim_paths.path_samples(osim_path, random, method="finite_difference", cache_dir=cache_dir)
     mine = mujoco_paths.path_samples(mj_model, info, plan.poses, reference.muscles, reference.coordinates)
@@ -104,7 +104,9 @@ def path_report(osim_path: Path, model: Model, conversion: Conversion, *, cache_
             "invalid_reference_poses": int((~valid[:, k]).sum()), "coordinates": {},
             "jumps": _jumps(mine.length_m[:, k], reference.length_m[:, k], valid[:, k], plan),
             "causes": _causes(conversion, name),
+            "length_rms_mm_by_opensim_wrap": _by_wrap(length_error[:, k], reference.wrapping, k),
         }
+        entry["causes"] += _located_errors(entry)
         for j, coordinate in enumerate(reference.coordinates):
             if not np.isfinite(reference.moment_arm_m[:, k, j]).any():
                 continue
@@ -121,6 +123,39 @@ def path_report(osim_path: Path, model: Model, conversion: Conversion, *, cache_
               "summary": _summary(muscles), "muscles": muscles}
     arrays = {"plan": plan, "reference": reference, "mine": mine, "valid": valid}
     return report, arrays
+
+
+def _by_wrap(error_mm: np.ndarray, wrapping: list | None, column: int) -> dict[str, dict]:
+    """Length RMS at the poses where OpenSim wraps each object, and where it wraps none."""
+    if wrapping is None:
+        return {}
+    active: dict[str, list[int]] = {}
+    bare = []
+    for i, pose in enumerate(wrapping):
+        names = {w for w, _ in pose[column]}
+        if not names:
+            bare.append(i)
+        for w in names:
+            active.setdefault(w, []).append(i)
+    rest = {w: np.setdiff1d(np.arange(len(wrapping)), ix) for w, ix in active.items()}
+    out = {w: {"poses": len(ix), "length_rms_mm": _rms(error_mm[ix]),
+               "length_rms_mm_elsewhere": _rms(error_mm[rest[w]]) if len(rest[w]) else float("nan")}
+           for w, ix in sorted(active.items())}
+    out["(none)"] = {"poses": len(bare), "length_rms_mm": _rms(error_mm[bare]) if bare else float("nan")}
+    return out
+
+
+def _located_errors(entry: dict) -> list[str]:
+    """Where a muscle misses by over 1 mm, the wraps at whose OpenSim poses the error gathers."""
+    if not entry["length_rms_mm"] > 1.0:
+        return []
+    out = []
+    for wrap, e in entry["length_rms_mm_by_opensim_wrap"].items():
+        elsewhere = e.get("length_rms_mm_elsewhere", float("nan"))
+        if wrap != "(none)" and e["length_rms_mm"] > 1.0 and not e["length_rms_mm"] <= 2.0 * elsewhere:
+            out.append(f"error gathers where OpenSim wraps {wrap}: {e['length_rms_mm']:.1f} mm RMS at "
+                       f"{e['poses']} poses")
+    return out
 
 
 def _rms(x: np.ndarray) -> float:
