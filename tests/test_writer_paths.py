@@ -81,3 +81,22 @@ def test_moving_point_slides_fold_with_their_locked_coordinate(cmc):
         full_data.qpos[full.joint(joint).qposadr[0]] = value
     mujoco.mj_forward(full, full_data)
     np.testing.assert_allclose(data.ten_length, full_data.ten_length, atol=1e-12)
+
+
+@pytest.mark.slow
+def test_ms41_path_figures_do_not_regress(release_dir, tmp_path):
+    """The issue-3 figures as measured at closing (make test-all; about 3 minutes).
+
+    Medians must stay within the goals (0.5 mm); the counts of muscles and
+    pairs over 1 mm must not grow beyond what the closing note reports.
+    """
+    from upexdyn_mj.path_conversion import convert_with_reference
+    from upexdyn_mj.path_report import path_report
+
+    conversion, _ = convert_with_reference(CMC, cache_dir=tmp_path)
+    report, _ = path_report(CMC, read_osim(CMC), conversion, cache_dir=tmp_path)
+    summary = report["summary"]
+    assert summary["length_rms_median_mm"] <= 0.5
+    assert summary["moment_arm_rms_median_mm"] <= 0.5
+    assert summary["muscles_length_rms_over_1mm"] <= 16
+    assert summary["pairs_moment_arm_rms_over_1mm"] <= 61

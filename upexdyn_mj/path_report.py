@@ -105,6 +105,7 @@ def path_report(osim_path: Path, model: Model, conversion: Conversion, *, cache_
             "jumps": _jumps(mine.length_m[:, k], reference.length_m[:, k], valid[:, k], plan),
             "causes": _causes(conversion, name),
             "length_rms_mm_by_opensim_wrap": _by_wrap(length_error[:, k], reference.wrapping, k),
+            "length_rms_mm_by_conditional_point": _by_conditional(model, name, length_error[:, k], reference),
         }
         entry["causes"] += _located_errors(entry)
         for j, coordinate in enumerate(reference.coordinates):
@@ -145,16 +146,39 @@ def _by_wrap(error_mm: np.ndarray, wrapping: list | None, column: int) -> dict[s
     return out
 
 
+def _by_conditional(model: Model, name: str, error_mm: np.ndarray, reference) -> dict[str, dict]:
+    """Length RMS where each conditional point of the muscle is active in OpenSim, and where it is not."""
+    out = {}
+    for point in model.path(name).points:
+        r = point.active_range
+        if r is None or r.coordinate not in reference.coordinates:
+            continue
+        q = reference.poses[:, reference.coordinates.index(r.coordinate)]
+        active = (q >= r.lo - 1e-5) & (q <= r.hi + 1e-5)
+        out[point.name] = {"active_poses": int(active.sum()), "length_rms_mm_active": _rms(error_mm[active]),
+                           "length_rms_mm_inactive": _rms(error_mm[~active])}
+    return out
+
+
 def _located_errors(entry: dict) -> list[str]:
     """Where a muscle misses by over 1 mm, the wraps at whose OpenSim poses the error gathers."""
     if not entry["length_rms_mm"] > 1.0:
         return []
     out = []
-    for wrap, e in entry["length_rms_mm_by_opensim_wrap"].items():
+    wraps = {w: e for w, e in entry["length_rms_mm_by_opensim_wrap"].items() if w != "(none)"}
+    for wrap, e in wraps.items():
         elsewhere = e.get("length_rms_mm_elsewhere", float("nan"))
-        if wrap != "(none)" and e["length_rms_mm"] > 1.0 and not e["length_rms_mm"] <= 2.0 * elsewhere:
+        # a wrap acting at every pose can only be blamed when it is the muscle's only wrap
+        alone = not np.isfinite(elsewhere) and len(wraps) == 1
+        if e["length_rms_mm"] > 1.0 and (e["length_rms_mm"] > 2.0 * elsewhere or alone):
             out.append(f"error gathers where OpenSim wraps {wrap}: {e['length_rms_mm']:.1f} mm RMS at "
                        f"{e['poses']} poses")
+    for point, e in entry["length_rms_mm_by_conditional_point"].items():
+        on, off = e["length_rms_mm_active"], e["length_rms_mm_inactive"]
+        if max(on, off) > 1.0 and not (min(on, off) * 2.0 >= max(on, off)):
+            state = "active" if on > off else "inactive"
+            out.append(f"error gathers where conditional point {point} is {state} in OpenSim: "
+                       f"{max(on, off):.1f} vs {min(on, off):.1f} mm RMS")
     return out
 
 
