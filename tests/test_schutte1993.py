@@ -1,0 +1,87 @@
+"""upexdyn_mj.schutte1993 against OpenSim 4.6's Schutte1993Muscle_Deprecated, on the 2014 tutorial muscles.
+
+For random states (muscle-tendon length from random poses, activation,
+excitation, fibre length around optimal), OpenSim's state derivatives and
+tendon force must equal ours; ``isometric`` must give OpenSim's equilibrium.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from converters.functions import CubicSpline
+from upexdyn_mj import schutte1993
+
+MUSCLES = ("BIClong", "TRIlat", "DELT1", "ECRL", "FDPI", "SUP")
+
+
+def _spline(osim, muscle, name: str) -> CubicSpline:
+    spline = osim.SimmSpline.safeDownCast(muscle.getPropertyByName(name).getValueAsObject())
+    n = spline.getSize()
+    return CubicSpline(tuple(spline.getX(i) for i in range(n)), tuple(spline.getY(i) for i in range(n)))
+
+
+@pytest.fixture(scope="module")
+def tutorial_model(tutorial33_dir):
+    osim = pytest.importorskip("opensim")
+    path = tutorial33_dir / "ModelFiles" / "MoBL_ARMS_module6_7_CMC.osim"
+    model = osim.Model(str(path))
+    state = model.initSystem()
+    return osim, model, state
+
+
+def _packed(osim, muscle):
+    # full precision: Property.toString() rounds to 6 digits
+    values = {name: osim.PropertyHelper.getValueDouble(muscle.getPropertyByName(name))
+              for name in schutte1993.PARAMETERS}
+    passive = muscle.getPropertyByName("passive_force_length_curve")
+    packed_passive = schutte1993.NO_SPLINE if passive.getValueIsDefault() else \
+        schutte1993.pack_spline(_spline(osim, muscle, "passive_force_length_curve"))
+    return (schutte1993.pack_parameters(values),
+            schutte1993.pack_spline(_spline(osim, muscle, "tendon_force_length_curve")),
+            schutte1993.pack_spline(_spline(osim, muscle, "active_force_length_curve")), packed_passive)
+
+
+@pytest.mark.parametrize("name", MUSCLES)
+def test_state_derivatives_and_tendon_force_equal_opensims(tutorial_model, name):
+    osim, model, state = tutorial_model
+    muscle = model.getMuscles().get(name)
+    assert muscle.getConcreteClassName() == "Schutte1993Muscle_Deprecated"
+    p, tendon, active, passive = _packed(osim, muscle)
+    rng = np.random.default_rng(3)
+    for _ in range(40):
+        activation, excitation = rng.uniform(0.01, 1.0, 2)
+        fiber = muscle.getOptimalFiberLength() * rng.uniform(0.6, 1.4)
+        muscle.setStateVariableValue(state, "activation", float(activation))
+        muscle.setStateVariableValue(state, "fiber_length", float(fiber))
+        # OpenSim reads the fibre velocity from a Velocity-stage cache, which changing only the muscle's
+        # states does not invalidate (in an integration q and u change too)
+        state.invalidateAll(osim.Stage(osim.Stage.Velocity))
+        model.realizeVelocity(state)
+        controls = model.updControls(state)
+        muscle.setControls(osim.Vector(1, float(excitation)), controls)
+        model.setControls(state, controls)
+        model.realizeAcceleration(state)
+        ours = schutte1993.derivatives(p, tendon, active, passive, muscle.getLength(state),
+                                       muscle.getLengtheningSpeed(state), excitation, activation, fiber)
+        reference = (muscle.getStateVariableDerivativeValue(state, "activation"),
+                     muscle.getStateVariableDerivativeValue(state, "fiber_length"),
+                     muscle.getTendonForce(state))
+        np.testing.assert_allclose(ours[:3], reference, rtol=1e-7, atol=1e-9)
+
+
+@pytest.mark.parametrize("name", MUSCLES)
+def test_isometric_fibre_length_equals_opensims_equilibrium(tutorial_model, name):
+    osim, model, state = tutorial_model
+    muscle = model.getMuscles().get(name)
+    p, tendon, active, passive = _packed(osim, muscle)
+    for activation in (0.01, 0.5, 1.0):
+        muscle.setStateVariableValue(state, "activation", activation)
+        state.invalidateAll(osim.Stage(osim.Stage.Velocity))  # see above: else a cached activation is used
+        model.realizeVelocity(state)
+        model.equilibrateMuscles(state)
+        fiber, force = schutte1993.isometric(p, tendon, active, passive, muscle.getLength(state), activation)
+        assert fiber == pytest.approx(muscle.getFiberLength(state), rel=0, abs=1e-9)
+        model.realizeDynamics(state)
+        assert force == pytest.approx(muscle.getTendonForce(state), rel=0, abs=0.02)
