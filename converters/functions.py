@@ -25,7 +25,7 @@ __all__ = [
     "linear_coefficients",
 ]
 
-_TINY = 1e-15  # OpenSim's TINY_NUMBER guard against coincident knots
+_TINY = 1e-7  # OpenSim's TINY_NUMBER (SimmMacros.h) guarding against coincident knots
 
 
 class Function(Protocol):

@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from converters.functions import Function
+from converters.muscles import Muscle
 from converters.rotations import rotation_xyz
 
 __all__ = [
@@ -286,8 +287,10 @@ class Model:
     limit_forces: tuple[CoordinateLimitForce, ...] = ()
     wrap_objects: tuple[WrapObject, ...] = ()
     paths: tuple[GeometryPath, ...] = ()
+    muscles: tuple[Muscle, ...] = ()
+    """Millard2012EquilibriumMuscle and Schutte1993Muscle_Deprecated parameters, in file order"""
     unconverted: tuple[RawComponent, ...] = ()
-    """Components read but not converted yet (muscle dynamics, other forces)."""
+    """Components read but not converted yet (other muscle kinds, ligaments, other forces)."""
 
     def body(self, name: str) -> Body:
         return _find(self.bodies, name, "body")
@@ -303,6 +306,9 @@ class Model:
 
     def path(self, name: str) -> GeometryPath:
         return _find(self.paths, name, "path")
+
+    def muscle(self, name: str) -> Muscle:
+        return _find(self.muscles, name, "muscle")
 
     @property
     def dependent_coordinates(self) -> dict[str, CoordinateCoupler]:

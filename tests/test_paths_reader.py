@@ -44,11 +44,12 @@ def test_ms41_counts_equal_the_element_counts_of_the_file(ms41: Model, ms41_dir:
     assert len({w.name for w in ms41.wrap_objects}) == len(ms41.wrap_objects) == 87
 
 
-def test_ms41_muscles_stay_unconverted_and_each_has_its_path(ms41: Model):
-    raw = {(r.kind, r.name) for r in ms41.unconverted}
+def test_ms41_muscles_are_read_and_each_has_its_path(ms41: Model):
+    muscles = {(m.kind, m.name) for m in ms41.muscles}
+    assert not ms41.unconverted
     for path in ms41.paths:
         assert path.owner_kind == "Millard2012EquilibriumMuscle"
-        assert (path.owner_kind, path.name) in raw
+        assert (path.owner_kind, path.name) in muscles
     source = ms41.path("DELT2").source
     assert source.endswith("Millard2012EquilibriumMuscle[@name='DELT2']/GeometryPath[@name='geometrypath']")
 
@@ -243,7 +244,7 @@ def test_demo_muscle_reads_all_three_point_types_and_both_wraps(tmp_path: Path):
     model = read_osim(path)
     (gp,) = model.paths
     assert (gp.name, gp.owner_kind) == ("demo_flexor", "Millard2012EquilibriumMuscle")
-    assert ("Millard2012EquilibriumMuscle", "demo_flexor") in {(r.kind, r.name) for r in model.unconverted}
+    assert ("Millard2012EquilibriumMuscle", "demo_flexor") in {(m.kind, m.name) for m in model.muscles}
     origin, via, insertion = gp.points
     assert (origin.frame, origin.location_m) == (Frame("upper_arm"), (0.01, -0.05, 0.0))
     # the conditional point sits on the elbow joint's offset frame, resolved to the body it is fixed to

@@ -136,6 +136,7 @@ def write_mjcf(model: Model, *, timestep_s: float = 0.001, paths: PathOptions | 
     compiled = compile_spec(spec)
     spec.add_key(name="default", qpos=default_qpos(compiled, conversion.moving_axes))
     conversion.omitted.extend((c.kind, c.name, c.source) for c in model.unconverted)
+    conversion.omitted.extend(("muscle dynamics (next issue)", m.name, m.source) for m in model.muscles)
     return conversion
 
 

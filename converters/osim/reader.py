@@ -31,7 +31,9 @@ from converters.model import (
     RawComponent,
     TransformAxis,
 )
+from converters.muscles import Muscle
 from converters.osim.functions import find_function
+from converters.osim.muscles import MUSCLE_TAGS, read_muscle
 from converters.osim.paths import read_paths, read_wrap_objects
 from converters.osim.xml import Source, element_path, parse_document
 
@@ -79,8 +81,8 @@ def read_osim(path: str | Path) -> Model:
         joint, coords = _read_joint(src, je)
         joints.append(joint)
         coordinates.extend(coords)
-    couplers, limit_forces, unconverted = _read_constraints_and_forces(src, model_el)
-    # Muscles stay in ``unconverted`` for their dynamics; only their paths are read here.
+    couplers, limit_forces, muscles, unconverted = _read_constraints_and_forces(src, model_el)
+    # Millard and Schutte muscles are read into ``muscles``; other muscles (and ligaments) stay raw.
     body_names = [b.name for b in bodies]
     wrap_objects = read_wrap_objects(src, model_el, body_names, ground)
     paths = read_paths(src, model_el, body_names, ground, {c.name: c.default_value for c in coordinates},
@@ -99,6 +101,7 @@ def read_osim(path: str | Path) -> Model:
         limit_forces=tuple(limit_forces),
         wrap_objects=tuple(wrap_objects),
         paths=tuple(paths),
+        muscles=tuple(muscles),
         unconverted=tuple(unconverted),
     )
     _check_references(src, model)
@@ -323,8 +326,8 @@ def _enabled(src: Source, element: _Element, flag_40000: str) -> bool:
 
 def _read_constraints_and_forces(
     src: Source, model_el: _Element
-) -> tuple[list[CoordinateCoupler], list[CoordinateLimitForce], list[RawComponent]]:
-    couplers, limits, unconverted = [], [], []
+) -> tuple[list[CoordinateCoupler], list[CoordinateLimitForce], list[Muscle], list[RawComponent]]:
+    couplers, limits, muscles, unconverted = [], [], [], []
     for el in _objects(model_el, "ConstraintSet"):
         if el.tag != "CoordinateCouplerConstraint":
             raise UnsupportedElement(src.file, element_path(el), f"constraint type <{el.tag}>",
@@ -347,13 +350,15 @@ def _read_constraints_and_forces(
             )
         )
     for el in _objects(model_el, "ForceSet"):
-        if el.tag != "CoordinateLimitForce":
+        if el.tag in MUSCLE_TAGS:
+            muscles.append(read_muscle(src, el))
+        elif el.tag != "CoordinateLimitForce":
             unconverted.append(_raw(el))
         elif not _enabled(src, el, "appliesForce"):
             unconverted.append(_raw(el, "disabled"))
         else:
             limits.append(_read_limit_force(src, el))
-    return couplers, limits, unconverted
+    return couplers, limits, muscles, unconverted
 
 
 def _read_limit_force(src: Source, el: _Element) -> CoordinateLimitForce:
