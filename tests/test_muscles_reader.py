@@ -157,9 +157,10 @@ def test_unknown_muscle_class_stays_raw(tmp_path: Path):
     assert "Thelen2003Muscle" in {r.kind for r in model.unconverted}
 
 
-def test_writer_lists_read_muscles_as_omitted(demo_osim: Path):
+def test_writer_lists_muscles_it_does_not_actuate_as_omitted(demo_osim: Path):
+    """The demo's Millard muscles get no actuator yet (only Schutte1993 is written) and say so."""
     model = read_osim(demo_osim)
     omitted = write_mjcf(model).omitted
-    assert [(k, n) for k, n, _ in omitted if k == "muscle dynamics (next issue)"] == [
-        ("muscle dynamics (next issue)", m.name) for m in model.muscles]
+    kind = "Millard2012EquilibriumMuscle (muscle dynamics not written yet)"
+    assert [(k, n) for k, n, _ in omitted if k == kind] == [(kind, m.name) for m in model.muscles]
     assert len(model.muscles) == 6

@@ -13,7 +13,9 @@ Layout of the result:
   coordinates map to joints (``coordinate:<name>``) and every
   CoordinateLimitForce in SI units (``restraint:<name>``), with the coordinate
   it acts on in a ``<text>`` of the same name;
-- one spatial tendon per muscle path (:mod:`converters.mjcf.muscle_paths`);
+- one spatial tendon per muscle path (:mod:`converters.mjcf.muscle_paths`) and,
+  for the muscle models the runtime computes, one actuator on it
+  (:mod:`converters.mjcf.actuators`);
 - no joint limits, armature, damping, contacts or geoms that OpenSim lacks
   (wrap geoms collide with nothing; moving-point slides carry a tiny armature).
 """
@@ -28,6 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from converters.errors import ModelError
+from converters.mjcf.actuators import add_muscles
 from converters.mjcf.compile import compile_spec
 from converters.mjcf.coupling import (
     EQUALITY_SOLIMP,
@@ -133,10 +136,10 @@ def write_mjcf(model: Model, *, timestep_s: float = 0.001, paths: PathOptions | 
 
     conversion.tendons, conversion.moving_axes, conversion.path_notes = add_paths(
         model, spec, conversion.body_frames, coordinates, default_qpos, paths)
+    conversion.omitted.extend(add_muscles(model, spec))
     compiled = compile_spec(spec)
     spec.add_key(name="default", qpos=default_qpos(compiled, conversion.moving_axes))
     conversion.omitted.extend((c.kind, c.name, c.source) for c in model.unconverted)
-    conversion.omitted.extend(("muscle dynamics (next issue)", m.name, m.source) for m in model.muscles)
     return conversion
 
 

@@ -1,0 +1,70 @@
+"""The compiled muscle actuators of a converted Schutte model (the 2014 tutorial file).
+
+With the callbacks installed and the data registered, MuJoCo's ``act_dot``
+and ``actuator_force`` must be upexdyn_mj.schutte1993's derivatives and minus
+its tendon force (which equals OpenSim's, tests/test_schutte1993.py), and the
+force must reach the joints through the tendon Jacobian.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from converters.mjcf import compile_spec, write_mjcf
+from converters.osim import read_osim
+from upexdyn_mj import muscle_callbacks, schutte1993
+
+
+@pytest.fixture(scope="module")
+def schutte(tutorial33_dir):
+    model = read_osim(tutorial33_dir / "ModelFiles" / "MoBL_ARMS_module6_7_CMC.osim")
+    conversion = write_mjcf(model)
+    return model, compile_spec(conversion.spec)
+
+
+def test_every_schutte_muscle_is_an_actuator_with_two_states(schutte):
+    model, compiled = schutte
+    assert compiled.nu == len(model.muscles) == 50
+    assert compiled.na == 100
+    assert all(compiled.actuator_trnid[i, 0] == compiled.tendon(model.muscles[i].name).id for i in range(50))
+
+
+def test_callbacks_give_the_reference_derivatives_and_force(schutte):
+    model, compiled = schutte
+    data = mujoco.MjData(compiled)
+    mujoco.mj_resetDataKeyframe(compiled, data, compiled.key("default").id)
+    table = muscle_callbacks.muscle_table(compiled)
+    rng = np.random.default_rng(5)
+    registration = muscle_callbacks.register(compiled, data, table)
+    try:
+        with muscle_callbacks.installed():
+            mujoco.mj_forward(compiled, data)
+            muscle_callbacks.equilibrate(compiled, data, 0.2, table)
+            data.ctrl[:] = rng.uniform(0.0, 1.0, compiled.nu)
+            data.act[1::2] *= rng.uniform(0.9, 1.1, compiled.nu)
+            mujoco.mj_forward(compiled, data)
+    finally:
+        registration.close()
+    for i in range(len(model.muscles)):
+        row = table.rows[i]
+        curves = [muscle_callbacks._curve(table.curves, row[10 + k]) for k in range(3)]
+        adr = compiled.actuator_actadr[i]
+        expected = schutte1993.derivatives(row[2:10], *curves, data.actuator_length[i], data.actuator_velocity[i],
+                                           data.ctrl[i], data.act[adr], data.act[adr + 1])
+        np.testing.assert_allclose(data.act_dot[adr:adr + 2], expected[:2], rtol=1e-12, atol=1e-12)
+        assert data.actuator_force[i] == pytest.approx(-expected[2], rel=1e-12, abs=1e-9)
+        assert data.actuator_force[i] <= 0.0  # muscles pull
+    # the tendon forces reach the joints as -ten_J^T F, through MuJoCo's own transmission
+    assert np.abs(data.qfrc_actuator).max() > 0.0
+
+
+def test_without_registration_the_muscles_are_inert(schutte):
+    _, compiled = schutte
+    data = mujoco.MjData(compiled)
+    mujoco.mj_resetDataKeyframe(compiled, data, compiled.key("default").id)
+    data.ctrl[:] = 1.0
+    with muscle_callbacks.installed():
+        mujoco.mj_forward(compiled, data)
+    assert not data.actuator_force.any() and not data.act_dot.any()
