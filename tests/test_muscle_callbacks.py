@@ -68,3 +68,24 @@ def test_without_registration_the_muscles_are_inert(schutte):
     with muscle_callbacks.installed():
         mujoco.mj_forward(compiled, data)
     assert not data.actuator_force.any() and not data.act_dot.any()
+
+
+def test_passive_elbow_drop_runs_and_halving_the_step_changes_little(schutte):
+    """Module 2 elbow of the 2014 model in MuJoCo (1 s): muscles change the fall, dt/2 barely does.
+
+    RK4 at 1 ms is 0.15 deg off at 1 s; at 0.5 ms it is within 0.003 deg of the converged result.
+    """
+    from converters.mjcf import write_mjcf as write
+    from upexdyn_mj.simulation import prepare, simulate
+
+    model, _ = schutte
+    spec = write(model).spec
+    pose = {"elbow_flexion": np.deg2rad(40.0), "r_z": 0.0}
+    finals = {}
+    for muscles, dt in (("none", 5e-4), ("passive", 5e-4), ("passive", 2.5e-4)):
+        run = simulate(prepare(spec, free=["elbow_flexion"], values=pose, timestep_s=dt), duration_s=1.0,
+                       muscles=muscles)
+        finals[(muscles, dt)] = np.rad2deg(run.coordinates["elbow_flexion"][-1])
+    assert np.isfinite(list(finals.values())).all()
+    assert abs(finals[("passive", 5e-4)] - finals[("none", 5e-4)]) > 1.0
+    assert abs(finals[("passive", 5e-4)] - finals[("passive", 2.5e-4)]) < 0.01

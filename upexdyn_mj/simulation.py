@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Iterable, Iterator, Mapping
-from contextlib import contextmanager
+from contextlib import contextmanager, nullcontext
 from dataclasses import dataclass
 
 import mujoco
@@ -12,7 +12,7 @@ import numpy as np
 from mujoco import rollout
 
 from converters.mjcf import compile_spec
-from upexdyn_mj import callbacks
+from upexdyn_mj import callbacks, muscle_callbacks
 from upexdyn_mj.converted import ModelInfo
 from upexdyn_mj.locking import lock_coordinates
 
@@ -92,8 +92,32 @@ def passive_forces_installed(model: mujoco.MjModel, data: mujoco.MjData, info: M
         registration.close()
 
 
-def simulate(experiment: ExperimentModel, *, duration_s: float) -> MujocoRun:
-    """Integrate from rest at the initial pose; records every step."""
+@contextmanager
+def muscles_installed(model: mujoco.MjModel, data: mujoco.MjData, activation: float) -> Iterator[None]:
+    """Compiled muscle actuators for ``data``: activations set, fibres at isometric equilibrium, excitation 0."""
+    table = muscle_callbacks.muscle_table(model)
+    registration = muscle_callbacks.register(model, data, table)
+    try:
+        with muscle_callbacks.installed():
+            mujoco.mj_forward(model, data)
+            muscle_callbacks.equilibrate(model, data, activation, table)
+            data.ctrl[:] = 0.0
+            mujoco.mj_forward(model, data)
+            yield
+    finally:
+        registration.close()
+
+
+def simulate(experiment: ExperimentModel, *, duration_s: float, muscles: str = "none",
+             activation: float = 0.0) -> MujocoRun:
+    """Integrate from rest at the initial pose; records every step.
+
+    ``muscles``: ``"none"`` leaves actuators without callbacks (no force);
+    ``"passive"`` runs every muscle actuator with excitation 0 from
+    ``activation`` and its isometric fibre length (OpenSim's equilibrateMuscles).
+    """
+    if muscles not in ("none", "passive"):
+        raise ValueError(f"muscles must be 'none' or 'passive', got {muscles!r}")
     model = experiment.model
     data = mujoco.MjData(model)
     data.qpos[:] = experiment.initial_qpos
@@ -101,8 +125,9 @@ def simulate(experiment: ExperimentModel, *, duration_s: float) -> MujocoRun:
     nstep = int(round(duration_s / model.opt.timestep))
     spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
     state0 = np.empty(mujoco.mj_stateSize(model, spec))
-    mujoco.mj_getState(model, data, state0, spec)
-    with passive_forces_installed(model, data, experiment.info):
+    with passive_forces_installed(model, data, experiment.info), \
+            (muscles_installed(model, data, activation) if muscles == "passive" else nullcontext()):
+        mujoco.mj_getState(model, data, state0, spec)
         start = time.perf_counter()
         states, _ = rollout.rollout(model, data, state0, nstep=nstep)
         wall = time.perf_counter() - start
