@@ -49,9 +49,9 @@ def test_callbacks_give_the_reference_derivatives_and_force(schutte):
         registration.close()
     for i in range(len(model.muscles)):
         row = table.rows[i]
-        curves = [muscle_callbacks._curve(table.curves, row[10 + k]) for k in range(3)]
+        arrays = [muscle_callbacks._array(table.buffer, row[2 + k]) for k in range(4)]
         adr = compiled.actuator_actadr[i]
-        expected = schutte1993.derivatives(row[2:10], *curves, data.actuator_length[i], data.actuator_velocity[i],
+        expected = schutte1993.derivatives(*arrays, data.actuator_length[i], data.actuator_velocity[i],
                                            data.ctrl[i], data.act[adr], data.act[adr + 1])
         np.testing.assert_allclose(data.act_dot[adr:adr + 2], expected[:2], rtol=1e-12, atol=1e-12)
         assert data.actuator_force[i] == pytest.approx(-expected[2], rel=1e-12, abs=1e-9)
@@ -89,3 +89,48 @@ def test_passive_elbow_drop_runs_and_halving_the_step_changes_little(schutte):
     assert np.isfinite(list(finals.values())).all()
     assert abs(finals[("passive", 5e-4)] - finals[("none", 5e-4)]) > 1.0
     assert abs(finals[("passive", 5e-4)] - finals[("passive", 2.5e-4)]) < 0.01
+
+
+@pytest.fixture(scope="module")
+def millard(release_dir):
+    from conftest import MS41
+
+    model = read_osim(MS41 / "MOBL_ARMS_module6_7_CMC.osim")
+    return model, compile_spec(write_mjcf(model).spec)
+
+
+def test_millard_muscles_from_the_mjcf_equal_the_reference_from_the_osim(millard):
+    """The MJCF's parameters rebuild each muscle exactly: callbacks == millard2012 on the read muscle."""
+    from upexdyn_mj import millard2012
+
+    model, compiled = millard
+    assert compiled.nu == 50 and compiled.na == 100
+    data = mujoco.MjData(compiled)
+    mujoco.mj_resetDataKeyframe(compiled, data, compiled.key("default").id)
+    table = muscle_callbacks.muscle_table(compiled)
+    rng = np.random.default_rng(8)
+    registration = muscle_callbacks.register(compiled, data, table)
+    try:
+        with muscle_callbacks.installed():
+            mujoco.mj_forward(compiled, data)
+            muscle_callbacks.equilibrate(compiled, data, None, table)
+            data.ctrl[:] = rng.uniform(0.01, 1.0, compiled.nu)
+            data.act[1::2] *= rng.uniform(0.95, 1.05, compiled.nu)
+            mujoco.mj_forward(compiled, data)
+    finally:
+        registration.close()
+    for i, muscle in enumerate(model.muscles):
+        p, afl, fv, fv_inv, fpe, tfl = millard2012.pack_muscle(muscle)
+        adr = compiled.actuator_actadr[i]
+        if muscle.ignore_tendon_compliance:  # PECM1: rigid tendon, the fibre state is unused
+            force, _, _, _ = millard2012.rigid_tendon_force(p, afl, fv, fpe, data.actuator_length[i],
+                                                            data.actuator_velocity[i], data.act[adr])
+            velocity = 0.0
+        else:
+            velocity, force, _, _, _ = millard2012.fiber_velocity_and_force(
+                p, afl, fv, fv_inv, fpe, tfl, data.actuator_length[i], data.actuator_velocity[i], data.act[adr],
+                data.act[adr + 1])
+        assert data.act_dot[adr] == pytest.approx(millard2012.activation_derivative(p, data.ctrl[i], data.act[adr]),
+                                                  rel=1e-12)
+        assert data.act_dot[adr + 1] == pytest.approx(velocity, rel=1e-10, abs=1e-12)
+        assert data.actuator_force[i] == pytest.approx(-force, rel=1e-10, abs=1e-9)

@@ -157,10 +157,11 @@ def test_unknown_muscle_class_stays_raw(tmp_path: Path):
     assert "Thelen2003Muscle" in {r.kind for r in model.unconverted}
 
 
-def test_writer_lists_muscles_it_does_not_actuate_as_omitted(demo_osim: Path):
-    """The demo's Millard muscles get no actuator yet (only Schutte1993 is written) and say so."""
+def test_writer_omits_the_demo_muscles_that_apply_no_force(demo_osim: Path):
+    """The demo's six muscles have appliesForce false in OpenSim: no actuators, each listed as omitted."""
     model = read_osim(demo_osim)
-    omitted = write_mjcf(model).omitted
-    kind = "Millard2012EquilibriumMuscle (muscle dynamics not written yet)"
-    assert [(k, n) for k, n, _ in omitted if k == kind] == [(kind, m.name) for m in model.muscles]
-    assert len(model.muscles) == 6
+    conversion = write_mjcf(model)
+    assert len(model.muscles) == 6 and not any(m.applies_force for m in model.muscles)
+    assert not conversion.spec.actuators
+    kind = "Millard2012EquilibriumMuscle with appliesForce false (OpenSim applies no force)"
+    assert [(k, n) for k, n, _ in conversion.omitted if k == kind] == [(kind, m.name) for m in model.muscles]

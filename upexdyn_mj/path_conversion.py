@@ -257,6 +257,8 @@ def _keep_if_better(model: Model, options: PathOptions, trial: PathOptions, musc
 def _only_tendon(spec: mujoco.MjSpec, tendon: str) -> mujoco.MjModel:
     """The model with one tendon: mj_tendon then costs a fiftieth, and the fit is about that tendon only."""
     single = spec.copy()
+    for actuator in list(single.actuators):
+        single.delete(actuator)
     for other in list(single.tendons):
         if other.name != tendon:
             single.delete(other)
