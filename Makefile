@@ -18,6 +18,8 @@ RELEASE ?= ../shared/upstream/MoBL-ARMS Upper Extremity Model
 TUTORIAL33 ?= ../shared/upstream/MoBL_ARMS_OpenSim_tutorial_33
 OUT ?= results
 FAMILY ?= ms41
+# none: module 1; passive: module 2; identical: module 3 (`make gravity-elbow MUSCLES=passive`)
+MUSCLES ?= none
 
 # The console script next to $(PYTHON) (from `pip install -e .`), else the one on PATH.
 UPEXDYN_RUN ?= $(if $(findstring /,$(PYTHON)),$(dir $(PYTHON)),)upexdyn-run
@@ -72,13 +74,13 @@ paths:
 
 # Results are regenerated on every run: --overwrite replaces an earlier run's files in $(OUT)/<run>/.
 gravity-shoulder:
-	$(CLI) gravity --joint shoulder --family $(FAMILY) --out "$(OUT)" --overwrite
+	$(CLI) gravity --joint shoulder --family $(FAMILY) --muscles $(MUSCLES) --out "$(OUT)" --overwrite
 
 gravity-elbow:
-	$(CLI) gravity --joint elbow --family $(FAMILY) --out "$(OUT)" --overwrite
+	$(CLI) gravity --joint elbow --family $(FAMILY) --muscles $(MUSCLES) --out "$(OUT)" --overwrite
 
 gravity-wrist:
-	$(CLI) gravity --joint wrist --family $(FAMILY) --out "$(OUT)" --overwrite
+	$(CLI) gravity --joint wrist --family $(FAMILY) --muscles $(MUSCLES) --out "$(OUT)" --overwrite
 
 gravity-all:
 	$(MAKE) gravity-shoulder gravity-elbow gravity-wrist FAMILY=ms41

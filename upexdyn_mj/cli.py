@@ -9,7 +9,7 @@ from pathlib import Path
 
 from converters.errors import ConversionError
 from upexdyn_mj.data import REPO, DataNotFound
-from upexdyn_mj.experiment import JOINT_EXPERIMENTS, load_experiment, load_family
+from upexdyn_mj.experiment import JOINT_EXPERIMENTS, experiment_name, load_experiment, load_family
 
 __all__ = ["main"]
 
@@ -39,12 +39,12 @@ def _data_options(parser: argparse.ArgumentParser) -> None:
 def _gravity(args: argparse.Namespace) -> int:
     from upexdyn_mj.runner import Request, run, write_outputs
 
-    if args.muscles != "none":
-        raise SystemExit("--muscles passive/identical comes with the muscle issue; only 'none' (module 1) runs now")
-    experiment = load_experiment(JOINT_EXPERIMENTS[args.joint])
+    experiment = load_experiment(experiment_name(args.joint, args.muscles))
     model_file = None
     family = load_family(args.family)
     if args.model == "demo":
+        if args.muscles != "none":
+            raise KeyError("the demo arm's muscles apply no force: --model demo runs with --muscles none only")
         family = load_family("demo")
         experiment = experiment.for_family(family)
     elif args.model:
@@ -165,7 +165,8 @@ def build_parser() -> argparse.ArgumentParser:
     gravity.add_argument("--joint", choices=sorted(JOINT_EXPERIMENTS), required=True)
     gravity.add_argument("--family", default="ms41", choices=["ms41", "ms33", "millard41", "schutte2014"])
     gravity.add_argument("--engine", default="mujoco", choices=["mujoco", "opensim"])
-    gravity.add_argument("--muscles", default="none", choices=["none", "passive", "identical"])
+    gravity.add_argument("--muscles", default="none", choices=["none", "passive", "identical"],
+                         help="none: module 1; passive: module 2 (all muscles, excitation 0); identical: module 3")
     gravity.add_argument("--set", action="append", default=[], metavar="COORD=VALUE",
                          help="initial value: degrees for rotational coordinates, else the coordinate's unit")
     gravity.add_argument("--free", help="comma-separated unlocked coordinates (default: the experiment's)")

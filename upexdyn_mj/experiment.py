@@ -14,10 +14,13 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
-__all__ = ["Family", "Experiment", "load_family", "load_experiment", "EXPERIMENTS", "JOINT_EXPERIMENTS"]
+__all__ = ["Family", "Experiment", "load_family", "load_experiment", "EXPERIMENTS", "JOINT_EXPERIMENTS",
+           "MUSCLE_MODULES", "experiment_name"]
 
 EXPERIMENTS = REPO / "experiments"
 JOINT_EXPERIMENTS = {"shoulder": "module1_shoulder", "elbow": "module1_elbow", "wrist": "module1_wrist"}
+MUSCLE_MODULES = {"none": 1, "passive": 2, "identical": 3}
+"""``--muscles`` of the CLI: module 1 (no muscles), 2 (all passive), 3 (the identical ones passive)"""
 
 
 @dataclass(frozen=True)
@@ -100,3 +103,11 @@ def load_experiment(name: str) -> Experiment:
     return Experiment(raw["name"], int(raw["module"]), raw.get("description", ""), raw["model"],
                       tuple(raw["free"]), {k: float(v) for k, v in raw.get("pose", {}).items()},
                       duration, raw.get("muscles", "none"), raw.get("published", ""), path)
+
+
+def experiment_name(joint: str, muscles: str) -> str:
+    """The experiment of a joint and a ``--muscles`` choice, e.g. ``module2_elbow`` for elbow, passive."""
+    if joint not in JOINT_EXPERIMENTS or muscles not in MUSCLE_MODULES:
+        raise KeyError(f"no experiment for joint {joint!r} with muscles {muscles!r}; joints: "
+                       f"{sorted(JOINT_EXPERIMENTS)}, muscles: {sorted(MUSCLE_MODULES)}")
+    return f"module{MUSCLE_MODULES[muscles]}_{joint}"

@@ -21,6 +21,7 @@ from upexdyn_mj.storage import read_storage, write_storage
 __all__ = ["Request", "Outcome", "run", "reference_path", "to_internal", "to_degrees"]
 
 REFERENCES = Path(__file__).resolve().parent.parent / "reference_results" / "opensim46"
+MUSCLE_TIMESTEP_S = 5e-4
 
 
 @dataclass(frozen=True)
@@ -87,13 +88,16 @@ def run(request: Request) -> Outcome:
     display = {**experiment.pose, **request.set_values}
     _check_coordinates(info, free, display, model_path)
     values = {name: to_internal(info.coordinates[name], v) for name, v in display.items()}
+    muscles = experiment.muscles
     if request.engine == "mujoco":
-        ex = prepare(spec, free=free, values=values, timestep_s=request.timestep_s)
-        result = simulate(ex, duration_s=duration)
+        # RK4 at 1 ms is 0.15 deg off a converged muscle run after 1 s; at 0.5 ms, 0.003 deg
+        timestep = request.timestep_s or (MUSCLE_TIMESTEP_S if muscles != "none" else None)
+        ex = prepare(spec, free=free, values=values, timestep_s=timestep)
+        result = simulate(ex, duration_s=duration, muscles=muscles)
         time_s, coords, wall = result.time_s, result.coordinates, result.wall_s
         engine_detail = {"timestep_s": result.timestep_s, "integrator": result.integrator}
     elif request.engine == "opensim":
-        os_run = opensim_runner.run_forward(model_path, free=free, pose=values, duration_s=duration)
+        os_run = opensim_runner.run_forward(model_path, free=free, pose=values, duration_s=duration, muscles=muscles)
         time_s, coords, wall = os_run.time_s, {c: os_run.coordinates[c] for c in free}, os_run.wall_s
         engine_detail = {"opensim_version": os_run.opensim_version, "accuracy": 1e-5}
     else:
@@ -164,7 +168,8 @@ def _opensim_reference(request, info, model_path, free, values, duration):  # ty
         return None, "engine is opensim"
     try:
         start = time.perf_counter()
-        os_run = opensim_runner.run_forward(model_path, free=free, pose=values, duration_s=duration)
+        os_run = opensim_runner.run_forward(model_path, free=free, pose=values, duration_s=duration,
+                                            muscles=request.experiment.muscles)
     except RuntimeError as exc:
         return None, f"none: {exc}"
     ref = {c: to_degrees(info.coordinates[c], os_run.coordinates[c]) for c in free}
