@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import hashlib
 import json
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import mujoco
 import numpy as np
 
 from converters.mjcf import write_mjcf
@@ -14,6 +16,8 @@ from converters.osim import read_osim
 from upexdyn_mj import opensim_runner
 from upexdyn_mj.converted import CoordinateInfo, describe
 from upexdyn_mj.experiment import Experiment, Family
+from upexdyn_mj.mjcf_file import save_mjcf
+from upexdyn_mj.path_conversion import convert_with_reference
 from upexdyn_mj.scoring import score
 from upexdyn_mj.simulation import prepare, simulate
 from upexdyn_mj.storage import read_storage, write_storage
@@ -77,10 +81,28 @@ def reference_path(family: str, experiment: str) -> Path:
     return REFERENCES / family / f"{experiment}.sto"
 
 
+CONVERSIONS = Path(__file__).resolve().parent.parent / "results" / "cache" / "mjcf"
+
+
+def converted_with_paths(model_path: Path, cache: Path = CONVERSIONS) -> mujoco.MjSpec:
+    """The model converted with its paths fitted against OpenSim 4.6, cached by the file's sha256.
+
+    Muscle runs need the fitted paths: the writer's own stand-ins can jump in
+    length where OpenSim's paths do not (PECM1 and PECM2 reached 10^5 N at
+    such a jump), and a stiff tendon turns a jump into a force spike.
+    """
+    digest = hashlib.sha256(Path(model_path).read_bytes()).hexdigest()[:32]
+    path = cache / f"{Path(model_path).stem}_{digest}.xml"
+    if not path.exists():
+        conversion, _ = convert_with_reference(Path(model_path), cache_dir=cache.parent / "opensim_paths")
+        save_mjcf(conversion.spec, path)
+    return mujoco.MjSpec.from_file(str(path))
+
+
 def run(request: Request) -> Outcome:
     model_path = request.model_path()
-    osim_model = read_osim(model_path)
-    spec = write_mjcf(osim_model).spec
+    experiment_muscles = request.experiment.muscles
+    spec = converted_with_paths(model_path) if experiment_muscles != "none" else write_mjcf(read_osim(model_path)).spec
     info = describe(spec)
     experiment = request.experiment
     free = request.free if request.free is not None else experiment.free
