@@ -42,8 +42,9 @@ __all__ = ["MuscleTable", "muscle_table", "register", "installed", "equilibrate"
 
 SLOTS = 256
 COLUMNS = 8  # kind, actadr, offsets of the parameters and of up to five curves in the buffer
-_D, _ACT, _ACT_DOT, _CTRL, _LENGTH, _VELOCITY, _TABLE, _NU, _BUFFER, _NBUFFER, _NA = range(11)
-_REGISTRY = np.zeros((SLOTS, 11), dtype=np.int64)
+_D, _ACT, _ACT_DOT, _CTRL, _LENGTH, _VELOCITY, _TABLE, _NU, _BUFFER, _NBUFFER, _NA, _FORCE = range(12)
+_COLUMNS_REGISTRY = 12
+_REGISTRY = np.zeros((SLOTS, _COLUMNS_REGISTRY), dtype=np.int64)
 _REGISTRY_ADDRESS = _REGISTRY.ctypes.data
 _LOCK = threading.Lock()
 _SCHUTTE = KINDS["Schutte1993Muscle_Deprecated"]
@@ -133,7 +134,7 @@ def _muscle(row: np.ndarray, buffer: np.ndarray, length: float, speed: float, ex
 
 @njit(cache=False)
 def _find(d_address: int) -> int:
-    registry = carray(_pointer(_REGISTRY_ADDRESS), (SLOTS, 11), np.int64)
+    registry = carray(_pointer(_REGISTRY_ADDRESS), (SLOTS, _COLUMNS_REGISTRY), np.int64)
     for slot in range(SLOTS):
         if registry[slot, _D] == d_address:
             return slot
@@ -146,7 +147,7 @@ def _evaluate(d_address: int, i: int, write_derivatives: bool) -> float:
     slot = _find(d_address)
     if slot < 0:
         return 0.0
-    registry = carray(_pointer(_REGISTRY_ADDRESS), (SLOTS, 11), np.int64)
+    registry = carray(_pointer(_REGISTRY_ADDRESS), (SLOTS, _COLUMNS_REGISTRY), np.int64)
     r = registry[slot]
     nu, na = r[_NU], r[_NA]
     row = carray(_pointer(r[_TABLE]), (nu, COLUMNS), np.float64)[i]
@@ -163,7 +164,23 @@ def _evaluate(d_address: int, i: int, write_derivatives: bool) -> float:
         act_dot = carray(_pointer(r[_ACT_DOT]), (na,), np.float64)
         act_dot[adr] = a_dot
         act_dot[adr + 1] = l_dot
+        carray(_pointer(r[_FORCE]), (nu,), np.float64)[i] = force
     return force
+
+
+@njit(cache=False)
+def _cached_force(d_address: int, i: int) -> float:
+    """The tendon force ``_act_dyn`` computed for actuator ``i`` in this evaluation.
+
+    MuJoCo's mj_fwdActuation calls the dynamics callback of every actuator
+    before any gain or bias, on the same state, so the bias need not compute
+    the muscle a second time.
+    """
+    slot = _find(d_address)
+    if slot < 0:
+        return 0.0
+    r = carray(_pointer(_REGISTRY_ADDRESS), (SLOTS, _COLUMNS_REGISTRY), np.int64)[slot]
+    return carray(_pointer(r[_FORCE]), (r[_NU],), np.float64)[i]
 
 
 @cfunc(types.float64(types.voidptr, types.voidptr, types.int32))
@@ -179,12 +196,14 @@ def _act_gain(m, d, i):  # type: ignore[no-untyped-def]
 
 @cfunc(types.float64(types.voidptr, types.voidptr, types.int32))
 def _act_bias(m, d, i):  # type: ignore[no-untyped-def]
-    return -_evaluate(_address_of(d), i, False)
+    return -_cached_force(_address_of(d), i)
 
 
 class Registration:
-    def __init__(self, slot: int, data: mujoco.MjData, table: MuscleTable) -> None:
-        self.slot, self.data, self.table = slot, data, table
+    """Keeps the arrays the callbacks read for one MjData alive; :meth:`close` when done."""
+
+    def __init__(self, slot: int, data: mujoco.MjData, table: MuscleTable, forces: np.ndarray) -> None:
+        self.slot, self.data, self.table, self.forces = slot, data, table, forces
 
     def close(self) -> None:
         with _LOCK:
@@ -194,6 +213,7 @@ class Registration:
 def register(model: mujoco.MjModel, data: mujoco.MjData, table: MuscleTable | None = None) -> Registration:
     """Let the muscle callbacks act on ``data``; keep the returned Registration until done."""
     table = table or muscle_table(model)
+    forces = np.zeros(max(model.nu, 1))
     with _LOCK:
         free = np.nonzero(_REGISTRY[:, _D] == 0)[0]
         if len(free) == 0:
@@ -202,8 +222,8 @@ def register(model: mujoco.MjModel, data: mujoco.MjData, table: MuscleTable | No
         _REGISTRY[slot] = (data._address, data.act.ctypes.data, data.act_dot.ctypes.data, data.ctrl.ctypes.data,
                            data.actuator_length.ctypes.data, data.actuator_velocity.ctypes.data,
                            table.rows.ctypes.data, model.nu, table.buffer.ctypes.data, len(table.buffer),
-                           model.na)
-    return Registration(slot, data, table)
+                           model.na, forces.ctypes.data)
+    return Registration(slot, data, table, forces)
 
 
 @contextmanager
