@@ -18,7 +18,7 @@ import numpy as np
 
 from upexdyn_mj.converted import ModelInfo
 
-__all__ = ["MujocoPaths", "path_samples", "joint_velocity_maps", "valid_reference"]
+__all__ = ["MujocoPaths", "path_samples", "pose_arrays", "joint_velocity_maps", "valid_reference"]
 
 
 @dataclass
@@ -61,6 +61,20 @@ def _dense_tendon_jacobian(model: mujoco.MjModel, data: mujoco.MjData) -> np.nda
     return dense
 
 
+def pose_arrays(model: mujoco.MjModel, info: ModelInfo, poses: Sequence[Mapping[str, float]],
+                coordinates: Sequence[str]) -> tuple[np.ndarray, np.ndarray]:
+    """qpos (n, nq) of ``poses`` (independent values, rad or m; others 0) and the velocity maps
+    (n, n_coordinate, nv) of :func:`joint_velocity_maps` there."""
+    qpos = np.zeros((len(poses), model.nq))
+    maps = np.zeros((len(poses), len(coordinates), model.nv))
+    for i, pose in enumerate(poses):
+        joints = info.joint_values(dict(pose))
+        for joint, value in joints.items():
+            qpos[i, model.jnt_qposadr[model.joint(joint).id]] = value
+        maps[i] = joint_velocity_maps(model, info, joints, coordinates)
+    return qpos, maps
+
+
 def path_samples(model: mujoco.MjModel, info: ModelInfo, poses: Sequence[Mapping[str, float]],
                  tendons: Sequence[str] | None = None, coordinates: Sequence[str] | None = None) -> MujocoPaths:
     """Lengths and moment arms at ``poses`` (independent coordinate values, rad or m; others 0)."""
@@ -72,15 +86,12 @@ def path_samples(model: mujoco.MjModel, info: ModelInfo, poses: Sequence[Mapping
     arms = np.zeros((len(poses), len(ids), len(coords)))
     straight = np.zeros((len(poses), len(ids)))
     sites = [_tendon_sites(model, t) for t in ids]
-    adr = {model.joint(j).name: model.jnt_qposadr[j] for j in range(model.njnt)}
-    for i, pose in enumerate(poses):
-        qpos = info.joint_values(dict(pose))
-        for joint, value in qpos.items():
-            data.qpos[adr[joint]] = value
+    all_qpos, all_maps = pose_arrays(model, info, poses, coords)
+    for i, (qpos, maps) in enumerate(zip(all_qpos, all_maps, strict=True)):
+        data.qpos[:] = qpos
         mujoco.mj_kinematics(model, data)
         mujoco.mj_comPos(model, data)
         mujoco.mj_tendon(model, data)
-        maps = joint_velocity_maps(model, info, qpos, coords)
         jac = _dense_tendon_jacobian(model, data)[ids]
         lengths[i] = data.ten_length[ids]
         arms[i] = -(jac @ maps.T)

@@ -34,7 +34,7 @@ from converters.model import Model
 from converters.osim import read_osim
 from upexdyn_mj import mujoco_paths, opensim_paths
 from upexdyn_mj.converted import describe
-from upexdyn_mj.mujoco_paths import joint_velocity_maps, valid_reference
+from upexdyn_mj.mujoco_paths import valid_reference
 from upexdyn_mj.stand_ins import fit_stand_ins
 
 __all__ = ["PathFit", "convert_with_reference", "fitting_poses", "FIT_SEED"]
@@ -102,15 +102,7 @@ def _choose_segments(model: Model, reference: opensim_paths.PathSamples) -> Path
 def _targets(conversion: Conversion, mj_model: mujoco.MjModel, poses: list[dict[str, float]],
              reference: opensim_paths.PathSamples) -> tuple[np.ndarray, np.ndarray]:
     """qpos (n, nq) and velocity maps (n, n_coordinate, nv) of the poses in the MuJoCo model."""
-    info = describe(conversion.spec)
-    qpos = np.zeros((len(poses), mj_model.nq))
-    maps = np.zeros((len(poses), len(reference.coordinates), mj_model.nv))
-    for i, pose in enumerate(poses):
-        joints = info.joint_values(dict(pose))
-        for joint, value in joints.items():
-            qpos[i, mj_model.jnt_qposadr[mj_model.joint(joint).id]] = value
-        maps[i] = joint_velocity_maps(mj_model, info, joints, reference.coordinates)
-    return qpos, maps
+    return mujoco_paths.pose_arrays(mj_model, describe(conversion.spec), poses, reference.coordinates)
 
 
 def _length_errors_mm(conversion: Conversion, poses: list[dict[str, float]],

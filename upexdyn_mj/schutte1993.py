@@ -29,14 +29,13 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from converters.functions import CubicSpline, Linear
+from converters.mjcf.actuators import SCHUTTE_PARAMETERS, pack_spline
 
 __all__ = ["PARAMETERS", "pack_parameters", "pack_spline", "spline_value", "derivatives", "isometric",
            "NO_SPLINE"]
 
-PARAMETERS = ("max_isometric_force", "optimal_fiber_length", "tendon_slack_length", "pennation_angle_at_optimal",
-              "time_scale", "activation1", "activation2", "damping")
-"""order of the packed parameter array"""
+PARAMETERS = SCHUTTE_PARAMETERS
+"""order of the packed parameter array (the MJCF's, :mod:`converters.mjcf.actuators`)"""
 NO_SPLINE = np.zeros(1)
 """packed 'no spline': the passive force then is OpenSim's exponential default"""
 _ROUNDOFF = 1e-7  # OpenSim's ROUNDOFF_ERROR
@@ -45,15 +44,6 @@ _EQUAL = 1e-8  # EQUAL_WITHIN_ERROR's tolerance
 
 def pack_parameters(values: dict[str, float]) -> NDArray[np.float64]:
     return np.array([float(values[name]) for name in PARAMETERS])
-
-
-def pack_spline(function: CubicSpline | Linear) -> NDArray[np.float64]:
-    """``[n, x(n), y(n), b(n), c(n), d(n)]`` of a SimmSpline (a LinearFunction as a 2-knot spline)."""
-    if isinstance(function, Linear):
-        function = CubicSpline((0.0, 1.0), (function.intercept, function.intercept + function.slope))
-    b, c, d = function._coefficients
-    n = len(function.x)
-    return np.concatenate([[float(n)], function.x, function.y, b, c, d]).astype(float)
 
 
 @numba.njit(cache=False)
@@ -168,15 +158,9 @@ def isometric(p: NDArray[np.float64], tendon: NDArray[np.float64], active_fl: ND
         return fiber, (active + passive_force) * cos_factor
     if length < l_slack:
         return width, 0.0
-    fiber = l_opt
-    cos_factor = math.cos(_pennation(fiber, l_opt, alpha_opt))
-    tendon_length = length - fiber * cos_factor
-    if tendon_length < l_slack:
-        tendon_length = l_slack
-        cos_factor = math.cos(math.atan(width / (length - tendon_length)))
-        fiber = (length - tendon_length) / cos_factor
-        if fiber < width:
-            fiber = width
+    fiber, cos_factor, tendon_length = _lengths(l_opt, length, l_opt, l_slack, alpha_opt, width)
+    if tendon_length == l_slack and fiber < width:
+        fiber = width
     error = 0.0
     old_fiber = np.nan
     tendon_force = 0.0
@@ -209,10 +193,19 @@ def isometric(p: NDArray[np.float64], tendon: NDArray[np.float64], active_fl: ND
                 change = 0.5 * l_opt
             old_fiber = fiber
             fiber = fiber + change if error > 0.0 else fiber - change
-        cos_factor = math.cos(_pennation(fiber, l_opt, alpha_opt))
-        tendon_length = length - fiber * cos_factor
-        if tendon_length < l_slack:
-            tendon_length = l_slack
-            cos_factor = math.cos(math.atan(width / (length - tendon_length)))
-            fiber = (length - tendon_length) / cos_factor
+        fiber, cos_factor, tendon_length = _lengths(fiber, length, l_opt, l_slack, alpha_opt, width)
     return fiber, tendon_force
+
+
+@numba.njit(cache=False)
+def _lengths(fiber: float, length: float, l_opt: float, l_slack: float, alpha_opt: float,
+             width: float) -> tuple[float, float, float]:
+    """``(fibre length, cos pennation, tendon length)`` for a fibre-length guess; a tendon shorter than
+    slack is held at slack and the fibre takes the rest of the length (computeIsometricForce)."""
+    cos_factor = math.cos(_pennation(fiber, l_opt, alpha_opt))
+    tendon_length = length - fiber * cos_factor
+    if tendon_length < l_slack:
+        tendon_length = l_slack
+        cos_factor = math.cos(math.atan(width / (length - tendon_length)))
+        fiber = (length - tendon_length) / cos_factor
+    return fiber, cos_factor, tendon_length

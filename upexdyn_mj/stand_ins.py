@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 
 from converters.mjcf.conditional import anchor_of, step_fit
 from converters.mjcf.muscle_paths import PathOptions
-from converters.mjcf.path_fit import FitTarget, fit_tendon, tendon_lengths_and_arms
+from converters.mjcf.path_fit import FitTarget, fit_tendon, residual_mm
 from converters.mjcf.tendons import TendonPlan, frame_in_body
 from converters.mjcf.transforms import matrix_from_quat, quat_from_matrix
 from converters.mjcf.wraps import SIDE_DISTANCE, Construction, native_construction, quadrant_side
@@ -108,11 +108,8 @@ def _as_construction(model: mujoco.MjModel, slot: _Slot, kind: str, description:
 
 
 def _error(model: mujoco.MjModel, data: mujoco.MjData, tendon: int, target: FitTarget) -> float:
-    lengths, arms = tendon_lengths_and_arms(model, data, tendon, target)
-    r_length = np.nan_to_num(lengths - target.length_m)
-    mask = np.isfinite(target.moment_arm_m)
-    r_arm = (arms - np.nan_to_num(target.moment_arm_m))[mask]
-    return float(np.sqrt(np.mean(np.concatenate([r_length, r_arm]) ** 2)) * _MM)
+    """RMS of the fit's residual [mm], lengths and moment arms alike."""
+    return float(np.sqrt(np.mean(residual_mm(model, data, tendon, target) ** 2)))
 
 
 _SLIDE_SCALE = 0.1

@@ -22,8 +22,9 @@ from numpy.typing import NDArray
 from scipy.optimize import least_squares
 
 from converters.mjcf.transforms import matrix_from_quat, quat_from_matrix
+from converters.rotations import axis_angle
 
-__all__ = ["FitTarget", "FitResult", "fit_tendon", "tendon_lengths_and_arms"]
+__all__ = ["FitTarget", "FitResult", "fit_tendon", "residual_mm", "tendon_lengths_and_arms"]
 
 _MM = 1e3
 _SHIFT_SCALE_M = 0.01  # prior: stand-ins move by about a centimetre at most
@@ -91,7 +92,7 @@ class _Geom:
     side_offset0: NDArray[np.float64] | None
 
 
-def _residual(model: mujoco.MjModel, data: mujoco.MjData, tendon: int, target: FitTarget) -> NDArray[np.float64]:
+def residual_mm(model: mujoco.MjModel, data: mujoco.MjData, tendon: int, target: FitTarget) -> NDArray[np.float64]:
     lengths, arms = tendon_lengths_and_arms(model, data, tendon, target)
     r_length = np.nan_to_num(lengths - target.length_m) * _MM
     mask = np.isfinite(target.moment_arm_m)
@@ -109,7 +110,9 @@ def _apply(model: mujoco.MjModel, geoms: list[_Geom], x: NDArray[np.float64]) ->
         if g.cylinder:
             tilt = np.array([x[k], x[k + 1], 0.0])
             k += 2
-            rot = g.rot0 @ _rotvec(tilt)
+            angle = float(np.linalg.norm(tilt))
+            if angle > 1e-12:
+                rot = g.rot0 @ axis_angle(tilt, angle)
         model.geom_pos[g.id] = g.pos0 + g.rot0 @ shift
         model.geom_quat[g.id] = quat_from_matrix(rot)
         model.geom_size[g.id, 0] = g.radius0 * scale
@@ -120,15 +123,6 @@ def _apply(model: mujoco.MjModel, geoms: list[_Geom], x: NDArray[np.float64]) ->
 def _cost(r: NDArray[np.float64]) -> float:
     """soft-L1 cost with a 1 mm scale, as least_squares minimises it"""
     return float(np.sum(2.0 * (np.sqrt(1.0 + r**2) - 1.0)))
-
-
-def _rotvec(w: NDArray[np.float64]) -> NDArray[np.float64]:
-    angle = float(np.linalg.norm(w))
-    if angle < 1e-12:
-        return np.eye(3)
-    quat = np.empty(4)
-    mujoco.mju_axisAngle2Quat(quat, w / angle, angle)
-    return matrix_from_quat(quat)
 
 
 def fit_tendon(model: mujoco.MjModel, tendon: str, geoms: list[tuple[str, str | None]], target: FitTarget,
@@ -157,7 +151,7 @@ def fit_tendon(model: mujoco.MjModel, tendon: str, geoms: list[tuple[str, str | 
     n_sites = 3 * len(site_ids)
     n_extra, apply_extra = extra if extra is not None else (0, None)
     n_params = n_geom + n_sites + n_extra
-    before = _residual(model, data, t_id, target)
+    before = residual_mm(model, data, t_id, target)
 
     def apply(x: NDArray[np.float64]) -> None:
         _apply(model, state, x[:n_geom])
@@ -168,14 +162,14 @@ def fit_tendon(model: mujoco.MjModel, tendon: str, geoms: list[tuple[str, str | 
 
     def fun(x: NDArray[np.float64]) -> NDArray[np.float64]:
         apply(x)
-        return np.concatenate([_residual(model, data, t_id, target), _PRIOR_WEIGHT * x * np.sqrt(len(before))])
+        return np.concatenate([residual_mm(model, data, t_id, target), _PRIOR_WEIGHT * x * np.sqrt(len(before))])
 
     x0 = np.zeros(n_params)
     solution = least_squares(fun, x0, method="trf", diff_step=1e-3, max_nfev=max_evaluations, x_scale=1.0,
                              loss="soft_l1", f_scale=1.0)
     best = solution.x if _cost(fun(solution.x)) < _cost(fun(x0)) else x0
     apply(best)
-    after = _residual(model, data, t_id, target)
+    after = residual_mm(model, data, t_id, target)
     out: dict[str, dict[str, list[float]]] = {}
     for (geom_name, side_name), g in zip(geoms, state, strict=True):
         out[geom_name] = {"pos": model.geom_pos[g.id].tolist(), "quat": model.geom_quat[g.id].tolist(),
