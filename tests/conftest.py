@@ -89,3 +89,22 @@ def osim():
     if _opensim is None:
         pytest.skip("opensim is not installed")
     return _opensim
+
+
+def realize_muscle_state(osim, model, state, muscle, activation: float, fiber: float | None,  # noqa: ANN001
+                         excitation: float) -> None:
+    """Put one OpenSim muscle in a state and realize the model to Acceleration.
+
+    A muscle's length, velocity and dynamics infos are Position- and Velocity-stage cache entries
+    that changing only its states does not invalidate (setActivation/setFiberLength would, but they
+    clamp), so the stages are invalidated by hand; in an integration q and u change too.
+    """
+    muscle.setStateVariableValue(state, "activation", float(activation))
+    if fiber is not None:
+        muscle.setStateVariableValue(state, "fiber_length", float(fiber))
+    state.invalidateAll(osim.Stage(osim.Stage.Position))
+    model.realizeVelocity(state)
+    controls = model.updControls(state)
+    muscle.setControls(osim.Vector(1, float(excitation)), controls)
+    model.setControls(state, controls)
+    model.realizeAcceleration(state)

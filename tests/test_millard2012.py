@@ -12,7 +12,7 @@ import re
 
 import numpy as np
 import pytest
-from conftest import MS41
+from conftest import MS41, realize_muscle_state
 from lxml import etree
 
 from converters.osim.reader import read_osim
@@ -68,20 +68,6 @@ def _only(model, state, name):
         m.setAppliesForce(state, m.getName() == name)
 
 
-def _realize(osim, model, state, muscle, activation, fiber, excitation):
-    muscle.setStateVariableValue(state, "activation", float(activation))
-    if fiber is not None:
-        muscle.setStateVariableValue(state, "fiber_length", float(fiber))
-    # The muscle's length, velocity and dynamics infos are cache entries that changing only its
-    # states does not invalidate (setActivation/setFiberLength would, but they clamp the values)
-    state.invalidateAll(osim.Stage(osim.Stage.Position))
-    model.realizeVelocity(state)
-    controls = model.updControls(state)
-    muscle.setControls(osim.Vector(1, float(excitation)), controls)
-    model.setControls(state, controls)
-    model.realizeAcceleration(state)
-
-
 def test_load_time_adjustments_equal_opensims(ms41):
     osim, model, state, ours, _ = ms41
     for name in ELASTIC + (RIGID,):
@@ -128,7 +114,7 @@ def test_derivatives_and_tendon_force_equal_opensims(ms41, name):
         fiber = muscle.getOptimalFiberLength() * rng.uniform(0.3, 1.5)
         if k % 5 == 4:  # at or below the minimum fibre length: OpenSim clamps it
             fiber = p[mm.LMIN] * (1.0 if k % 10 == 4 else rng.uniform(0.5, 1.0))
-        _realize(osim, model, state, muscle, activation, fiber, excitation)
+        realize_muscle_state(osim, model, state, muscle, activation, fiber, excitation)
         length, speed = muscle.getLength(state), muscle.getLengtheningSpeed(state)
         adot = mm.activation_derivative(p, excitation, activation)
         v, force, fiber_force, phi, status = mm.fiber_velocity_and_force(
@@ -160,7 +146,7 @@ def test_rigid_tendon_force_equals_opensims(ms41):
         if k % 4 == 0:
             _random_pose(osim, model, state, rng)
         activation, excitation = rng.uniform(0.0, 1.0), rng.uniform(0.0, 1.0)
-        _realize(osim, model, state, muscle, activation, None, excitation)
+        realize_muscle_state(osim, model, state, muscle, activation, None, excitation)
         force, fiber, v, status = mm.rigid_tendon_force(p, afl, fv, fpe, muscle.getLength(state),
                                                         muscle.getLengtheningSpeed(state), activation)
         np.testing.assert_allclose([force, fiber, v], [muscle.getTendonForce(state), muscle.getFiberLength(state),
@@ -227,7 +213,7 @@ def test_fiber_at_minimum_length_is_clamped_as_in_opensim(short_tendons, name):
     p, afl, fv, fvi, fpe, tfl = ours[name]
     for fiber in (p[mm.LMIN], 0.7 * p[mm.LMIN], 1.02 * p[mm.LMIN]):
         for activation in (0.005, 0.5):
-            _realize(osim, model, state, muscle, activation, fiber, 0.2)
+            realize_muscle_state(osim, model, state, muscle, activation, fiber, 0.2)
             v, force, fiber_force, _, status = mm.fiber_velocity_and_force(
                 p, afl, fv, fvi, fpe, tfl, muscle.getLength(state), muscle.getLengtheningSpeed(state),
                 activation, fiber)

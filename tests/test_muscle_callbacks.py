@@ -24,6 +24,27 @@ def schutte(tutorial33_dir):
     return model, compile_spec(conversion.spec)
 
 
+def _random_muscle_state(compiled, *, activation, excitation, spread, seed):  # noqa: ANN001, ANN202
+    """At the default pose: muscles equilibrated at ``activation`` (None: their defaults), random
+    excitations in ``excitation`` and fibre lengths off equilibrium by up to ``spread``, then
+    mj_forward with the callbacks installed. Returns the data and the muscle table."""
+    data = mujoco.MjData(compiled)
+    mujoco.mj_resetDataKeyframe(compiled, data, compiled.key("default").id)
+    table = muscle_callbacks.muscle_table(compiled)
+    rng = np.random.default_rng(seed)
+    registration = muscle_callbacks.register(compiled, data, table)
+    try:
+        with muscle_callbacks.installed():
+            mujoco.mj_forward(compiled, data)
+            muscle_callbacks.equilibrate(compiled, data, activation, table)
+            data.ctrl[:] = rng.uniform(*excitation, compiled.nu)
+            data.act[1::2] *= rng.uniform(1.0 - spread, 1.0 + spread, compiled.nu)
+            mujoco.mj_forward(compiled, data)
+    finally:
+        registration.close()
+    return data, table
+
+
 def test_every_schutte_muscle_is_an_actuator_with_two_states(schutte):
     model, compiled = schutte
     assert compiled.nu == len(model.muscles) == 50
@@ -33,20 +54,7 @@ def test_every_schutte_muscle_is_an_actuator_with_two_states(schutte):
 
 def test_callbacks_give_the_reference_derivatives_and_force(schutte):
     model, compiled = schutte
-    data = mujoco.MjData(compiled)
-    mujoco.mj_resetDataKeyframe(compiled, data, compiled.key("default").id)
-    table = muscle_callbacks.muscle_table(compiled)
-    rng = np.random.default_rng(5)
-    registration = muscle_callbacks.register(compiled, data, table)
-    try:
-        with muscle_callbacks.installed():
-            mujoco.mj_forward(compiled, data)
-            muscle_callbacks.equilibrate(compiled, data, 0.2, table)
-            data.ctrl[:] = rng.uniform(0.0, 1.0, compiled.nu)
-            data.act[1::2] *= rng.uniform(0.9, 1.1, compiled.nu)
-            mujoco.mj_forward(compiled, data)
-    finally:
-        registration.close()
+    data, table = _random_muscle_state(compiled, activation=0.2, excitation=(0.0, 1.0), spread=0.1, seed=5)
     for i in range(len(model.muscles)):
         row = table.rows[i]
         arrays = [muscle_callbacks._array(table.buffer, row[2 + k]) for k in range(4)]
@@ -105,20 +113,7 @@ def test_millard_muscles_from_the_mjcf_equal_the_reference_from_the_osim(millard
 
     model, compiled = millard
     assert compiled.nu == 50 and compiled.na == 100
-    data = mujoco.MjData(compiled)
-    mujoco.mj_resetDataKeyframe(compiled, data, compiled.key("default").id)
-    table = muscle_callbacks.muscle_table(compiled)
-    rng = np.random.default_rng(8)
-    registration = muscle_callbacks.register(compiled, data, table)
-    try:
-        with muscle_callbacks.installed():
-            mujoco.mj_forward(compiled, data)
-            muscle_callbacks.equilibrate(compiled, data, None, table)
-            data.ctrl[:] = rng.uniform(0.01, 1.0, compiled.nu)
-            data.act[1::2] *= rng.uniform(0.95, 1.05, compiled.nu)
-            mujoco.mj_forward(compiled, data)
-    finally:
-        registration.close()
+    data, table = _random_muscle_state(compiled, activation=None, excitation=(0.01, 1.0), spread=0.05, seed=8)
     for i, muscle in enumerate(model.muscles):
         p, afl, fv, fv_inv, fpe, tfl = millard2012.pack_muscle(muscle)
         adr = compiled.actuator_actadr[i]

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import realize_muscle_state
 
 from converters.functions import CubicSpline
 from upexdyn_mj import schutte1993
@@ -53,16 +54,7 @@ def test_state_derivatives_and_tendon_force_equal_opensims(tutorial_model, name)
     for _ in range(40):
         activation, excitation = rng.uniform(0.01, 1.0, 2)
         fiber = muscle.getOptimalFiberLength() * rng.uniform(0.6, 1.4)
-        muscle.setStateVariableValue(state, "activation", float(activation))
-        muscle.setStateVariableValue(state, "fiber_length", float(fiber))
-        # OpenSim reads the fibre velocity from a Velocity-stage cache, which changing only the muscle's
-        # states does not invalidate (in an integration q and u change too)
-        state.invalidateAll(osim.Stage(osim.Stage.Velocity))
-        model.realizeVelocity(state)
-        controls = model.updControls(state)
-        muscle.setControls(osim.Vector(1, float(excitation)), controls)
-        model.setControls(state, controls)
-        model.realizeAcceleration(state)
+        realize_muscle_state(osim, model, state, muscle, activation, fiber, excitation)
         ours = schutte1993.derivatives(p, tendon, active, passive, muscle.getLength(state),
                                        muscle.getLengtheningSpeed(state), excitation, activation, fiber)
         reference = (muscle.getStateVariableDerivativeValue(state, "activation"),
