@@ -41,7 +41,7 @@ MODULE6_7_millard41 = $(UPEXDYN_RELEASE)/Benchmarking Simulations/4.1 Model with
 MODULE6_7_schutte2014 = $(UPEXDYN_TUTORIAL33)/ModelFiles/MoBL_ARMS_module6_7_CMC.osim
 MODULE6_7_demo = assets/osim/demo_arm.osim
 
-.PHONY: setup test test-all lint convert paths gravity-shoulder gravity-elbow gravity-wrist gravity-all demo \
+.PHONY: setup test test-all lint convert paths muscles gravity-shoulder gravity-elbow gravity-wrist gravity-all demo \
         references benchmark clean
 
 setup:
@@ -71,6 +71,14 @@ convert:
 paths:
 	$(if $(MODULE6_7_$(FAMILY)),,$(error FAMILY=$(FAMILY): paths knows ms41, ms33, millard41, schutte2014 and demo))
 	"$(UPEXDYN_RUN)" paths "$(MODULE6_7_$(FAMILY))" --out "$(OUT)/paths/$(FAMILY)" --cache "$(CACHE)" --overwrite
+
+# Muscle check of FAMILY's module 6/7 muscles: $(OUT)/muscles/$(FAMILY)/muscles.json, muscles.md. OpenSim's answers
+# come from reference_results/opensim46/$(FAMILY)/muscle_check.json when made from the same file, else OpenSim runs.
+ANSWERS = reference_results/opensim46/$(FAMILY)/muscle_check.json
+muscles:
+	$(if $(MODULE6_7_$(FAMILY)),,$(error FAMILY=$(FAMILY): muscles knows ms41, ms33, millard41, schutte2014))
+	"$(UPEXDYN_RUN)" muscles "$(MODULE6_7_$(FAMILY))" --out "$(OUT)/muscles/$(FAMILY)" --overwrite \
+		$(if $(wildcard $(ANSWERS)),--answers $(ANSWERS),--cache "$(CACHE)")
 
 # Results are regenerated on every run: --overwrite replaces an earlier run's files in $(OUT)/<run>/.
 gravity-shoulder:

@@ -24,15 +24,16 @@ def schutte(tutorial33_dir):
     return model, compile_spec(conversion.spec)
 
 
-def _random_muscle_state(compiled, *, activation, excitation, spread, seed):  # noqa: ANN001, ANN202
+def _random_muscle_state(compiled, *, activation, excitation, spread, seed, relax=False):  # noqa: ANN001, ANN202
     """At the default pose: muscles equilibrated at ``activation`` (None: their defaults), random
     excitations in ``excitation`` and fibre lengths off equilibrium by up to ``spread``, then
-    mj_forward with the callbacks installed. Returns the data and the muscle table."""
+    mj_forward with the callbacks installed (stiff fibres relaxed if ``relax``). Returns the data and
+    the muscle table."""
     data = mujoco.MjData(compiled)
     mujoco.mj_resetDataKeyframe(compiled, data, compiled.key("default").id)
     table = muscle_callbacks.muscle_table(compiled)
     rng = np.random.default_rng(seed)
-    registration = muscle_callbacks.register(compiled, data, table)
+    registration = muscle_callbacks.register(compiled, data, table, relax=relax)
     try:
         with muscle_callbacks.installed():
             mujoco.mj_forward(compiled, data)
@@ -66,6 +67,27 @@ def test_callbacks_give_the_reference_derivatives_and_force(schutte):
         assert data.actuator_force[i] <= 0.0  # muscles pull
     # the tendon forces reach the joints as -ten_J^T F, through MuJoCo's own transmission
     assert np.abs(data.qfrc_actuator).max() > 0.0
+
+
+def test_relaxed_fibres_sit_at_their_backward_euler_point(schutte):
+    """A relaxed muscle's rate r and force are the reference's at l = fibre + g h r (g h from
+    relaxation_steps); the others are exactly the reference."""
+    model, compiled = schutte
+    compiled.opt.timestep = 5e-4
+    data, table = _random_muscle_state(compiled, activation=0.2, excitation=(0.0, 1.0), spread=0.02, seed=7,
+                                       relax=True)
+    steps = muscle_callbacks.relaxation_steps(table, 5e-4)
+    assert np.all(steps > 0)  # Schutte's damping of 0.017 makes every fibre stiff at 0.5 ms
+    for i in range(len(model.muscles)):
+        row = table.rows[i]
+        arrays = [muscle_callbacks._array(table.buffer, row[2 + k]) for k in range(4)]
+        adr = compiled.actuator_actadr[i]
+        rate = data.act_dot[adr + 1]
+        point = data.act[adr + 1] + steps[i] * rate
+        expected = schutte1993.derivatives(*arrays, data.actuator_length[i], data.actuator_velocity[i],
+                                           data.ctrl[i], data.act[adr], point)
+        assert rate == pytest.approx(expected[1], rel=1e-7, abs=1e-9)  # the solve stops at 1e-13 m
+        assert data.actuator_force[i] == pytest.approx(-expected[2], rel=1e-7, abs=1e-6)
 
 
 def test_without_registration_the_muscles_are_inert(schutte):

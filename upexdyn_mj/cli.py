@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import sys
 from pathlib import Path
@@ -151,6 +152,31 @@ def _paths(args: argparse.Namespace) -> int:
     return 0
 
 
+def _muscles(args: argparse.Namespace) -> int:
+    from converters.osim import read_osim
+    from upexdyn_mj.muscle_check import load_answers, muscle_check, opensim_answers, save_answers, write_muscle_check
+
+    out, model_path = Path(args.out), Path(args.model)
+    _refuse_overwrite([out / "muscles.json", out / "muscles.md"], args.overwrite)
+    model = read_osim(model_path)
+    stored = Path(args.answers) if args.answers else None
+    if stored is None and args.cache:
+        stored = Path(args.cache) / "muscle_check" / f"{hashlib.sha256(model_path.read_bytes()).hexdigest()}.json"
+    answers = load_answers(stored, model_path) if stored else None
+    if answers is None:
+        print("running the muscle bench in OpenSim 4.6 (minutes) ...", flush=True)
+        answers = opensim_answers(model_path, model)
+        if stored:
+            save_answers(answers, stored, overwrite=True)
+    report, arrays = muscle_check(model, answers)
+    write_muscle_check(report, arrays, out, plots=not args.no_plots, overwrite=args.overwrite)
+    s = report["summary"]
+    print(f"wrote {out}/muscles.json, muscles.md: static worst {s['static_max_pct']:.4f} % of max isometric "
+          f"force (goal {s['goals']['static_max_pct']}), dynamic RMS worst {s['dynamic_rms_worst_pct']:.3f} % "
+          f"(goal {s['goals']['dynamic_rms_pct']}), median {s['dynamic_rms_median_pct']:.4f} %")
+    return 0
+
+
 def _conversion_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-fit", action="store_true",
                         help="write paths without OpenSim: no segment choices, no fitted stand-ins")
@@ -195,6 +221,14 @@ def build_parser() -> argparse.ArgumentParser:
     paths.add_argument("--overwrite", action="store_true")
     _conversion_options(paths)
     paths.set_defaults(handler=_paths)
+    muscles = commands.add_parser("muscles", help="muscle check: tendon forces, MuJoCo vs OpenSim 4.6")
+    muscles.add_argument("model")
+    muscles.add_argument("--out", required=True, help="directory for muscles.json, muscles.md and a plot")
+    muscles.add_argument("--answers", help="OpenSim answers to reuse if made from this file (else written there)")
+    muscles.add_argument("--cache", help="directory to keep OpenSim answers in, by model file hash")
+    muscles.add_argument("--no-plots", action="store_true")
+    muscles.add_argument("--overwrite", action="store_true")
+    muscles.set_defaults(handler=_muscles)
     return parser
 
 

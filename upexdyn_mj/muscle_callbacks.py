@@ -17,6 +17,7 @@ Activation and fibre length live in ``act`` (``act[actadr]``, ``act[actadr+1]``)
 
 from __future__ import annotations
 
+import math
 import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -41,7 +42,10 @@ from upexdyn_mj.schutte1993 import derivatives, isometric
 __all__ = ["MuscleTable", "muscle_table", "register", "installed", "equilibrate", "COLUMNS"]
 
 SLOTS = 256
-COLUMNS = 8  # kind, actadr, offsets of the parameters and of up to five curves in the buffer
+COLUMNS = 9  # kind, actadr, offsets of the parameters and of up to five curves in the buffer, relaxation step
+_RELAX = 8
+RELAXED_RATE = 2.0
+"""largest -h d(rate)/d(fibre) left to the integrator: classical RK4 is stable to 2.78 (Euler to 2)"""
 _D, _ACT, _ACT_DOT, _CTRL, _LENGTH, _VELOCITY, _TABLE, _NU, _BUFFER, _NBUFFER, _NA, _FORCE = range(12)
 _COLUMNS_REGISTRY = 12
 _REGISTRY = np.zeros((SLOTS, _COLUMNS_REGISTRY), dtype=np.int64)
@@ -112,24 +116,135 @@ def _array(buffer: np.ndarray, offset: float) -> np.ndarray:
 
 
 @njit(cache=False, error_model="numpy")
-def _muscle(row: np.ndarray, buffer: np.ndarray, length: float, speed: float, excitation: float,
-            activation: float, fiber: float) -> tuple[float, float, float]:
-    """(d activation/dt, d fibre length/dt, tendon force) of the muscle in ``row``."""
-    kind = int(row[0])
+def _fiber_rate(row: np.ndarray, buffer: np.ndarray, length: float, speed: float, excitation: float,
+                activation: float, fiber: float) -> tuple[float, float, float]:
+    """(d activation/dt, d fibre length/dt, tendon force) of the elastic-tendon muscle in ``row``."""
     p = _array(buffer, row[2])
-    if kind == _SCHUTTE:
+    if int(row[0]) == _SCHUTTE:
         a_dot, l_dot, force, _ = derivatives(p, _array(buffer, row[3]), _array(buffer, row[4]),
                                              _array(buffer, row[5]), length, speed, excitation, activation, fiber)
         return a_dot, l_dot, force
-    afl, fv, fv_inv, fpe, tfl = (_array(buffer, row[3]), _array(buffer, row[4]), _array(buffer, row[5]),
-                                 _array(buffer, row[6]), _array(buffer, row[7]))
-    a_dot = millard2012.activation_derivative(p, excitation, activation)
-    if p[millard2012.RIGID] > 0.5:
-        force, _, _, _ = millard2012.rigid_tendon_force(p, afl, fv, fpe, length, speed, activation)
-        return a_dot, 0.0, force
-    l_dot, force, _, _, _ = millard2012.fiber_velocity_and_force(p, afl, fv, fv_inv, fpe, tfl, length, speed,
-                                                                 activation, fiber)
-    return a_dot, l_dot, force
+    l_dot, force, _, _, _ = millard2012.fiber_velocity_and_force(
+        p, _array(buffer, row[3]), _array(buffer, row[4]), _array(buffer, row[5]), _array(buffer, row[6]),
+        _array(buffer, row[7]), length, speed, activation, fiber)
+    return millard2012.activation_derivative(p, excitation, activation), l_dot, force
+
+
+@njit(cache=False, error_model="numpy")
+def _geometry(row: np.ndarray, buffer: np.ndarray) -> tuple[float, float, float]:
+    """(optimal fibre length [m], tendon slack length [m], pennation at optimal [rad])."""
+    p = _array(buffer, row[2])
+    if int(row[0]) == _SCHUTTE:
+        return p[1], p[2], p[3]
+    return p[millard2012.LOPT], p[millard2012.LSLACK], p[millard2012.ALPHA0]
+
+
+@njit(cache=False, error_model="numpy")
+def _jacobian(row: np.ndarray, buffer: np.ndarray, length: float, activation: float, fiber: float,
+              rate: float) -> float:
+    """d(fibre rate)/d(fibre length) [1/s] by a forward difference."""
+    delta = 1e-7 * max(fiber, 1e-3)
+    return (_fiber_rate(row, buffer, length, 0.0, activation, activation, fiber + delta)[1] - rate) / delta
+
+
+@njit(cache=False, error_model="numpy")
+def _stiffness(row: np.ndarray, buffer: np.ndarray) -> float:
+    """The largest -d(fibre rate)/d(fibre length) [1/s] over fibres of 0.4 to 1.8 optimal lengths,
+    tendon strains 0 to 10 % and activations 0.01 to 1."""
+    l_opt, l_slack, alpha = _geometry(row, buffer)
+    width = l_opt * math.sin(alpha)
+    largest = 0.0
+    for i in range(29):
+        fiber = l_opt * (0.4 + 0.05 * i)
+        along = math.sqrt(max(fiber * fiber - width * width, 0.0))
+        for j in range(21):
+            length = l_slack * (1.0 + 0.005 * j) + along
+            for activation in (0.01, 0.1, 0.5, 1.0):
+                rate = _fiber_rate(row, buffer, length, 0.0, activation, activation, fiber)[1]
+                if math.isfinite(rate):
+                    largest = max(largest, -_jacobian(row, buffer, length, activation, fiber, rate))
+    return largest
+
+
+def relaxation_steps(table: MuscleTable, timestep: float, target: float = RELAXED_RATE) -> np.ndarray:
+    """Per actuator the backward-Euler step ``g h`` [s] of ``_relaxed_fiber``, 0 for fibres that an
+    explicit integrator at ``timestep`` follows (largest stiffness * timestep <= ``target``)."""
+    steps = np.zeros(len(table.rows))
+    for i, row in enumerate(table.rows):
+        if int(row[0]) == 0 or (int(row[0]) == _MILLARD and _array(table.buffer, row[2])[millard2012.RIGID] > 0.5):
+            continue
+        z = _stiffness(row, table.buffer) * timestep
+        if z > target:
+            steps[i] = timestep * (1.0 / target - 1.0 / z)
+    return steps
+
+
+@njit(cache=False, error_model="numpy")
+def _relaxed_fiber(row: np.ndarray, buffer: np.ndarray, length: float, speed: float, excitation: float,
+                   activation: float, fiber: float) -> tuple[float, float, float]:
+    """(d activation/dt, fibre rate, tendon force), the last two such that an explicit integrator
+    at the registered timestep h can follow them.
+
+    A short stiff tendon in series with a damped fibre relaxes in microseconds (PECM1, TMAJ, PQ:
+    up to ``z = -h d(rate)/d(fibre) ~ 1e3`` at h = 0.5 ms), far beyond RK4's stability. For such a
+    muscle (largest z over its states > 2, :func:`relaxation_steps`) rate and force are taken at
+    the backward-Euler point ``l = fiber + g h rate(l)``, ``g = 1/2 - 1/z``: the state then relaxes
+    at most at 2/h (:data:`RELAXED_RATE`), while ``l`` stays on the muscle's slow manifold (when the state follows it,
+    ``rate(l)`` is the state's own rate, so ``l`` is where OpenSim's fibre is), and force and fibre
+    velocity keep OpenSim's values. Other muscles get the plain rate.
+    """
+    a_dot, rate, force = _fiber_rate(row, buffer, length, speed, excitation, activation, fiber)
+    gh = row[_RELAX]
+    if gh <= 0.0 or not math.isfinite(rate) or rate == 0.0:
+        return a_dot, rate, force
+    # rate decreases with the fibre length, so r(l) = l - fiber - gh rate(l) has its root between
+    # fiber (r < 0 when shortening) and fiber + gh rate(fiber); the Illinois method keeps the bracket
+    # (where the rate grows with the fibre, as on the descending limb at high activation, the root
+    # lies beyond that end: the bracket is widened)
+    a, r_a = fiber, -gh * rate
+    r_b, rate_b, force_b, b = r_a, rate, force, fiber
+    for widen in (1.0, 2.0, 4.0, 8.0):
+        b = fiber + widen * gh * rate
+        _, rate_b, force_b = _fiber_rate(row, buffer, length, speed, excitation, activation, b)
+        r_b = b - fiber - gh * rate_b
+        if not math.isfinite(r_b) or r_a * r_b <= 0.0:
+            break
+    if not math.isfinite(r_b) or r_a * r_b > 0.0:
+        return a_dot, rate, force
+    rate_c, force_c = rate_b, force_b
+    side = 0
+    for _ in range(60):
+        if abs(r_b) <= 1e-14 or abs(b - a) <= 1e-14:
+            break
+        c = (a * r_b - b * r_a) / (r_b - r_a)
+        _, rate_c, force_c = _fiber_rate(row, buffer, length, speed, excitation, activation, c)
+        r_c = c - fiber - gh * rate_c
+        if not math.isfinite(r_c):
+            return a_dot, rate, force
+        if r_c * r_b > 0.0:
+            b, r_b = c, r_c
+            if side == -1:
+                r_a *= 0.5
+            side = -1
+        else:
+            a, r_a = b, r_b
+            b, r_b = c, r_c
+            side = 1
+        if abs(r_c) <= 1e-14:
+            break
+    return a_dot, rate_c, force_c
+
+
+@njit(cache=False, error_model="numpy")
+def _muscle(row: np.ndarray, buffer: np.ndarray, length: float, speed: float, excitation: float,
+            activation: float, fiber: float) -> tuple[float, float, float]:
+    """(d activation/dt, d fibre length/dt, tendon force) of the muscle in ``row``."""
+    p = _array(buffer, row[2])
+    if int(row[0]) == _MILLARD and p[millard2012.RIGID] > 0.5:
+        force, _, _, _ = millard2012.rigid_tendon_force(p, _array(buffer, row[3]), _array(buffer, row[4]),
+                                                        _array(buffer, row[6]), length, speed, activation)
+        return millard2012.activation_derivative(p, excitation, activation), 0.0, force
+    return _relaxed_fiber(row, buffer, length, speed, excitation, activation, fiber)
 
 
 @njit(cache=False)
@@ -202,18 +317,26 @@ def _act_bias(m, d, i):  # type: ignore[no-untyped-def]
 class Registration:
     """Keeps the arrays the callbacks read for one MjData alive; :meth:`close` when done."""
 
-    def __init__(self, slot: int, data: mujoco.MjData, table: MuscleTable, forces: np.ndarray) -> None:
-        self.slot, self.data, self.table, self.forces = slot, data, table, forces
+    def __init__(self, slot: int, data: mujoco.MjData, table: MuscleTable, forces: np.ndarray,
+                 rows: np.ndarray) -> None:
+        self.slot, self.data, self.table, self.forces, self.rows = slot, data, table, forces, rows
 
     def close(self) -> None:
         with _LOCK:
             _REGISTRY[self.slot] = 0
 
 
-def register(model: mujoco.MjModel, data: mujoco.MjData, table: MuscleTable | None = None) -> Registration:
-    """Let the muscle callbacks act on ``data``; keep the returned Registration until done."""
+def register(model: mujoco.MjModel, data: mujoco.MjData, table: MuscleTable | None = None, *,
+             relax: bool = True) -> Registration:
+    """Let the muscle callbacks act on ``data``; keep the returned Registration until done.
+
+    Stiff fibres are relaxed for ``model.opt.timestep`` as it is now (``_relaxed_fiber``);
+    ``relax=False`` integrates every fibre's own rate (unstable for them at practical steps).
+    """
     table = table or muscle_table(model)
     forces = np.zeros(max(model.nu, 1))
+    rows = table.rows.copy()
+    rows[:, _RELAX] = relaxation_steps(table, model.opt.timestep) if relax else 0.0
     with _LOCK:
         free = np.nonzero(_REGISTRY[:, _D] == 0)[0]
         if len(free) == 0:
@@ -221,9 +344,9 @@ def register(model: mujoco.MjModel, data: mujoco.MjData, table: MuscleTable | No
         slot = int(free[0])
         _REGISTRY[slot] = (data._address, data.act.ctypes.data, data.act_dot.ctypes.data, data.ctrl.ctypes.data,
                            data.actuator_length.ctypes.data, data.actuator_velocity.ctypes.data,
-                           table.rows.ctypes.data, model.nu, table.buffer.ctypes.data, len(table.buffer),
+                           rows.ctypes.data, model.nu, table.buffer.ctypes.data, len(table.buffer),
                            model.na, forces.ctypes.data)
-    return Registration(slot, data, table, forces)
+    return Registration(slot, data, table, forces, rows)
 
 
 @contextmanager
