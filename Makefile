@@ -104,6 +104,7 @@ references:
 benchmark:
 	$(PYTHON) benchmarks/module1_speed.py
 	$(PYTHON) benchmarks/paths_speed.py
+	$(PYTHON) benchmarks/modules23_speed.py
 
 # Results and caches only: never assets/ (assets/osim is source; assets/mjcf holds the committed demo MJCF).
 clean:

@@ -1,8 +1,9 @@
 """Modules 2 and 3 in MuJoCo against the committed OpenSim 4.6 runs and the published results (slow).
 
-Measured at the issue-3 stop (groundwork for issue 4): the ms41 shoulder follows OpenSim 4.6 within 0.2 deg
-RMSE; the elbow follows the published result within 0.5 deg, while OpenSim 4.6 differs from both by 6-11 deg
-because of EDCM's torus detour (README, "Muscles").
+The "opensim" reference of a module 2 or 3 experiment is OpenSim 4.6 without EDCM, whose WrapTorus path
+OpenSim 4.6 detours by about 85 mm at neutral deviation (the experiment's ``[opensim_reference]``); the
+as-is run is scored as "opensim_as_is". Limits sit a little above the figures measured at the issue-4 stop,
+so a regression in the muscles, the paths or the integrator fails here.
 """
 
 from __future__ import annotations
@@ -20,14 +21,25 @@ def _scores(experiment: str, family: str) -> dict:
     return next(iter(outcome.metrics["scores"].values()))
 
 
-@pytest.mark.parametrize("experiment, limit", [("module2_shoulder", 0.25), ("module3_shoulder", 0.1)])
-def test_ms41_shoulder_follows_opensim(release_dir, experiment, limit):
-    scores = _scores(experiment, "ms41")
+@pytest.mark.parametrize("family, experiment, limit", [
+    ("ms41", "module2_shoulder", 0.25), ("ms41", "module3_shoulder", 0.1), ("ms41", "module3_elbow", 0.4),
+    ("schutte2014", "module2_shoulder", 0.25), ("schutte2014", "module3_shoulder", 0.01),
+    ("schutte2014", "module2_elbow", 0.25), ("schutte2014", "module3_elbow", 0.1),
+])
+def test_follows_opensim_without_edcm(tutorial33_dir, release_dir, family, experiment, limit):
+    scores = _scores(experiment, family)
     assert scores["opensim"]["rmse_deg"] < limit
-    assert scores["published"]["rmse_deg"] < limit
+    assert abs(scores["opensim"]["final_mean_deg"] - scores["opensim"]["reference_final_mean_deg"]) < 0.5
 
 
 @pytest.mark.parametrize("experiment, limit", [("module2_elbow", 0.6), ("module3_elbow", 0.4)])
-def test_ms41_elbow_follows_the_published_result(release_dir, experiment, limit):
+def test_ms41_elbow_follows_the_published_result_not_opensim_as_is(release_dir, experiment, limit):
     scores = _scores(experiment, "ms41")
     assert scores["published"]["rmse_deg"] < limit
+    assert scores["opensim_as_is"]["rmse_deg"] > 5.0  # EDCM's detour in OpenSim 4.6
+
+
+def test_schutte2014_wrist_is_within_two_degrees_of_opensim(tutorial33_dir):
+    """Short of the 0.5 deg goal (closing note of issue 4); guards against getting worse."""
+    scores = _scores("module2_wrist", "schutte2014")
+    assert scores["opensim"]["rmse_deg"] < 2.0

@@ -68,13 +68,17 @@ class Experiment:
     muscles: str
     published: str
     source: Path
+    opensim_without: tuple[str, ...] = ()
+    """forces switched off in the OpenSim 4.6 comparison run (the as-is run is scored too)"""
+    opensim_without_why: str = ""
 
     def for_family(self, family: Family) -> Experiment:
         """Coordinate names translated to ``family``'s (for the demo arm)."""
         free = tuple(family.coordinate(c) for c in self.free)
         pose = {family.coordinate(k): v for k, v in self.pose.items() if family.coordinate(k)}
         return Experiment(self.name, self.module, self.description, self.model, free, pose,
-                          self.duration_s, self.muscles, self.published, self.source)
+                          self.duration_s, self.muscles, self.published, self.source, self.opensim_without,
+                          self.opensim_without_why)
 
 
 def _toml(path: Path) -> dict:
@@ -100,9 +104,14 @@ def load_experiment(name: str) -> Experiment:
     duration = float(raw["duration_s"])
     if not math.isfinite(duration) or duration <= 0:
         raise ValueError(f"{path}: duration_s must be positive, got {duration}")
+    reference = raw.get("opensim_reference", {})
+    without = tuple(reference.get("without", ()))
+    if without and not reference.get("why"):
+        raise ValueError(f"{path}: [opensim_reference] leaves out {list(without)} but gives no 'why'")
     return Experiment(raw["name"], int(raw["module"]), raw.get("description", ""), raw["model"],
                       tuple(raw["free"]), {k: float(v) for k, v in raw.get("pose", {}).items()},
-                      duration, raw.get("muscles", "none"), raw.get("published", ""), path)
+                      duration, raw.get("muscles", "none"), raw.get("published", ""), path, without,
+                      reference.get("why", ""))
 
 
 def experiment_name(joint: str, muscles: str) -> str:

@@ -16,7 +16,8 @@ if TYPE_CHECKING:
 
 __all__ = ["plot_run", "plot_paths"]
 
-_STYLE = {"published": ("k", "--", "published (CompareResults)"), "opensim": ("tab:orange", ":", "OpenSim 4.6")}
+_STYLE = {"published": ("k", "--", "published (CompareResults)"), "opensim": ("tab:orange", ":", "OpenSim 4.6"),
+          "opensim_as_is": ("tab:gray", "-.", "OpenSim 4.6 as is")}
 
 
 def plot_run(outcome: Outcome, path: Path) -> None:
@@ -28,6 +29,8 @@ def plot_run(outcome: Outcome, path: Path) -> None:
         for key, ref in outcome.references[name].items():
             if ref is not None:
                 color, style, label = _STYLE[key]
+                if key == "opensim" and m.get("opensim_without"):
+                    label += f" without {', '.join(m['opensim_without'])}"
                 scores = m["scores"][name][key]
                 ax.plot(ref[0], ref[1], color=color, ls=style, lw=1.5,
                         label=f"{label}: RMSE {scores['rmse_deg']:.3g} deg")

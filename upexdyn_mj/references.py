@@ -21,6 +21,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--family", action="append", default=[])
     parser.add_argument("--experiment", action="append", default=[])
     parser.add_argument("--overwrite", action="store_true")
+    parser.add_argument("--as-is", action="store_true",
+                        help="also (or, with --only-as-is, only) the as-is runs of experiments that leave forces out")
+    parser.add_argument("--only-as-is", action="store_true")
     args = parser.parse_args(argv)
     families = args.family or ["ms41", "schutte2014", "demo"]
     experiments = args.experiment or list(JOINT_EXPERIMENTS.values())
@@ -28,9 +31,13 @@ def main(argv: list[str] | None = None) -> int:
         family = load_family(family_name)
         for name in experiments:
             experiment = load_experiment(name).for_family(family)
-            outcome = run(Request(experiment=experiment, family=family, engine="opensim"))
-            path = write_reference(outcome, family_name, name, overwrite=args.overwrite)
-            print(f"{path}: {outcome.metrics['wall_s']:.2f} s wall")
+            variants = [] if args.only_as_is else [False]
+            if (args.as_is or args.only_as_is) and experiment.opensim_without:
+                variants.append(True)
+            for as_is in variants:
+                outcome = run(Request(experiment=experiment, family=family, engine="opensim", as_is=as_is))
+                path = write_reference(outcome, family_name, name, overwrite=args.overwrite, as_is=as_is)
+                print(f"{path}: {outcome.metrics['wall_s']:.2f} s wall", flush=True)
     return 0
 
 

@@ -43,6 +43,8 @@ class Request:
     release: str | None = None
     tutorial33: str | None = None
     timestep_s: float | None = None
+    as_is: bool = False
+    """engine opensim: keep the forces the experiment's [opensim_reference] leaves out"""
 
     @property
     def stock(self) -> bool:
@@ -77,8 +79,9 @@ def to_degrees(info: CoordinateInfo, values: np.ndarray) -> np.ndarray:
     return np.rad2deg(values) if info.motion_type != "translational" else np.asarray(values)
 
 
-def reference_path(family: str, experiment: str) -> Path:
-    return REFERENCES / family / f"{experiment}.sto"
+def reference_path(family: str, experiment: str, *, as_is: bool = False) -> Path:
+    """The committed OpenSim 4.6 run; ``as_is``: with every force, where the experiment leaves some out."""
+    return REFERENCES / family / f"{experiment}{'_as_is' if as_is else ''}.sto"
 
 
 CONVERSIONS = Path(__file__).resolve().parent.parent / "results" / "cache" / "mjcf"
@@ -119,14 +122,23 @@ def run(request: Request) -> Outcome:
         time_s, coords, wall = result.time_s, result.coordinates, result.wall_s
         engine_detail = {"timestep_s": result.timestep_s, "integrator": result.integrator}
     elif request.engine == "opensim":
-        os_run = opensim_runner.run_forward(model_path, free=free, pose=values, duration_s=duration, muscles=muscles)
+        without = () if request.as_is else experiment.opensim_without
+        os_run = opensim_runner.run_forward(model_path, free=free, pose=values, duration_s=duration, muscles=muscles,
+                                            disable_forces=without)
         time_s, coords, wall = os_run.time_s, {c: os_run.coordinates[c] for c in free}, os_run.wall_s
-        engine_detail = {"opensim_version": os_run.opensim_version, "accuracy": 1e-5}
+        engine_detail = {"opensim_version": os_run.opensim_version, "accuracy": 1e-5, "forces_off": list(without)}
     else:
         raise ValueError(f"unknown engine {request.engine!r}; choose mujoco or opensim")
     trajectory = {c: to_degrees(info.coordinates[c], coords[c]) for c in free}
     published = _published(request, info, free)
     opensim_ref, opensim_note = _opensim_reference(request, info, model_path, free, values, duration)
+    sources = [("published", published), ("opensim", opensim_ref)]
+    if experiment.opensim_without:
+        stored = reference_path(request.family.name, experiment.name, as_is=True)
+        as_is = _stored(stored, free) if request.stock and stored.exists() else None
+        sources.append(("opensim_as_is", as_is))
+        opensim_note += (f"; without {', '.join(experiment.opensim_without)}: {experiment.opensim_without_why} "
+                         f"As is: {f'committed {stored}' if as_is else 'not run (stock runs only; make references)'}")
     metrics = {
         "experiment": experiment.name,
         "family": request.family.name,
@@ -139,19 +151,19 @@ def run(request: Request) -> Outcome:
         "wall_s": wall,
         **engine_detail,
         "opensim_reference": opensim_note,
+        "opensim_without": list(experiment.opensim_without),
         "scores": {},
     }
     references = {}
     for c in free:
         entry = {}
-        for key, ref in (("published", published), ("opensim", opensim_ref)):
+        for key, ref in sources:
             if ref is None or c not in ref[1]:
                 entry[key] = None
                 continue
             entry[key] = score(time_s, trajectory[c], ref[0], ref[1][c]).as_dict()
         metrics["scores"][c] = entry
-        references[c] = {k: (r[0], r[1][c]) if r is not None and c in r[1] else None
-                         for k, r in (("published", published), ("opensim", opensim_ref))}
+        references[c] = {k: (r[0], r[1][c]) if r is not None and c in r[1] else None for k, r in sources}
     return Outcome(metrics, time_s, trajectory, references)
 
 
@@ -184,18 +196,23 @@ def _opensim_reference(request, info, model_path, free, values, duration):  # ty
     """The committed OpenSim 4.6 run for stock experiments, else a live run when OpenSim is installed."""
     stored = reference_path(request.family.name, request.experiment.name)
     if request.stock and stored.exists():
-        table = read_storage(stored)
-        return (table.time_s, {c: np.asarray(table.coordinate(c)) for c in free}), f"committed {stored}"
+        return _stored(stored, free), f"committed {stored}"
     if request.engine == "opensim":
         return None, "engine is opensim"
     try:
         start = time.perf_counter()
         os_run = opensim_runner.run_forward(model_path, free=free, pose=values, duration_s=duration,
-                                            muscles=request.experiment.muscles)
+                                            muscles=request.experiment.muscles,
+                                            disable_forces=request.experiment.opensim_without)
     except RuntimeError as exc:
         return None, f"none: {exc}"
     ref = {c: to_degrees(info.coordinates[c], os_run.coordinates[c]) for c in free}
     return (os_run.time_s, ref), f"live OpenSim {os_run.opensim_version} run ({time.perf_counter() - start:.1f} s)"
+
+
+def _stored(path: Path, free) -> tuple[np.ndarray, dict]:  # type: ignore[no-untyped-def]
+    table = read_storage(path)
+    return table.time_s, {c: np.asarray(table.coordinate(c)) for c in free}
 
 
 def write_outputs(outcome: Outcome, directory: Path, *, overwrite: bool = False) -> Path:
@@ -215,8 +232,8 @@ def write_outputs(outcome: Outcome, directory: Path, *, overwrite: bool = False)
     return directory
 
 
-def write_reference(outcome: Outcome, family: str, experiment: str, *, overwrite: bool) -> Path:
-    path = reference_path(family, experiment)
+def write_reference(outcome: Outcome, family: str, experiment: str, *, overwrite: bool, as_is: bool = False) -> Path:
+    path = reference_path(family, experiment, as_is=as_is)
     path.parent.mkdir(parents=True, exist_ok=True)
     write_storage(path, outcome.time_s, outcome.trajectory_deg, in_degrees=True, name=f"{experiment}_{family}",
                   overwrite=overwrite)
