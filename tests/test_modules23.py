@@ -1,9 +1,10 @@
 """Modules 2 and 3 in MuJoCo against the committed OpenSim 4.6 runs and the published results (slow).
 
 The "opensim" reference of a module 2 or 3 experiment is OpenSim 4.6 without EDCM, whose WrapTorus path
-OpenSim 4.6 detours by about 85 mm at neutral deviation (the experiment's ``[opensim_reference]``); the
-as-is run is scored as "opensim_as_is". Limits sit a little above the figures measured at the issue-4 stop,
-so a regression in the muscles, the paths or the integrator fails here.
+OpenSim 4.6 detours by about 85 mm at neutral deviation (the experiment's ``[opensim_reference]``), scored
+against a MuJoCo run without EDCM too; the as-is run is scored as "opensim_as_is". Limits sit a little
+above the figures measured at the issue-4 stop, so a regression in the muscles, the paths or the
+integrator fails here.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ def _scores(experiment: str, family: str) -> dict:
 
 @pytest.mark.parametrize("family, experiment, limit", [
     ("ms41", "module2_shoulder", 0.25), ("ms41", "module3_shoulder", 0.1), ("ms41", "module3_elbow", 0.4),
+    ("ms41", "module2_elbow", 0.5), ("ms41", "module2_wrist", 0.1), ("ms41", "module3_wrist", 0.1),
     ("schutte2014", "module2_shoulder", 0.25), ("schutte2014", "module3_shoulder", 0.01),
     ("schutte2014", "module2_elbow", 0.25), ("schutte2014", "module3_elbow", 0.1),
 ])
@@ -39,7 +41,9 @@ def test_ms41_elbow_follows_the_published_result_not_opensim_as_is(release_dir, 
     assert scores["opensim_as_is"]["rmse_deg"] > 5.0  # EDCM's detour in OpenSim 4.6
 
 
-def test_schutte2014_wrist_is_within_two_degrees_of_opensim(tutorial33_dir):
-    """Short of the 0.5 deg goal (closing note of issue 4); guards against getting worse."""
-    scores = _scores("module2_wrist", "schutte2014")
-    assert scores["opensim"]["rmse_deg"] < 2.0
+@pytest.mark.parametrize("experiment", ["module2_wrist", "module3_wrist"])
+def test_schutte2014_wrist_is_within_1_2_degrees_of_opensim(tutorial33_dir, experiment):
+    """Short of the 0.5 deg RMSE goal (closing note of issue 4), with the final posture within it."""
+    scores = _scores(experiment, "schutte2014")["opensim"]
+    assert scores["rmse_deg"] < 1.2
+    assert abs(scores["final_mean_deg"] - scores["reference_final_mean_deg"]) < 0.5

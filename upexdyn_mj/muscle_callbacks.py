@@ -181,9 +181,9 @@ def relaxation_steps(table: MuscleTable, timestep: float, target: float = RELAXE
 
 @njit(cache=False, error_model="numpy")
 def _relaxed_fiber(row: np.ndarray, buffer: np.ndarray, length: float, speed: float, excitation: float,
-                   activation: float, fiber: float) -> tuple[float, float, float]:
-    """(d activation/dt, fibre rate, tendon force), the last two such that an explicit integrator
-    at the registered timestep h can follow them.
+                   activation: float, fiber: float, guess: float) -> tuple[float, float, float, float]:
+    """(d activation/dt, fibre rate, tendon force, ratio), rate and force such that an explicit
+    integrator at the registered timestep h can follow them.
 
     A short stiff tendon in series with a damped fibre relaxes in microseconds (PECM1, TMAJ, PQ:
     up to ``z = -h d(rate)/d(fibre) ~ 1e3`` at h = 0.5 ms), far beyond RK4's stability. For such a
@@ -192,25 +192,36 @@ def _relaxed_fiber(row: np.ndarray, buffer: np.ndarray, length: float, speed: fl
     at most at 2/h (:data:`RELAXED_RATE`), while ``l`` stays on the muscle's slow manifold (when the state follows it,
     ``rate(l)`` is the state's own rate, so ``l`` is where OpenSim's fibre is), and force and fibre
     velocity keep OpenSim's values. Other muscles get the plain rate.
+
+    ``ratio`` is ``(l - fiber) / (g h rate(fiber))``; the last call's (``guess``) starts the search,
+    as it changes little from one evaluation to the next.
     """
     a_dot, rate, force = _fiber_rate(row, buffer, length, speed, excitation, activation, fiber)
     gh = row[_RELAX]
     if gh <= 0.0 or not math.isfinite(rate) or rate == 0.0:
-        return a_dot, rate, force
+        return a_dot, rate, force, guess
     # rate decreases with the fibre length, so r(l) = l - fiber - gh rate(l) has its root between
     # fiber (r < 0 when shortening) and fiber + gh rate(fiber); the Illinois method keeps the bracket
     # (where the rate grows with the fibre, as on the descending limb at high activation, the root
     # lies beyond that end: the bracket is widened)
     a, r_a = fiber, -gh * rate
-    r_b, rate_b, force_b, b = r_a, rate, force, fiber
-    for widen in (1.0, 2.0, 4.0, 8.0):
-        b = fiber + widen * gh * rate
-        _, rate_b, force_b = _fiber_rate(row, buffer, length, speed, excitation, activation, b)
-        r_b = b - fiber - gh * rate_b
-        if not math.isfinite(r_b) or r_a * r_b <= 0.0:
-            break
+    first = guess if 0.0 < guess <= 8.0 else 1.0
+    b = fiber + first * gh * rate
+    _, rate_b, force_b = _fiber_rate(row, buffer, length, speed, excitation, activation, b)
+    r_b = b - fiber - gh * rate_b
+    if math.isfinite(r_b) and r_a * r_b > 0.0:
+        a, r_a = b, r_b
+        for widen in (1.0, 2.0, 4.0, 8.0):
+            if widen <= first:
+                continue
+            b = fiber + widen * gh * rate
+            _, rate_b, force_b = _fiber_rate(row, buffer, length, speed, excitation, activation, b)
+            r_b = b - fiber - gh * rate_b
+            if not math.isfinite(r_b) or r_a * r_b <= 0.0:
+                break
     if not math.isfinite(r_b) or r_a * r_b > 0.0:
-        return a_dot, rate, force
+        return a_dot, rate, force, guess
+    c = b
     rate_c, force_c = rate_b, force_b
     side = 0
     for _ in range(60):
@@ -220,7 +231,7 @@ def _relaxed_fiber(row: np.ndarray, buffer: np.ndarray, length: float, speed: fl
         _, rate_c, force_c = _fiber_rate(row, buffer, length, speed, excitation, activation, c)
         r_c = c - fiber - gh * rate_c
         if not math.isfinite(r_c):
-            return a_dot, rate, force
+            return a_dot, rate, force, guess
         if r_c * r_b > 0.0:
             b, r_b = c, r_c
             if side == -1:
@@ -232,19 +243,19 @@ def _relaxed_fiber(row: np.ndarray, buffer: np.ndarray, length: float, speed: fl
             side = 1
         if abs(r_c) <= 1e-14:
             break
-    return a_dot, rate_c, force_c
+    return a_dot, rate_c, force_c, (c - fiber) / (gh * rate)
 
 
 @njit(cache=False, error_model="numpy")
 def _muscle(row: np.ndarray, buffer: np.ndarray, length: float, speed: float, excitation: float,
-            activation: float, fiber: float) -> tuple[float, float, float]:
-    """(d activation/dt, d fibre length/dt, tendon force) of the muscle in ``row``."""
+            activation: float, fiber: float, guess: float) -> tuple[float, float, float, float]:
+    """(d activation/dt, d fibre length/dt, tendon force, relaxation ratio) of the muscle in ``row``."""
     p = _array(buffer, row[2])
     if int(row[0]) == _MILLARD and p[millard2012.RIGID] > 0.5:
         force, _, _, _ = millard2012.rigid_tendon_force(p, _array(buffer, row[3]), _array(buffer, row[4]),
                                                         _array(buffer, row[6]), length, speed, activation)
-        return millard2012.activation_derivative(p, excitation, activation), 0.0, force
-    return _relaxed_fiber(row, buffer, length, speed, excitation, activation, fiber)
+        return millard2012.activation_derivative(p, excitation, activation), 0.0, force, guess
+    return _relaxed_fiber(row, buffer, length, speed, excitation, activation, fiber, guess)
 
 
 @njit(cache=False)
@@ -274,12 +285,15 @@ def _evaluate(d_address: int, i: int, write_derivatives: bool) -> float:
     length = carray(_pointer(r[_LENGTH]), (nu,), np.float64)[i]
     speed = carray(_pointer(r[_VELOCITY]), (nu,), np.float64)[i]
     excitation = carray(_pointer(r[_CTRL]), (nu,), np.float64)[i]
-    a_dot, l_dot, force = _muscle(row, buffer, length, speed, excitation, act[adr], act[adr + 1])
+    scratch = carray(_pointer(r[_FORCE]), (2 * nu,), np.float64)  # forces, then relaxation ratios
+    a_dot, l_dot, force, ratio = _muscle(row, buffer, length, speed, excitation, act[adr], act[adr + 1],
+                                         scratch[nu + i])
     if write_derivatives:
         act_dot = carray(_pointer(r[_ACT_DOT]), (na,), np.float64)
         act_dot[adr] = a_dot
         act_dot[adr + 1] = l_dot
-        carray(_pointer(r[_FORCE]), (nu,), np.float64)[i] = force
+        scratch[i] = force
+        scratch[nu + i] = ratio
     return force
 
 
@@ -334,7 +348,7 @@ def register(model: mujoco.MjModel, data: mujoco.MjData, table: MuscleTable | No
     ``relax=False`` integrates every fibre's own rate (unstable for them at practical steps).
     """
     table = table or muscle_table(model)
-    forces = np.zeros(max(model.nu, 1))
+    forces = np.zeros(2 * max(model.nu, 1))
     rows = table.rows.copy()
     rows[:, _RELAX] = relaxation_steps(table, model.opt.timestep) if relax else 0.0
     with _LOCK:

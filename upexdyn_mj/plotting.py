@@ -26,6 +26,9 @@ def plot_run(outcome: Outcome, path: Path) -> None:
     m = outcome.metrics
     for ax, name in zip(axes[:, 0], names, strict=True):
         ax.plot(outcome.time_s, outcome.trajectory_deg[name], color="tab:blue", lw=1.5, label=m["engine"])
+        if name in outcome.without_deg:
+            ax.plot(outcome.time_s, outcome.without_deg[name], color="tab:cyan", lw=1,
+                    label=f"{m['engine']} without {', '.join(m['opensim_without'])}")
         for key, ref in outcome.references[name].items():
             if ref is not None:
                 color, style, label = _STYLE[key]

@@ -68,6 +68,8 @@ class Outcome:
     trajectory_deg: dict[str, np.ndarray]
     references: dict[str, tuple[np.ndarray, np.ndarray] | None]
     """name -> (time_s, values_deg) per free coordinate"""
+    without_deg: dict[str, np.ndarray] = field(default_factory=dict)
+    """MuJoCo without the experiment's ``opensim_without`` muscles (scored against "opensim"), if run"""
 
 
 def to_internal(info: CoordinateInfo, value: float) -> float:
@@ -114,6 +116,7 @@ def run(request: Request) -> Outcome:
     _check_coordinates(info, free, display, model_path)
     values = {name: to_internal(info.coordinates[name], v) for name, v in display.items()}
     muscles = experiment.muscles
+    without_coords = None
     if request.engine == "mujoco":
         # RK4 at 1 ms is 0.15 deg off a converged muscle run after 1 s; at 0.5 ms, 0.003 deg
         timestep = request.timestep_s or (MUSCLE_TIMESTEP_S if muscles != "none" else None)
@@ -121,6 +124,12 @@ def run(request: Request) -> Outcome:
         result = simulate(ex, duration_s=duration, muscles=muscles)
         time_s, coords, wall = result.time_s, result.coordinates, result.wall_s
         engine_detail = {"timestep_s": result.timestep_s, "integrator": result.integrator}
+        if experiment.opensim_without and muscles != "none":
+            # like for like with the OpenSim comparison run: the same muscles left out of MuJoCo too
+            like = simulate(prepare(_without_actuators(spec, experiment.opensim_without), free=free, values=values,
+                                    timestep_s=timestep), duration_s=duration, muscles=muscles)
+            without_coords = like.coordinates
+            engine_detail["like_for_like_wall_s"] = like.wall_s
     elif request.engine == "opensim":
         without = () if request.as_is else experiment.opensim_without
         os_run = opensim_runner.run_forward(model_path, free=free, pose=values, duration_s=duration, muscles=muscles,
@@ -155,16 +164,28 @@ def run(request: Request) -> Outcome:
         "scores": {},
     }
     references = {}
+    without_deg = {c: to_degrees(info.coordinates[c], without_coords[c]) for c in free} if without_coords else {}
     for c in free:
         entry = {}
         for key, ref in sources:
             if ref is None or c not in ref[1]:
                 entry[key] = None
                 continue
-            entry[key] = score(time_s, trajectory[c], ref[0], ref[1][c]).as_dict()
+            ours = without_deg[c] if key == "opensim" and without_deg else trajectory[c]
+            entry[key] = score(time_s, ours, ref[0], ref[1][c]).as_dict()
         metrics["scores"][c] = entry
         references[c] = {k: (r[0], r[1][c]) if r is not None and c in r[1] else None for k, r in sources}
-    return Outcome(metrics, time_s, trajectory, references)
+    return Outcome(metrics, time_s, trajectory, references, without_deg)
+
+
+def _without_actuators(spec: mujoco.MjSpec, names: tuple[str, ...]) -> mujoco.MjSpec:
+    edited = spec.copy()
+    for name in names:
+        actuator = edited.actuator(name)
+        if actuator is None:
+            raise KeyError(f"[opensim_reference] leaves out {name!r}, which is no actuator of the model")
+        edited.delete(actuator)
+    return edited
 
 
 def _check_coordinates(info, free, display, model_path) -> None:  # type: ignore[no-untyped-def]
@@ -224,8 +245,10 @@ def write_outputs(outcome: Outcome, directory: Path, *, overwrite: bool = False)
     if existing and not overwrite:
         raise FileExistsError(f"{existing[0]} exists; pass --overwrite to replace it")
     directory.mkdir(parents=True, exist_ok=True)
+    without = "_".join(outcome.metrics.get("opensim_without", []))
     header = "time_s," + ",".join(f"{c}_deg" for c in outcome.trajectory_deg)
-    table = np.column_stack([outcome.time_s, *outcome.trajectory_deg.values()])
+    header += "".join(f",{c}_deg_without_{without}" for c in outcome.without_deg)
+    table = np.column_stack([outcome.time_s, *outcome.trajectory_deg.values(), *outcome.without_deg.values()])
     np.savetxt(targets[0], table, delimiter=",", header=header, comments="", fmt="%.10g")
     targets[1].write_text(json.dumps(outcome.metrics, indent=2) + "\n")
     plot_run(outcome, targets[2])
