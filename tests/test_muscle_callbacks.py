@@ -90,6 +90,27 @@ def test_relaxed_fibres_sit_at_their_backward_euler_point(schutte):
         assert data.actuator_force[i] == pytest.approx(-expected[2], rel=1e-7, abs=1e-6)
 
 
+def test_idle_muscles_are_left_out_without_changing_the_motion(schutte):
+    """An elbow experiment keeps only the muscles whose paths span the elbow; the generalized
+    muscle force on the free coordinate is the same with and without the others."""
+    from upexdyn_mj.simulation import muscles_installed, passive_forces_installed, prepare
+
+    spec = write_mjcf(schutte[0]).spec
+    forces = []
+    for drop in (False, True):
+        ex = prepare(spec, free=["elbow_flexion"], values={"elbow_flexion": 0.7, "pro_sup": 0.5}, drop_idle_muscles=drop)
+        data = mujoco.MjData(ex.model)
+        data.qpos[:] = ex.initial_qpos
+        data.qvel[:] = 1.0
+        with passive_forces_installed(ex.model, data, ex.info), muscles_installed(ex.model, data, 0.3):
+            forces.append(data.qfrc_actuator.copy())
+        if drop:
+            assert {"BIClong", "TRIlong", "BRA"}.isdisjoint(ex.idle_muscles)
+            assert {"DELT1", "SUPSP", "PQ"} <= set(ex.idle_muscles)
+    np.testing.assert_allclose(forces[1], forces[0], rtol=1e-12, atol=1e-12)
+    assert abs(forces[0][0]) > 0.01
+
+
 def test_without_registration_the_muscles_are_inert(schutte):
     _, compiled = schutte
     data = mujoco.MjData(compiled)

@@ -69,7 +69,8 @@ def test_muscles_without_approximations_have_opensims_length_and_moment_arms(cmc
 
 def test_moving_point_slides_fold_with_their_locked_coordinate(cmc):
     _, conversion, _, _ = cmc
-    experiment = prepare(conversion.spec, free=["elbow_flexion"], values={"elbow_flexion": np.deg2rad(40.0)})
+    experiment = prepare(conversion.spec, free=["elbow_flexion"], values={"elbow_flexion": np.deg2rad(40.0)},
+                         drop_idle_muscles=False)
     assert experiment.model.nv == 1
     assert experiment.model.ntendon == 50
     data = mujoco.MjData(experiment.model)

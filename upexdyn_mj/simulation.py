@@ -38,6 +38,8 @@ class ExperimentModel:
     info: ModelInfo
     free: tuple[str, ...]
     initial_qpos: np.ndarray
+    idle_muscles: tuple[str, ...] = ()
+    """muscles left out because their paths span no free coordinate (no force on the motion)"""
 
     def coordinate_values(self, qpos: np.ndarray) -> dict[str, np.ndarray]:
         """Free coordinate values from qpos of shape (..., nq)."""
@@ -50,9 +52,12 @@ class ExperimentModel:
 
 def prepare(
     spec: mujoco.MjSpec, *, free: Iterable[str], values: Mapping[str, float],
-    timestep_s: float | None = None, integrator: str | None = None,
+    timestep_s: float | None = None, integrator: str | None = None, drop_idle_muscles: bool = True,
 ) -> ExperimentModel:
-    """Lock, compile and set the initial pose; ``values`` in rad or m."""
+    """Lock, compile and set the initial pose; ``values`` in rad or m.
+
+    ``drop_idle_muscles``: leave out the muscles (actuator and tendon) that span no free coordinate.
+    """
     edited, info, joint_qpos = lock_coordinates(spec, free=free, values=values)
     if timestep_s is not None:
         edited.option.timestep = timestep_s
@@ -62,7 +67,37 @@ def prepare(
     qpos = model.qpos0.copy()
     for name, value in joint_qpos.items():
         qpos[model.joint(name).qposadr[0]] = value
-    return ExperimentModel(model, info, tuple(free), qpos)
+    idle = _idle_muscles(model, qpos) if drop_idle_muscles else ()
+    if idle:
+        for name in idle:
+            edited.delete(edited.actuator(name))
+            edited.delete(edited.tendon(name))
+        model = compile_spec(edited)
+    return ExperimentModel(model, info, tuple(free), qpos, idle)
+
+
+def _idle_muscles(model: mujoco.MjModel, qpos: np.ndarray, poses: int = 3, seed: int = 0) -> tuple[str, ...]:
+    """Muscle actuators whose tendon Jacobian is zero at the initial and at random poses.
+
+    With the locked coordinates folded away, such a tendon spans no joint that is left,
+    so its muscle applies no generalized force and leaving it out changes nothing else
+    (a quarter to a half of the 50 muscles in a one-joint experiment, and as large a
+    share of the tendon and muscle cost).
+    """
+    data = mujoco.MjData(model)
+    rng = np.random.default_rng(seed)
+    moving = np.zeros(model.ntendon, dtype=bool)
+    for k in range(poses + 1):
+        data.qpos[:] = qpos if k == 0 else qpos + rng.uniform(-0.3, 0.3, model.nq)
+        mujoco.mj_kinematics(model, data)
+        mujoco.mj_comPos(model, data)
+        mujoco.mj_tendon(model, data)
+        for t in range(model.ntendon):  # ten_J is sparse (ten_J_rowadr, ten_J_rownnz)
+            start = model.ten_J_rowadr[t]
+            moving[t] |= np.abs(data.ten_J[start:start + model.ten_J_rownnz[t]]).max(initial=0.0) > 1e-12
+    return tuple(model.actuator(i).name for i in range(model.nu)
+                 if model.actuator_trntype[i] == mujoco.mjtTrn.mjTRN_TENDON
+                 and not moving[model.actuator_trnid[i, 0]])
 
 
 def restraint_table(model: mujoco.MjModel, info: ModelInfo) -> np.ndarray:
