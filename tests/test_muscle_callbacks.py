@@ -98,7 +98,8 @@ def test_idle_muscles_are_left_out_without_changing_the_motion(schutte):
     spec = write_mjcf(schutte[0]).spec
     forces = []
     for drop in (False, True):
-        ex = prepare(spec, free=["elbow_flexion"], values={"elbow_flexion": 0.7, "pro_sup": 0.5}, drop_idle_muscles=drop)
+        ex = prepare(spec, free=["elbow_flexion"], values={"elbow_flexion": 0.7, "pro_sup": 0.5},
+                     drop_idle_muscles=drop)
         data = mujoco.MjData(ex.model)
         data.qpos[:] = ex.initial_qpos
         data.qvel[:] = 1.0
