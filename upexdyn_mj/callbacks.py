@@ -1,44 +1,25 @@
-"""Compiled MuJoCo callbacks without a C build: numba ``cfunc`` plus a registry.
+"""The compiled restraint callback (``mjcb_passive``): OpenSim's CoordinateLimitForce in numba.
 
-MuJoCo's callbacks are global C function pointers that receive ``(mjModel*,
-mjData*)``. A numba ``cfunc`` cannot read struct fields by name, so each
-``MjData`` that runs with our forces is *registered*: a row of a global table
-holds its address and the addresses of the arrays the callback needs. The
-arrays of an MjData never move during its lifetime, so the row stays valid
-until :func:`unregister`. The callback finds its row by the ``mjData*`` it is
-given, which keeps several MjData (and models) usable at once.
+Each MjData it serves is registered (:mod:`upexdyn_mj.registry`) with its
+``qpos``, ``qvel``, ``qfrc_passive`` and a table of restraints
+(:data:`RESTRAINT_COLUMNS` per row, :func:`upexdyn_mj.simulation.restraint_table`).
 """
 
 from __future__ import annotations
 
-import threading
-
 import mujoco
 import numpy as np
 from numba import carray, cfunc, njit, types
-from numba.core import cgutils
-from numba.extending import intrinsic
 
-__all__ = ["Registration", "register", "unregister", "passive_callback", "SLOTS"]
+from upexdyn_mj.registry import Registration, Registry, address_of, find, pointer, row
 
-SLOTS = 256
-# Columns of a registry row.
-_D, _QPOS, _QVEL, _QFRC_PASSIVE, _RESTRAINTS, _NRESTRAINT, _NQ, _NV = range(8)
-_REGISTRY = np.zeros((SLOTS, 8), dtype=np.int64)
-_REGISTRY_ADDRESS = _REGISTRY.ctypes.data
-_LOCK = threading.Lock()
+__all__ = ["register", "passive_callback", "limit_force", "RESTRAINT_COLUMNS"]
+
+# Columns of a registry row after the mjData address.
+_QPOS, _QVEL, _QFRC_PASSIVE, _RESTRAINTS, _NRESTRAINT, _NQ, _NV = range(1, 8)
+_REGISTRY = Registry(8, "restraints")
+_TABLE, _COLUMNS = _REGISTRY.address, _REGISTRY.columns
 RESTRAINT_COLUMNS = 10  # qposadr, dofadr, slope, offset, q_up, q_low, k_up, k_low, damping, transition
-
-
-@intrinsic
-def _pointer(typingctx, address):  # type: ignore[no-untyped-def]
-    """Reinterpret an int64 address as ``void*`` inside compiled code."""
-    sig = types.voidptr(types.int64)
-
-    def codegen(context, builder, signature, args):  # type: ignore[no-untyped-def]
-        return builder.inttoptr(args[0], cgutils.voidptr_t)
-
-    return sig, codegen
 
 
 @njit(cache=True, fastmath=False)
@@ -77,31 +58,20 @@ def _apply_restraints(qpos, qvel, qfrc, params, n):  # type: ignore[no-untyped-d
         qfrc[dofadr] += force / slope
 
 
-@intrinsic
-def _address_of(typingctx, pointer):  # type: ignore[no-untyped-def]
-    sig = types.int64(types.voidptr)
-
-    def codegen(context, builder, signature, args):  # type: ignore[no-untyped-def]
-        return builder.ptrtoint(args[0], cgutils.intp_t)
-
-    return sig, codegen
-
-
 @cfunc(types.void(types.voidptr, types.voidptr))
 def _passive(m, d):  # type: ignore[no-untyped-def]
-    registry = carray(_pointer(_REGISTRY_ADDRESS), (SLOTS, 8), np.int64)
-    address = _address_of(d)
-    for slot in range(SLOTS):
-        row = registry[slot]
-        if row[_D] != address or row[_NRESTRAINT] == 0:
-            continue
-        nq, nv, n = row[_NQ], row[_NV], row[_NRESTRAINT]
-        qpos = carray(_pointer(row[_QPOS]), (nq,), np.float64)
-        qvel = carray(_pointer(row[_QVEL]), (nv,), np.float64)
-        qfrc = carray(_pointer(row[_QFRC_PASSIVE]), (nv,), np.float64)
-        params = carray(_pointer(row[_RESTRAINTS]), (n, RESTRAINT_COLUMNS), np.float64)
-        _apply_restraints(qpos, qvel, qfrc, params, n)
+    slot = find(_TABLE, _COLUMNS, address_of(d))
+    if slot < 0:
         return
+    r = row(_TABLE, _COLUMNS, slot)
+    nq, nv, n = r[_NQ], r[_NV], r[_NRESTRAINT]
+    if n == 0:
+        return
+    qpos = carray(pointer(r[_QPOS]), (nq,), np.float64)
+    qvel = carray(pointer(r[_QVEL]), (nv,), np.float64)
+    qfrc = carray(pointer(r[_QFRC_PASSIVE]), (nv,), np.float64)
+    params = carray(pointer(r[_RESTRAINTS]), (n, RESTRAINT_COLUMNS), np.float64)
+    _apply_restraints(qpos, qvel, qfrc, params, n)
 
 
 def passive_callback():  # type: ignore[no-untyped-def]
@@ -109,39 +79,9 @@ def passive_callback():  # type: ignore[no-untyped-def]
     return _passive.ctypes
 
 
-class Registration:
-    """Keeps the arrays of one registered MjData alive; call :meth:`close` when done."""
-
-    def __init__(self, slot: int, data: mujoco.MjData, restraints: np.ndarray) -> None:
-        self.slot = slot
-        self.data = data
-        self.restraints = restraints
-
-    def close(self) -> None:
-        unregister(self)
-
-    def __enter__(self) -> Registration:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
-
-
 def register(model: mujoco.MjModel, data: mujoco.MjData, restraints: np.ndarray) -> Registration:
     """Let the passive callback act on ``data`` with ``restraints`` (n, RESTRAINT_COLUMNS)."""
     restraints = np.ascontiguousarray(restraints, dtype=np.float64).reshape(-1, RESTRAINT_COLUMNS)
-    with _LOCK:
-        free = np.nonzero(_REGISTRY[:, _D] == 0)[0]
-        if len(free) == 0:
-            raise RuntimeError(f"more than {SLOTS} MjData registered at once; close some Registrations")
-        slot = int(free[0])
-        _REGISTRY[slot] = (
-            data._address, data.qpos.ctypes.data, data.qvel.ctypes.data, data.qfrc_passive.ctypes.data,
-            restraints.ctypes.data, len(restraints), model.nq, model.nv,
-        )
-    return Registration(slot, data, restraints)
-
-
-def unregister(registration: Registration) -> None:
-    with _LOCK:
-        _REGISTRY[registration.slot] = 0
+    values = (data.qpos.ctypes.data, data.qvel.ctypes.data, data.qfrc_passive.ctypes.data, restraints.ctypes.data,
+              len(restraints), model.nq, model.nv)
+    return _REGISTRY.register(data, values, keep=restraints)

@@ -2,8 +2,8 @@
 
 The MJCF describes each muscle (:mod:`converters.mjcf.actuators`); this module
 turns those ``<custom>`` numerics into a table, registers an ``MjData`` with it
-(the registry pattern of :mod:`upexdyn_mj.callbacks`: a cfunc cannot read
-struct fields, so the arrays it needs are found by the ``mjData*`` it gets),
+(:mod:`upexdyn_mj.registry`: a cfunc cannot read struct fields, so the
+arrays it needs are found by the ``mjData*`` it gets),
 and computes, per muscle actuator (Schutte1993: :mod:`upexdyn_mj.schutte1993`;
 Millard2012: :mod:`upexdyn_mj.millard2012`, curves built from the MJCF's
 parameters at registration, as OpenSim builds them):
@@ -18,7 +18,6 @@ Activation and fibre length live in ``act`` (``act[actadr]``, ``act[actadr+1]``)
 from __future__ import annotations
 
 import math
-import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 
@@ -36,21 +35,20 @@ from converters.muscles import (
     TendonForceLengthCurve,
 )
 from upexdyn_mj import millard2012
-from upexdyn_mj.callbacks import _address_of, _pointer
+from upexdyn_mj.registry import Registration, Registry, address_of, find, pointer
+from upexdyn_mj.registry import row as registry_row
 from upexdyn_mj.schutte1993 import derivatives, isometric
 
 __all__ = ["MuscleTable", "muscle_table", "register", "installed", "equilibrate", "COLUMNS"]
 
-SLOTS = 256
 COLUMNS = 9  # kind, actadr, offsets of the parameters and of up to five curves in the buffer, relaxation step
 _RELAX = 8
 RELAXED_RATE = 2.0
 """largest -h d(rate)/d(fibre) left to the integrator: classical RK4 is stable to 2.78 (Euler to 2)"""
-_D, _ACT, _ACT_DOT, _CTRL, _LENGTH, _VELOCITY, _TABLE, _NU, _BUFFER, _NBUFFER, _NA, _FORCE = range(12)
-_COLUMNS_REGISTRY = 12
-_REGISTRY = np.zeros((SLOTS, _COLUMNS_REGISTRY), dtype=np.int64)
-_REGISTRY_ADDRESS = _REGISTRY.ctypes.data
-_LOCK = threading.Lock()
+# Columns of a registry row after the mjData address.
+_ACT, _ACT_DOT, _CTRL, _LENGTH, _VELOCITY, _TABLE, _NU, _BUFFER, _NBUFFER, _NA, _SCRATCH = range(1, 12)
+_REGISTRY = Registry(12, "muscles")
+_REGISTRY_TABLE, _REGISTRY_COLUMNS = _REGISTRY.address, _REGISTRY.columns
 _SCHUTTE = KINDS["Schutte1993Muscle_Deprecated"]
 _MILLARD = KINDS["Millard2012EquilibriumMuscle"]
 
@@ -259,37 +257,27 @@ def _muscle(row: np.ndarray, buffer: np.ndarray, length: float, speed: float, ex
 
 
 @njit(cache=False)
-def _find(d_address: int) -> int:
-    registry = carray(_pointer(_REGISTRY_ADDRESS), (SLOTS, _COLUMNS_REGISTRY), np.int64)
-    for slot in range(SLOTS):
-        if registry[slot, _D] == d_address:
-            return slot
-    return -1
-
-
-@njit(cache=False)
 def _evaluate(d_address: int, i: int, write_derivatives: bool) -> float:
     """The tendon force of actuator ``i`` of the registered data; optionally writes its act_dot."""
-    slot = _find(d_address)
+    slot = find(_REGISTRY_TABLE, _REGISTRY_COLUMNS, d_address)
     if slot < 0:
         return 0.0
-    registry = carray(_pointer(_REGISTRY_ADDRESS), (SLOTS, _COLUMNS_REGISTRY), np.int64)
-    r = registry[slot]
+    r = registry_row(_REGISTRY_TABLE, _REGISTRY_COLUMNS, slot)
     nu, na = r[_NU], r[_NA]
-    row = carray(_pointer(r[_TABLE]), (nu, COLUMNS), np.float64)[i]
+    row = carray(pointer(r[_TABLE]), (nu, COLUMNS), np.float64)[i]
     if int(row[0]) == 0:
         return 0.0
-    buffer = carray(_pointer(r[_BUFFER]), (r[_NBUFFER],), np.float64)
-    act = carray(_pointer(r[_ACT]), (na,), np.float64)
+    buffer = carray(pointer(r[_BUFFER]), (r[_NBUFFER],), np.float64)
+    act = carray(pointer(r[_ACT]), (na,), np.float64)
     adr = int(row[1])
-    length = carray(_pointer(r[_LENGTH]), (nu,), np.float64)[i]
-    speed = carray(_pointer(r[_VELOCITY]), (nu,), np.float64)[i]
-    excitation = carray(_pointer(r[_CTRL]), (nu,), np.float64)[i]
-    scratch = carray(_pointer(r[_FORCE]), (2 * nu,), np.float64)  # forces, then relaxation ratios
+    length = carray(pointer(r[_LENGTH]), (nu,), np.float64)[i]
+    speed = carray(pointer(r[_VELOCITY]), (nu,), np.float64)[i]
+    excitation = carray(pointer(r[_CTRL]), (nu,), np.float64)[i]
+    scratch = carray(pointer(r[_SCRATCH]), (2 * nu,), np.float64)  # forces, then relaxation ratios
     a_dot, l_dot, force, ratio = _muscle(row, buffer, length, speed, excitation, act[adr], act[adr + 1],
                                          scratch[nu + i])
     if write_derivatives:
-        act_dot = carray(_pointer(r[_ACT_DOT]), (na,), np.float64)
+        act_dot = carray(pointer(r[_ACT_DOT]), (na,), np.float64)
         act_dot[adr] = a_dot
         act_dot[adr + 1] = l_dot
         scratch[i] = force
@@ -305,16 +293,16 @@ def _cached_force(d_address: int, i: int) -> float:
     before any gain or bias, on the same state, so the bias need not compute
     the muscle a second time.
     """
-    slot = _find(d_address)
+    slot = find(_REGISTRY_TABLE, _REGISTRY_COLUMNS, d_address)
     if slot < 0:
         return 0.0
-    r = carray(_pointer(_REGISTRY_ADDRESS), (SLOTS, _COLUMNS_REGISTRY), np.int64)[slot]
-    return carray(_pointer(r[_FORCE]), (r[_NU],), np.float64)[i]
+    r = registry_row(_REGISTRY_TABLE, _REGISTRY_COLUMNS, slot)
+    return carray(pointer(r[_SCRATCH]), (r[_NU],), np.float64)[i]
 
 
 @cfunc(types.float64(types.voidptr, types.voidptr, types.int32))
 def _act_dyn(m, d, i):  # type: ignore[no-untyped-def]
-    _evaluate(_address_of(d), i, True)
+    _evaluate(address_of(d), i, True)
     return 0.0
 
 
@@ -325,19 +313,7 @@ def _act_gain(m, d, i):  # type: ignore[no-untyped-def]
 
 @cfunc(types.float64(types.voidptr, types.voidptr, types.int32))
 def _act_bias(m, d, i):  # type: ignore[no-untyped-def]
-    return -_cached_force(_address_of(d), i)
-
-
-class Registration:
-    """Keeps the arrays the callbacks read for one MjData alive; :meth:`close` when done."""
-
-    def __init__(self, slot: int, data: mujoco.MjData, table: MuscleTable, forces: np.ndarray,
-                 rows: np.ndarray) -> None:
-        self.slot, self.data, self.table, self.forces, self.rows = slot, data, table, forces, rows
-
-    def close(self) -> None:
-        with _LOCK:
-            _REGISTRY[self.slot] = 0
+    return -_cached_force(address_of(d), i)
 
 
 def register(model: mujoco.MjModel, data: mujoco.MjData, table: MuscleTable | None = None, *,
@@ -348,19 +324,13 @@ def register(model: mujoco.MjModel, data: mujoco.MjData, table: MuscleTable | No
     ``relax=False`` integrates every fibre's own rate (unstable for them at practical steps).
     """
     table = table or muscle_table(model)
-    forces = np.zeros(2 * max(model.nu, 1))
+    scratch = np.zeros(2 * max(model.nu, 1))  # tendon forces, then relaxation ratios, by actuator
     rows = table.rows.copy()
     rows[:, _RELAX] = relaxation_steps(table, model.opt.timestep) if relax else 0.0
-    with _LOCK:
-        free = np.nonzero(_REGISTRY[:, _D] == 0)[0]
-        if len(free) == 0:
-            raise RuntimeError(f"more than {SLOTS} MjData registered for muscles at once")
-        slot = int(free[0])
-        _REGISTRY[slot] = (data._address, data.act.ctypes.data, data.act_dot.ctypes.data, data.ctrl.ctypes.data,
-                           data.actuator_length.ctypes.data, data.actuator_velocity.ctypes.data,
-                           rows.ctypes.data, model.nu, table.buffer.ctypes.data, len(table.buffer),
-                           model.na, forces.ctypes.data)
-    return Registration(slot, data, table, forces, rows)
+    values = (data.act.ctypes.data, data.act_dot.ctypes.data, data.ctrl.ctypes.data,
+              data.actuator_length.ctypes.data, data.actuator_velocity.ctypes.data, rows.ctypes.data, model.nu,
+              table.buffer.ctypes.data, len(table.buffer), model.na, scratch.ctypes.data)
+    return _REGISTRY.register(data, values, keep=(table, rows, scratch))
 
 
 @contextmanager
