@@ -98,3 +98,15 @@ def test_cli_writes_the_report(tmp_path, release_dir):
     assert main(args) == 0
     assert (tmp_path / "muscles.json").is_file() and "PECM1" in (tmp_path / "muscles.md").read_text()
     assert main(args) == 2  # nothing is overwritten without --overwrite
+
+
+def test_conversion_report_lists_the_relaxed_muscles(tmp_path, tutorial33_dir):
+    from converters.mjcf import write_mjcf
+    from upexdyn_mj.cli import _muscle_approximations
+    from upexdyn_mj.mjcf_file import save_mjcf
+
+    mjcf = tmp_path / "schutte2014.xml"
+    save_mjcf(write_mjcf(read_osim(tutorial33_dir / "ModelFiles" / "MoBL_ARMS_module6_7_CMC.osim")).spec, mjcf)
+    section = _muscle_approximations(mjcf)
+    assert section["timestep_s"] == 5e-4 and len(section["relaxed_fibers"]) == 50
+    assert "upexdyn-run muscles" in section["check"]

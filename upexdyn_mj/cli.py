@@ -8,6 +8,8 @@ import json
 import sys
 from pathlib import Path
 
+import numpy as np
+
 from converters.errors import ConversionError
 from upexdyn_mj.data import REPO, DataNotFound
 from upexdyn_mj.experiment import JOINT_EXPERIMENTS, experiment_name, load_experiment, load_family
@@ -106,6 +108,8 @@ def _convert(args: argparse.Namespace) -> int:
                               "muscles": fit.muscles}
         if conversion.tendons:
             report["paths"] = _path_approximations(args, conversion)
+        if mujoco_muscles := _muscle_approximations(out):
+            report["muscles"] = mujoco_muscles
         Path(args.report).write_text(json.dumps(report, indent=2) + "\n")
         k = report["kinematics"]
         print(f"wrote {args.report}: {k['poses']} poses, max position error {k['max_position_error_mm']:.2e} mm, "
@@ -131,6 +135,25 @@ def _path_approximations(args: argparse.Namespace, conversion) -> dict:  # noqa:
                          "invalid_reference_poses": m["invalid_reference_poses"]}
     return {"check": "upexdyn-run paths for the full report", "poses": report["poses"],
             "summary": report["summary"], "muscles": muscles}
+
+
+def _muscle_approximations(mjcf: Path) -> dict | None:
+    """The muscles the runtime relaxes at the muscle runs' step (their errors: ``upexdyn-run muscles``)."""
+    import mujoco
+
+    from upexdyn_mj.muscle_callbacks import muscle_table, relaxation_steps
+    from upexdyn_mj.runner import MUSCLE_TIMESTEP_S
+
+    model = mujoco.MjModel.from_xml_path(str(mjcf))
+    table = muscle_table(model)
+    if not np.any(table.rows[:, 0]):
+        return None
+    steps = relaxation_steps(table, MUSCLE_TIMESTEP_S)
+    relaxed = [model.actuator(i).name for i in range(model.nu) if steps[i] > 0]
+    return {"timestep_s": MUSCLE_TIMESTEP_S, "integrator": "RK4",
+            "relaxed_fibers": relaxed,
+            "approximation": "stiff fibres are taken at their backward-Euler point (muscle_callbacks._relaxed_fiber)",
+            "check": "upexdyn-run muscles MODEL --out DIR measures every muscle's force error against OpenSim 4.6"}
 
 
 def _paths(args: argparse.Namespace) -> int:
