@@ -43,20 +43,22 @@ def main() -> None:
                 info = describe(spec)
                 values = {c: to_internal(info.coordinates[c], v) for c, v in experiment.pose.items()}
                 ex = prepare(spec, free=experiment.free, values=values, timestep_s=MUSCLE_TIMESTEP_S)
-                simulate(ex, duration_s=0.01, muscles="passive")  # JIT and first-call costs once
+                activation = experiment.initial_activation
+                simulate(ex, duration_s=0.01, muscles="passive", activation=activation)  # JIT, first-call costs
                 walls = []
                 for _ in range(3):
                     start = time.perf_counter()
-                    run = simulate(ex, duration_s=experiment.duration_s, muscles="passive")
+                    run = simulate(ex, duration_s=experiment.duration_s, muscles="passive", activation=activation)
                     walls.append(time.perf_counter() - start)
                 half = simulate(prepare(spec, free=experiment.free, values=values, timestep_s=MUSCLE_TIMESTEP_S / 2),
-                                duration_s=experiment.duration_s, muscles="passive")
+                                duration_s=experiment.duration_s, muscles="passive", activation=activation)
                 c = experiment.free[0]
                 fine = np.interp(run.time_s, half.time_s, half.coordinates[c])
                 change = float(np.degrees(np.max(np.abs(run.coordinates[c] - fine))))
                 os_run = opensim_runner.run_forward(path, free=experiment.free, pose=values,
                                                     duration_s=experiment.duration_s, muscles="passive",
-                                                    disable_forces=experiment.opensim_without)
+                                                    disable_forces=experiment.opensim_without,
+                                                    initial_activation=activation)
                 mj = min(walls)
                 flags = [f"over the {TARGET_WALL_S:g} s goal"] * (mj > TARGET_WALL_S)
                 flags += [f"under {TARGET_RATIO:g}x"] * (os_run.wall_s / mj < TARGET_RATIO)

@@ -71,6 +71,8 @@ class Experiment:
     opensim_without: tuple[str, ...] = ()
     """forces switched off in the OpenSim 4.6 comparison run (the as-is run is scored too)"""
     opensim_without_why: str = ""
+    initial_activation: float | None = None
+    """every muscle's activation at the start, in both engines (None: each file's default_activation)"""
 
     def for_family(self, family: Family) -> Experiment:
         """Coordinate names translated to ``family``'s (for the demo arm)."""
@@ -78,7 +80,7 @@ class Experiment:
         pose = {family.coordinate(k): v for k, v in self.pose.items() if family.coordinate(k)}
         return Experiment(self.name, self.module, self.description, self.model, free, pose,
                           self.duration_s, self.muscles, self.published, self.source, self.opensim_without,
-                          self.opensim_without_why)
+                          self.opensim_without_why, self.initial_activation)
 
 
 def _toml(path: Path) -> dict:
@@ -111,7 +113,7 @@ def load_experiment(name: str) -> Experiment:
     return Experiment(raw["name"], int(raw["module"]), raw.get("description", ""), raw["model"],
                       tuple(raw["free"]), {k: float(v) for k, v in raw.get("pose", {}).items()},
                       duration, raw.get("muscles", "none"), raw.get("published", ""), path, without,
-                      reference.get("why", ""))
+                      reference.get("why", ""), raw.get("initial_activation"))
 
 
 def experiment_name(joint: str, muscles: str) -> str:

@@ -296,6 +296,7 @@ def run_forward(
     report_dt_s: float = 0.01,
     disable_forces: Sequence[str] = (),
     muscles: str = "none",
+    initial_activation: float | None = None,
 ) -> OpenSimRun:
     """Forward-simulate a model from rest (benchmark module 1; reused later).
 
@@ -311,6 +312,7 @@ def run_forward(
         accuracy: RungeKuttaMerson accuracy (the release used 1e-5).
         report_dt_s: spacing of the uniform report grid, s.
         disable_forces: names of forces in the ForceSet to switch off.
+        initial_activation: every muscle's activation at the start (None: the file's).
         muscles: ``"none"`` (leave the model as it is) or ``"passive"``
             (controllers disabled, so excitations are 0; activations start at
             the file's ``default_activation``; ``model.equilibrateMuscles``).
@@ -330,6 +332,11 @@ def run_forward(
     _prepare_muscles(model, muscles)
     state = model.initSystem()
     _apply_pose(model, state, values)
+    if muscles == "passive" and initial_activation is not None:
+        # Muscle::setActivation (Millard clamps to its minimum; Schutte has no default_activation property)
+        muscle_set = model.getMuscles()
+        for i in range(muscle_set.getSize()):
+            muscle_set.get(i).setActivation(state, float(initial_activation))
     if muscles == "passive":
         model.equilibrateMuscles(state)
     manager = _make_manager(osim, model, accuracy)

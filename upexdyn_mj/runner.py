@@ -121,19 +121,20 @@ def run(request: Request) -> Outcome:
         # RK4 at 1 ms is 0.15 deg off a converged muscle run after 1 s; at 0.5 ms, 0.003 deg
         timestep = request.timestep_s or (MUSCLE_TIMESTEP_S if muscles != "none" else None)
         ex = prepare(spec, free=free, values=values, timestep_s=timestep)
-        result = simulate(ex, duration_s=duration, muscles=muscles)
+        result = simulate(ex, duration_s=duration, muscles=muscles, activation=experiment.initial_activation)
         time_s, coords, wall = result.time_s, result.coordinates, result.wall_s
         engine_detail = {"timestep_s": result.timestep_s, "integrator": result.integrator}
         if experiment.opensim_without and muscles != "none":
             # like for like with the OpenSim comparison run: the same muscles left out of MuJoCo too
             like = simulate(prepare(_without_actuators(spec, experiment.opensim_without), free=free, values=values,
-                                    timestep_s=timestep), duration_s=duration, muscles=muscles)
+                                    timestep_s=timestep), duration_s=duration, muscles=muscles,
+                            activation=experiment.initial_activation)
             without_coords = like.coordinates
             engine_detail["like_for_like_wall_s"] = like.wall_s
     elif request.engine == "opensim":
         without = () if request.as_is else experiment.opensim_without
         os_run = opensim_runner.run_forward(model_path, free=free, pose=values, duration_s=duration, muscles=muscles,
-                                            disable_forces=without)
+                                            disable_forces=without, initial_activation=experiment.initial_activation)
         time_s, coords, wall = os_run.time_s, {c: os_run.coordinates[c] for c in free}, os_run.wall_s
         engine_detail = {"opensim_version": os_run.opensim_version, "accuracy": 1e-5, "forces_off": list(without)}
     else:
@@ -224,7 +225,8 @@ def _opensim_reference(request, info, model_path, free, values, duration):  # ty
         start = time.perf_counter()
         os_run = opensim_runner.run_forward(model_path, free=free, pose=values, duration_s=duration,
                                             muscles=request.experiment.muscles,
-                                            disable_forces=request.experiment.opensim_without)
+                                            disable_forces=request.experiment.opensim_without,
+                                            initial_activation=request.experiment.initial_activation)
     except RuntimeError as exc:
         return None, f"none: {exc}"
     ref = {c: to_degrees(info.coordinates[c], os_run.coordinates[c]) for c in free}

@@ -128,7 +128,7 @@ def passive_forces_installed(model: mujoco.MjModel, data: mujoco.MjData, info: M
 
 
 @contextmanager
-def muscles_installed(model: mujoco.MjModel, data: mujoco.MjData, activation: float) -> Iterator[None]:
+def muscles_installed(model: mujoco.MjModel, data: mujoco.MjData, activation: float | None) -> Iterator[None]:
     """Compiled muscle actuators for ``data``: activations set, fibres at isometric equilibrium, excitation 0."""
     table = muscle_callbacks.muscle_table(model)
     registration = muscle_callbacks.register(model, data, table)
@@ -144,12 +144,13 @@ def muscles_installed(model: mujoco.MjModel, data: mujoco.MjData, activation: fl
 
 
 def simulate(experiment: ExperimentModel, *, duration_s: float, muscles: str = "none",
-             activation: float = 0.0) -> MujocoRun:
+             activation: float | None = 0.0) -> MujocoRun:
     """Integrate from rest at the initial pose; records every step.
 
     ``muscles``: ``"none"`` leaves actuators without callbacks (no force);
     ``"passive"`` runs every muscle actuator with excitation 0 from
-    ``activation`` and its isometric fibre length (OpenSim's equilibrateMuscles).
+    ``activation`` (None: each muscle's default_activation) and its isometric fibre length
+    (OpenSim's equilibrateMuscles).
     """
     if muscles not in ("none", "passive"):
         raise ValueError(f"muscles must be 'none' or 'passive', got {muscles!r}")
