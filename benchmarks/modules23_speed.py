@@ -1,7 +1,7 @@
 """Modules 2 and 3 speed and step-size benchmark: MuJoCo against OpenSim 4.6 on the same experiments.
 
-Per family, joint and module: the wall time of the 5 s run in MuJoCo (RK4 at
-``runner.MUSCLE_TIMESTEP_S``, muscles passive, fitted paths) and in OpenSim 4.6
+Per family, joint and module: the wall time of the 5 s run in MuJoCo (RK4 at the
+experiment's ``timestep_s`` or ``runner.MUSCLE_TIMESTEP_S``, muscles passive, fitted paths) and in OpenSim 4.6
 (the experiment's comparison run: RK-Merson, accuracy 1e-5, without the forces
 its ``[opensim_reference]`` leaves out), their ratio, and the largest change of
 the MuJoCo result when the step is halved (goal: under a tenth of the 0.5 deg
@@ -42,7 +42,8 @@ def main() -> None:
                 spec = converted_with_paths(path)
                 info = describe(spec)
                 values = {c: to_internal(info.coordinates[c], v) for c, v in experiment.pose.items()}
-                ex = prepare(spec, free=experiment.free, values=values, timestep_s=MUSCLE_TIMESTEP_S)
+                step = experiment.timestep_s or MUSCLE_TIMESTEP_S
+                ex = prepare(spec, free=experiment.free, values=values, timestep_s=step)
                 activation = experiment.initial_activation
                 simulate(ex, duration_s=0.01, muscles="passive", activation=activation)  # JIT, first-call costs
                 walls = []
@@ -50,7 +51,7 @@ def main() -> None:
                     start = time.perf_counter()
                     run = simulate(ex, duration_s=experiment.duration_s, muscles="passive", activation=activation)
                     walls.append(time.perf_counter() - start)
-                half = simulate(prepare(spec, free=experiment.free, values=values, timestep_s=MUSCLE_TIMESTEP_S / 2),
+                half = simulate(prepare(spec, free=experiment.free, values=values, timestep_s=step / 2),
                                 duration_s=experiment.duration_s, muscles="passive", activation=activation)
                 c = experiment.free[0]
                 fine = np.interp(run.time_s, half.time_s, half.coordinates[c])

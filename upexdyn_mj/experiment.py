@@ -73,6 +73,8 @@ class Experiment:
     opensim_without_why: str = ""
     initial_activation: float | None = None
     """every muscle's activation at the start, in both engines (None: each file's default_activation)"""
+    timestep_s: float | None = None
+    """MuJoCo's RK4 step for this experiment (None: the runner's default)"""
 
     def for_family(self, family: Family) -> Experiment:
         """Coordinate names translated to ``family``'s (for the demo arm)."""
@@ -80,7 +82,7 @@ class Experiment:
         pose = {family.coordinate(k): v for k, v in self.pose.items() if family.coordinate(k)}
         return Experiment(self.name, self.module, self.description, self.model, free, pose,
                           self.duration_s, self.muscles, self.published, self.source, self.opensim_without,
-                          self.opensim_without_why, self.initial_activation)
+                          self.opensim_without_why, self.initial_activation, self.timestep_s)
 
 
 def _toml(path: Path) -> dict:
@@ -113,7 +115,7 @@ def load_experiment(name: str) -> Experiment:
     return Experiment(raw["name"], int(raw["module"]), raw.get("description", ""), raw["model"],
                       tuple(raw["free"]), {k: float(v) for k, v in raw.get("pose", {}).items()},
                       duration, raw.get("muscles", "none"), raw.get("published", ""), path, without,
-                      reference.get("why", ""), raw.get("initial_activation"))
+                      reference.get("why", ""), raw.get("initial_activation"), raw.get("timestep_s"))
 
 
 def experiment_name(joint: str, muscles: str) -> str:

@@ -118,8 +118,9 @@ def run(request: Request) -> Outcome:
     muscles = experiment.muscles
     without_coords = None
     if request.engine == "mujoco":
-        # RK4 at 1 ms is 0.15 deg off a converged muscle run after 1 s; at 0.5 ms, 0.003 deg
-        timestep = request.timestep_s or (MUSCLE_TIMESTEP_S if muscles != "none" else None)
+        # muscle runs: RK4 at 0.5 ms unless the experiment says (elbow and wrist: 1 ms); at 1 ms the ms41
+        # shoulder drifts 0.13 deg after a bounce on its restraint
+        timestep = request.timestep_s or experiment.timestep_s or (MUSCLE_TIMESTEP_S if muscles != "none" else None)
         ex = prepare(spec, free=free, values=values, timestep_s=timestep)
         result = simulate(ex, duration_s=duration, muscles=muscles, activation=experiment.initial_activation)
         time_s, coords, wall = result.time_s, result.coordinates, result.wall_s
