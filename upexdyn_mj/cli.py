@@ -221,7 +221,8 @@ def build_parser() -> argparse.ArgumentParser:
     gravity.add_argument("--free", help="comma-separated unlocked coordinates (default: the experiment's)")
     gravity.add_argument("--duration", type=float, help="simulated time [s]")
     gravity.add_argument("--model", help="an .osim file, or 'demo' for the demo arm")
-    gravity.add_argument("--timestep", type=float, help="MuJoCo timestep [s] (default: 1 ms, 0.5 ms with muscles)")
+    gravity.add_argument("--timestep", type=float,
+                         help="MuJoCo timestep [s] (default: 1 ms; with muscles the experiment's, else 0.5 ms)")
     gravity.add_argument("--out", default="results")
     gravity.add_argument("--overwrite", action="store_true")
     _data_options(gravity)
