@@ -62,10 +62,11 @@ def _random_pose(osim, model, state, rng):
         coordinate.setSpeedValue(state, float(rng.uniform(-2.0, 2.0)))
 
 
-def _only(model, state, name):
-    """Disable every other muscle: their (random, earlier) states could make OpenSim throw."""
+def _only(osim, model, state, name):  # noqa: ANN001, ANN202
+    """The muscle ``name``, every other one disabled: their (random, earlier) states could make OpenSim throw."""
     for m in model.getMuscles():
         m.setAppliesForce(state, m.getName() == name)
+    return osim.Millard2012EquilibriumMuscle.safeDownCast(model.getMuscles().get(name))
 
 
 def test_load_time_adjustments_equal_opensims(ms41):
@@ -101,8 +102,7 @@ def test_load_time_adjustments_equal_opensims(ms41):
 @pytest.mark.parametrize("name", ELASTIC)
 def test_derivatives_and_tendon_force_equal_opensims(ms41, name):
     osim, model, state, ours, _ = ms41
-    muscle = osim.Millard2012EquilibriumMuscle.safeDownCast(model.getMuscles().get(name))
-    _only(model, state, name)
+    muscle = _only(osim, model, state, name)
     p, afl, fv, fvi, fpe, tfl = ours[name]
     rng = np.random.default_rng(7)
     worst = np.zeros(3)
@@ -137,9 +137,8 @@ def test_derivatives_and_tendon_force_equal_opensims(ms41, name):
 
 def test_rigid_tendon_force_equals_opensims(ms41):
     osim, model, state, ours, _ = ms41
-    muscle = osim.Millard2012EquilibriumMuscle.safeDownCast(model.getMuscles().get(RIGID))
+    muscle = _only(osim, model, state, RIGID)
     assert muscle.get_ignore_tendon_compliance()
-    _only(model, state, RIGID)
     p, afl, fv, fvi, fpe, tfl = ours[RIGID]
     rng = np.random.default_rng(11)
     for k in range(20):
@@ -158,8 +157,7 @@ def test_rigid_tendon_force_equals_opensims(ms41):
 @pytest.mark.parametrize("name", ELASTIC)
 def test_equilibrium_fiber_length_equals_opensims(ms41, name):
     osim, model, state, ours, _ = ms41
-    muscle = osim.Millard2012EquilibriumMuscle.safeDownCast(model.getMuscles().get(name))
-    _only(model, state, name)
+    muscle = _only(osim, model, state, name)
     p, afl, fv, fvi, fpe, tfl = ours[name]
     rng = np.random.default_rng(5)
     worst, n_failed = 0.0, 0
@@ -208,8 +206,7 @@ def short_tendons(ms41, tmp_path_factory):
 @pytest.mark.parametrize("name", ELASTIC)
 def test_fiber_at_minimum_length_is_clamped_as_in_opensim(short_tendons, name):
     osim, model, state, ours, _ = short_tendons
-    muscle = osim.Millard2012EquilibriumMuscle.safeDownCast(model.getMuscles().get(name))
-    _only(model, state, name)
+    muscle = _only(osim, model, state, name)
     p, afl, fv, fvi, fpe, tfl = ours[name]
     for fiber in (p[mm.LMIN], 0.7 * p[mm.LMIN], 1.02 * p[mm.LMIN]):
         for activation in (0.005, 0.5):

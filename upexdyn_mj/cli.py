@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import hashlib
 import json
 import sys
 from pathlib import Path
@@ -177,14 +176,21 @@ def _paths(args: argparse.Namespace) -> int:
 
 def _muscles(args: argparse.Namespace) -> int:
     from converters.osim import read_osim
-    from upexdyn_mj.muscle_check import load_answers, muscle_check, opensim_answers, save_answers, write_muscle_check
+    from upexdyn_mj.muscle_check import (
+        cached_answers_path,
+        load_answers,
+        muscle_check,
+        opensim_answers,
+        save_answers,
+        write_muscle_check,
+    )
 
     out, model_path = Path(args.out), Path(args.model)
     _refuse_overwrite([out / "muscles.json", out / "muscles.md"], args.overwrite)
     model = read_osim(model_path)
     stored = Path(args.answers) if args.answers else None
     if stored is None and args.cache:
-        stored = Path(args.cache) / "muscle_check" / f"{hashlib.sha256(model_path.read_bytes()).hexdigest()}.json"
+        stored = cached_answers_path(Path(args.cache), model_path)
     answers = load_answers(stored, model_path) if stored else None
     if answers is None:
         print("running the muscle bench in OpenSim 4.6 (minutes) ...", flush=True)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 import sys
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from upexdyn_mj.data import REPO, data_root
@@ -80,9 +80,7 @@ class Experiment:
         """Coordinate names translated to ``family``'s (for the demo arm)."""
         free = tuple(family.coordinate(c) for c in self.free)
         pose = {family.coordinate(k): v for k, v in self.pose.items() if family.coordinate(k)}
-        return Experiment(self.name, self.module, self.description, self.model, free, pose,
-                          self.duration_s, self.muscles, self.published, self.source, self.opensim_without,
-                          self.opensim_without_why, self.initial_activation, self.timestep_s)
+        return replace(self, free=free, pose=pose)
 
 
 def _toml(path: Path) -> dict:

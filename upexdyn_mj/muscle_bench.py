@@ -33,7 +33,7 @@ from converters.model import Model
 from converters.muscles import Muscle
 from upexdyn_mj import muscle_callbacks
 
-__all__ = ["Bench", "BENCH", "checked_muscles", "mtu_length", "lengths", "excitation", "mujoco_bench",
+__all__ = ["Bench", "BENCH", "checked_muscles", "mtu_length", "oscillation", "excitation", "mujoco_bench",
            "mujoco_equilibrium", "mujoco_trajectory"]
 
 
@@ -51,6 +51,10 @@ class Bench:
     frequency_hz: float = 1.5
     excitation_knots: tuple[tuple[float, float], ...] = field(default=(
         (0.0, 0.01), (0.1, 0.01), (0.12, 1.0), (0.4, 1.0), (0.42, 0.2), (0.7, 0.2), (0.75, 0.6), (1.0, 0.6)))
+
+    @property
+    def omega_rad_s(self) -> float:
+        return 2 * math.pi * self.frequency_hz
 
     @property
     def times_s(self) -> np.ndarray:
@@ -73,12 +77,10 @@ def mtu_length(muscle: Muscle, norm_fiber_length: float) -> float:
     return muscle.tendon_slack_length + math.sqrt(max(fiber**2 - height**2, 0.0))
 
 
-def lengths(muscles: list[Muscle], t_s: float, bench: Bench = BENCH) -> tuple[np.ndarray, np.ndarray]:
-    """The trajectory's muscle-tendon lengths [m] and lengthening speeds [m/s] of ``muscles`` at ``t_s``."""
-    center = np.array([mtu_length(m, bench.center_norm_fiber_length) for m in muscles])
-    amplitude = np.array([mtu_length(m, bench.peak_norm_fiber_length) for m in muscles]) - center
-    omega = 2 * math.pi * bench.frequency_hz
-    return center + amplitude * math.cos(omega * t_s), -amplitude * omega * math.sin(omega * t_s)
+def oscillation(muscle: Muscle, bench: Bench = BENCH) -> tuple[float, float]:
+    """(centre, amplitude) [m] of the trajectory's muscle-tendon length ``L_c + A cos(omega t)``."""
+    center = mtu_length(muscle, bench.center_norm_fiber_length)
+    return center, mtu_length(muscle, bench.peak_norm_fiber_length) - center
 
 
 def excitation(t_s: np.ndarray | float, bench: Bench = BENCH) -> np.ndarray:
@@ -132,10 +134,14 @@ def mujoco_trajectory(mj_model: mujoco.MjModel, muscles: list[Muscle], bench: Be
     data = mujoco.MjData(mj_model)
     table = muscle_callbacks.muscle_table(mj_model)
 
+    center, amplitude = np.array([oscillation(m, bench) for m in muscles]).T
+    omega = bench.omega_rad_s
+
     def act_dot(t_s: float, act: np.ndarray) -> np.ndarray:
         data.time = t_s
         data.act[:] = act
-        data.qpos[:], data.qvel[:] = lengths(muscles, t_s, bench)
+        data.qpos[:] = center + amplitude * math.cos(omega * t_s)
+        data.qvel[:] = -amplitude * omega * math.sin(omega * t_s)
         data.ctrl[:] = excitation(t_s, bench)
         mujoco.mj_forward(mj_model, data)
         return data.act_dot.copy()

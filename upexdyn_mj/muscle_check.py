@@ -13,6 +13,7 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -22,7 +23,7 @@ from converters.model import Model
 from upexdyn_mj import muscle_bench
 from upexdyn_mj.muscle_bench import BENCH, Bench
 
-__all__ = ["OpenSimAnswers", "opensim_answers", "load_answers", "save_answers", "muscle_check",
+__all__ = ["OpenSimAnswers", "opensim_answers", "load_answers", "save_answers", "cached_answers_path", "muscle_check",
            "write_muscle_check", "STATIC_GOAL_PCT", "DYNAMIC_RMS_GOAL_PCT"]
 
 STATIC_GOAL_PCT = 0.5
@@ -51,8 +52,6 @@ def _bench_key(bench: Bench) -> dict:
 
 def opensim_answers(osim_path: Path, model: Model, bench: Bench = BENCH) -> OpenSimAnswers:
     """Run the bench in OpenSim 4.6 (minutes for 50 compliant muscles: its integrator follows the fibres)."""
-    import time
-
     from upexdyn_mj.opensim_muscle_bench import opensim_equilibrium, opensim_trajectory
 
     muscles = muscle_bench.checked_muscles(model)
@@ -61,6 +60,11 @@ def opensim_answers(osim_path: Path, model: Model, bench: Bench = BENCH) -> Open
     trajectory = opensim_trajectory(osim_path, muscles, bench)
     return OpenSimAnswers(_sha256(osim_path), _bench_key(bench), [m.name for m in muscles], equilibrium,
                           trajectory, time.perf_counter() - start)
+
+
+def cached_answers_path(cache_dir: Path, osim_path: Path) -> Path:
+    """Where ``upexdyn-run muscles --cache`` keeps OpenSim's answers for this model file."""
+    return Path(cache_dir) / "muscle_check" / f"{_sha256(osim_path)}.json"
 
 
 def save_answers(answers: OpenSimAnswers, path: Path, overwrite: bool = False) -> None:
@@ -88,8 +92,6 @@ def load_answers(path: Path, osim_path: Path, bench: Bench = BENCH) -> OpenSimAn
 
 def muscle_check(model: Model, answers: OpenSimAnswers, bench: Bench = BENCH) -> tuple[dict, dict]:
     """(report, arrays): per muscle the static and dynamic errors in % of max isometric force."""
-    import time
-
     muscles = muscle_bench.checked_muscles(model)
     if [m.name for m in muscles] != answers.muscles:
         raise ValueError(f"OpenSim answers are for muscles {answers.muscles}, the model has "

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from converters.muscles import Muscle
-from upexdyn_mj.muscle_bench import BENCH, Bench, mtu_length
+from upexdyn_mj.muscle_bench import BENCH, Bench, mtu_length, oscillation
 from upexdyn_mj.opensim_runner import _opensim
 
 __all__ = ["opensim_equilibrium", "opensim_trajectory", "ACCURACY"]
@@ -56,7 +56,7 @@ def _bench_model(osim, osim_path: Path, muscles: Sequence[Muscle]):  # noqa: ANN
     return bench, copies
 
 
-def _tendon_forces(osim, bench, state, copies) -> np.ndarray:  # noqa: ANN001
+def _tendon_forces(bench, state, copies) -> np.ndarray:  # noqa: ANN001
     bench.realizeDynamics(state)
     return np.array([c.getTendonForce(state) for c in copies])
 
@@ -81,7 +81,7 @@ def opensim_equilibrium(osim_path: Path, muscles: Sequence[Muscle], bench_spec: 
             bench.realizeVelocity(state)
             bench.equilibrateMuscles(state)
             state.invalidateAll(osim.Stage(osim.Stage.Position))
-            forces[i, j] = _tendon_forces(osim, bench, state, copies)
+            forces[i, j] = _tendon_forces(bench, state, copies)
     return forces
 
 
@@ -90,15 +90,13 @@ def opensim_trajectory(osim_path: Path, muscles: Sequence[Muscle], bench_spec: B
     """Tendon force [N] at ``bench_spec.times_s``, shape (times, muscles), along the prescribed trajectory."""
     osim = _opensim()
     bench, copies = _bench_model(osim, osim_path, muscles)
-    omega = 2 * math.pi * bench_spec.frequency_hz
     controller = osim.PrescribedController()
     controller.setName("bench_excitation")
     knots = np.array(bench_spec.excitation_knots)
     for muscle, copy in zip(muscles, copies, strict=True):
-        center = mtu_length(muscle, bench_spec.center_norm_fiber_length)
-        amplitude = mtu_length(muscle, bench_spec.peak_norm_fiber_length) - center
+        center, amplitude = oscillation(muscle, bench_spec)
         coordinate = bench.updCoordinateSet().get(f"bench_{muscle.name}")
-        coordinate.setPrescribedFunction(osim.Sine(amplitude, omega, math.pi / 2, center))
+        coordinate.setPrescribedFunction(osim.Sine(amplitude, bench_spec.omega_rad_s, math.pi / 2, center))
         coordinate.setDefaultIsPrescribed(True)
         coordinate.setDefaultValue(center + amplitude)
         controller.addActuator(copy)
@@ -118,8 +116,8 @@ def opensim_trajectory(osim_path: Path, muscles: Sequence[Muscle], bench_spec: B
     manager.initialize(state)
     times = bench_spec.times_s
     forces = np.zeros((len(times), len(muscles)))
-    forces[0] = _tendon_forces(osim, bench, state, copies)
+    forces[0] = _tendon_forces(bench, state, copies)
     for n, t_s in enumerate(times[1:], start=1):
         state = manager.integrate(float(t_s))
-        forces[n] = _tendon_forces(osim, bench, state, copies)
+        forces[n] = _tendon_forces(bench, state, copies)
     return forces
