@@ -100,13 +100,17 @@ def test_cli_writes_the_report(tmp_path, release_dir):
     assert main(args) == 2  # nothing is overwritten without --overwrite
 
 
-def test_conversion_report_lists_the_relaxed_muscles(tmp_path, tutorial33_dir):
+def test_conversion_report_lists_the_relaxed_muscles_with_their_errors(tmp_path, tutorial33_dir):
     from converters.mjcf import write_mjcf
     from upexdyn_mj.cli import _muscle_approximations
     from upexdyn_mj.mjcf_file import save_mjcf
 
+    osim_path = tutorial33_dir / "ModelFiles" / "MoBL_ARMS_module6_7_CMC.osim"
     mjcf = tmp_path / "schutte2014.xml"
-    save_mjcf(write_mjcf(read_osim(tutorial33_dir / "ModelFiles" / "MoBL_ARMS_module6_7_CMC.osim")).spec, mjcf)
-    section = _muscle_approximations(mjcf)
+    save_mjcf(write_mjcf(read_osim(osim_path)).spec, mjcf)
+    section = _muscle_approximations(mjcf, osim_path, None)  # the committed answers serve this file
     assert section["timestep_s"] == 5e-4 and len(section["relaxed_fibers"]) == 50
     assert "upexdyn-run muscles" in section["check"]
+    errors = section["measured"]["relaxed_muscles"]
+    assert set(errors) == set(section["relaxed_fibers"])
+    assert max(e["dynamic_rms_pct"] for e in errors.values()) < DYNAMIC_RMS_GOAL_PCT

@@ -107,7 +107,7 @@ def _convert(args: argparse.Namespace) -> int:
                               "muscles": fit.muscles}
         if conversion.tendons:
             report["paths"] = _path_approximations(args, conversion)
-        if mujoco_muscles := _muscle_approximations(out):
+        if mujoco_muscles := _muscle_approximations(out, Path(args.model), Path(args.cache) if args.cache else None):
             report["muscles"] = mujoco_muscles
         Path(args.report).write_text(json.dumps(report, indent=2) + "\n")
         k = report["kinematics"]
@@ -136,12 +136,15 @@ def _path_approximations(args: argparse.Namespace, conversion) -> dict:  # noqa:
             "summary": report["summary"], "muscles": muscles}
 
 
-def _muscle_approximations(mjcf: Path) -> dict | None:
-    """The muscles the runtime relaxes at the muscle runs' step (their errors: ``upexdyn-run muscles``)."""
+def _muscle_approximations(mjcf: Path, model_path: Path, cache: Path | None) -> dict | None:
+    """The muscles the runtime relaxes at the muscle runs' step, with their measured force errors when
+    OpenSim's muscle-check answers for ``model_path`` are at hand (``cache`` or the committed ones)."""
     import mujoco
 
+    from converters.osim import read_osim
     from upexdyn_mj.muscle_callbacks import muscle_table, relaxation_steps
-    from upexdyn_mj.runner import MUSCLE_TIMESTEP_S
+    from upexdyn_mj.muscle_check import cached_answers_path, load_answers, muscle_check
+    from upexdyn_mj.runner import MUSCLE_TIMESTEP_S, REFERENCES
 
     model = mujoco.MjModel.from_xml_path(str(mjcf))
     table = muscle_table(model)
@@ -149,10 +152,22 @@ def _muscle_approximations(mjcf: Path) -> dict | None:
         return None
     steps = relaxation_steps(table, MUSCLE_TIMESTEP_S)
     relaxed = [model.actuator(i).name for i in range(model.nu) if steps[i] > 0]
-    return {"timestep_s": MUSCLE_TIMESTEP_S, "integrator": "RK4",
-            "relaxed_fibers": relaxed,
-            "approximation": "stiff fibres are taken at their backward-Euler point (muscle_callbacks._relaxed_fiber)",
-            "check": "upexdyn-run muscles MODEL --out DIR measures every muscle's force error against OpenSim 4.6"}
+    section = {"timestep_s": MUSCLE_TIMESTEP_S, "integrator": "RK4", "relaxed_fibers": relaxed,
+               "approximation": "stiff fibres are taken at their backward-Euler point "
+                                "(muscle_callbacks._relaxed_fiber)",
+               "check": "upexdyn-run muscles MODEL --out DIR measures every muscle's force error against OpenSim 4.6"}
+    stored = [cached_answers_path(cache, model_path)] if cache else []
+    stored += sorted(REFERENCES.glob("*/muscle_check.json"))
+    answers = next((a for a in (load_answers(p, model_path) for p in stored) if a is not None), None)
+    if answers is None:
+        section["measured"] = "not measured: no OpenSim answers for this file (upexdyn-run muscles ... --cache DIR)"
+        return section
+    report, _ = muscle_check(read_osim(model_path), answers)
+    section["measured"] = {"summary": report["summary"],
+                           "relaxed_muscles": {n: {k: report["muscles"][n][k] for k in
+                                                   ("static_max_pct", "dynamic_rms_pct", "dynamic_max_pct")}
+                                               for n in relaxed}}
+    return section
 
 
 def _paths(args: argparse.Namespace) -> int:
