@@ -99,7 +99,7 @@ demo:
 
 # Regenerates the committed OpenSim 4.6 runs in reference_results/opensim46/ (needs the data and OpenSim).
 references:
-	$(PYTHON) -m upexdyn_mj.references --family ms41 --family schutte2014 --family demo --overwrite
+	$(PYTHON) -m upexdyn_mj.harness.references --family ms41 --family schutte2014 --family demo --overwrite
 
 benchmark:
 	$(PYTHON) benchmarks/module1_speed.py

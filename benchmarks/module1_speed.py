@@ -13,11 +13,10 @@ import numpy as np
 
 from converters.mjcf import write_mjcf
 from converters.osim import read_osim
-from upexdyn_mj import opensim_runner
-from upexdyn_mj.converted import describe
-from upexdyn_mj.experiment import JOINT_EXPERIMENTS, load_experiment, load_family
-from upexdyn_mj.runner import to_internal
-from upexdyn_mj.simulation import prepare, simulate
+from upexdyn_mj import opensim_engine
+from upexdyn_mj.harness.experiments import JOINT_EXPERIMENTS, load_experiment, load_family
+from upexdyn_mj.harness.mujoco_engine import prepare, simulate
+from upexdyn_mj.runtime.model_info import describe
 
 TARGET_WALL_S = 0.2
 
@@ -31,7 +30,7 @@ def main() -> None:
             path = family.model_path(experiment.model)
             spec = write_mjcf(read_osim(path)).spec
             info = describe(spec)
-            values = {c: to_internal(info.coordinates[c], v) for c, v in experiment.pose.items()}
+            values = {c: info.coordinates[c].to_internal(v) for c, v in experiment.pose.items()}
             ex = prepare(spec, free=experiment.free, values=values)
             simulate(ex, duration_s=0.01)  # warm the JIT-compiled callback once
             walls = []
@@ -44,7 +43,7 @@ def main() -> None:
             c = experiment.free[0]
             fine = np.interp(run.time_s, half.time_s, half.coordinates[c])
             change = float(np.degrees(np.sqrt(np.mean((run.coordinates[c] - fine) ** 2))))
-            os_run = opensim_runner.run_forward(path, free=experiment.free, pose=values,
+            os_run = opensim_engine.run_forward(path, free=experiment.free, pose=values,
                                                 duration_s=experiment.duration_s)
             mj = min(walls)
             flag = "" if mj <= TARGET_WALL_S else "  (over the 0.2 s goal)"

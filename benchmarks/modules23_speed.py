@@ -15,11 +15,12 @@ import time
 
 import numpy as np
 
-from upexdyn_mj import opensim_runner
-from upexdyn_mj.converted import describe
-from upexdyn_mj.experiment import JOINT_EXPERIMENTS, experiment_name, load_experiment, load_family
-from upexdyn_mj.runner import MUSCLE_TIMESTEP_S, converted_with_paths, to_internal
-from upexdyn_mj.simulation import prepare, simulate
+from upexdyn_mj import opensim_engine
+from upexdyn_mj.harness.conversions import fitted_spec
+from upexdyn_mj.harness.experiments import JOINT_EXPERIMENTS, experiment_name, load_experiment, load_family
+from upexdyn_mj.harness.mujoco_engine import prepare, simulate
+from upexdyn_mj.harness.run import MUSCLE_TIMESTEP_S
+from upexdyn_mj.runtime.model_info import describe
 
 TARGET_WALL_S = 1.0
 TARGET_RATIO = 50.0
@@ -39,9 +40,9 @@ def main() -> None:
             for joint in JOINT_EXPERIMENTS:
                 experiment = load_experiment(experiment_name(joint, modules[module]))
                 path = family.model_path(experiment.model)
-                spec = converted_with_paths(path)
+                spec = fitted_spec(path)
                 info = describe(spec)
-                values = {c: to_internal(info.coordinates[c], v) for c, v in experiment.pose.items()}
+                values = {c: info.coordinates[c].to_internal(v) for c, v in experiment.pose.items()}
                 step = experiment.timestep_s or MUSCLE_TIMESTEP_S
                 ex = prepare(spec, free=experiment.free, values=values, timestep_s=step)
                 activation = experiment.initial_activation
@@ -56,7 +57,7 @@ def main() -> None:
                 c = experiment.free[0]
                 fine = np.interp(run.time_s, half.time_s, half.coordinates[c])
                 change = float(np.degrees(np.max(np.abs(run.coordinates[c] - fine))))
-                os_run = opensim_runner.run_forward(path, free=experiment.free, pose=values,
+                os_run = opensim_engine.run_forward(path, free=experiment.free, pose=values,
                                                     duration_s=experiment.duration_s, muscles="passive",
                                                     disable_forces=experiment.opensim_without,
                                                     initial_activation=activation)

@@ -2,13 +2,13 @@
 
 For each family's module 6/7 model (all muscles), prints:
 
-- ``convert_s``: wall time of :func:`~upexdyn_mj.path_conversion.convert_with_reference` on the whole
+- ``convert_s``: wall time of :func:`~upexdyn_mj.fitting.conversion.convert_with_reference` on the whole
   model, reading, OpenSim sampling (a fresh cache directory, so nothing is reused) and fitting included;
   goal 5 min;
 - ``compile_s``: ``mujoco.MjModel.from_xml_path`` of the saved MJCF, best of 5; goal 1 s;
 - ``mujoco_s`` / ``opensim_s``: lengths and moment arms of every muscle at the same 200 random poses,
-  MuJoCo (:func:`upexdyn_mj.mujoco_paths.path_samples`, every muscle and independent coordinate, on the
-  compiled model) and OpenSim 4.6 (:func:`upexdyn_mj.opensim_paths.path_samples`, ``computeMomentArm`` for
+  MuJoCo (:func:`upexdyn_mj.fitting.mujoco_paths.path_samples`, every muscle and independent coordinate, on the
+  compiled model) and OpenSim 4.6 (:func:`upexdyn_mj.opensim_engine.paths.path_samples`, ``computeMomentArm`` for
   every crossed pair, model loading included), and their ratio, also without OpenSim's model loading (the
   time of a one-pose call taken off).
 
@@ -25,12 +25,14 @@ from pathlib import Path
 import mujoco
 
 from converters.errors import ConversionError
-from upexdyn_mj import mujoco_paths, opensim_paths
-from upexdyn_mj.converted import describe
-from upexdyn_mj.data import DataNotFound
-from upexdyn_mj.experiment import load_family
-from upexdyn_mj.mjcf_file import save_mjcf
-from upexdyn_mj.path_conversion import convert_with_reference
+from converters.mjcf.save import save_mjcf
+from upexdyn_mj import opensim_engine
+from upexdyn_mj.config import DataNotFound
+from upexdyn_mj.fitting import mujoco_paths
+from upexdyn_mj.fitting.conversion import convert_with_reference
+from upexdyn_mj.fitting.poses import random_poses
+from upexdyn_mj.harness.experiments import load_family
+from upexdyn_mj.runtime.model_info import describe
 
 FAMILIES = ("ms41", "schutte2014")
 N_POSES = 200
@@ -59,11 +61,11 @@ def measure(osim_path: Path, work: Path) -> dict[str, float | int]:
     compile_s = min(_timed(lambda: mujoco.MjModel.from_xml_path(str(xml))) for _ in range(5))
     mj_model = mujoco.MjModel.from_xml_path(str(xml))
     info = describe(mujoco.MjSpec.from_file(str(xml)))
-    poses = opensim_paths.random_poses(osim_path, N_POSES, SEED)
+    poses = random_poses(osim_path, N_POSES, SEED)
     start = time.perf_counter()
-    reference = opensim_paths.path_samples(osim_path, poses)  # no cache: OpenSim computes every pose
+    reference = opensim_engine.path_samples(osim_path, poses)  # no cache: OpenSim computes every pose
     opensim_s = time.perf_counter() - start
-    opensim_load_s = _timed(lambda: opensim_paths.path_samples(osim_path, poses[:1]))
+    opensim_load_s = _timed(lambda: opensim_engine.path_samples(osim_path, poses[:1]))
     start = time.perf_counter()
     mujoco_paths.path_samples(mj_model, info, poses, reference.muscles, reference.coordinates)
     mujoco_s = time.perf_counter() - start

@@ -11,11 +11,21 @@ from __future__ import annotations
 from collections.abc import Iterable
 from pathlib import Path
 
-__all__ = ["ConversionError", "ParseError", "UnsupportedElement", "ModelError"]
+__all__ = ["UpexdynError", "ConversionError", "ParseError", "UnsupportedElement", "ModelError"]
 
 
-class ConversionError(Exception):
-    """Base class: a model could not be converted.
+class UpexdynError(Exception):
+    """The root of every error a user can cause (a bad file, option or setting) in this project.
+
+    It lives here, in the package with no dependencies of its own, so that
+    :class:`ConversionError` can sit under it; :mod:`upexdyn_mj.errors` adds the
+    harness's own. The command line catches this class only: anything else is
+    a bug and keeps its traceback.
+    """
+
+
+class ConversionError(UpexdynError):
+    """A model could not be converted.
 
     Args:
         file: The model file the problem is in.

@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import json
+import shutil
 
 import mujoco
 import pytest
+from conftest import REPO
 
 from upexdyn_mj.cli import main
 
@@ -53,11 +55,28 @@ def test_gravity_without_the_release_returns_2_and_explains_where_to_get_it(tmp_
     assert not (tmp_path / "out").exists()
 
 
-def test_gravity_with_release_unset_returns_2_and_names_the_variable(tmp_path, monkeypatch, capsys):
+def test_gravity_without_the_data_returns_2_and_says_where_it_looked(tmp_path, monkeypatch, capsys):
     monkeypatch.delenv("UPEXDYN_RELEASE", raising=False)
-    assert main(["gravity", "--joint", "wrist", "--out", str(tmp_path)]) == 2
+    project = tmp_path / "project"  # the experiment files, with no ../shared/upstream beside them
+    shutil.copytree(REPO / "experiments", project / "experiments")
+    monkeypatch.setenv("UPEXDYN_PROJECT", str(project))
+    monkeypatch.chdir(project)
+    assert main(["gravity", "--joint", "wrist", "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err
-    assert "UPEXDYN_RELEASE" in err and "--release" in err
+    assert "UPEXDYN_RELEASE" in err and "--release" in err and "shared/upstream" in err
+    assert not (tmp_path / "out").exists()
+
+
+def test_gravity_finds_the_data_beside_the_repository_without_any_variable(release_dir, tmp_path, monkeypatch,
+                                                                          capsys):
+    """README's first command, as a new user types it: from the repository root, nothing set."""
+    if release_dir.resolve() != (REPO.parent / "shared" / "upstream" / release_dir.name).resolve():
+        pytest.skip("the data are not at the default location on this machine")
+    monkeypatch.delenv("UPEXDYN_RELEASE", raising=False)
+    monkeypatch.delenv("UPEXDYN_PROJECT", raising=False)
+    monkeypatch.chdir(REPO)
+    assert main(["gravity", "--joint", "wrist", "--out", str(tmp_path)]) == 0
+    assert "flexion vs published: RMSE" in capsys.readouterr().out
 
 
 def test_convert_demo_writes_mjcf_that_mujoco_loads_with_all_coordinates(tmp_path, demo_osim, capsys):

@@ -51,8 +51,10 @@ from lxml import etree
 from converters.mjcf import compile_spec, write_mjcf
 from converters.model import Model
 from converters.osim import read_osim
-from upexdyn_mj import mujoco_paths, opensim_paths
-from upexdyn_mj.converted import describe
+from upexdyn_mj import opensim_engine
+from upexdyn_mj.fitting import mujoco_paths
+from upexdyn_mj.fitting.poses import random_poses
+from upexdyn_mj.runtime.model_info import describe
 
 MUSCLES = ("DEM_BIC", "DEM_TRI", "DEM_DELT", "DEM_PEC", "DEM_BRA", "DEM_ECR")
 EXACT = ("DEM_BIC", "DEM_TRI", "DEM_DELT")  # no ellipsoid, torus or conditional point: MuJoCo is exact
@@ -81,12 +83,12 @@ def converted(model: Model):
 @pytest.fixture(scope="module")
 def poses(model: Model) -> list[dict[str, float]]:
     ranges = {c: model.coordinate(c).range for c in model.independent_coordinates}
-    return opensim_paths.random_poses(ranges, N_POSES, SEED)
+    return random_poses(ranges, N_POSES, SEED)
 
 
 @pytest.fixture(scope="module")
 def reference(osim, poses):
-    return opensim_paths.path_samples(DEMO_OSIM, poses, wrapping=True)
+    return opensim_engine.path_samples(DEMO_OSIM, poses, wrapping=True)
 
 
 @pytest.fixture(scope="module")
@@ -127,7 +129,7 @@ def test_both_layouts_have_equal_muscle_parameters_and_opensim_lengths(osim, pos
                             m.getTendonSlackLength(), m.getPennationAngleAtOptimalFiberLength())
                            for m in (muscles.get(i) for i in range(muscles.getSize()))])
     assert parameters[0] == parameters[1]
-    new, old = (opensim_paths.path_samples(p, poses[:10], moment_arms=False) for p in (DEMO_OSIM, DEMO_OSIM_30000))
+    new, old = (opensim_engine.path_samples(p, poses[:10], moment_arms=False) for p in (DEMO_OSIM, DEMO_OSIM_30000))
     assert new.muscles == old.muscles == list(MUSCLES)
     np.testing.assert_allclose(new.length_m, old.length_m, rtol=0, atol=1e-9)
 
@@ -272,7 +274,7 @@ def test_moving_point_motion_is_in_the_moment_arm(converted, poses, reference, o
 
 
 def test_opensim_keeps_the_moving_point_term_with_neighbours_on_other_bodies(osim, poses, reference):
-    fd = opensim_paths.path_samples(DEMO_OSIM, poses[:10], muscles=["DEM_BIC"],
+    fd = opensim_engine.path_samples(DEMO_OSIM, poses[:10], muscles=["DEM_BIC"],
                                     moment_arms={"DEM_BIC": ["elbow_flexion"]}, method="finite_difference")
     c = reference.coordinates.index("elbow_flexion")
     np.testing.assert_allclose(fd.moment_arm_m[:, 0, c], reference.moment_arm_m[:10, _column(reference, "DEM_BIC"), c],
@@ -296,7 +298,7 @@ def test_cylinder_with_quadrant_wraps_on_its_side(converted, poses, reference, o
     assert all(reference.wrapping[k][i] == [("elbow_cylinder", 0)] for k in np.flatnonzero(wraps))
     np.testing.assert_allclose(ours.length_m[wraps, j], reference.length_m[wraps, i], rtol=0, atol=LENGTH_ATOL_M)
     wrapped = [poses[k] for k in np.flatnonzero(wraps)]
-    opensim_points = opensim_paths.path_points_in_ground(DEMO_OSIM, wrapped, "DEM_TRI")
+    opensim_points = opensim_engine.path_points_in_ground(DEMO_OSIM, wrapped, "DEM_TRI")
     data = mujoco.MjData(mj_model)
     geom = mj_model.geom("DEM_TRI/elbow_cylinder").id
     for k, pose in enumerate(poses):
@@ -332,7 +334,7 @@ def test_flipping_the_cylinder_quadrant_flips_the_side_in_both_engines(osim, tmp
     for path in (DEMO_OSIM, flipped):
         conversion = write_mjcf(read_osim(path))
         mj_model = compile_spec(conversion.spec)
-        ref = opensim_paths.path_samples(path, sweep, muscles=["DEM_TRI"], moment_arms=False)
+        ref = opensim_engine.path_samples(path, sweep, muscles=["DEM_TRI"], moment_arms=False)
         mine = mujoco_paths.path_samples(mj_model, describe(conversion.spec), sweep, tendons=["DEM_TRI"])
         np.testing.assert_allclose(mine.length_m[:, 0], ref.length_m[:, 0], rtol=0, atol=LENGTH_ATOL_M)
         lengths[path] = ref.length_m[:, 0]

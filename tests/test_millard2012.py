@@ -1,4 +1,4 @@
-"""upexdyn_mj.millard2012 against OpenSim 4.6's Millard2012EquilibriumMuscle, on the MoBL-ARMS 4.1 muscles.
+"""upexdyn_mj.runtime.millard2012 against OpenSim 4.6's Millard2012EquilibriumMuscle, on the MoBL-ARMS 4.1 muscles.
 
 For random states (pose and speeds, activation, excitation, fibre length around optimal), OpenSim's
 state derivatives and tendon force must equal ours; ``equilibrium_fiber_length`` must give the fibre
@@ -16,8 +16,8 @@ from conftest import MS41, realize_muscle_state
 from lxml import etree
 
 from converters.osim.reader import read_osim
-from upexdyn_mj import millard2012 as mm
-from upexdyn_mj.millard_curves import curve_value_derivative
+from upexdyn_mj.runtime import millard2012 as mm
+from upexdyn_mj.runtime.millard_curves import curve_value_derivative
 
 MS41_CMC = MS41 / "MOBL_ARMS_module6_7_CMC.osim"
 ELASTIC = ("DELT1", "BIClong", "TRIlat", "ECRL", "FDPI", "SUPSP")

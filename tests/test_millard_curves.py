@@ -1,4 +1,4 @@
-"""upexdyn_mj.millard_curves against OpenSim 4.6's own Millard2012 curve objects."""
+"""upexdyn_mj.runtime.millard_curves against OpenSim 4.6's own Millard2012 curve objects."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from conftest import MS41
 
-from upexdyn_mj import millard_curves as mc
+from upexdyn_mj.runtime import millard_curves as mc
 
 ATOL = 1e-9
 MS41_CMC = MS41 / "MOBL_ARMS_module6_7_CMC.osim"

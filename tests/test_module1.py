@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import pytest
 
-from upexdyn_mj.experiment import load_experiment, load_family
-from upexdyn_mj.runner import Request, run
+from upexdyn_mj.errors import InputError
+from upexdyn_mj.harness.experiments import load_experiment, load_family
+from upexdyn_mj.harness.run import Request, run
 
 RMSE_DEG = 0.05
 
@@ -80,5 +81,5 @@ def test_module1_demo_arm_matches_opensim_within_0_05_deg(experiment):
 def test_set_values_for_a_dependent_or_unknown_coordinate_are_refused_naming_the_choices():
     demo = load_family("demo")
     ex = load_experiment("module1_elbow").for_family(demo)
-    with pytest.raises(KeyError, match="not an independent coordinate"):
+    with pytest.raises(InputError, match="not an independent coordinate"):
         run(Request(experiment=ex, family=demo, set_values={"no_such_coordinate": 1.0}))

@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import pytest
 
-from upexdyn_mj.experiment import load_experiment, load_family
-from upexdyn_mj.runner import Request, run
+from upexdyn_mj.harness.experiments import load_experiment, load_family
+from upexdyn_mj.harness.run import Request, run
 
 pytestmark = pytest.mark.slow
 

@@ -1,7 +1,7 @@
 """The compiled muscle actuators of a converted Schutte model (the 2014 tutorial file).
 
 With the callbacks installed and the data registered, MuJoCo's ``act_dot``
-and ``actuator_force`` must be upexdyn_mj.schutte1993's derivatives and minus
+and ``actuator_force`` must be upexdyn_mj.runtime.schutte1993's derivatives and minus
 its tendon force (which equals OpenSim's, tests/test_schutte1993.py), and the
 force must reach the joints through the tendon Jacobian.
 """
@@ -14,7 +14,8 @@ import pytest
 
 from converters.mjcf import compile_spec, write_mjcf
 from converters.osim import read_osim
-from upexdyn_mj import muscle_callbacks, schutte1993
+from upexdyn_mj.runtime import muscles as muscle_callbacks
+from upexdyn_mj.runtime import schutte1993
 
 
 @pytest.fixture(scope="module")
@@ -93,7 +94,8 @@ def test_relaxed_fibres_sit_at_their_backward_euler_point(schutte):
 def test_idle_muscles_are_left_out_without_changing_the_motion(schutte):
     """An elbow experiment keeps only the muscles whose paths span the elbow; the generalized
     muscle force on the free coordinate is the same with and without the others."""
-    from upexdyn_mj.simulation import muscles_installed, passive_forces_installed, prepare
+    from upexdyn_mj.harness.mujoco_engine import prepare
+    from upexdyn_mj.runtime.install import equilibrate, installed
 
     spec = write_mjcf(schutte[0]).spec
     forces = []
@@ -103,7 +105,10 @@ def test_idle_muscles_are_left_out_without_changing_the_motion(schutte):
         data = mujoco.MjData(ex.model)
         data.qpos[:] = ex.initial_qpos
         data.qvel[:] = 1.0
-        with passive_forces_installed(ex.model, data, ex.info), muscles_installed(ex.model, data, 0.3):
+        with installed(ex.model, data):
+            equilibrate(ex.model, data, 0.3)
+            data.ctrl[:] = 0.0
+            mujoco.mj_forward(ex.model, data)
             forces.append(data.qfrc_actuator.copy())
         if drop:
             assert {"BIClong", "TRIlong", "BRA"}.isdisjoint(ex.idle_muscles)
@@ -128,7 +133,7 @@ def test_passive_elbow_drop_runs_and_halving_the_step_changes_little(schutte):
     RK4 at 1 ms is 0.15 deg off at 1 s; at 0.5 ms it is within 0.003 deg of the converged result.
     """
     from converters.mjcf import write_mjcf as write
-    from upexdyn_mj.simulation import prepare, simulate
+    from upexdyn_mj.harness.mujoco_engine import prepare, simulate
 
     model, _ = schutte
     spec = write(model).spec
@@ -153,7 +158,7 @@ def millard(release_dir):
 
 def test_millard_muscles_from_the_mjcf_equal_the_reference_from_the_osim(millard):
     """The MJCF's parameters rebuild each muscle exactly: callbacks == millard2012 on the read muscle."""
-    from upexdyn_mj import millard2012
+    from upexdyn_mj.runtime import millard2012
 
     model, compiled = millard
     assert compiled.nu == 50 and compiled.na == 100

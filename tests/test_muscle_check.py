@@ -13,12 +13,12 @@ import numpy as np
 import pytest
 
 from converters.osim import read_osim
-from upexdyn_mj import muscle_bench
+from upexdyn_mj.checks import muscle_bench
+from upexdyn_mj.checks.muscles import DYNAMIC_RMS_GOAL_PCT, STATIC_GOAL_PCT, load_answers, muscle_check
 from upexdyn_mj.cli import main
-from upexdyn_mj.data import REPO
-from upexdyn_mj.muscle_check import DYNAMIC_RMS_GOAL_PCT, STATIC_GOAL_PCT, load_answers, muscle_check
+from upexdyn_mj.config import references_dir
 
-ANSWERS = REPO / "reference_results" / "opensim46"
+ANSWERS = references_dir()
 
 
 def _module6_7(family: str, release_dir: Path, tutorial33_dir: Path) -> Path:
@@ -102,13 +102,13 @@ def test_cli_writes_the_report(tmp_path, release_dir):
 
 def test_conversion_report_lists_the_relaxed_muscles_with_their_errors(tmp_path, tutorial33_dir):
     from converters.mjcf import write_mjcf
-    from upexdyn_mj.cli import _muscle_approximations
-    from upexdyn_mj.mjcf_file import save_mjcf
+    from converters.mjcf.save import save_mjcf
+    from upexdyn_mj.checks.conversion import muscle_approximations
 
     osim_path = tutorial33_dir / "ModelFiles" / "MoBL_ARMS_module6_7_CMC.osim"
     mjcf = tmp_path / "schutte2014.xml"
     save_mjcf(write_mjcf(read_osim(osim_path)).spec, mjcf)
-    section = _muscle_approximations(mjcf, osim_path, None)  # the committed answers serve this file
+    section = muscle_approximations(mjcf, osim_path, None, 5e-4)  # the committed answers serve this file
     assert section["timestep_s"] == 5e-4 and len(section["relaxed_fibers"]) == 50
     assert "upexdyn-run muscles" in section["check"]
     errors = section["measured"]["relaxed_muscles"]

@@ -1,4 +1,4 @@
-"""Tests of upexdyn_mj.opensim_paths on the ms41 CMC model (module 6/7) and the demo arm.
+"""Tests of upexdyn_mj.opensim_engine.paths on the ms41 CMC model (module 6/7) and the demo arm.
 
 Needs OpenSim 4.6 and the MoBL-ARMS release (skipped otherwise; read in place).
 """
@@ -12,7 +12,8 @@ import pytest
 
 pytest.importorskip("opensim")
 
-from upexdyn_mj import opensim_paths as op  # noqa: E402
+from upexdyn_mj.fitting import poses as pose_sets
+from upexdyn_mj.opensim_engine import paths as op  # noqa: E402
 
 SEVEN = ["elv_angle", "shoulder_elv", "shoulder_rot", "elbow_flexion", "pro_sup", "deviation", "flexion"]
 SHOULDER = SEVEN[:3]
@@ -63,7 +64,7 @@ def test_crossed_coordinates_topology(crossed: dict[str, list[str]]) -> None:
 def test_crossed_coordinates_match_moment_arms(cmc: Path, crossed: dict[str, list[str]]) -> None:
     """Every pair outside ``crossed`` has zero moment arm at random poses; every pair in it has some."""
     everything = {m: SEVEN for m in crossed}
-    poses = op.random_poses(cmc, 4, seed=3)
+    poses = pose_sets.random_poses(cmc, 4, seed=3)
     fd = op.path_samples(cmc, poses, moment_arms=everything, method="finite_difference")
     ma = op.path_samples(cmc, poses, moment_arms=everything)
     for i, muscle in enumerate(fd.muscles):
@@ -94,13 +95,13 @@ def test_finite_difference_agrees_with_computeMomentArm(cmc: Path, muscle: str, 
 @pytest.mark.requires_release
 def test_coupled_moment_arm_includes_shoulder_girdle(osim, cmc: Path) -> None:
     """computeMomentArm about shoulder_elv = -dL/dq with clavicle and scapula following the couplers."""
-    from upexdyn_mj.opensim_runner import _full_pose
+    from upexdyn_mj.opensim_engine.model import full_pose
 
     ses = op._Session(cmc)
     gp = ses.paths["DELT1"]
     ses.set_pose(POSE)
     ma = gp.computeMomentArm(ses.state, ses.cs.get("shoulder_elv"))
-    full, h, lengths = _full_pose(ses.osim, ses.model, ses.couplers, POSE), 1e-6, []
+    full, h, lengths = full_pose(ses.osim, ses.model, ses.couplers, POSE), 1e-6, []
     for sign in (1, -1):  # girdle held still: only shoulder_elv moves
         for name, value in {**full, "shoulder_elv": full["shoulder_elv"] + sign * h}.items():
             ses.cs.get(name).setValue(ses.state, value, False)
@@ -151,20 +152,22 @@ def test_wrapping_reports_triceps_cylinder(cmc: Path) -> None:
 
 
 @pytest.mark.requires_release
-def test_sweep_and_random_poses(cmc: Path) -> None:
-    ranges = op.coordinate_ranges(cmc)
+def test_sweep_and_random_poses(cmc: Path, osim) -> None:
+    ranges = pose_sets.coordinate_ranges(cmc)
+    # drawn from the file as read, no OpenSim: the same ranges, in the same order, as OpenSim 4.6's
+    assert list(ranges.items()) == list(op.coordinate_ranges(cmc).items())
     assert list(ranges) == SEVEN  # r_z is locked in the file
     assert ranges["shoulder_elv"] == pytest.approx((0.0, np.pi))
     base = {c: 0.1 for c in SEVEN}
-    sweeps = op.sweep_poses(cmc, base, points=30)
+    sweeps = pose_sets.sweep_poses(cmc, base, points=30)
     assert len(sweeps) == 7 * 30 and [c for c, _ in sweeps[::30]] == SEVEN
     for coord, pose in sweeps:
         assert all(pose[c] == 0.1 for c in SEVEN if c != coord)
     assert sweeps[30][1]["shoulder_elv"] == 0.0 and sweeps[59][1]["shoulder_elv"] == pytest.approx(np.pi)
-    assert op.sweep_poses({"a": (0.0, 1.0)}, {}, points=3) == [("a", {"a": 0.0}), ("a", {"a": 0.5}),
+    assert pose_sets.sweep_poses({"a": (0.0, 1.0)}, {}, points=3) == [("a", {"a": 0.0}), ("a", {"a": 0.5}),
                                                              ("a", {"a": 1.0})]
-    poses = op.random_poses(ranges, 50, seed=1)
-    assert poses == op.random_poses(cmc, 50, seed=1)
+    poses = pose_sets.random_poses(ranges, 50, seed=1)
+    assert poses == pose_sets.random_poses(cmc, 50, seed=1)
     for c, (lo, hi) in ranges.items():
         assert all(lo <= p[c] <= hi for p in poses)
 
@@ -195,7 +198,7 @@ def test_demo_arm(osim, demo_osim: Path) -> None:
     crossed = op.crossed_coordinates(demo_osim)
     if not crossed:
         pytest.skip("the demo arm has no path actuators yet")
-    poses = op.random_poses(demo_osim, 3, seed=0)
+    poses = pose_sets.random_poses(demo_osim, 3, seed=0)
     ma = op.path_samples(demo_osim, poses)
     fd = op.path_samples(demo_osim, poses, method="finite_difference")
     assert np.isfinite(ma.length_m).all() and (ma.length_m > 0).all()
@@ -208,7 +211,8 @@ def test_demo_arm(osim, demo_osim: Path) -> None:
 @pytest.mark.requires_release
 def test_ms41_benchmark_set(osim, cmc: Path) -> None:
     """The scoring set: 7 sweeps x 30 + 200 random poses, every crossed pair (~2 x 20 s)."""
-    poses = [p for _, p in op.sweep_poses(cmc, _default_pose(osim, cmc), 30)] + op.random_poses(cmc, 200, 0)
+    poses = [p for _, p in pose_sets.sweep_poses(cmc, _default_pose(osim, cmc), 30)]
+    poses += pose_sets.random_poses(cmc, 200, 0)
     ma = op.path_samples(cmc, poses)
     fd = op.path_samples(cmc, poses, method="finite_difference")
     assert ma.moment_arm_m.shape == (410, 50, 8) and np.isfinite(ma.length_m[~ma.suspect]).all()

@@ -1,4 +1,4 @@
-"""Tests of upexdyn_mj.opensim_runner against the release's module 1 results.
+"""Tests of upexdyn_mj.opensim_engine.forward against the release's module 1 results.
 
 Needs OpenSim 4.6 (skipped otherwise) and the MoBL-ARMS release, found at
 ``$UPEXDYN_RELEASE`` (default: the shared upstream copy; skipped if absent).
@@ -15,8 +15,8 @@ import pytest
 
 pytest.importorskip("opensim")
 
-from upexdyn_mj import opensim_runner
-from upexdyn_mj.storage import read_storage
+from upexdyn_mj import opensim_engine
+from upexdyn_mj.harness.storage import read_storage
 
 RELEASE = Path(os.environ.get(
     "UPEXDYN_RELEASE", "/work/shared/upstream/MoBL-ARMS Upper Extremity Model"))
@@ -42,17 +42,17 @@ MODULE1_CASES = {
 }
 
 
-def _steps(run: opensim_runner.OpenSimRun, name: str) -> tuple[np.ndarray, np.ndarray]:
+def _steps(run: opensim_engine.OpenSimRun, name: str) -> tuple[np.ndarray, np.ndarray]:
     """Integrator-step samples (time s, value) of one coordinate."""
     keep = ~run.interpolated
     return run.time_s[keep], run.coordinates[name][keep]
 
 
 @pytest.fixture(scope="module")
-def module1_runs() -> dict[str, opensim_runner.OpenSimRun]:
+def module1_runs() -> dict[str, opensim_engine.OpenSimRun]:
     """The three module 1 runs (about 2 s wall in total)."""
     return {
-        joint: opensim_runner.run_forward(MODULE1, free=[free], pose=pose, duration_s=5.0)
+        joint: opensim_engine.run_forward(MODULE1, free=[free], pose=pose, duration_s=5.0)
         for joint, (free, pose, _) in MODULE1_CASES.items()
     }
 
@@ -77,7 +77,7 @@ def test_module1_locks_and_couplers(joint: str, module1_runs: dict) -> None:
     """Locked coordinates stay at their pose; all coordinates are reported."""
     free, pose, _ = MODULE1_CASES[joint]
     run = module1_runs[joint]
-    names = opensim_runner.sample_body_frames(MODULE1, [pose])["coordinate_names"]
+    names = opensim_engine.sample_body_frames(MODULE1, [pose])["coordinate_names"]
     assert set(run.coordinates) == set(names)
     for name in SEVEN:
         if name != free:
@@ -104,7 +104,7 @@ def test_report_grid(module1_runs: dict) -> None:
 def test_initial_state_equals_sampled_pose(module1_runs: dict) -> None:
     """run_forward's initial state equals the sample_body_frames pose."""
     _, pose, _ = MODULE1_CASES["shoulder"]
-    frames = opensim_runner.sample_body_frames(MODULE1, [pose])
+    frames = opensim_engine.sample_body_frames(MODULE1, [pose])
     run = module1_runs["shoulder"]
     for k, name in enumerate(frames["coordinate_names"]):
         assert run.coordinates[name][0] == pytest.approx(frames["coordinates"][0, k], abs=1e-10)
@@ -114,7 +114,7 @@ def test_initial_state_equals_sampled_pose(module1_runs: dict) -> None:
 
 def test_sample_body_frames_shapes_and_rotations() -> None:
     poses = [{}, {"elbow_flexion": np.pi / 2, "flexion": 0.5, "deviation": 0.2}]
-    out = opensim_runner.sample_body_frames(MODULE1, poses)
+    out = opensim_engine.sample_body_frames(MODULE1, poses)
     n_body = len(out["bodies"])
     assert out["bodies"][0] == "ground" and "hand" in out["bodies"]
     assert out["position_m"].shape == (2, n_body, 3)
@@ -129,22 +129,22 @@ def test_sample_body_frames_shapes_and_rotations() -> None:
 
 def test_unknown_or_dependent_names_are_rejected() -> None:
     with pytest.raises(ValueError, match="independent"):
-        opensim_runner.run_forward(MODULE1, free=["wrist_hand_r3"], pose={}, duration_s=0.01)
+        opensim_engine.run_forward(MODULE1, free=["wrist_hand_r3"], pose={}, duration_s=0.01)
     with pytest.raises(ValueError, match="independent"):
-        opensim_runner.sample_body_frames(MODULE1, [{"no_such_coordinate": 1.0}])
+        opensim_engine.sample_body_frames(MODULE1, [{"no_such_coordinate": 1.0}])
     with pytest.raises(ValueError, match="muscles"):
-        opensim_runner.run_forward(MODULE1, free=[], pose={}, duration_s=0.01, muscles="x")
+        opensim_engine.run_forward(MODULE1, free=[], pose={}, duration_s=0.01, muscles="x")
 
 
 def test_motion_types() -> None:
-    types = opensim_runner.coordinate_motion_types(MODULE1)
+    types = opensim_engine.coordinate_motion_types(MODULE1)
     assert types["deviation"] == "coupled" and types["flexion"] == "coupled"
     assert types["elbow_flexion"] == "rotational"
-    assert opensim_runner.independent_coordinates(MODULE1) == list(SEVEN)
+    assert opensim_engine.independent_coordinates(MODULE1) == list(SEVEN)
 
 
 def test_mass_properties() -> None:
-    props = opensim_runner.mass_properties(MODULE1)
+    props = opensim_engine.mass_properties(MODULE1)
     hand = props["hand"]
     assert hand["mass_kg"] == pytest.approx(0.5819)
     assert hand["mass_center_m"].shape == (3,)

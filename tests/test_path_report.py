@@ -23,11 +23,13 @@ from conftest import DEMO_OSIM
 
 from converters.mjcf import Conversion, compile_spec, write_mjcf
 from converters.osim import read_osim
-from upexdyn_mj import mujoco_paths, opensim_paths
+from upexdyn_mj import opensim_engine
+from upexdyn_mj.checks.paths import moving_point_caveats, path_report, write_path_report
 from upexdyn_mj.cli import main
-from upexdyn_mj.converted import describe
-from upexdyn_mj.path_conversion import PathFit, convert_with_reference
-from upexdyn_mj.path_report import moving_point_caveats, path_report, write_path_report
+from upexdyn_mj.fitting import mujoco_paths
+from upexdyn_mj.fitting.conversion import PathFit, convert_with_reference
+from upexdyn_mj.fitting.poses import random_poses
+from upexdyn_mj.runtime.model_info import describe
 
 MUSCLES = ("DEM_BIC", "DEM_TRI", "DEM_DELT", "DEM_PEC", "DEM_BRA", "DEM_ECR")
 EXACT = ("DEM_BIC", "DEM_TRI", "DEM_DELT")  # no ellipsoid, torus or conditional point: MuJoCo is exact
@@ -112,8 +114,8 @@ def test_without_fit_convert_with_reference_is_the_writer_alone(osim):
 
 
 def test_fitted_conversion_is_no_worse_than_the_writer_alone(osim, fitted, model, cache):
-    poses = opensim_paths.random_poses(DEMO_OSIM, N_CHECK, CHECK_SEED)
-    reference = opensim_paths.path_samples(DEMO_OSIM, poses, moment_arms=False, cache_dir=cache)
+    poses = random_poses(DEMO_OSIM, N_CHECK, CHECK_SEED)
+    reference = opensim_engine.path_samples(DEMO_OSIM, poses, moment_arms=False, cache_dir=cache)
     before = _length_rms_mm(write_mjcf(model), poses, reference)
     after = _length_rms_mm(fitted[0], poses, reference)
     for muscle in EXACT:
@@ -134,7 +136,7 @@ def test_report_has_lengths_and_moment_arms_per_muscle_and_coordinate(report):
     assert data["poses"] == {"sweeps": n_sweeps, "sweep_points": SWEEP_POINTS, "random": RANDOM_POSES,
                              "total": n_sweeps * SWEEP_POINTS + RANDOM_POSES}
     sweeps = arrays["plan"].sweeps  # every coordinate swept at every posture of experiments/paths.toml
-    coordinates = set(opensim_paths.coordinate_ranges(DEMO_OSIM))
+    coordinates = set(opensim_engine.coordinate_ranges(DEMO_OSIM))
     assert {c for _, c, _ in sweeps} == coordinates
     assert n_sweeps == len(sweeps) == len({p for p, _, _ in sweeps}) * len(coordinates)
     assert len(arrays["plan"].poses) == data["poses"]["total"]

@@ -65,7 +65,7 @@ def _motion_type_cases() -> list[tuple[str, Path]]:
 def test_motion_type_of_every_coordinate_equals_opensim_getMotionType(osim, label, path: Path):
     if not path.is_file():
         pytest.skip(f"{path} not found")
-    from upexdyn_mj.opensim_runner import coordinate_motion_types
+    from upexdyn_mj.opensim_engine import coordinate_motion_types
 
     expected = coordinate_motion_types(path)
     ours = {c.name: c.motion_type.value for c in read_osim(path).coordinates}

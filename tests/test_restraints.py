@@ -1,4 +1,4 @@
-"""CoordinateLimitForce: upexdyn_mj.callbacks.limit_force vs OpenSim 4.6, and the compiled callback in MuJoCo."""
+"""CoordinateLimitForce: runtime.restraints.limit_force vs OpenSim 4.6, and the compiled callback in MuJoCo."""
 
 from __future__ import annotations
 
@@ -12,9 +12,10 @@ from converters.mjcf import write_mjcf
 from converters.mjcf.writer import restraint_si
 from converters.model import CoordinateLimitForce, MotionType
 from converters.osim import read_osim
-from upexdyn_mj.callbacks import limit_force
-from upexdyn_mj.converted import describe
-from upexdyn_mj.simulation import passive_forces_installed, prepare
+from upexdyn_mj.harness.mujoco_engine import prepare
+from upexdyn_mj.runtime.install import installed
+from upexdyn_mj.runtime.model_info import describe
+from upexdyn_mj.runtime.restraints import limit_force
 
 # (upper_stiffness, upper_limit, lower_stiffness, lower_limit, damping, transition) as written in a file
 ROTATIONAL_CASES = {
@@ -124,7 +125,7 @@ def test_compiled_passive_callback_applies_limit_forces_divided_by_joint_slope(d
     data.qvel[dof] = speed * c.slope
     mujoco.mj_forward(model, data)
     without = data.qfrc_passive.copy()
-    with passive_forces_installed(model, data, ex.info):
+    with installed(model, data):
         mujoco.mj_forward(model, data)
         with_callback = data.qfrc_passive.copy()
     restraints = [r for r in ex.info.restraints if r.coordinate == coordinate]

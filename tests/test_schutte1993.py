@@ -1,4 +1,4 @@
-"""upexdyn_mj.schutte1993 against OpenSim 4.6's Schutte1993Muscle_Deprecated, on the 2014 tutorial muscles.
+"""upexdyn_mj.runtime.schutte1993 against OpenSim 4.6's Schutte1993Muscle_Deprecated, on the 2014 tutorial muscles.
 
 For random states (muscle-tendon length from random poses, activation,
 excitation, fibre length around optimal), OpenSim's state derivatives and
@@ -12,7 +12,7 @@ import pytest
 from conftest import realize_muscle_state
 
 from converters.functions import CubicSpline
-from upexdyn_mj import schutte1993
+from upexdyn_mj.runtime import schutte1993
 
 MUSCLES = ("BIClong", "TRIlat", "DELT1", "ECRL", "FDPI", "SUP")
 

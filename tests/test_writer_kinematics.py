@@ -11,7 +11,7 @@ from conftest import DEMO_OSIM, DEMO_OSIM_30000, MS41
 
 from converters.mjcf import compile_spec, write_mjcf
 from converters.osim import read_osim
-from upexdyn_mj.converted import describe
+from upexdyn_mj.runtime.model_info import describe
 
 POSITION_ATOL_M = 1e-4  # 0.1 mm
 ORIENTATION_ATOL_DEG = 0.05
@@ -49,7 +49,7 @@ def _random_poses(info, n: int, seed: int = 0) -> list[dict[str, float]]:
 
 
 def test_body_frames_match_opensim_within_0_1_mm_and_0_05_deg_over_50_random_poses(osim, converted):
-    from upexdyn_mj.opensim_runner import sample_body_frames
+    from upexdyn_mj.opensim_engine import sample_body_frames
 
     path, conversion, model = converted
     info = describe(conversion.spec)
@@ -77,7 +77,7 @@ def test_body_frames_match_opensim_within_0_1_mm_and_0_05_deg_over_50_random_pos
 
 
 def test_total_mass_equals_opensim_within_1e_9_kg(osim, converted):
-    from upexdyn_mj.opensim_runner import mass_properties
+    from upexdyn_mj.opensim_engine import mass_properties
 
     path, _, model = converted
     expected = sum(p["mass_kg"] for p in mass_properties(path).values())
@@ -85,7 +85,7 @@ def test_total_mass_equals_opensim_within_1e_9_kg(osim, converted):
 
 
 def test_mass_centre_and_inertia_about_com_equal_opensim_in_body_frame_within_1e_9(osim, converted):
-    from upexdyn_mj.opensim_runner import mass_properties
+    from upexdyn_mj.opensim_engine import mass_properties
 
     path, _, model = converted
     reference = mass_properties(path)

@@ -16,9 +16,11 @@ from conftest import MS41, osim_id, release_osim_files
 
 from converters.mjcf import compile_spec, write_mjcf
 from converters.osim import read_osim
-from upexdyn_mj import mujoco_paths, opensim_paths
-from upexdyn_mj.converted import describe
-from upexdyn_mj.simulation import prepare
+from upexdyn_mj import opensim_engine
+from upexdyn_mj.fitting import mujoco_paths
+from upexdyn_mj.fitting.poses import random_poses
+from upexdyn_mj.harness.mujoco_engine import prepare
+from upexdyn_mj.runtime.model_info import describe
 
 CMC = MS41 / "MOBL_ARMS_module6_7_CMC.osim"
 
@@ -49,9 +51,9 @@ EXACT = ("TRIlat", "TRImed", "EPL", "EPB", "APL")
 def test_muscles_without_approximations_have_opensims_length_and_moment_arms(cmc):
     model, conversion, compiled, info = cmc
     assert not {n.path for n in conversion.path_notes} & set(EXACT)
-    poses = opensim_paths.random_poses(CMC, 25, seed=11)
-    reference = opensim_paths.path_samples(CMC, poses, muscles=list(EXACT))
-    derivative = opensim_paths.path_samples(CMC, poses, muscles=list(EXACT), method="finite_difference")
+    poses = random_poses(CMC, 25, seed=11)
+    reference = opensim_engine.path_samples(CMC, poses, muscles=list(EXACT))
+    derivative = opensim_engine.path_samples(CMC, poses, muscles=list(EXACT), method="finite_difference")
     mine = mujoco_paths.path_samples(compiled, info, poses, list(EXACT), reference.coordinates)
     # OpenSim refines cylinder tangents iteratively (to 0.1 deg): the thumb wraps differ by up to 2 um
     assert np.abs(mine.length_m - reference.length_m).max() < 1e-5
@@ -59,7 +61,7 @@ def test_muscles_without_approximations_have_opensims_length_and_moment_arms(cmc
     # point's term (APL: its moving point's neighbour is on the same body)
     crossed = np.isfinite(derivative.moment_arm_m)
     np.testing.assert_allclose(mine.moment_arm_m[crossed], derivative.moment_arm_m[crossed], atol=5e-5)
-    from upexdyn_mj.path_report import moving_point_caveats
+    from upexdyn_mj.checks.paths import moving_point_caveats
 
     sound = [k for k, m in enumerate(EXACT) if m not in moving_point_caveats(model)]
     crossed = np.isfinite(reference.moment_arm_m[:, sound])
@@ -91,8 +93,8 @@ def test_ms41_path_figures_do_not_regress(release_dir, tmp_path):
     Medians must stay within the goals (0.5 mm); the counts of muscles and
     pairs over 1 mm must not grow beyond what the closing note reports.
     """
-    from upexdyn_mj.path_conversion import convert_with_reference
-    from upexdyn_mj.path_report import path_report
+    from upexdyn_mj.checks.paths import path_report
+    from upexdyn_mj.fitting.conversion import convert_with_reference
 
     conversion, _ = convert_with_reference(CMC, cache_dir=tmp_path)
     report, _ = path_report(CMC, read_osim(CMC), conversion, cache_dir=tmp_path)

@@ -3,7 +3,7 @@
 Each muscle is a ``general`` actuator named after it, on the tendon of its
 path: ``dyntype``, ``gaintype`` and ``biastype`` "user" with ``actdim`` 2
 (activation, fibre length [m]), control = excitation in [0, 1]. The runtime
-(:mod:`upexdyn_mj.muscle_callbacks`) computes the muscle in compiled
+(:mod:`upexdyn_mj.runtime.muscles`) computes the muscle in compiled
 callbacks: the state derivatives in ``mjcb_act_dyn`` and the force, minus the
 tendon force, as the bias (gain 0). Everything it needs is in ``<custom>``:
 
@@ -13,7 +13,7 @@ tendon force, as the bias (gain 0). Everything it needs is in ``<custom>``:
   or ``[0]`` for OpenSim's built-in exponential passive curve. Kind 2,
   Millard2012EquilibriumMuscle: :data:`MILLARD_FIELDS` then the parameters of
   its four curves (:data:`MILLARD_CURVE_FIELDS`), from which the runtime builds
-  the curves exactly as OpenSim does (:mod:`upexdyn_mj.millard2012`).
+  the curves exactly as OpenSim does (:mod:`upexdyn_mj.runtime.millard2012`).
 """
 
 from __future__ import annotations
@@ -22,33 +22,18 @@ import mujoco
 import numpy as np
 
 from converters.functions import CubicSpline, Linear
+from converters.mjcf import schema
+from converters.mjcf.schema import (
+    MILLARD_CURVE_FIELDS,
+    MILLARD_FIELDS,
+    SCHUTTE_CURVES,
+    SCHUTTE_PARAMETERS,
+)
+from converters.mjcf.schema import MUSCLE_KINDS as KINDS
 from converters.model import Model
 from converters.muscles import Muscle, SchutteCurves
 
-__all__ = ["KINDS", "SCHUTTE_PARAMETERS", "SCHUTTE_CURVES", "MILLARD_FIELDS", "MILLARD_CURVE_FIELDS", "add_muscles",
-           "millard_numeric", "pack_spline"]
-
-KINDS = {"Schutte1993Muscle_Deprecated": 1, "Millard2012EquilibriumMuscle": 2}
-MILLARD_FIELDS = ("max_isometric_force", "optimal_fiber_length", "tendon_slack_length", "pennation_angle_at_optimal",
-                  "max_contraction_velocity", "fiber_damping", "activation_time_constant",
-                  "deactivation_time_constant", "minimum_activation", "default_activation",
-                  "maximum_pennation_angle", "ignore_tendon_compliance", "ignore_activation_dynamics",
-                  "min_control", "max_control")
-MILLARD_CURVE_FIELDS = {
-    "active_force_length": ("min_norm_active_fiber_length", "transition_norm_fiber_length",
-                            "max_norm_active_fiber_length", "shallow_ascending_slope", "minimum_value"),
-    "force_velocity": ("concentric_slope_at_vmax", "concentric_slope_near_vmax", "isometric_slope",
-                       "eccentric_slope_at_vmax", "eccentric_slope_near_vmax",
-                       "max_eccentric_velocity_force_multiplier", "concentric_curviness", "eccentric_curviness"),
-    "fiber_force_length": ("strain_at_zero_force", "strain_at_one_norm_force", "stiffness_at_low_force",
-                           "stiffness_at_one_norm_force", "curviness"),
-    "tendon_force_length": ("strain_at_one_norm_force", "stiffness_at_one_norm_force", "norm_force_at_toe_end",
-                            "curviness"),
-}
-SCHUTTE_PARAMETERS = ("max_isometric_force", "optimal_fiber_length", "tendon_slack_length",
-                      "pennation_angle_at_optimal", "time_scale", "activation1", "activation2", "damping")
-SCHUTTE_CURVES = ("tendon_force_length_curve", "active_force_length_curve", "passive_force_length_curve")
-
+__all__ = ["add_muscles", "millard_numeric", "pack_spline"]
 
 def pack_spline(function: CubicSpline | Linear) -> np.ndarray:
     """``[n, x(n), y(n), b(n), c(n), d(n)]`` of a SimmSpline (a LinearFunction as two knots)."""
@@ -94,19 +79,19 @@ def add_muscles(model: Model, spec: mujoco.MjSpec) -> list[tuple[str, str, str]]
         actuator.ctrlrange = [muscle.min_control, muscle.max_control]
         actuator.actlimited = mujoco.mjtLimited.mjLIMITED_FALSE
         actuator.info = muscle.source
-        if KINDS[muscle.kind] == 2:
-            spec.add_numeric(name=f"muscle:{muscle.name}", data=millard_numeric(muscle))
+        if KINDS[muscle.kind] == schema.MILLARD:
+            spec.add_numeric(name=schema.name_of(schema.MUSCLE, muscle.name), data=millard_numeric(muscle))
             continue
         parameters = [float(KINDS[muscle.kind])] + [float(getattr(muscle, p)) for p in SCHUTTE_PARAMETERS]
-        spec.add_numeric(name=f"muscle:{muscle.name}", data=parameters)
+        spec.add_numeric(name=schema.name_of(schema.MUSCLE, muscle.name), data=parameters)
         for curve, packed in _schutte_curves(muscle).items():
-            spec.add_numeric(name=f"muscle:{muscle.name}:{curve}", data=packed.tolist())
+            spec.add_numeric(name=schema.name_of(schema.MUSCLE, muscle.name, curve), data=packed.tolist())
     return omitted
 
 
 def millard_numeric(muscle: Muscle) -> list[float]:
     """``[2, MILLARD_FIELDS..., curve parameters...]`` of a Millard2012EquilibriumMuscle."""
-    values = [2.0] + [float(getattr(muscle, f)) for f in MILLARD_FIELDS]
+    values = [float(schema.MILLARD)] + [float(getattr(muscle, f)) for f in MILLARD_FIELDS]
     for curve, fields in MILLARD_CURVE_FIELDS.items():
         values += [float(getattr(getattr(muscle.curves, curve), f)) for f in fields]
     return values

@@ -5,11 +5,10 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from converters.mjcf import schema
 from converters.mjcf.transforms import quat_from_matrix
 
-__all__ = ["compile_spec", "INERTIA_PREFIX"]
-
-INERTIA_PREFIX = "inertia:"
+__all__ = ["compile_spec"]
 
 
 def compile_spec(spec: mujoco.MjSpec) -> mujoco.MjModel:
@@ -20,12 +19,9 @@ def compile_spec(spec: mujoco.MjSpec) -> mujoco.MjModel:
     where the compiler would refuse it.
     """
     model = spec.compile()
-    for i in range(model.nnumeric):
-        name = model.numeric(i).name
-        if not name.startswith(INERTIA_PREFIX):
-            continue
-        body = model.body(name[len(INERTIA_PREFIX):])
-        xx, yy, zz, xy, xz, yz = model.numeric(i).data
+    for name, data in schema.numerics(model, schema.INERTIA).items():
+        body = model.body(name)
+        xx, yy, zz, xy, xz, yz = data
         tensor = np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
         moments, axes = np.linalg.eigh(tensor)
         if np.linalg.det(axes) < 0:

@@ -30,6 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from converters.errors import ModelError
+from converters.mjcf import schema
 from converters.mjcf.actuators import add_muscles
 from converters.mjcf.compile import compile_spec
 from converters.mjcf.coupling import (
@@ -59,7 +60,7 @@ __all__ = [
     "EQUALITY_SOLIMP",
 ]
 
-MOTION_CODES = {MotionType.ROTATIONAL: 0.0, MotionType.TRANSLATIONAL: 1.0, MotionType.COUPLED: 2.0}
+MOTION_CODES = {motion: schema.MOTION_CODES[motion.value] for motion in MotionType}
 _MIN_MASS_KG = 1e-12
 _MIN_INERTIA = 1e-14
 
@@ -251,8 +252,8 @@ def _set_inertia(
     valid[0] += deficit * (1.0 + 1e-9)
     mj_body.inertia = valid
     mj_body.iquat = quat_from_matrix(axes)
-    spec.add_numeric(name=f"inertia:{body.name}", data=[inertia[0, 0], inertia[1, 1], inertia[2, 2],
-                                                         inertia[0, 1], inertia[0, 2], inertia[1, 2]])
+    spec.add_numeric(name=schema.name_of(schema.INERTIA, body.name),
+                     data=[inertia[0, 0], inertia[1, 1], inertia[2, 2], inertia[0, 1], inertia[0, 2], inertia[1, 2]])
     return Approximation(
         f"inertia of {body.name} violates the triangle inequality; the MJCF <inertial> raises its smallest "
         "principal moment, compile_spec restores the exact tensor",
@@ -277,7 +278,7 @@ def _add_coordinate_data(model: Model, spec: mujoco.MjSpec, coordinates: dict[st
         coordinate = model.coordinate(name)
         lo, hi = coordinate.range
         spec.add_numeric(
-            name=f"coordinate:{name}",
+            name=schema.name_of(schema.COORDINATE, name),
             data=[cj.slope, cj.offset, MOTION_CODES[coordinate.motion_type], lo, hi, coordinate.default_value,
                   1.0 if name in model.dependent_coordinates else 0.0],
         )
@@ -286,8 +287,8 @@ def _add_coordinate_data(model: Model, spec: mujoco.MjSpec, coordinates: dict[st
 def _add_restraints(model: Model, spec: mujoco.MjSpec) -> None:
     for force in model.limit_forces:
         motion = model.coordinate(force.coordinate).motion_type
-        spec.add_numeric(name=f"restraint:{force.name}", data=list(restraint_si(force, motion)))
-        spec.add_text(name=f"restraint:{force.name}", data=force.coordinate)
+        spec.add_numeric(name=schema.name_of(schema.RESTRAINT, force.name), data=list(restraint_si(force, motion)))
+        spec.add_text(name=schema.name_of(schema.RESTRAINT, force.name), data=force.coordinate)
 
 
 def _default_qpos(model: Model, compiled: mujoco.MjModel, axis_joints: list[AxisJoint],

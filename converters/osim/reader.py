@@ -11,6 +11,7 @@ constraints, forces) is read by the same code.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -197,20 +198,30 @@ def _inertia_40000(src: Source, body_el: _Element) -> tuple[float, ...]:
     return src.floats(body_el, "inertia", 6)
 
 
+_INERTIA_30000 = ("inertia_xx", "inertia_yy", "inertia_zz", "inertia_xy", "inertia_xz", "inertia_yz")
+
+
 def _inertia_30000(src: Source, body_el: _Element) -> tuple[float, ...]:
-    tags = ("inertia_xx", "inertia_yy", "inertia_zz", "inertia_xy", "inertia_xz", "inertia_yz")
-    return tuple(src.number(body_el, t) for t in tags)
+    return tuple(src.number(body_el, t) for t in _INERTIA_30000)
 
 
 def _read_body(src: Source, body_el: _Element, inertia: Callable[[Source, _Element], tuple[float, ...]]) -> Body:
     xx, yy, zz, xy, xz, yz = inertia(src, body_el)
     mass = src.number(body_el, "mass")
-    if mass < 0:
-        raise src.error(body_el.find("mass"), f"mass must not be negative, got {mass}")
+    name = body_el.get("name", "")
+    if not math.isfinite(mass) or mass < 0:
+        raise src.error(body_el.find("mass"), f"mass of body {name!r} must be a finite number >= 0, got {mass}")
+    center = src.floats(body_el, "mass_center", 3)
+    inertia_tags = ("inertia",) if body_el.find("inertia") is not None else _INERTIA_30000
+    for what, tags, values in (("inertia", inertia_tags, (xx, yy, zz, xy, xz, yz)),
+                               ("mass_center", ("mass_center",), center)):
+        if not all(math.isfinite(v) for v in values):
+            shown = " ".join(repr(v) for v in values)
+            raise src.error(body_el.find(tags[0]), f"{what} of body {name!r} must be finite, got {shown}")
     return Body(
-        name=body_el.get("name", ""),
+        name=name,
         mass_kg=mass,
-        mass_center_m=_vec3(src.floats(body_el, "mass_center", 3)),
+        mass_center_m=_vec3(center),
         inertia_kgm2=(xx, yy, zz, xy, xz, yz),
         source=element_path(body_el),
     )

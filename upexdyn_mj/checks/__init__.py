@@ -1,0 +1,1 @@
+"""Fidelity checks and reports: paths, muscles, conversion."""

@@ -1,0 +1,174 @@
+"""The muscle check's inputs, and MuJoCo's answers to them.
+
+Every muscle is taken off its path and put on a slider whose length is the
+muscle-tendon length, so both engines see the same length and excitation and
+nothing else (BENCHMARK.md's modules depend on paths too; this does not):
+
+- **equilibrium grid**: muscle-tendon lengths at which a rigid tendon at slack
+  length would put the fibre at :attr:`Bench.norm_fiber_lengths`, times
+  :attr:`Bench.activations`; fibres equilibrated, velocity 0;
+- **trajectory**: for :attr:`Bench.duration_s`, length
+  ``L(t) = L_c + A cos(2 pi f t)`` (fibre between about 0.75 and 1.35 optimal
+  lengths, up to about 2.8 optimal lengths per second) and the piecewise-linear
+  excitation :attr:`Bench.excitation_knots`; fibres equilibrated at t = 0, where
+  the velocity is 0.
+
+MuJoCo's side is the converted actuator itself (:mod:`converters.mjcf.actuators`
+on a fixed tendon of one slide joint, the compiled callbacks of
+:mod:`upexdyn_mj.runtime.muscles`), integrated with classical RK4 at
+:data:`upexdyn_mj.harness.run.MUSCLE_TIMESTEP_S`, length, velocity and excitation
+evaluated at each stage's time. Forces are tendon forces [N].
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from converters.mjcf.actuators import add_muscles
+from converters.mjcf.schema import MUSCLE_KINDS
+from converters.model import Model
+from converters.muscles import Muscle
+from upexdyn_mj.runtime import muscles as muscle_callbacks
+
+__all__ = ["Bench", "BENCH", "checked_muscles", "mtu_length", "oscillation", "excitation", "mujoco_bench",
+           "mujoco_equilibrium", "mujoco_trajectory"]
+
+
+@dataclass(frozen=True)
+class Bench:
+    """What the muscle check asks of both engines (SI units; lengths normalized by the optimal fibre length)."""
+
+    norm_fiber_lengths: tuple[float, ...] = tuple(np.round(np.linspace(0.5, 1.7, 13), 3))
+    activations: tuple[float, ...] = (0.01, 0.1, 0.3, 0.6, 1.0)
+    duration_s: float = 1.0
+    report_interval_s: float = 5e-3
+    timestep_s: float = 5e-4
+    center_norm_fiber_length: float = 1.05
+    peak_norm_fiber_length: float = 1.35
+    frequency_hz: float = 1.5
+    excitation_knots: tuple[tuple[float, float], ...] = field(default=(
+        (0.0, 0.01), (0.1, 0.01), (0.12, 1.0), (0.4, 1.0), (0.42, 0.2), (0.7, 0.2), (0.75, 0.6), (1.0, 0.6)))
+
+    @property
+    def omega_rad_s(self) -> float:
+        return 2 * math.pi * self.frequency_hz
+
+    @property
+    def times_s(self) -> np.ndarray:
+        n = round(self.duration_s / self.report_interval_s)
+        return np.arange(n + 1) * self.report_interval_s
+
+
+BENCH = Bench()
+
+
+def checked_muscles(model: Model) -> list[Muscle]:
+    """The muscles the converter writes as actuators (a supported kind that applies force)."""
+    return [m for m in model.muscles if m.kind in MUSCLE_KINDS and m.applies_force]
+
+
+def mtu_length(muscle: Muscle, norm_fiber_length: float) -> float:
+    """Muscle-tendon length [m] at which the fibre is ``norm_fiber_length`` with the tendon at slack length."""
+    fiber = norm_fiber_length * muscle.optimal_fiber_length
+    height = muscle.optimal_fiber_length * math.sin(muscle.pennation_angle_at_optimal)
+    return muscle.tendon_slack_length + math.sqrt(max(fiber**2 - height**2, 0.0))
+
+
+def oscillation(muscle: Muscle, bench: Bench = BENCH) -> tuple[float, float]:
+    """(centre, amplitude) [m] of the trajectory's muscle-tendon length ``L_c + A cos(omega t)``."""
+    center = mtu_length(muscle, bench.center_norm_fiber_length)
+    return center, mtu_length(muscle, bench.peak_norm_fiber_length) - center
+
+
+def excitation(t_s: np.ndarray | float, bench: Bench = BENCH) -> np.ndarray:
+    knots = np.array(bench.excitation_knots)
+    return np.interp(t_s, knots[:, 0], knots[:, 1])
+
+
+def mujoco_bench(model: Model) -> mujoco.MjModel:
+    """One slide joint per checked muscle (``qpos`` = muscle-tendon length), a fixed tendon on it and the
+    muscle's actuator as the converter writes it; no gravity, no contact."""
+    spec = mujoco.MjSpec()
+    spec.option.gravity = [0, 0, 0]
+    spec.option.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
+    for muscle in checked_muscles(model):
+        body = spec.worldbody.add_body(name=f"bench:{muscle.name}", mass=1.0, inertia=[1e-3] * 3)
+        body.add_joint(name=f"bench:{muscle.name}", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[1, 0, 0])
+        spec.add_tendon(name=muscle.name).wrap_joint(f"bench:{muscle.name}", 1.0)
+    omitted = add_muscles(model, spec)
+    if omitted:  # checked_muscles and add_muscles disagree: a bug here, not in the input
+        raise AssertionError(f"bench left out {omitted}")
+    return spec.compile()
+
+
+def mujoco_equilibrium(mj_model: mujoco.MjModel, muscles: list[Muscle], bench: Bench = BENCH) -> np.ndarray:
+    """Tendon force [N], shape (len(norm_fiber_lengths), len(activations), muscles), at equilibrium."""
+    data = mujoco.MjData(mj_model)
+    table = muscle_callbacks.muscle_table(mj_model)
+    forces = np.zeros((len(bench.norm_fiber_lengths), len(bench.activations), len(muscles)))
+    registration = muscle_callbacks.register(mj_model, data, table)
+    try:
+        with muscle_callbacks.installed():
+            for i, norm_length in enumerate(bench.norm_fiber_lengths):
+                data.qpos[:] = [mtu_length(m, norm_length) for m in muscles]
+                data.qvel[:] = 0.0
+                for j, activation in enumerate(bench.activations):
+                    data.ctrl[:] = activation
+                    mujoco.mj_forward(mj_model, data)
+                    muscle_callbacks.equilibrate(mj_model, data, activation, table)
+                    mujoco.mj_forward(mj_model, data)
+                    forces[i, j] = -data.actuator_force
+    finally:
+        registration.close()
+    return forces
+
+
+def mujoco_trajectory(mj_model: mujoco.MjModel, muscles: list[Muscle], bench: Bench = BENCH, *,
+                      relax: bool = True) -> np.ndarray:
+    """Tendon force [N] at ``bench.times_s``, shape (times, muscles), along the prescribed trajectory
+    (``relax``: :func:`upexdyn_mj.runtime.muscles.register`)."""
+    mj_model.opt.timestep = bench.timestep_s
+    data = mujoco.MjData(mj_model)
+    table = muscle_callbacks.muscle_table(mj_model)
+
+    center, amplitude = np.array([oscillation(m, bench) for m in muscles]).T
+    omega = bench.omega_rad_s
+
+    def act_dot(t_s: float, act: np.ndarray) -> np.ndarray:
+        data.time = t_s
+        data.act[:] = act
+        data.qpos[:] = center + amplitude * math.cos(omega * t_s)
+        data.qvel[:] = -amplitude * omega * math.sin(omega * t_s)
+        data.ctrl[:] = excitation(t_s, bench)
+        mujoco.mj_forward(mj_model, data)
+        return data.act_dot.copy()
+
+    times = bench.times_s
+    steps_per_report = round(bench.report_interval_s / bench.timestep_s)
+    h = bench.timestep_s
+    forces = np.zeros((len(times), len(muscles)))
+    registration = muscle_callbacks.register(mj_model, data, table, relax=relax)
+    try:
+        with muscle_callbacks.installed():
+            act_dot(0.0, data.act)
+            muscle_callbacks.equilibrate(mj_model, data, float(excitation(0.0, bench)), table)
+            act = data.act.copy()
+            for n, t_s in enumerate(times):
+                act_dot(t_s, act)  # the state's own force, not a stage's
+                forces[n] = -data.actuator_force
+                if n == len(times) - 1:
+                    break
+                for s in range(steps_per_report):
+                    t = t_s + s * h
+                    k1 = act_dot(t, act)
+                    k2 = act_dot(t + h / 2, act + h / 2 * k1)
+                    k3 = act_dot(t + h / 2, act + h / 2 * k2)
+                    k4 = act_dot(t + h, act + h * k3)
+                    act = act + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    finally:
+        registration.close()
+    return forces

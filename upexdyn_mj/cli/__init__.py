@@ -1,0 +1,45 @@
+"""``upexdyn-run``: run benchmark simulations, convert models and check them against OpenSim 4.6.
+
+Each subcommand lives in its own module; this one builds the parser and is the
+only place that turns a user error (:class:`~upexdyn_mj.errors.UpexdynError`)
+into a message and exit code 2. Anything else is a bug and keeps its traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import NoReturn
+
+from upexdyn_mj.errors import UpexdynError
+
+__all__ = ["main", "build_parser"]
+
+PROG = "upexdyn-run"
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """argparse that reports a bad option in one line (``prog: error: ...``), exit code 2."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from upexdyn_mj.cli import gravity, models
+
+    parser = OneLineParser(prog=PROG, description=__doc__.split("\n")[0],
+                           formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
+    gravity.add_command(commands)
+    models.add_commands(commands)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.handler(args)
+    except UpexdynError as exc:
+        print(f"{PROG}: error: {exc}", file=sys.stderr)
+        return 2

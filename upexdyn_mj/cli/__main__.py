@@ -1,0 +1,5 @@
+import sys
+
+from upexdyn_mj.cli import main
+
+sys.exit(main())

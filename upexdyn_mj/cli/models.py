@@ -1,0 +1,175 @@
+"""``upexdyn-run convert``, ``paths`` and ``muscles``: a model to MJCF, and its checks against OpenSim 4.6."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from upexdyn_mj.cli.options import HELP_FORMAT, writable_folder
+from upexdyn_mj.errors import InputError
+
+__all__ = ["add_commands"]
+
+
+def add_commands(commands: argparse._SubParsersAction) -> None:
+    convert = commands.add_parser(
+        "convert", help="convert an .osim model to MJCF", formatter_class=HELP_FORMAT,
+        description="Convert an OpenSim .osim model to MJCF. Muscle paths are chosen and fitted against OpenSim "
+                    "4.6 unless --no-fit; --report writes what was converted and how, measured against OpenSim.")
+    convert.add_argument("model", help="the .osim file")
+    convert.add_argument("-o", "--output", required=True, metavar="FILE.xml", help="the MJCF to write")
+    convert.add_argument("--report", metavar="FILE.json",
+                         help="also write a conversion report (JSON): kinematics, mass, approximations with their "
+                              "measured errors, omissions (needs OpenSim 4.6)")
+    convert.add_argument("--poses", type=int, default=500, help="random poses of the report's kinematics check")
+    convert.add_argument("--seed", type=int, default=0, help="seed of those poses")
+    convert.add_argument("--overwrite", action="store_true", help="replace existing output files")
+    _conversion_options(convert)
+    convert.set_defaults(handler=run_convert)
+
+    paths = commands.add_parser(
+        "paths", help="muscle-path fidelity report: MuJoCo vs OpenSim 4.6", formatter_class=HELP_FORMAT,
+        description="Every muscle's length and moment arms, MuJoCo against OpenSim 4.6, over 1-D sweeps and "
+                    "random poses (experiments/paths.toml). Writes paths.json, paths.md and plots/.")
+    paths.add_argument("model", help="the .osim file")
+    paths.add_argument("--out", required=True, metavar="DIR", help="folder for paths.json, paths.md and plots/")
+    paths.add_argument("--sweep-points", type=int, help="points per sweep (default: experiments/paths.toml)")
+    paths.add_argument("--random-poses", type=int, help="random poses (default: experiments/paths.toml)")
+    paths.add_argument("--no-plots", action="store_true", help="write no plots")
+    paths.add_argument("--overwrite", action="store_true", help="replace an existing report")
+    _conversion_options(paths)
+    paths.set_defaults(handler=run_paths)
+
+    muscles = commands.add_parser(
+        "muscles", help="muscle check: tendon forces, MuJoCo vs OpenSim 4.6", formatter_class=HELP_FORMAT,
+        description="Every muscle on a slider in both engines: equilibrium tendon forces over a grid of fibre "
+                    "lengths and activations, and a 1 s trajectory. Writes muscles.json, muscles.md and a plot.")
+    muscles.add_argument("model", help="the .osim file")
+    muscles.add_argument("--out", required=True, metavar="DIR", help="folder for muscles.json, muscles.md, a plot")
+    muscles.add_argument("--answers", metavar="FILE.json",
+                         help="OpenSim answers to reuse if made from this file (else written there)")
+    muscles.add_argument("--cache", metavar="DIR", help="folder to keep OpenSim answers in, by model file hash")
+    muscles.add_argument("--no-plots", action="store_true", help="write no plot")
+    muscles.add_argument("--overwrite", action="store_true", help="replace an existing report")
+    muscles.set_defaults(handler=run_muscles)
+
+
+def _conversion_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--no-fit", action="store_true",
+                        help="write paths without OpenSim: no segment choices, no fitted stand-ins")
+    parser.add_argument("--cache", metavar="DIR", help="folder to keep OpenSim path samples in (default: none)")
+    parser.add_argument("--verbose", action="store_true", help="print each muscle's fit")
+
+
+def _model_file(args: argparse.Namespace) -> Path:
+    path = Path(args.model)
+    if not path.is_file():
+        raise InputError(f"{path}: no such model file")
+    return path
+
+
+def _refuse(targets: list[Path], overwrite: bool) -> None:
+    from upexdyn_mj.harness.outcome import refuse_overwrite
+
+    refuse_overwrite(targets, overwrite)
+
+
+def _conversion(args: argparse.Namespace):  # noqa: ANN202 (Conversion, PathFit)
+    from upexdyn_mj.fitting.conversion import convert_with_reference
+
+    cache = Path(args.cache) if args.cache else None
+    if not args.no_fit:
+        print("fitting muscle paths against OpenSim 4.6 (about a minute per 50 muscles) ...", file=sys.stderr,
+              flush=True)
+    return convert_with_reference(_model_file(args), cache_dir=cache, fit=not args.no_fit,
+                                  progress=(lambda line: print(f"  {line}")) if args.verbose else None,
+                                  show_progress=not args.no_fit)
+
+
+def run_convert(args: argparse.Namespace) -> int:
+    from converters.mjcf.save import save_mjcf
+
+    out = Path(args.output)
+    _model_file(args)
+    writable_folder("-o", out.parent)
+    if args.report:
+        writable_folder("--report", Path(args.report).parent)
+    _refuse([out] + ([Path(args.report)] if args.report else []), args.overwrite)
+    conversion, fit = _conversion(args)
+    save_mjcf(conversion.spec, out)
+    print(f"wrote {out}: {len(conversion.coordinates)} coordinates, {len(conversion.couplings)} couplings, "
+          f"{len(conversion.tendons)} tendons ({len(fit.muscles)} muscles with choices or fits, "
+          f"OpenSim {fit.opensim_s:.0f} s, fitting {fit.fit_s:.0f} s)")
+    if args.report:
+        from upexdyn_mj.checks.conversion import conversion_report, muscle_approximations, path_approximations
+        from upexdyn_mj.harness.run import MUSCLE_TIMESTEP_S
+
+        model_path, cache = Path(args.model), Path(args.cache) if args.cache else None
+        report = conversion_report(model_path, out, conversion, poses=args.poses, seed=args.seed)
+        report["path_fit"] = {"poses": fit.poses, "opensim_s": fit.opensim_s, "fit_s": fit.fit_s,
+                              "muscles": fit.muscles}
+        if conversion.tendons:
+            report["paths"] = path_approximations(model_path, conversion, cache)
+        if muscles := muscle_approximations(out, model_path, cache, MUSCLE_TIMESTEP_S):
+            report["muscles"] = muscles
+        Path(args.report).write_text(json.dumps(report, indent=2) + "\n")
+        k = report["kinematics"]
+        if k["poses"]:
+            print(f"wrote {args.report}: {k['poses']} poses, max position error {k['max_position_error_mm']:.2e} mm, "
+                  f"max orientation error {k['max_orientation_error_deg']:.2e} deg")
+        else:
+            print(f"wrote {args.report}: kinematics {k['note']}")
+    return 0
+
+
+def run_paths(args: argparse.Namespace) -> int:
+    from converters.osim import read_osim
+    from upexdyn_mj.checks.paths import path_report, write_path_report
+
+    out = writable_folder("--out", Path(args.out))
+    _refuse([out / "paths.json", out / "paths.md"], args.overwrite)
+    conversion, _ = _conversion(args)
+    report, arrays = path_report(Path(args.model), read_osim(args.model), conversion,
+                                 cache_dir=Path(args.cache) if args.cache else None,
+                                 sweep_points=args.sweep_points, random_poses=args.random_poses)
+    write_path_report(report, arrays, out, plots=not args.no_plots, overwrite=args.overwrite)
+    s = report["summary"]
+    print(f"wrote {out}/paths.json, paths.md: length RMS median {s['length_rms_median_mm']:.3f} mm "
+          f"(worst {s['length_rms_worst_mm']:.2f}), moment arm RMS median {s['moment_arm_rms_median_mm']:.3f} mm "
+          f"(worst {s['moment_arm_rms_worst_mm']:.2f}); {s['muscles_length_rms_over_1mm']} muscles and "
+          f"{s['pairs_moment_arm_rms_over_1mm']} pairs over 1 mm")
+    return 0
+
+
+def run_muscles(args: argparse.Namespace) -> int:
+    from converters.osim import read_osim
+    from upexdyn_mj.checks.muscles import (
+        cached_answers_path,
+        load_answers,
+        muscle_check,
+        opensim_answers,
+        save_answers,
+        write_muscle_check,
+    )
+
+    out, model_path = writable_folder("--out", Path(args.out)), _model_file(args)
+    _refuse([out / "muscles.json", out / "muscles.md"], args.overwrite)
+    model = read_osim(model_path)
+    stored = Path(args.answers) if args.answers else None
+    if stored is None and args.cache:
+        stored = cached_answers_path(Path(args.cache), model_path)
+    answers = load_answers(stored, model_path) if stored else None
+    if answers is None:
+        print("running the muscle bench in OpenSim 4.6 (minutes) ...", file=sys.stderr, flush=True)
+        answers = opensim_answers(model_path, model)
+        if stored:
+            save_answers(answers, stored, overwrite=True)
+    report, arrays = muscle_check(model, answers)
+    write_muscle_check(report, arrays, out, plots=not args.no_plots, overwrite=args.overwrite)
+    s = report["summary"]
+    print(f"wrote {out}/muscles.json, muscles.md: static worst {s['static_max_pct']:.4f} % of max isometric "
+          f"force (goal {s['goals']['static_max_pct']}), dynamic RMS worst {s['dynamic_rms_worst_pct']:.3f} % "
+          f"(goal {s['goals']['dynamic_rms_pct']}), median {s['dynamic_rms_median_pct']:.4f} %")
+    return 0

@@ -1,0 +1,28 @@
+"""The errors a user can cause, all under :class:`UpexdynError`; ``upexdyn-run`` catches that root only."""
+
+from __future__ import annotations
+
+from converters.errors import ConversionError, UpexdynError
+
+__all__ = ["UpexdynError", "ConversionError", "InputError", "DataNotFound", "OutputExists", "OpenSimUnavailable",
+           "OpenSimFailed"]
+
+
+class InputError(UpexdynError, ValueError):
+    """An option, experiment file, family, joint or coordinate that is not valid; the message names it."""
+
+
+class DataNotFound(UpexdynError, FileNotFoundError):
+    """A data location is unset or does not hold what it should."""
+
+
+class OutputExists(UpexdynError, FileExistsError):
+    """An output file exists and overwriting it was not asked for."""
+
+
+class OpenSimUnavailable(UpexdynError, ImportError):
+    """The ``opensim`` package (4.6, the reference platform) is not installed."""
+
+
+class OpenSimFailed(UpexdynError, RuntimeError):
+    """OpenSim raised while computing a reference; the message says which run and what OpenSim said."""

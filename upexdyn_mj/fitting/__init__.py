@@ -1,0 +1,1 @@
+"""Muscle paths fitted against reference samples."""

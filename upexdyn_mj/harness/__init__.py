@@ -1,0 +1,1 @@
+"""Benchmark experiments: loading, running in either engine, scoring, storage, plots."""

@@ -1,0 +1,49 @@
+"""Models as the harness runs them: the writer's MJCF, or the paths fitted against OpenSim 4.6 (cached)."""
+
+from __future__ import annotations
+
+import hashlib
+from collections.abc import Callable
+from pathlib import Path
+
+import mujoco
+
+from converters.mjcf import write_mjcf
+from converters.mjcf.save import save_mjcf
+from converters.model import Model
+from upexdyn_mj.config import cache_dir
+
+__all__ = ["fitted_spec", "fitted_spec_path", "writer_spec"]
+
+
+def writer_spec(model: Model) -> mujoco.MjSpec:
+    """The writer's MJCF alone: enough for runs without muscles (module 1), no OpenSim needed."""
+    return write_mjcf(model).spec
+
+
+def fitted_spec_path(model_path: Path, cache: Path | None = None) -> Path:
+    """Where :func:`fitted_spec` keeps the conversion of ``model_path``: keyed by the file's sha256."""
+    digest = hashlib.sha256(Path(model_path).read_bytes()).hexdigest()[:32]
+    return cache_dir(cache) / "mjcf" / f"{Path(model_path).stem}_{digest}.xml"
+
+
+def fitted_spec(model_path: Path, cache: Path | None = None,
+                announce: Callable[[str], None] | None = None) -> mujoco.MjSpec:
+    """The model converted with its paths fitted against OpenSim 4.6, cached by the file's sha256.
+
+    Muscle runs need the fitted paths: the writer's own stand-ins can jump in
+    length where OpenSim's paths do not (PECM1 and PECM2 reached 10^5 N at
+    such a jump), and a stiff tendon turns a jump into a force spike.
+    ``announce`` hears one line before a fit that is not cached yet (a minute or two).
+    """
+    from upexdyn_mj.fitting.conversion import convert_with_reference  # OpenSim only when not cached
+
+    path = fitted_spec_path(model_path, cache)
+    if not path.exists():
+        if announce:
+            announce(f"fitting the muscle paths of {model_path} against OpenSim 4.6 once (1-3 min); "
+                     f"cached as {path}")
+        conversion, _ = convert_with_reference(Path(model_path), cache_dir=cache_dir(cache) / "opensim_paths",
+                                               show_progress=announce is not None)
+        save_mjcf(conversion.spec, path)
+    return mujoco.MjSpec.from_file(str(path))

@@ -1,0 +1,161 @@
+"""Declarative experiments (``experiments/*.toml``) and model families (``families.toml``), checked on load."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+from upexdyn_mj.config import data_root, experiments_dir, read_toml
+from upexdyn_mj.errors import InputError
+
+__all__ = ["Family", "Experiment", "load_family", "load_experiment", "family_names", "JOINT_EXPERIMENTS",
+           "MUSCLE_MODULES", "experiment_name"]
+
+JOINT_EXPERIMENTS = {"shoulder": "module1_shoulder", "elbow": "module1_elbow", "wrist": "module1_wrist"}
+MUSCLE_MODULES = {"none": 1, "passive": 2, "identical": 3}
+"""``--muscles`` of the CLI: module 1 (no muscles), 2 (all passive), 3 (the identical ones passive)"""
+
+# key -> (required, types); bool is excluded from numbers on purpose (true is no duration)
+_NUMBER = (int, float)
+_EXPERIMENT_KEYS: dict[str, tuple[bool, tuple[type, ...]]] = {
+    "name": (True, (str,)), "module": (True, (int,)), "description": (False, (str,)), "model": (True, (str,)),
+    "free": (True, (list,)), "pose": (False, (dict,)), "duration_s": (True, _NUMBER), "muscles": (False, (str,)),
+    "published": (False, (str,)), "opensim_reference": (False, (dict,)), "initial_activation": (False, _NUMBER),
+    "timestep_s": (False, _NUMBER),
+}
+_REFERENCE_KEYS: dict[str, tuple[bool, tuple[type, ...]]] = {"without": (True, (list,)), "why": (True, (str,))}
+_FAMILY_KEYS: dict[str, tuple[bool, tuple[type, ...]]] = {
+    "root": (True, (str,)), "folder": (True, (str,)), "results": (False, (str,)),
+    "coupled_in_degrees": (False, (bool,)), "models": (True, (dict,)), "aliases": (False, (dict,)),
+}
+_MUSCLES = ("none", "passive")
+
+
+@dataclass(frozen=True)
+class Family:
+    name: str
+    root: str
+    folder: str
+    results: str
+    coupled_in_degrees: bool
+    models: dict[str, str]
+    aliases: dict[str, str] = field(default_factory=dict)
+
+    def model_path(self, role: str, *, release: str | None = None, tutorial33: str | None = None) -> Path:
+        if role not in self.models:
+            raise InputError(f"family {self.name} has no {role!r} model; it has {sorted(self.models)}")
+        return self._base(release, tutorial33) / self.models[role]
+
+    def published_path(
+        self, relative: str, *, release: str | None = None, tutorial33: str | None = None
+    ) -> Path | None:
+        if not self.results or not relative:
+            return None
+        return self._base(release, tutorial33) / self.results / relative
+
+    def _base(self, release: str | None, tutorial33: str | None) -> Path:
+        override = {"release": release, "tutorial33": tutorial33}.get(self.root)
+        return data_root(self.root, override) / self.folder
+
+    def coordinate(self, name: str) -> str:
+        """The family's name for benchmark coordinate ``name`` ("" if it has none)."""
+        return self.aliases.get(name, name)
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """One benchmark simulation; ``pose`` in deg for rotational coordinates, else rad or m."""
+
+    name: str
+    module: int
+    description: str
+    model: str
+    free: tuple[str, ...]
+    pose: dict[str, float]
+    duration_s: float
+    muscles: str
+    published: str
+    source: Path
+    opensim_without: tuple[str, ...] = ()
+    """forces switched off in the OpenSim 4.6 comparison run (the as-is run is scored too)"""
+    opensim_without_why: str = ""
+    initial_activation: float | None = None
+    """every muscle's activation at the start, in both engines (None: each file's default_activation)"""
+    timestep_s: float | None = None
+    """MuJoCo's RK4 step for this experiment (None: the runner's default)"""
+
+    def for_family(self, family: Family) -> Experiment:
+        """Coordinate names translated to ``family``'s (for the demo arm)."""
+        free = tuple(family.coordinate(c) for c in self.free)
+        pose = {family.coordinate(k): v for k, v in self.pose.items() if family.coordinate(k)}
+        return replace(self, free=free, pose=pose)
+
+
+def _check_keys(path: Path, where: str, table: dict, schema: dict[str, tuple[bool, tuple[type, ...]]]) -> None:
+    prefix = f"{path}: {where}" if where else f"{path}:"
+    if unknown := sorted(set(table) - set(schema)):
+        raise InputError(f"{prefix} unknown key {unknown[0]!r}; known keys: {', '.join(schema)}")
+    for key, (required, types) in schema.items():
+        if key not in table:
+            if required:
+                raise InputError(f"{prefix} missing key {key!r}")
+            continue
+        value = table[key]
+        if not isinstance(value, types) or (isinstance(value, bool) and bool not in types):
+            raise InputError(f"{prefix} {key!r} must be {' or '.join(t.__name__ for t in types)}, "
+                             f"got {value!r}")
+
+
+def family_names() -> list[str]:
+    return sorted(read_toml(experiments_dir() / "families.toml"))
+
+
+def load_family(name: str) -> Family:
+    path = experiments_dir() / "families.toml"
+    families = read_toml(path)
+    if name not in families:
+        raise InputError(f"unknown family {name!r}; choose from {', '.join(sorted(families))}")
+    raw = families[name]
+    _check_keys(path, f"[{name}]", raw, _FAMILY_KEYS)
+    return Family(name, raw["root"], raw["folder"], raw.get("results", ""), raw.get("coupled_in_degrees", False),
+                  dict(raw["models"]), dict(raw.get("aliases", {})))
+
+
+def load_experiment(name: str) -> Experiment:
+    """``experiments/<name>.toml``; every key checked, unknown and missing ones named with the file."""
+    path = experiments_dir() / f"{name}.toml"
+    if not path.exists():
+        known = sorted(p.stem for p in experiments_dir().glob("module*.toml"))
+        raise InputError(f"no experiment file {path}; known experiments: {', '.join(known)}")
+    raw = read_toml(path)
+    _check_keys(path, "", raw, _EXPERIMENT_KEYS)
+    duration = float(raw["duration_s"])
+    if not math.isfinite(duration) or duration <= 0:
+        raise InputError(f"{path}: duration_s must be positive, got {duration}")
+    timestep = raw.get("timestep_s")
+    if timestep is not None and not (math.isfinite(timestep) and timestep > 0):
+        raise InputError(f"{path}: timestep_s must be positive, got {timestep}")
+    muscles = raw.get("muscles", "none")
+    if muscles not in _MUSCLES:
+        raise InputError(f"{path}: muscles must be one of {', '.join(_MUSCLES)}, got {muscles!r}")
+    if not all(isinstance(c, str) for c in raw["free"]):
+        raise InputError(f"{path}: 'free' must list coordinate names, got {raw['free']!r}")
+    pose = raw.get("pose", {})
+    if bad := [k for k, v in pose.items() if not isinstance(v, _NUMBER) or isinstance(v, bool)]:
+        raise InputError(f"{path}: [pose] {bad[0]!r} must be a number, got {pose[bad[0]]!r}")
+    reference = raw.get("opensim_reference", {})
+    if reference:
+        _check_keys(path, "[opensim_reference]", reference, _REFERENCE_KEYS)
+    return Experiment(raw["name"], int(raw["module"]), raw.get("description", ""), raw["model"],
+                      tuple(raw["free"]), {k: float(v) for k, v in pose.items()},
+                      duration, muscles, raw.get("published", ""), path, tuple(reference.get("without", ())),
+                      reference.get("why", ""), raw.get("initial_activation"), timestep)
+
+
+def experiment_name(joint: str, muscles: str) -> str:
+    """The experiment of a joint and a ``--muscles`` choice, e.g. ``module2_elbow`` for elbow, passive."""
+    if joint not in JOINT_EXPERIMENTS or muscles not in MUSCLE_MODULES:
+        raise InputError(f"no experiment for joint {joint!r} with muscles {muscles!r}; joints: "
+                         f"{', '.join(sorted(JOINT_EXPERIMENTS))}, muscles: {', '.join(MUSCLE_MODULES)}")
+    return f"module{MUSCLE_MODULES[muscles]}_{joint}"

@@ -1,0 +1,141 @@
+"""The MuJoCo engine of the harness: a converted model locked to an experiment, run forward with the runtime."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+from mujoco import rollout
+
+from converters.mjcf import compile_spec
+from upexdyn_mj.runtime.install import installed
+from upexdyn_mj.runtime.locking import lock_coordinates
+from upexdyn_mj.runtime.model_info import ModelInfo
+
+__all__ = ["MujocoRun", "ExperimentModel", "prepare", "simulate"]
+
+
+@dataclass(frozen=True)
+class MujocoRun:
+    time_s: np.ndarray
+    """(n,)"""
+    coordinates: dict[str, np.ndarray]
+    """free coordinate values, each (n,) [rad or m]"""
+    wall_s: float
+    timestep_s: float
+    integrator: str
+
+
+@dataclass
+class ExperimentModel:
+    """A compiled per-experiment model and how to read coordinates out of it."""
+
+    model: mujoco.MjModel
+    info: ModelInfo
+    free: tuple[str, ...]
+    initial_qpos: np.ndarray
+    idle_muscles: tuple[str, ...] = ()
+    """muscles left out because their paths span no free coordinate (no force on the motion)"""
+
+    def coordinate_values(self, qpos: np.ndarray) -> dict[str, np.ndarray]:
+        """Free coordinate values from qpos of shape (..., nq)."""
+        out = {}
+        for name in self.free:
+            c = self.info.coordinates[name]
+            out[name] = c.from_qpos(qpos[..., self.model.joint(c.joint).qposadr[0]])
+        return out
+
+
+def prepare(
+    spec: mujoco.MjSpec, *, free: Iterable[str], values: Mapping[str, float],
+    timestep_s: float | None = None, integrator: str | None = None, drop_idle_muscles: bool = True,
+) -> ExperimentModel:
+    """Lock, compile and set the initial pose; ``values`` in rad or m.
+
+    ``drop_idle_muscles``: leave out the muscles (actuator and tendon) that span no free coordinate.
+    """
+    edited, info, joint_qpos = lock_coordinates(spec, free=free, values=values)
+    if timestep_s is not None:
+        edited.option.timestep = timestep_s
+    if integrator is not None:
+        edited.option.integrator = getattr(mujoco.mjtIntegrator, f"mjINT_{integrator.upper()}")
+    model = compile_spec(edited)
+    qpos = model.qpos0.copy()
+    for name, value in joint_qpos.items():
+        qpos[model.joint(name).qposadr[0]] = value
+    idle = _idle_muscles(model, qpos) if drop_idle_muscles else ()
+    if idle:
+        for name in idle:
+            edited.delete(edited.actuator(name))
+            edited.delete(edited.tendon(name))
+        model = compile_spec(edited)
+    return ExperimentModel(model, info, tuple(free), qpos, idle)
+
+
+def _idle_muscles(model: mujoco.MjModel, qpos: np.ndarray, poses: int = 3, seed: int = 0) -> tuple[str, ...]:
+    """Muscle actuators whose tendon Jacobian is zero at the initial and at random poses.
+
+    With the locked coordinates folded away, such a tendon spans no joint that is left,
+    so its muscle applies no generalized force and leaving it out changes nothing else
+    (a quarter to a half of the 50 muscles in a one-joint experiment, and as large a
+    share of the tendon and muscle cost).
+    """
+    data = mujoco.MjData(model)
+    rng = np.random.default_rng(seed)
+    moving = np.zeros(model.ntendon, dtype=bool)
+    for k in range(poses + 1):
+        data.qpos[:] = qpos if k == 0 else qpos + rng.uniform(-0.3, 0.3, model.nq)
+        mujoco.mj_kinematics(model, data)
+        mujoco.mj_comPos(model, data)
+        mujoco.mj_tendon(model, data)
+        for t in range(model.ntendon):  # ten_J is sparse (ten_J_rowadr, ten_J_rownnz)
+            start = model.ten_J_rowadr[t]
+            moving[t] |= np.abs(data.ten_J[start:start + model.ten_J_rownnz[t]]).max(initial=0.0) > 1e-12
+    return tuple(model.actuator(i).name for i in range(model.nu)
+                 if model.actuator_trntype[i] == mujoco.mjtTrn.mjTRN_TENDON
+                 and not moving[model.actuator_trnid[i, 0]])
+
+
+def _equilibrate_passive(model: mujoco.MjModel, data: mujoco.MjData, activation: float | None) -> None:
+    """Activations set, fibres at isometric equilibrium, excitation 0 (OpenSim's equilibrateMuscles)."""
+    from upexdyn_mj.runtime import muscles
+
+    mujoco.mj_forward(model, data)
+    muscles.equilibrate(model, data, activation)
+    data.ctrl[:] = 0.0
+    mujoco.mj_forward(model, data)
+
+
+def simulate(experiment: ExperimentModel, *, duration_s: float, muscles: str = "none",
+             activation: float | None = 0.0) -> MujocoRun:
+    """Integrate from rest at the initial pose; records every step.
+
+    ``muscles``: ``"none"`` leaves actuators without callbacks (no force);
+    ``"passive"`` runs every muscle actuator with excitation 0 from
+    ``activation`` (None: each muscle's default_activation) and its isometric fibre length
+    (OpenSim's equilibrateMuscles).
+    """
+    if muscles not in ("none", "passive"):
+        raise ValueError(f"muscles must be 'none' or 'passive', got {muscles!r}")
+    model = experiment.model
+    data = mujoco.MjData(model)
+    data.qpos[:] = experiment.initial_qpos
+    mujoco.mj_forward(model, data)
+    nstep = int(round(duration_s / model.opt.timestep))
+    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    state0 = np.empty(mujoco.mj_stateSize(model, spec))
+    with installed(model, data, muscles=muscles == "passive"):
+        if muscles == "passive":
+            _equilibrate_passive(model, data, activation)
+        mujoco.mj_getState(model, data, state0, spec)
+        start = time.perf_counter()
+        states, _ = rollout.rollout(model, data, state0, nstep=nstep)
+        wall = time.perf_counter() - start
+    states = states[0]
+    time_s = np.concatenate([[0.0], states[:, 0]])
+    qpos = np.vstack([experiment.initial_qpos, states[:, 1 : 1 + model.nq]])
+    integrator = mujoco.mjtIntegrator(model.opt.integrator).name.removeprefix("mjINT_")
+    return MujocoRun(time_s, experiment.coordinate_values(qpos), wall, model.opt.timestep, integrator)

@@ -1,0 +1,81 @@
+"""The references a run is scored against: the published CompareResults, committed and live OpenSim 4.6 runs."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+
+from upexdyn_mj.config import references_dir
+from upexdyn_mj.errors import OpenSimFailed, OpenSimUnavailable, UpexdynError
+from upexdyn_mj.harness.experiments import Experiment, Family
+from upexdyn_mj.harness.storage import read_storage, write_storage
+from upexdyn_mj.runtime.model_info import ModelInfo
+
+__all__ = ["Trajectories", "reference_path", "stored_run", "published_run", "live_opensim_run", "write_reference"]
+
+Trajectories = tuple[np.ndarray, dict[str, np.ndarray]]
+"""(time_s, coordinate -> values in deg, or m for translations)"""
+
+
+def reference_path(family: str, experiment: str, *, as_is: bool = False) -> Path:
+    """The committed OpenSim 4.6 run; ``as_is``: with every force, where the experiment leaves some out."""
+    return references_dir() / family / f"{experiment}{'_as_is' if as_is else ''}.sto"
+
+
+def stored_run(path: Path, free: Sequence[str]) -> Trajectories:
+    table = read_storage(path)
+    return table.time_s, {c: np.asarray(table.coordinate(c)) for c in free}
+
+
+def published_run(family: Family, experiment: Experiment, info: ModelInfo, free: Sequence[str], *,
+                  release: str | None, tutorial33: str | None) -> Trajectories | None:
+    """The release's CompareResults of a stock experiment, in degrees (None where the family has none)."""
+    path = family.published_path(experiment.published, release=release, tutorial33=tutorial33)
+    if path is None or not path.exists():
+        return None
+    table = read_storage(path)
+    values = {}
+    for c in free:
+        column = table.coordinate(c)
+        coupled_in_rad = info.coordinates[c].motion_type == "coupled" and not family.coupled_in_degrees
+        values[c] = np.rad2deg(column) if coupled_in_rad else np.asarray(column)
+    return table.time_s, values
+
+
+def live_opensim_run(model_path: Path, experiment: Experiment, info: ModelInfo, free: Sequence[str],
+                     values: Mapping[str, float], duration_s: float) -> tuple[Trajectories | None, str]:
+    """The same experiment run now in OpenSim 4.6, and a note saying what it was.
+
+    Without the ``opensim`` package there is no live reference and the note says
+    why; an OpenSim failure is raised as :class:`OpenSimFailed`, never
+    reported as a missing reference.
+    """
+    from upexdyn_mj import opensim_engine
+
+    start = time.perf_counter()
+    try:
+        run = opensim_engine.run_forward(model_path, free=free, pose=values, duration_s=duration_s,
+                                         muscles=experiment.muscles, disable_forces=experiment.opensim_without,
+                                         initial_activation=experiment.initial_activation)
+    except OpenSimUnavailable as exc:
+        return None, f"not run: {exc}"
+    except UpexdynError:
+        raise
+    except Exception as exc:  # OpenSim's own exceptions are RuntimeErrors of its SWIG layer
+        raise OpenSimFailed(f"OpenSim 4.6 failed on the reference run of {experiment.name} with {model_path}: "
+                            f"{exc}") from exc
+    trajectories = {c: info.coordinates[c].to_degrees(run.coordinates[c]) for c in free}
+    note = f"live OpenSim {run.opensim_version} run ({time.perf_counter() - start:.1f} s)"
+    return (run.time_s, trajectories), note
+
+
+def write_reference(time_s: np.ndarray, trajectory_deg: Mapping[str, np.ndarray], family: str, experiment: str, *,
+                    overwrite: bool, as_is: bool = False) -> Path:
+    path = reference_path(family, experiment, as_is=as_is)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write_storage(path, time_s, dict(trajectory_deg), in_degrees=True, name=f"{experiment}_{family}",
+                  overwrite=overwrite)
+    return path

@@ -1,0 +1,205 @@
+"""Run one benchmark experiment in MuJoCo (or OpenSim) and score it against every reference."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import mujoco
+
+from converters.model import Model, MotionType
+from converters.osim import read_osim
+from upexdyn_mj.errors import InputError
+from upexdyn_mj.harness import reference_runs
+from upexdyn_mj.harness.conversions import fitted_spec, writer_spec
+from upexdyn_mj.harness.experiments import Experiment, Family
+from upexdyn_mj.harness.mujoco_engine import prepare, simulate
+from upexdyn_mj.harness.outcome import Outcome
+from upexdyn_mj.harness.scoring import score
+from upexdyn_mj.runtime.model_info import describe
+
+__all__ = ["Request", "Outcome", "run", "check_request", "MUSCLE_TIMESTEP_S"]
+
+MUSCLE_TIMESTEP_S = 5e-4
+_RANGE_TOL = 1e-9  # rad or m: a value on the bound, written in degrees, may round past it
+
+
+@dataclass(frozen=True)
+class Request:
+    """An experiment as the user asked for it; overrides make it non-stock."""
+
+    experiment: Experiment
+    family: Family
+    engine: str = "mujoco"
+    set_values: dict[str, float] = field(default_factory=dict)
+    """display units: deg for rotational coordinates, else rad or m"""
+    free: tuple[str, ...] | None = None
+    duration_s: float | None = None
+    model_file: Path | None = None
+    release: str | None = None
+    tutorial33: str | None = None
+    timestep_s: float | None = None
+    as_is: bool = False
+    """engine opensim: keep the forces the experiment's [opensim_reference] leaves out"""
+    cache: Path | None = None
+    """where fitted conversions are kept (None: :func:`upexdyn_mj.config.cache_dir`)"""
+
+    @property
+    def stock(self) -> bool:
+        return not self.set_values and self.free is None and self.duration_s is None and self.model_file is None
+
+    @property
+    def label(self) -> str:
+        """The run's folder name: experiment and family, or the model file's name for ``--model FILE``."""
+        source = self.family.name if self.model_file is None else Path(self.model_file).stem
+        suffix = "" if self.engine == "mujoco" else f"_{self.engine}"
+        return f"{self.experiment.name}_{source}{suffix}"
+
+    def model_path(self) -> Path:
+        if self.model_file is not None:
+            return self.model_file
+        return self.family.model_path(self.experiment.model, release=self.release, tutorial33=self.tutorial33)
+
+
+def _positive(name: str, value: float | None) -> None:
+    if value is not None and not (math.isfinite(value) and value > 0):
+        raise InputError(f"{name} must be a positive number of seconds, got {value}")
+
+
+def check_request(request: Request, model: Model) -> None:
+    """Every option of ``request`` valid for ``model``, before any work; :class:`InputError` names the first bad one.
+
+    ``--set`` values must lie within the coordinate's range (OpenSim refuses a
+    pose outside it); values are in the coordinate's display unit (deg for
+    rotational coordinates).
+    """
+    _positive("--duration", request.duration_s)
+    _positive("--timestep", request.timestep_s)
+    if request.engine not in ("mujoco", "opensim"):
+        raise InputError(f"unknown engine {request.engine!r}; choose mujoco or opensim")
+    where = Path(model.source_file).name
+    independent = model.independent_coordinates
+    free = request.free if request.free is not None else request.experiment.free
+    display = {**request.experiment.pose, **request.set_values}
+    for name in list(free) + list(display):
+        if name not in independent:
+            raise InputError(f"{where}: {name!r} is not an independent coordinate; choose from {sorted(independent)}")
+    for name, value in request.set_values.items():
+        coordinate = model.coordinate(name)
+        rotational = coordinate.motion_type == MotionType.ROTATIONAL
+        internal = math.radians(value) if rotational else value
+        lo, hi = coordinate.range
+        if not math.isfinite(value) or not lo - _RANGE_TOL <= internal <= hi + _RANGE_TOL:
+            unit = "deg" if rotational else ("m" if coordinate.motion_type == MotionType.TRANSLATIONAL else "rad")
+            shown = (math.degrees(lo), math.degrees(hi)) if rotational else (lo, hi)
+            raise InputError(f"--set {name}={value:g}: outside the range of {name} in {where}, "
+                             f"[{shown[0]:.6g}, {shown[1]:.6g}] {unit}")
+
+
+def run(request: Request, announce: Callable[[str], None] | None = None) -> Outcome:
+    """Run ``request`` and score it; ``announce`` hears about slow first-time work (path fitting)."""
+    model_path = request.model_path()
+    model = read_osim(model_path)
+    check_request(request, model)
+    experiment = request.experiment
+    muscles = experiment.muscles
+    spec = fitted_spec(model_path, request.cache, announce) if muscles != "none" else writer_spec(model)
+    info = describe(spec)
+    free = request.free if request.free is not None else experiment.free
+    duration = request.duration_s if request.duration_s is not None else experiment.duration_s
+    display = {**experiment.pose, **request.set_values}
+    values = {name: info.coordinates[name].to_internal(v) for name, v in display.items()}
+    without_coords = None
+    if request.engine == "mujoco":
+        # muscle runs: RK4 at 0.5 ms unless the experiment says (elbow and wrist: 1 ms); at 1 ms the ms41
+        # shoulder drifts 0.13 deg after a bounce on its restraint
+        timestep = request.timestep_s or experiment.timestep_s or (MUSCLE_TIMESTEP_S if muscles != "none" else None)
+        result = simulate(prepare(spec, free=free, values=values, timestep_s=timestep), duration_s=duration,
+                          muscles=muscles, activation=experiment.initial_activation)
+        time_s, coords, wall = result.time_s, result.coordinates, result.wall_s
+        engine_detail = {"timestep_s": result.timestep_s, "integrator": result.integrator}
+        if experiment.opensim_without and muscles != "none":
+            # like for like with the OpenSim comparison run: the same muscles left out of MuJoCo too
+            like = simulate(prepare(_without_actuators(spec, experiment.opensim_without), free=free, values=values,
+                                    timestep_s=timestep), duration_s=duration, muscles=muscles,
+                            activation=experiment.initial_activation)
+            without_coords = like.coordinates
+            engine_detail["like_for_like_wall_s"] = like.wall_s
+    else:
+        from upexdyn_mj import opensim_engine
+
+        without = () if request.as_is else experiment.opensim_without
+        os_run = opensim_engine.run_forward(model_path, free=free, pose=values, duration_s=duration,
+                                            muscles=muscles, disable_forces=without,
+                                            initial_activation=experiment.initial_activation)
+        time_s, coords, wall = os_run.time_s, {c: os_run.coordinates[c] for c in free}, os_run.wall_s
+        engine_detail = {"opensim_version": os_run.opensim_version, "accuracy": 1e-5, "forces_off": list(without)}
+    trajectory = {c: info.coordinates[c].to_degrees(coords[c]) for c in free}
+    sources, opensim_note = _references(request, info, model_path, free, values, duration)
+    metrics = {
+        "experiment": experiment.name,
+        "family": request.family.name,
+        "engine": request.engine,
+        "model": str(model_path),
+        "stock": request.stock,
+        "coordinates": list(free),
+        "pose": display,
+        "sim_time_s": duration,
+        "wall_s": wall,
+        **engine_detail,
+        "opensim_reference": opensim_note,
+        "opensim_without": list(experiment.opensim_without),
+        "scores": {},
+    }
+    references = {}
+    without_deg = ({c: info.coordinates[c].to_degrees(without_coords[c]) for c in free}
+                   if without_coords else {})
+    for c in free:
+        entry = {}
+        for key, ref in sources:
+            if ref is None or c not in ref[1]:
+                entry[key] = None
+                continue
+            ours = without_deg[c] if key == "opensim" and without_deg else trajectory[c]
+            entry[key] = score(time_s, ours, ref[0], ref[1][c]).as_dict()
+        metrics["scores"][c] = entry
+        references[c] = {k: (r[0], r[1][c]) if r is not None and c in r[1] else None for k, r in sources}
+    return Outcome(metrics, time_s, trajectory, references, without_deg)
+
+
+def _references(request: Request, info, model_path: Path, free: Sequence[str],  # type: ignore[no-untyped-def]
+                values: Mapping[str, float], duration: float) -> tuple[list, str]:
+    """(name, trajectories or None) per reference, and a note on where the OpenSim one came from."""
+    experiment = request.experiment
+    published = None
+    if request.model_file is None and set(free) == set(experiment.free) and not request.set_values:
+        # the published results are for the stock experiment only
+        published = reference_runs.published_run(request.family, experiment, info, free, release=request.release,
+                                                 tutorial33=request.tutorial33)
+    stored = reference_runs.reference_path(request.family.name, experiment.name)
+    if request.stock and stored.exists():
+        opensim_ref, note = reference_runs.stored_run(stored, free), f"committed {stored}"
+    elif request.engine == "opensim":
+        opensim_ref, note = None, "engine is opensim"
+    else:
+        opensim_ref, note = reference_runs.live_opensim_run(model_path, experiment, info, free, values, duration)
+    sources = [("published", published), ("opensim", opensim_ref)]
+    if experiment.opensim_without:
+        as_is_path = reference_runs.reference_path(request.family.name, experiment.name, as_is=True)
+        as_is = reference_runs.stored_run(as_is_path, free) if request.stock and as_is_path.exists() else None
+        sources.append(("opensim_as_is", as_is))
+        note += (f"; without {', '.join(experiment.opensim_without)}: {experiment.opensim_without_why} "
+                 f"As is: {f'committed {as_is_path}' if as_is else 'not run (stock runs only; make references)'}")
+    return sources, note
+
+
+def _without_actuators(spec: mujoco.MjSpec, names: tuple[str, ...]) -> mujoco.MjSpec:
+    edited = spec.copy()
+    for name in names:
+        actuator = edited.actuator(name)
+        if actuator is None:
+            raise InputError(f"[opensim_reference] leaves out {name!r}, which is no actuator of the model")
+        edited.delete(actuator)
+    return edited
