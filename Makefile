@@ -31,7 +31,7 @@ export UPEXDYN_TUTORIAL33 := $(shell cd "$(TUTORIAL33)" 2>/dev/null && pwd || pr
 
 MS41_DIR = $(UPEXDYN_RELEASE)/Benchmarking Simulations/4.1 Model with Millard-Schutte Matched Curves
 MJCF_DIR = assets/mjcf
-# OpenSim path samples, shared by `make convert` and `make paths` (keyed by model file, poses and options).
+# Fitted conversions and OpenSim path samples, shared by the targets (keyed by model file, poses and options).
 CACHE = $(OUT)/cache
 
 # Each family's module 6/7 model (all 50 muscles), as in experiments/families.toml; `make paths FAMILY=...`.
@@ -42,7 +42,7 @@ MODULE6_7_schutte2014 = $(UPEXDYN_TUTORIAL33)/ModelFiles/MoBL_ARMS_module6_7_CMC
 MODULE6_7_demo = assets/osim/demo_arm.osim
 
 .PHONY: setup test test-all lint convert paths muscles gravity-shoulder gravity-elbow gravity-wrist gravity-all demo \
-        references benchmark clean
+        references benchmark startup clean
 
 setup:
 	test -x .venv/bin/python || python3 -m venv .venv
@@ -57,6 +57,10 @@ test-all:
 
 lint:
 	$(PYTHON) -m ruff check .
+
+# Start-up time of the CLI in fresh processes (module 1 and module 2 runs).
+startup:
+	$(PYTHON) benchmarks/startup.py
 
 # Muscle paths are fitted against OpenSim 4.6 (segments, conditional points, stand-ins; never --no-fit).
 convert:
@@ -82,13 +86,13 @@ muscles:
 
 # Results are regenerated on every run: --overwrite replaces an earlier run's files in $(OUT)/<run>/.
 gravity-shoulder:
-	$(CLI) gravity --joint shoulder --family $(FAMILY) --muscles $(MUSCLES) --out "$(OUT)" --overwrite
+	$(CLI) gravity --joint shoulder --family $(FAMILY) --muscles $(MUSCLES) --out "$(OUT)" --cache "$(CACHE)" --overwrite
 
 gravity-elbow:
-	$(CLI) gravity --joint elbow --family $(FAMILY) --muscles $(MUSCLES) --out "$(OUT)" --overwrite
+	$(CLI) gravity --joint elbow --family $(FAMILY) --muscles $(MUSCLES) --out "$(OUT)" --cache "$(CACHE)" --overwrite
 
 gravity-wrist:
-	$(CLI) gravity --joint wrist --family $(FAMILY) --muscles $(MUSCLES) --out "$(OUT)" --overwrite
+	$(CLI) gravity --joint wrist --family $(FAMILY) --muscles $(MUSCLES) --out "$(OUT)" --cache "$(CACHE)" --overwrite
 
 gravity-all:
 	$(MAKE) gravity-shoulder gravity-elbow gravity-wrist FAMILY=ms41
@@ -105,6 +109,7 @@ benchmark:
 	$(PYTHON) benchmarks/module1_speed.py
 	$(PYTHON) benchmarks/paths_speed.py
 	$(PYTHON) benchmarks/modules23_speed.py
+	$(PYTHON) benchmarks/startup.py
 
 # Results and caches only: never assets/ (assets/osim is source; assets/mjcf holds the committed demo MJCF).
 clean:

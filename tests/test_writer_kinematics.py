@@ -13,8 +13,11 @@ from converters.mjcf import compile_spec, write_mjcf
 from converters.osim import read_osim
 from upexdyn_mj.runtime.model_info import describe
 
-POSITION_ATOL_M = 1e-4  # 0.1 mm
-ORIENTATION_ATOL_DEG = 0.05
+# The writer's frames are exact rigid transforms of OpenSim's: what is left is double round-off through
+# a chain of up to ~12 joint transforms on ~1 m lengths, measured at 7e-16 m and 3e-15 rad (the largest of
+# the three models); the bounds leave a hundredfold margin for other BLAS and CPU builds.
+POSITION_ATOL_M = 1e-13
+ORIENTATION_ATOL_RAD = 1e-12
 MASS_ATOL_KG = 1e-9
 INERTIA_ATOL = 1e-9  # kg m^2
 N_POSES = 50
@@ -48,7 +51,7 @@ def _random_poses(info, n: int, seed: int = 0) -> list[dict[str, float]]:
     ]
 
 
-def test_body_frames_match_opensim_within_0_1_mm_and_0_05_deg_over_50_random_poses(osim, converted):
+def test_body_frames_equal_opensim_to_round_off_over_50_random_poses(osim, converted):
     from upexdyn_mj.opensim_engine import sample_body_frames
 
     path, conversion, model = converted
@@ -68,12 +71,13 @@ def test_body_frames_match_opensim_within_0_1_mm_and_0_05_deg_over_50_random_pos
             site = data.site(body)
             worst_pos[body] = max(worst_pos[body], float(np.max(np.abs(site.xpos - reference["position_m"][k, j]))))
             relative = site.xmat.reshape(3, 3).T @ reference["rotation"][k, j]
-            angle = np.degrees(np.arccos(np.clip((np.trace(relative) - 1.0) / 2.0, -1.0, 1.0)))
+            # |R - I|_F = 2 sqrt(2) |sin(angle / 2)|: the angle without arccos's 1e-8 rad floor near 0
+            angle = np.linalg.norm(relative - np.eye(3)) / np.sqrt(2.0)
             worst_rot[body] = max(worst_rot[body], float(angle))
     bad_pos = {b: e for b, e in worst_pos.items() if e >= POSITION_ATOL_M}
-    bad_rot = {b: e for b, e in worst_rot.items() if e >= ORIENTATION_ATOL_DEG}
+    bad_rot = {b: e for b, e in worst_rot.items() if e >= ORIENTATION_ATOL_RAD}
     assert not bad_pos, f"position error >= {POSITION_ATOL_M} m: {bad_pos}"
-    assert not bad_rot, f"orientation error >= {ORIENTATION_ATOL_DEG} deg: {bad_rot}"
+    assert not bad_rot, f"orientation error >= {ORIENTATION_ATOL_RAD} rad: {bad_rot}"
 
 
 def test_total_mass_equals_opensim_within_1e_9_kg(osim, converted):

@@ -1,0 +1,56 @@
+"""upexdyn-mj: OpenSim's MoBL-ARMS benchmark models in MuJoCo, with OpenSim's restraints and muscles.
+
+Step a converted model in your own MuJoCo code::
+
+    import mujoco
+    import upexdyn_mj
+
+    model = upexdyn_mj.load("assets/mjcf/demo_arm.xml")   # exact inertias
+    data = mujoco.MjData(model)
+    with upexdyn_mj.installed(model, data):               # restraint and muscle callbacks, for this data
+        upexdyn_mj.equilibrate(model, data)               # fibres at equilibrium, as OpenSim's equilibrateMuscles
+        for _ in range(1000):
+            mujoco.mj_step(model, data)
+
+``mujoco.rollout`` and ``mujoco.viewer`` work inside the block too. MuJoCo's
+callbacks are process-wide: see :func:`installed` for what that means for code
+with callbacks of its own.
+
+Subpackages: :mod:`upexdyn_mj.runtime` (what the step loop calls, no file I/O,
+no OpenSim), :mod:`upexdyn_mj.opensim_engine` (the OpenSim 4.6 reference),
+:mod:`upexdyn_mj.fitting` (muscle paths fitted against OpenSim),
+:mod:`upexdyn_mj.checks` (fidelity reports), :mod:`upexdyn_mj.harness` (the
+benchmark's experiments), :mod:`upexdyn_mj.cli` (``upexdyn-run``). Every error a
+user can cause is an :class:`UpexdynError`.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+from upexdyn_mj.errors import ConversionError, UpexdynError
+
+if TYPE_CHECKING:
+    from upexdyn_mj.loading import load, load_spec
+    from upexdyn_mj.runtime.install import equilibrate, installed
+    from upexdyn_mj.runtime.model_info import describe
+
+__all__ = ["load", "load_spec", "installed", "equilibrate", "describe", "UpexdynError", "ConversionError"]
+__version__ = "0.1.0"
+
+# Imported on first use, so that `upexdyn-run --help` or an input error does not pay for MuJoCo and numba.
+_LAZY = {
+    "load": "upexdyn_mj.loading",
+    "load_spec": "upexdyn_mj.loading",
+    "installed": "upexdyn_mj.runtime.install",
+    "equilibrate": "upexdyn_mj.runtime.install",
+    "describe": "upexdyn_mj.runtime.model_info",
+}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        import importlib
+
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    raise AttributeError(f"module 'upexdyn_mj' has no attribute {name!r}")

@@ -89,7 +89,7 @@ def run_gravity(args: argparse.Namespace) -> int:
     )
     directory = out / request.label
     refuse_overwrite([directory / name for name in OUTPUT_FILES], args.overwrite)
-    from upexdyn_mj.harness.outcome import write_outputs
+    from upexdyn_mj.harness.results import write_outputs
     from upexdyn_mj.harness.run import run
 
     outcome = run(request, announce=lambda line: print(line, file=sys.stderr, flush=True))
