@@ -5,14 +5,13 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 import pytest
+from conftest import REPO
 from mujoco import rollout
 
 import upexdyn_mj
 from converters.mjcf import write_mjcf
 from converters.mjcf.save import save_mjcf
 from converters.osim import read_osim
-
-from conftest import REPO
 
 DEMO_MJCF = REPO / "assets" / "mjcf" / "demo_arm.xml"
 

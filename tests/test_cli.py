@@ -79,7 +79,7 @@ def test_gravity_finds_the_data_beside_the_repository_without_any_variable(relea
     assert "flexion vs published: RMSE" in capsys.readouterr().out
 
 
-def test_convert_demo_writes_mjcf_that_mujoco_loads_with_all_coordinates(tmp_path, demo_osim, capsys):
+def test_convert_demo_writes_mjcf_that_mujoco_loads_with_all_coordinates(tmp_path, demo_osim, osim, capsys):
     from converters.osim import read_osim
 
     target = tmp_path / "demo.xml"

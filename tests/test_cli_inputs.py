@@ -8,10 +8,9 @@ import shutil
 from pathlib import Path
 
 import pytest
+from conftest import DEMO_OSIM, REPO
 
 from upexdyn_mj.cli import build_parser, main
-
-from conftest import DEMO_OSIM, REPO
 
 GRAVITY = ["gravity", "--joint", "elbow", "--model", "demo"]
 

@@ -30,8 +30,9 @@ def _imports(path: Path, name: str) -> list[tuple[str, list[str]]]:
             found += [(alias.name, []) for alias in node.names]
         elif isinstance(node, ast.ImportFrom):
             base = node.module or ""
-            if node.level:
-                base = ".".join(package.split(".")[: len(package.split(".")) - node.level + 1] + ([base] if base else []))
+            if node.level:  # relative: up from the importing module's package
+                parts = package.split(".")
+                base = ".".join(parts[: len(parts) - node.level + 1] + ([base] if base else []))
             found.append((base, [alias.name for alias in node.names]))
     return found
 

@@ -7,20 +7,16 @@ The data are read in place, never copied.
 
 from __future__ import annotations
 
-import os
-from pathlib import Path
-
 import numpy as np
 import pytest
 
 pytest.importorskip("opensim")
 
+from conftest import MS41, RELEASE
+
 from upexdyn_mj import opensim_engine
 from upexdyn_mj.harness.storage import read_storage
 
-RELEASE = Path(os.environ.get(
-    "UPEXDYN_RELEASE", "/work/shared/upstream/MoBL-ARMS Upper Extremity Model"))
-MS41 = RELEASE / "Benchmarking Simulations" / "4.1 Model with Millard-Schutte Matched Curves"
 MODULE1 = MS41 / "MOBL_ARMS_module1_nomuscles.osim"
 RESULTS1 = MS41 / "CompareResults" / "Module_1_results"
 

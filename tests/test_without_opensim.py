@@ -12,7 +12,6 @@ import textwrap
 from pathlib import Path
 
 import pytest
-
 from conftest import REPO
 
 _BLOCK = textwrap.dedent("""
@@ -21,7 +20,7 @@ _BLOCK = textwrap.dedent("""
     class _NoOpenSim:
         def find_spec(self, name, path=None, target=None):
             if name == "opensim" or name.startswith("opensim."):
-                raise ImportError("No module named 'opensim' (blocked by the test)")
+                raise ModuleNotFoundError("No module named 'opensim' (blocked by the test)")
             return None
 
     sys.meta_path.insert(0, _NoOpenSim())

@@ -48,7 +48,7 @@ def cmc(release_dir):
 EXACT = ("TRIlat", "TRImed", "EPL", "EPB", "APL")
 
 
-def test_muscles_without_approximations_have_opensims_length_and_moment_arms(cmc):
+def test_muscles_without_approximations_have_opensims_length_and_moment_arms(cmc, osim):
     model, conversion, compiled, info = cmc
     assert not {n.path for n in conversion.path_notes} & set(EXACT)
     poses = random_poses(CMC, 25, seed=11)
@@ -87,7 +87,7 @@ def test_moving_point_slides_fold_with_their_locked_coordinate(cmc):
 
 
 @pytest.mark.slow
-def test_ms41_path_figures_do_not_regress(release_dir, tmp_path):
+def test_ms41_path_figures_do_not_regress(release_dir, tmp_path, osim):
     """The issue-3 figures as measured at closing (make test-all; about 3 minutes).
 
     Medians must stay within the goals (0.5 mm); the counts of muscles and
