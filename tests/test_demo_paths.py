@@ -61,8 +61,10 @@ EXACT = ("DEM_BIC", "DEM_TRI", "DEM_DELT")  # no ellipsoid, torus or conditional
 STAND_INS = ("DEM_PEC", "DEM_BRA", "DEM_ECR")  # ellipsoid, conditional point, torus
 MOVING_BODY = "DEM_BIC/DEM_BIC-P4"
 COMMITTED_MJCF = DEMO_OSIM.parent.parent / "mjcf" / "demo_arm.xml"
-LENGTH_ATOL_M = 5e-5  # 0.05 mm
-ARM_ATOL_M = 5e-5
+# Exact paths differ from OpenSim only where OpenSim iterates a cylinder's tangent points (to 0.1 deg):
+# measured 2.7e-7 m in length and 6.5e-7 m in moment arm (DEM_TRI), 4e-16 m elsewhere.
+LENGTH_ATOL_M = 1e-6
+ARM_ATOL_M = 2e-6
 N_POSES = 50
 SEED = 0
 FD_STEP = 1e-6  # rad
