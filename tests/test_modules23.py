@@ -14,6 +14,7 @@ import pytest
 from upexdyn_mj.harness.experiments import load_experiment, load_family
 from upexdyn_mj.harness.run import Request, run
 
+# slow; and OpenSim (osim fixture) fits the muscle paths the first time a model runs
 pytestmark = pytest.mark.slow
 
 
@@ -28,21 +29,21 @@ def _scores(experiment: str, family: str) -> dict:
     ("schutte2014", "module2_shoulder", 0.25), ("schutte2014", "module3_shoulder", 0.01),
     ("schutte2014", "module2_elbow", 0.25), ("schutte2014", "module3_elbow", 0.1),
 ])
-def test_follows_opensim_without_edcm(tutorial33_dir, release_dir, family, experiment, limit):
+def test_follows_opensim_without_edcm(tutorial33_dir, release_dir, osim, family, experiment, limit):
     scores = _scores(experiment, family)
     assert scores["opensim"]["rmse_deg"] < limit
     assert abs(scores["opensim"]["final_mean_deg"] - scores["opensim"]["reference_final_mean_deg"]) < 0.5
 
 
 @pytest.mark.parametrize("experiment, limit", [("module2_elbow", 0.6), ("module3_elbow", 0.4)])
-def test_ms41_elbow_follows_the_published_result_not_opensim_as_is(release_dir, experiment, limit):
+def test_ms41_elbow_follows_the_published_result_not_opensim_as_is(release_dir, osim, experiment, limit):
     scores = _scores(experiment, "ms41")
     assert scores["published"]["rmse_deg"] < limit
     assert scores["opensim_as_is"]["rmse_deg"] > 5.0  # EDCM's detour in OpenSim 4.6
 
 
 @pytest.mark.parametrize("experiment", ["module2_wrist", "module3_wrist"])
-def test_schutte2014_wrist_is_within_1_2_degrees_of_opensim(tutorial33_dir, experiment):
+def test_schutte2014_wrist_is_within_1_2_degrees_of_opensim(tutorial33_dir, osim, experiment):
     """Short of the 0.5 deg RMSE goal (closing note of issue 4), with the final posture within it."""
     scores = _scores(experiment, "schutte2014")["opensim"]
     assert scores["rmse_deg"] < 1.2
