@@ -13,9 +13,10 @@ Layout of the result:
   coordinates map to joints (``coordinate:<name>``) and every
   CoordinateLimitForce in SI units (``restraint:<name>``), with the coordinate
   it acts on in a ``<text>`` of the same name;
-- one spatial tendon per muscle path (:mod:`converters.mjcf.muscle_paths`) and,
-  for the muscle models the runtime computes, one actuator on it
-  (:mod:`converters.mjcf.actuators`);
+- one spatial tendon per path (:mod:`converters.mjcf.muscle_paths`) and, for
+  the muscle models the runtime computes, one actuator on it
+  (:mod:`converters.mjcf.actuators`); a ligament's path is a tendon without
+  actuator, its force listed in ``Conversion.omitted`` as not applied;
 - no joint limits, armature, damping, contacts or geoms that OpenSim lacks
   (wrap geoms collide with nothing; moving-point slides carry a tiny armature).
 """
@@ -47,7 +48,7 @@ from converters.mjcf.coupling import (
 from converters.mjcf.muscle_paths import PathNote, PathOptions, add_paths
 from converters.mjcf.tendons import MovingAxis, TendonPlan
 from converters.mjcf.transforms import quat_from_matrix
-from converters.model import Body, CoordinateLimitForce, Frame, Joint, Model, MotionType
+from converters.model import Body, CoordinateLimitForce, Frame, Joint, Model, MotionType, RawComponent
 from converters.rotations import axis_angle
 
 __all__ = [
@@ -61,6 +62,11 @@ __all__ = [
 ]
 
 MOTION_CODES = {motion: schema.MOTION_CODES[motion.value] for motion in MotionType}
+# What the MJCF loses with each kind of force the reader keeps raw (added to its ``omitted`` entry).
+# Ligament: applying its force needs a runtime callback (upexdyn_mj.runtime), which has none for it yet.
+_LOST = {
+    "Ligament": "its passive tension, pcsa_force * force_length_curve(length / resting_length), is not applied",
+}
 _MIN_MASS_KG = 1e-12
 _MIN_INERTIA = 1e-14
 
@@ -86,7 +92,7 @@ class Conversion:
     """4x4 pose of each OpenSim body frame in its MuJoCo body's frame"""
     approximations: list[Approximation] = field(default_factory=list)
     omitted: list[tuple[str, str, str]] = field(default_factory=list)
-    """(kind, name, source) of components not converted"""
+    """(kind, name, source) of components not converted; ``kind`` says, in parentheses, why or what is lost"""
     tendons: list[TendonPlan] = field(default_factory=list)
     moving_axes: list[MovingAxis] = field(default_factory=list)
     path_notes: list[PathNote] = field(default_factory=list)
@@ -140,8 +146,18 @@ def write_mjcf(model: Model, *, timestep_s: float = 0.001, paths: PathOptions | 
     conversion.omitted.extend(add_muscles(model, spec))
     compiled = compile_spec(spec)
     spec.add_key(name="default", qpos=default_qpos(compiled, conversion.moving_axes))
-    conversion.omitted.extend((c.kind, c.name, c.source) for c in model.unconverted)
+    conversion.omitted.extend(_omission(model, c) for c in model.unconverted)
     return conversion
+
+
+def _omission(model: Model, component: RawComponent) -> tuple[str, str, str]:
+    """``(kind (what is lost), name, source)`` of a component the MJCF leaves out."""
+    notes = [_LOST[component.kind]] if component.kind in _LOST else []
+    if any(p.name == component.name for p in model.paths):
+        # The path is kept so its length (and the fitted wrapping) is in the MJCF for a later force model.
+        notes.append(f"its path is written as tendon {component.name!r}, which has no actuator and applies no force")
+    kind = f"{component.kind} ({'; '.join(notes)})" if notes else component.kind
+    return kind, component.name, component.source
 
 
 def _frame_matrix(frame: Frame) -> NDArray[np.float64]:

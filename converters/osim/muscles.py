@@ -11,6 +11,14 @@ Schutte curves are SIMM splines: directly under the muscle with the property
 as their ``name`` (3.x), or inside ``<tendon_force_length_curve>`` etc. (4.x).
 OpenSim accepts repeated knots (x not strictly increasing, as in the MoBL-ARMS
 passive curves); so does this reader, evaluating them as OpenSim does.
+
+Control bounds are what OpenSim 4.6 holds after loading. Files before format
+30513 drop a ``min_control`` of 0 and a ``max_control`` of 1, so the class
+defaults apply (Muscle::updateFromXMLNode: 3.x wrote 0 whatever the minimum
+activation; for a Millard muscle the default is 0.01). A Millard muscle whose
+``min_control`` is still below its minimum activation is refused, as OpenSim
+refuses it (Millard2012EquilibriumMuscle::extendFinalizeFromProperties throws
+"Minimum control cannot be less than minimum activation"; it does not raise it).
 """
 
 from __future__ import annotations
@@ -18,6 +26,7 @@ from __future__ import annotations
 from lxml import etree
 
 from converters import functions as fn
+from converters.errors import ModelError
 from converters.muscles import (
     CURVE_DEFAULTS,
     MILLARD_DEFAULTS,
@@ -43,6 +52,11 @@ MILLARD = "Millard2012EquilibriumMuscle"
 SCHUTTE = "Schutte1993Muscle_Deprecated"
 MUSCLE_TAGS = (MILLARD, SCHUTTE, "Schutte1993Muscle")
 _SCHUTTE_CURVES = ("tendon_force_length_curve", "active_force_length_curve", "passive_force_length_curve")
+# Muscle::updateFromXMLNode (OpenSim 4.6): before this format, min_control 0 and max_control 1 are dropped.
+_CONTROLS_UPGRADED_BELOW = 30513
+_DROPPED_CONTROLS = {"min_control": 0.0, "max_control": 1.0}
+_SIGNIFICANT = 2.220446049250313e-16 ** 0.875  # SimTK::SignificantReal, isNumericallyEqual's tolerance
+_MIN_DAMPING = 0.001  # MIN_NONZERO_DAMPING_COEFFICIENT of Millard2012EquilibriumMuscle.cpp
 
 
 class _Reader:
@@ -69,12 +83,26 @@ class _Reader:
             return bool(self.defaults[tag])
         return self.src.flag(self.element, tag, False)
 
+    def control(self, tag: str, version: int) -> float:
+        """``min_control`` or ``max_control`` as OpenSim 4.6 holds it after loading a file of ``version``."""
+        if self._absent(tag):
+            return float(self.defaults[tag])
+        value, dropped = self.src.number(self.element, tag), _DROPPED_CONTROLS[tag]
+        # SimTK::isNumericallyEqual, as Muscle::updateFromXMLNode compares
+        if version < _CONTROLS_UPGRADED_BELOW and abs(value - dropped) <= max(abs(value), abs(dropped), 1.0) \
+                * _SIGNIFICANT:
+            self.defaulted.append(tag)  # OpenSim removed it from the document: the class default applies
+            return float(self.defaults[tag])
+        return value
 
-def read_muscle(src: Source, el: _Element) -> Muscle:
-    """The muscle of element ``el`` (one of :data:`MUSCLE_TAGS`).
+
+def read_muscle(src: Source, el: _Element, version: int = 40000) -> Muscle:
+    """The muscle of element ``el`` (one of :data:`MUSCLE_TAGS`) in a file of format ``version``.
 
     Raises ParseError for an unreadable value, a negative force, a
-    non-positive optimal fiber length or a negative tendon slack length.
+    non-positive optimal fiber length or a negative tendon slack length;
+    ModelError for a Millard muscle OpenSim 4.6 refuses for its activation
+    floor (min_control below minimum_activation, see the module docstring).
     """
     millard = el.tag == MILLARD
     r = _Reader(src, el, {**MUSCLE_DEFAULTS, **(MILLARD_DEFAULTS if millard else SCHUTTE_DEFAULTS)})
@@ -86,8 +114,8 @@ def read_muscle(src: Source, el: _Element) -> Muscle:
         "max_contraction_velocity": r.number("max_contraction_velocity"),
         "ignore_tendon_compliance": r.flag("ignore_tendon_compliance"),
         "ignore_activation_dynamics": r.flag("ignore_activation_dynamics"),
-        "min_control": r.number("min_control"),
-        "max_control": r.number("max_control"),
+        "min_control": r.control("min_control", version),
+        "max_control": r.control("max_control", version),
         "applies_force": _applies_force(src, el, r),
     }
     _check(src, el, common)
@@ -102,6 +130,7 @@ def read_muscle(src: Source, el: _Element) -> Muscle:
             "maximum_pennation_angle": r.number("maximum_pennation_angle"),
             "curves": _millard_curves(src, el, r.defaulted),
         }
+        _check_activation_floor(src, el, common, specific)
     else:
         specific = {
             "time_scale": r.number("time_scale"),
@@ -134,6 +163,33 @@ def _check(src: Source, el: _Element, values: dict) -> None:
 
 
 # --- Millard -----------------------------------------------------------------
+
+
+def _check_activation_floor(src: Source, el: _Element, common: dict, millard: dict) -> None:
+    """Refuse what Millard2012EquilibriumMuscle::extendFinalizeFromProperties (OpenSim 4.6) refuses.
+
+    The classic Hill model (elastic tendon, no fibre damping) needs
+    minimum_activation >= 0.01; the damped or rigid-tendon model clamps it to
+    [0, 1] and needs it >= 0. Both need min_control >= minimum_activation.
+    """
+    name, floor = el.get("name", ""), millard["minimum_activation"]
+    classic = not common["ignore_tendon_compliance"] and millard["fiber_damping"] < _MIN_DAMPING
+    where = el.find("minimum_activation") if el.find("minimum_activation") is not None else el
+    if classic and floor < 0.01:
+        raise ModelError(src.file, element_path(where),
+                         f"minimum_activation {floor} of {name} is below 0.01, which OpenSim 4.6 refuses for the "
+                         "classic Hill model (elastic tendon, fiber_damping below 0.001)")
+    if not classic:
+        floor = min(floor, 1.0)
+        if floor < 0.0:
+            raise ModelError(src.file, element_path(where), f"minimum_activation {floor} of {name} is negative")
+    if common["min_control"] < floor:
+        where = el.find("min_control") if el.find("min_control") is not None else el
+        raise ModelError(src.file, element_path(where),
+                         f"min_control {common['min_control']} of {name} is below its minimum_activation {floor}: "
+                         "OpenSim 4.6 refuses the model ('Minimum control cannot be less than minimum activation', "
+                         "Millard2012EquilibriumMuscle::extendFinalizeFromProperties) rather than raising it; "
+                         f"set min_control to at least {floor}")
 
 
 def _curve_reader(src: Source, el: _Element, tag: str, defaulted: list[str]) -> _Reader:

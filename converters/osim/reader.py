@@ -23,20 +23,16 @@ from converters.errors import ModelError, ParseError, UnsupportedElement
 from converters.model import (
     Body,
     Coordinate,
-    CoordinateCoupler,
-    CoordinateLimitForce,
     Frame,
     Joint,
     Model,
     MotionType,
-    RawComponent,
     TransformAxis,
 )
-from converters.muscles import Muscle
+from converters.osim.forces import read_constraints_and_forces
 from converters.osim.functions import find_function
-from converters.osim.muscles import MUSCLE_TAGS, read_muscle
 from converters.osim.paths import read_paths, read_wrap_objects
-from converters.osim.xml import Source, element_path, parse_document
+from converters.osim.xml import Source, element_path, parse_document, set_objects
 
 __all__ = ["read_osim", "SUPPORTED_JOINTS"]
 
@@ -82,7 +78,7 @@ def read_osim(path: str | Path) -> Model:
         joint, coords = _read_joint(src, je)
         joints.append(joint)
         coordinates.extend(coords)
-    couplers, limit_forces, muscles, unconverted = _read_constraints_and_forces(src, model_el)
+    couplers, limit_forces, muscles, unconverted = read_constraints_and_forces(src, model_el, version)
     # Millard and Schutte muscles are read into ``muscles``; other muscles (and ligaments) stay raw.
     body_names = [b.name for b in bodies]
     wrap_objects = read_wrap_objects(src, model_el, body_names, ground)
@@ -119,7 +115,7 @@ def _read_layout_40000(src: Source, model_el: _Element) -> tuple[str, list[Body]
     bodies = [_read_body(src, b, _inertia_40000) for b in body_els]
     names = {ground} | {b.name for b in bodies}
     joints = []
-    for joint_el in _objects(model_el, "JointSet"):
+    for joint_el in set_objects(model_el, "JointSet"):
         frames = {f.get("name"): f for f in joint_el.findall("frames/PhysicalOffsetFrame")}
 
         def frame(socket: str, joint_el: _Element = joint_el, frames: dict = frames) -> Frame:
@@ -158,10 +154,6 @@ def _read_layout_30000(src: Source, model_el: _Element) -> tuple[str, list[Body]
         coordinates = joint_el.findall("CoordinateSet/objects/Coordinate")
         joints.append(_JointElements(joint_el, parent, child, coordinates))
     return ground, bodies, joints
-
-
-def _objects(model_el: _Element, set_tag: str) -> list[_Element]:
-    return [e for e in model_el.findall(f"{set_tag}/objects/*") if isinstance(e.tag, str)]
 
 
 def _socket(src: Source, element: _Element, name: str) -> str:
@@ -324,73 +316,6 @@ def _read_coordinate(src: Source, element: _Element, joint: Joint) -> Coordinate
         default_speed=src.number(element, "default_speed_value", default=0.0),
         source=element_path(element),
     )
-
-
-# --- constraints and forces --------------------------------------------------
-
-
-def _enabled(src: Source, element: _Element, flag_40000: str) -> bool:
-    if element.find("isDisabled") is not None:
-        return not src.flag(element, "isDisabled", False)
-    return src.flag(element, flag_40000, True)
-
-
-def _read_constraints_and_forces(
-    src: Source, model_el: _Element
-) -> tuple[list[CoordinateCoupler], list[CoordinateLimitForce], list[Muscle], list[RawComponent]]:
-    couplers, limits, muscles, unconverted = [], [], [], []
-    for el in _objects(model_el, "ConstraintSet"):
-        if el.tag != "CoordinateCouplerConstraint":
-            raise UnsupportedElement(src.file, element_path(el), f"constraint type <{el.tag}>",
-                                     ("CoordinateCouplerConstraint",))
-        if not _enabled(src, el, "isEnforced"):
-            unconverted.append(_raw(el, "not enforced"))
-            continue
-        independents = src.text(el, "independent_coordinate_names").split()
-        if len(independents) != 1:
-            raise src.error(el, f"coupler of {len(independents)} independent coordinates is not supported",
-                            UnsupportedElement)
-        couplers.append(
-            CoordinateCoupler(
-                name=el.get("name", ""),
-                dependent=src.text(el, "dependent_coordinate_name"),
-                independent=independents[0],
-                function=find_function(src, src.child(el, "coupled_coordinates_function")),
-                scale_factor=src.number(el, "scale_factor", default=1.0),
-                source=element_path(el),
-            )
-        )
-    for el in _objects(model_el, "ForceSet"):
-        if el.tag in MUSCLE_TAGS:
-            muscles.append(read_muscle(src, el))
-        elif el.tag != "CoordinateLimitForce":
-            unconverted.append(_raw(el))
-        elif not _enabled(src, el, "appliesForce"):
-            unconverted.append(_raw(el, "disabled"))
-        else:
-            limits.append(_read_limit_force(src, el))
-    return couplers, limits, muscles, unconverted
-
-
-def _read_limit_force(src: Source, el: _Element) -> CoordinateLimitForce:
-    # Defaults are OpenSim's (CoordinateLimitForce::constructProperties).
-    return CoordinateLimitForce(
-        name=el.get("name", ""),
-        coordinate=src.text(el, "coordinate"),
-        upper_stiffness=src.number(el, "upper_stiffness", default=1.0),
-        upper_limit=src.number(el, "upper_limit", default=0.0),
-        lower_stiffness=src.number(el, "lower_stiffness", default=1.0),
-        lower_limit=src.number(el, "lower_limit", default=0.0),
-        damping=src.number(el, "damping", default=0.001),
-        transition=src.number(el, "transition", default=0.1),
-        source=element_path(el),
-    )
-
-
-def _raw(element: _Element, note: str = "") -> RawComponent:
-    kind = element.tag if not note else f"{element.tag} ({note})"
-    return RawComponent(kind, element.get("name", ""), etree.tostring(element, encoding="unicode"),
-                        element_path(element))
 
 
 def _check_references(src: Source, model: Model) -> None:

@@ -8,7 +8,7 @@ from lxml import etree
 
 from converters.errors import ParseError
 
-__all__ = ["Source", "element_path", "parse_document"]
+__all__ = ["Source", "element_path", "parse_document", "set_objects"]
 
 _Element = etree._Element
 
@@ -104,3 +104,8 @@ def _to_float(token: str) -> float:
         return float(token)
     except ValueError:
         raise ValueError(repr(token)) from None
+
+
+def set_objects(model_el: etree._Element, set_tag: str) -> list[etree._Element]:
+    """The elements of ``<set_tag><objects>`` (comments left out)."""
+    return [e for e in model_el.findall(f"{set_tag}/objects/*") if isinstance(e.tag, str)]

@@ -13,6 +13,12 @@ With OpenSim available this module makes the choices the writer cannot:
    lengths and moment arms (``-dL/dq``) by :func:`converters.mjcf.path_fit.fit_tendon`.
 
 Fitting poses are drawn with their own seed, apart from the report's poses.
+
+Every path the writer makes a tendon of is fitted, ligaments' as well as
+muscles' (OpenSim's sampler samples every force with a path). A path OpenSim
+returns no samples for is written as the writer places it and listed in
+``PathFit.muscles`` with ``not_fitted`` and the reason, rather than failing the
+conversion.
 """
 
 from __future__ import annotations
@@ -32,7 +38,7 @@ from converters.mjcf import Conversion, compile_spec, write_mjcf
 from converters.mjcf.muscle_paths import PathOptions
 from converters.mjcf.path_fit import FitTarget, tendon_lengths_and_arms
 from converters.mjcf.stand_ins import fit_stand_ins
-from converters.model import Model
+from converters.model import GeometryPath, Model
 from converters.osim import read_osim
 from upexdyn_mj import opensim_engine
 from upexdyn_mj.fitting import mujoco_paths
@@ -124,7 +130,8 @@ def _length_errors_mm(conversion: Conversion, poses: list[dict[str, float]],
 def _choose_conditionals(model: Model, options: PathOptions, poses: list[dict[str, float]],
                          reference: opensim_engine.PathSamples) -> dict[str, dict]:
     """Per muscle, keep, omit or slide each conditional point: every combination is built, the best kept."""
-    conditional = {p.name: [pt.name for pt in p.points if pt.active_range is not None] for p in model.paths}
+    conditional = {p.name: [pt.name for pt in p.points if pt.active_range is not None]
+                   for p in _sampled(model, reference)}
     most = max((len(v) for v in conditional.values()), default=0)
     if most == 0:
         return {}
@@ -158,7 +165,7 @@ def _fit(model: Model, conversion: Conversion, poses: list[dict[str, float]],
     qpos, maps = _targets(conversion, mj_model, poses, reference)
     out = {}
     for plan in tqdm(conversion.tendons, desc="fitting paths", unit="muscle", disable=not bar, leave=False):
-        if only is not None and plan.tendon not in only:
+        if (only is not None and plan.tendon not in only) or plan.tendon not in reference.muscles:
             continue
         path = model.path(plan.tendon)
         conditional = any(p.active_range is not None and p.name in plan.points for p in path.points)
@@ -213,7 +220,7 @@ def _try_sliding(model: Model, options: PathOptions, poses: list[dict[str, float
     """
     trial = _copy(options)
     muscles = set()
-    for path in model.paths:
+    for path in _sampled(model, reference):
         for point in path.points:
             if point.active_range is not None:
                 trial.conditionals[(path.name, point.name)] = "slide"
@@ -248,6 +255,12 @@ def _keep_if_better(model: Model, options: PathOptions, trial: PathOptions, musc
         if progress:
             progress(f"{name}: {label} fit better ({results[name]['error_fitted_mm']:.2f} mm)")
     return kept
+
+
+def _sampled(model: Model, reference: opensim_engine.PathSamples) -> list[GeometryPath]:
+    """The model's paths that OpenSim sampled (all of them unless OpenSim cannot read one)."""
+    names = set(reference.muscles)
+    return [p for p in model.paths if p.name in names]
 
 
 def _only_tendon(spec: mujoco.MjSpec, tendon: str) -> mujoco.MjModel:
@@ -304,6 +317,10 @@ def convert_with_reference(osim_path: Path, *, cache_dir: Path | None = None, fi
     _try_sliding(model, options, poses, reference, fitted, chosen, progress)
     report.stages_s["fitting"] = time.perf_counter() - start - sum(report.stages_s.values())
     conversion = write_mjcf(model, paths=options)
+    for path in model.paths:
+        if path.name not in reference.muscles:
+            report.muscles[path.name] = {"not_fitted": f"OpenSim 4.6 returned no samples of this {path.owner_kind}'s "
+                                                       "path; its tendon is as the writer places it"}
     for name in reference.muscles:
         entry = {**chosen.get(name, {}), **fitted.get(name, {})}
         if name in invalid:

@@ -4,6 +4,10 @@ Scores a MuJoCo conversion; fits wrap replacements.  Poses give independent
 coordinates (rad or m, missing ones 0), dependent ones follow the couplers
 (``model.full_pose``); all coordinates are unlocked, none clamped.
 
+"Muscles" here are all forces with a path, in ForceSet order, as the
+converter writes a tendon for each: path actuators and ligaments (a
+``Ligament`` is no PathActuator; its path is read from its ``path`` property).
+
 Moment arms (m) have OpenSim's sign, ``r = -dL/dq``, about an independent
 coordinate with the coupled ones following it (``computeMomentArm`` projects a
 unit speed onto the constraints: DELT1 about shoulder_elv equals the
@@ -57,7 +61,7 @@ SUSPECT_ARM_M = 0.1  # m: no upper-limb moment arm is this long
 CHORD_TOLERANCE_M = 1e-4  # m: OpenSim refines wrap tangents to 0.1 deg, far below this
 SUSPECT_LENGTH = 2.0  # longest plausible path / (optimal fiber length + tendon slack length)
 _FD_TOL = 1e-4  # m: allowed difference between one-sided slopes
-_CACHE_FORMAT = 3
+_CACHE_FORMAT = 4  # 4: ligaments' paths are sampled too
 Wrapping = list[list[list[tuple[str, int]]]]
 
 
@@ -65,15 +69,17 @@ Wrapping = list[list[list[tuple[str, int]]]]
 class PathSamples:
     """Result of :func:`path_samples`.
 
-    ``muscles``: ForceSet order unless requested; ``coordinates``: the
-    independent ones (columns of ``poses`` (n_pose, n_coord), rad or m, and
-    last axis of ``moment_arm_m`` (n_pose, n_muscle, n_coord), m, NaN where
-    not requested or where finite differences met jumps on both sides);
+    ``muscles``: forces with a path (module docstring), ForceSet order unless
+    requested; ``coordinates``: the independent ones (columns of ``poses``
+    (n_pose, n_coord), rad or m, and last axis of ``moment_arm_m`` (n_pose,
+    n_muscle, n_coord), m, NaN where not requested or where finite
+    differences met jumps on both sides);
     ``length_m`` (n_pose, n_muscle), m; ``wrapping`` (if requested): per pose
     and muscle, ``(wrap object, i)`` for each wrap acting on the segment from
     PathPointSet point i (0-based) to the next; ``wall_s``: compute time, s;
     ``suspect`` (n_pose, n_muscle): failed wrapping or jumps: the length is
-    NaN or above ``SUSPECT_LENGTH`` (optimal fiber + tendon slack length), or
+    NaN or above ``SUSPECT_LENGTH`` (optimal fiber + tendon slack length; a
+    ligament's resting length), or
     a requested moment arm is NaN or longer than ``SUSPECT_ARM_M``, or the
     length is shorter than ``chord_m``, the polyline through OpenSim's own
     current path points (with several wraps on one segment OpenSim 4.6 can
@@ -107,13 +113,22 @@ class _Session:
             self.cs.get(name).setDefaultLocked(False)
         self.state = self.model.initSystem()
         fs = self.model.getForceSet()
-        found = (self.osim.PathActuator.safeDownCast(fs.get(i)) for i in range(fs.getSize()))
-        actuators = [pa for pa in found if pa is not None]
-        self.paths = {pa.getName(): pa.updPath() for pa in actuators}
-        muscles = ((pa.getName(), self.osim.Muscle.safeDownCast(pa)) for pa in actuators)
-        self.max_length = {n: np.inf if m is None else SUSPECT_LENGTH * (m.getOptimalFiberLength()
-                                                                       + m.getTendonSlackLength())
-                           for n, m in muscles}
+        forces = [fs.get(i) for i in range(fs.getSize())]
+        # Every force with a path, as the converter writes a tendon for each: path actuators (muscles) and
+        # ligaments alike (Ligament is a Force, not a PathActuator, but holds a "path" property too).
+        found = [(f, self.osim.AbstractGeometryPath.safeDownCast(f.getPropertyByName("path").getValueAsObject()))
+                 for f in forces if f.hasProperty("path")]
+        self.paths = {f.getName(): path for f, path in found if path is not None}
+        self.max_length = {f.getName(): self._longest(f) for f, path in found if path is not None}
+
+    def _longest(self, force: Any) -> float:
+        """Longest plausible length of ``force``'s path (m): SUSPECT_LENGTH times its nominal length."""
+        if (muscle := self.osim.Muscle.safeDownCast(force)) is not None:
+            return SUSPECT_LENGTH * (muscle.getOptimalFiberLength() + muscle.getTendonSlackLength())
+        if (ligament := self.osim.Ligament.safeDownCast(force)) is not None:
+            # MoBL-ARMS's glenohumeral ligaments reach 1.3 resting lengths over the fitting poses
+            return SUSPECT_LENGTH * ligament.getRestingLength()
+        return np.inf
 
     def geometry(self, muscle: str) -> Any:
         """The GeometryPath of ``muscle`` (None for other path types)."""
@@ -126,7 +141,8 @@ class _Session:
 
     def muscles(self, muscles: Sequence[str] | None) -> list[str]:
         if bad := [m for m in muscles or () if m not in self.paths]:
-            raise ValueError(f"{bad} are not path actuators; available: {list(self.paths)}")
+            raise ValueError(f"{bad} are not path actuators or ligaments (forces with a path); available: "
+                             f"{list(self.paths)}")
         return list(self.paths) if muscles is None else list(muscles)
 
     def independent_of(self, name: str) -> set[str]:
@@ -223,12 +239,12 @@ def path_samples(
     cache_dir: str | os.PathLike[str] | None = None,
     progress: bool = False,
 ) -> PathSamples:
-    """Path lengths (m), moment arms (m) and acting wraps of path actuators at ``poses``.
+    """Path lengths (m), moment arms (m) and acting wraps of the forces with a path at ``poses``.
 
     Args:
         model_path: ``.osim`` file.
         poses: independent coordinate values, rad or m (missing ones 0).
-        muscles: path actuators (default: all, ForceSet order).
+        muscles: forces with a path, e.g. muscles and ligaments (default: all, ForceSet order).
         moment_arms: True: every crossed (muscle, coordinate) pair
             (:func:`crossed_coordinates`); a mapping: these coordinates per
             muscle; False: none.  Pairs not requested are NaN.
