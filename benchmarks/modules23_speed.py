@@ -16,8 +16,8 @@ import time
 import numpy as np
 
 from upexdyn_mj import opensim_engine
-from upexdyn_mj.harness.conversions import fitted_spec
 from upexdyn_mj.harness.experiments import JOINT_EXPERIMENTS, experiment_name, load_experiment, load_family
+from upexdyn_mj.harness.models import fitted_spec
 from upexdyn_mj.harness.mujoco_engine import prepare, simulate
 from upexdyn_mj.harness.run import MUSCLE_TIMESTEP_S
 from upexdyn_mj.runtime.model_info import describe

@@ -2,7 +2,7 @@
 
 For each family's module 6/7 model (all muscles), prints:
 
-- ``convert_s``: wall time of :func:`~upexdyn_mj.fitting.conversion.convert_with_reference` on the whole
+- ``convert_s``: wall time of :func:`~upexdyn_mj.fitting.fit.fit_paths` on the whole
   model, reading, OpenSim sampling (a fresh cache directory, so nothing is reused) and fitting included;
   goal 5 min;
 - ``compile_s``: ``mujoco.MjModel.from_xml_path`` of the saved MJCF, best of 5; goal 1 s;
@@ -29,7 +29,7 @@ from converters.mjcf.save import save_mjcf
 from upexdyn_mj import opensim_engine
 from upexdyn_mj.config import DataNotFound
 from upexdyn_mj.fitting import mujoco_paths
-from upexdyn_mj.fitting.conversion import convert_with_reference
+from upexdyn_mj.fitting.fit import fit_paths
 from upexdyn_mj.fitting.poses import random_poses
 from upexdyn_mj.harness.experiments import load_family
 from upexdyn_mj.runtime.model_info import describe
@@ -55,7 +55,7 @@ def _model_file(family: str) -> Path | None:
 
 def measure(osim_path: Path, work: Path) -> dict[str, float | int]:
     start = time.perf_counter()
-    conversion, fit = convert_with_reference(osim_path, cache_dir=work / "cache")
+    conversion, fit = fit_paths(osim_path, cache_dir=work / "cache")
     convert_s = time.perf_counter() - start
     xml = save_mjcf(conversion.spec, work / "model.xml")
     compile_s = min(_timed(lambda: mujoco.MjModel.from_xml_path(str(xml))) for _ in range(5))
@@ -67,7 +67,7 @@ def measure(osim_path: Path, work: Path) -> dict[str, float | int]:
     opensim_s = time.perf_counter() - start
     opensim_load_s = _timed(lambda: opensim_engine.path_samples(osim_path, poses[:1]))
     start = time.perf_counter()
-    mujoco_paths.path_samples(mj_model, info, poses, reference.muscles, reference.coordinates)
+    mujoco_paths.sample_tendons(mj_model, info, poses, reference.muscles, reference.coordinates)
     mujoco_s = time.perf_counter() - start
     return {"muscles": len(conversion.tendons), "convert_s": convert_s, "opensim_fit_s": fit.opensim_s,
             "fit_s": fit.fit_s, "compile_s": compile_s, "mujoco_s": mujoco_s, "opensim_s": opensim_s,

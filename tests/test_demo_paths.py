@@ -96,12 +96,12 @@ def reference(osim, poses):
 @pytest.fixture(scope="module")
 def ours(converted, poses, reference):
     _, mj_model, info = converted
-    return mujoco_paths.path_samples(mj_model, info, poses, tendons=reference.muscles,
+    return mujoco_paths.sample_tendons(mj_model, info, poses, tendons=reference.muscles,
                                      coordinates=reference.coordinates)
 
 
 def _column(samples, muscle: str) -> int:
-    return samples.muscles.index(muscle) if hasattr(samples, "muscles") else samples.tendons.index(muscle)
+    return samples.muscles.index(muscle)
 
 
 # --- the two files ---------------------------------------------------------------
@@ -248,7 +248,7 @@ def test_moving_point_motion_is_in_the_moment_arm(converted, poses, reference, o
     lengths = []
     for sign in (1.0, -1.0):
         shifted = [{**p, "elbow_flexion": p["elbow_flexion"] + sign * FD_STEP} for p in poses]
-        lengths.append(mujoco_paths.path_samples(mj_model, info, shifted, tendons=["DEM_BIC"]).length_m[:, 0])
+        lengths.append(mujoco_paths.sample_tendons(mj_model, info, shifted, tendons=["DEM_BIC"]).length_m[:, 0])
     np.testing.assert_allclose(arm, -(lengths[0] - lengths[1]) / (2 * FD_STEP), rtol=0, atol=1e-7)
     opensim_arm = reference.moment_arm_m[:, _column(reference, "DEM_BIC"), c]
     np.testing.assert_allclose(arm, opensim_arm, rtol=0, atol=ARM_ATOL_M)
@@ -337,7 +337,7 @@ def test_flipping_the_cylinder_quadrant_flips_the_side_in_both_engines(osim, tmp
         conversion = write_mjcf(read_osim(path))
         mj_model = compile_spec(conversion.spec)
         ref = opensim_engine.path_samples(path, sweep, muscles=["DEM_TRI"], moment_arms=False)
-        mine = mujoco_paths.path_samples(mj_model, describe(conversion.spec), sweep, tendons=["DEM_TRI"])
+        mine = mujoco_paths.sample_tendons(mj_model, describe(conversion.spec), sweep, tendons=["DEM_TRI"])
         np.testing.assert_allclose(mine.length_m[:, 0], ref.length_m[:, 0], rtol=0, atol=LENGTH_ATOL_M)
         lengths[path] = ref.length_m[:, 0]
     assert np.abs(lengths[DEMO_OSIM] - lengths[flipped]).max() > 0.02
@@ -349,7 +349,7 @@ def test_committed_mjcf_loads_with_a_tendon_per_muscle_and_exact_paths(reference
     mj_model = mujoco.MjModel.from_xml_path(str(COMMITTED_MJCF))
     assert [mj_model.tendon(i).name for i in range(mj_model.ntendon)] == list(MUSCLES)
     assert mj_model.body(MOVING_BODY).jntnum[0] == 3
-    samples = mujoco_paths.path_samples(compile_spec(spec), describe(spec), poses, tendons=list(EXACT),
+    samples = mujoco_paths.sample_tendons(compile_spec(spec), describe(spec), poses, tendons=list(EXACT),
                                         coordinates=reference.coordinates)
     for j, muscle in enumerate(EXACT):
         i = _column(reference, muscle)

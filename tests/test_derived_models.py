@@ -119,7 +119,7 @@ def test_opensim_samples_the_ligament_paths_and_the_writer_matches_them(osim, li
         [p.name for p in model.paths]
     conversion = write_mjcf(model)
     compiled = compile_spec(conversion.spec)
-    mine = mujoco_paths.path_samples(compiled, describe(conversion.spec), poses, names, reference.coordinates)
+    mine = mujoco_paths.sample_tendons(compiled, describe(conversion.spec), poses, names, reference.coordinates)
     np.testing.assert_allclose(mine.length_m, reference.length_m, rtol=0, atol=5e-4)
     crossed = ~np.isnan(reference.moment_arm_m)
     assert crossed.any()
@@ -316,7 +316,7 @@ def test_bimanual_copies_have_the_originals_path_lengths_in_both_engines(osim, b
     np.testing.assert_allclose(reference.length_m[:, [column[f"{m}_l"] for m in names]], original, rtol=0,
                                atol=1e-9)
     conversion = write_mjcf(model)
-    mine = mujoco_paths.path_samples(compile_spec(conversion.spec), describe(conversion.spec), poses,
+    mine = mujoco_paths.sample_tendons(compile_spec(conversion.spec), describe(conversion.spec), poses,
                                      reference.muscles, reference.coordinates)
     np.testing.assert_allclose(mine.length_m[:, [column[f"{m}_l"] for m in names]],
                                mine.length_m[:, [column[m] for m in names]], rtol=0, atol=1e-9)

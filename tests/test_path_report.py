@@ -1,6 +1,6 @@
 """The reference-driven conversion and the muscle-path fidelity report, on the committed demo arm.
 
-``convert_with_reference`` (``upexdyn-run convert``) chooses segments and conditional points and fits the
+``fit_paths`` (``upexdyn-run convert``) chooses segments and conditional points and fits the
 stand-ins against OpenSim 4.6; ``path_report`` / ``write_path_report`` (``upexdyn-run paths``) score every
 muscle's length and moment arms. The demo arm's six muscles cover every path feature (see
 ``tests/test_demo_paths.py``): DEM_BIC (moving point), DEM_TRI (cylinder), DEM_DELT (sphere) convert exactly;
@@ -27,7 +27,7 @@ from upexdyn_mj import opensim_engine
 from upexdyn_mj.checks.paths import moving_point_caveats, path_report, write_path_report
 from upexdyn_mj.cli import main
 from upexdyn_mj.fitting import mujoco_paths
-from upexdyn_mj.fitting.conversion import PathFit, convert_with_reference
+from upexdyn_mj.fitting.fit import PathFit, fit_paths
 from upexdyn_mj.fitting.poses import random_poses
 from upexdyn_mj.runtime.model_info import describe
 
@@ -59,7 +59,7 @@ def model():
 
 @pytest.fixture(scope="module")
 def fitted(osim, cache) -> tuple[Conversion, PathFit]:
-    return convert_with_reference(DEMO_OSIM, cache_dir=cache)
+    return fit_paths(DEMO_OSIM, cache_dir=cache)
 
 
 @pytest.fixture(scope="module")
@@ -70,14 +70,14 @@ def report(fitted, model, cache) -> tuple[dict, dict]:
 
 
 def _length_rms_mm(conversion: Conversion, poses, reference) -> dict[str, float]:
-    mine = mujoco_paths.path_samples(compile_spec(conversion.spec), describe(conversion.spec), poses,
+    mine = mujoco_paths.sample_tendons(compile_spec(conversion.spec), describe(conversion.spec), poses,
                                      reference.muscles, reference.coordinates)
     valid = mujoco_paths.valid_reference(reference.length_m, mine.straight_m)
     error = np.where(valid, mine.length_m - reference.length_m, np.nan) * 1e3
     return {name: float(np.sqrt(np.nanmean(error[:, k] ** 2))) for k, name in enumerate(reference.muscles)}
 
 
-# --- convert_with_reference ----------------------------------------------------------
+# --- fit_paths ----------------------------------------------------------
 
 
 def test_convert_with_reference_writes_one_tendon_per_muscle_and_fits_the_stand_ins(fitted):
@@ -108,7 +108,7 @@ def test_convert_with_reference_writes_one_tendon_per_muscle_and_fits_the_stand_
 
 
 def test_without_fit_convert_with_reference_is_the_writer_alone(osim):
-    conversion, fit = convert_with_reference(DEMO_OSIM, fit=False)
+    conversion, fit = fit_paths(DEMO_OSIM, fit=False)
     assert fit.muscles == {} and fit.poses == 0
     assert [plan.tendon for plan in conversion.tendons] == list(MUSCLES)
 

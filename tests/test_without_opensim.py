@@ -73,8 +73,8 @@ def test_a_muscle_run_of_an_already_converted_model_needs_no_opensim(ms41_dir, t
     from converters.mjcf import write_mjcf
     from converters.mjcf.save import save_mjcf
     from converters.osim import read_osim
-    from upexdyn_mj.harness.conversions import fitted_spec_path
     from upexdyn_mj.harness.experiments import load_experiment, load_family
+    from upexdyn_mj.harness.models import fitted_spec_path
 
     model_path = load_family("ms41").model_path(load_experiment("module2_elbow").model)
     save_mjcf(write_mjcf(read_osim(model_path)).spec, fitted_spec_path(model_path, tmp_path / "cache"))

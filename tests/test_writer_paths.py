@@ -54,7 +54,7 @@ def test_muscles_without_approximations_have_opensims_length_and_moment_arms(cmc
     poses = random_poses(CMC, 25, seed=11)
     reference = opensim_engine.path_samples(CMC, poses, muscles=list(EXACT))
     derivative = opensim_engine.path_samples(CMC, poses, muscles=list(EXACT), method="finite_difference")
-    mine = mujoco_paths.path_samples(compiled, info, poses, list(EXACT), reference.coordinates)
+    mine = mujoco_paths.sample_tendons(compiled, info, poses, list(EXACT), reference.coordinates)
     # OpenSim refines cylinder tangents iteratively (to 0.1 deg): the thumb wraps differ by up to 2 um
     assert np.abs(mine.length_m - reference.length_m).max() < 1e-5
     # MuJoCo's moment arm is -dL/dq; OpenSim's computeMomentArm agrees except where it drops a moving
@@ -94,9 +94,9 @@ def test_ms41_path_figures_do_not_regress(release_dir, tmp_path, osim):
     pairs over 1 mm must not grow beyond what the closing note reports.
     """
     from upexdyn_mj.checks.paths import path_report
-    from upexdyn_mj.fitting.conversion import convert_with_reference
+    from upexdyn_mj.fitting.fit import fit_paths
 
-    conversion, _ = convert_with_reference(CMC, cache_dir=tmp_path)
+    conversion, _ = fit_paths(CMC, cache_dir=tmp_path)
     report, _ = path_report(CMC, read_osim(CMC), conversion, cache_dir=tmp_path)
     summary = report["summary"]
     assert summary["length_rms_median_mm"] <= 0.5

@@ -91,7 +91,7 @@ def path_report(osim_path: Path, model: Model, conversion: Conversion, *, cache_
     reference = opensim_engine.path_samples(osim_path, plan.poses, wrapping=True, cache_dir=cache_dir)
     random = plan.poses[plan.random]
     derivative = opensim_engine.path_samples(osim_path, random, method="finite_difference", cache_dir=cache_dir)
-    mine = mujoco_paths.path_samples(mj_model, info, plan.poses, reference.muscles, reference.coordinates)
+    mine = mujoco_paths.sample_tendons(mj_model, info, plan.poses, reference.muscles, reference.coordinates)
     valid = mujoco_paths.valid_reference(reference.length_m, mine.straight_m, reference.suspect)
     length_error = np.where(valid, mine.length_m - reference.length_m, np.nan) * _MM
     arm_error = np.where(valid[..., None], mine.moment_arm_m - reference.moment_arm_m, np.nan) * _MM

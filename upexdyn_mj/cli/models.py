@@ -77,13 +77,13 @@ def _refuse(targets: list[Path], overwrite: bool) -> None:
 
 
 def _conversion(args: argparse.Namespace):  # noqa: ANN202 (Conversion, PathFit)
-    from upexdyn_mj.fitting.conversion import convert_with_reference
+    from upexdyn_mj.fitting.fit import fit_paths
 
     cache = Path(args.cache) if args.cache else None
     if not args.no_fit:
         print("fitting muscle paths against OpenSim 4.6 (about a minute per 50 muscles) ...", file=sys.stderr,
               flush=True)
-    return convert_with_reference(_model_file(args), cache_dir=cache, fit=not args.no_fit,
+    return fit_paths(_model_file(args), cache_dir=cache, fit=not args.no_fit,
                                   progress=(lambda line: print(f"  {line}")) if args.verbose else None,
                                   show_progress=not args.no_fit)
 

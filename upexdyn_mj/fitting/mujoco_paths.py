@@ -18,12 +18,15 @@ import numpy as np
 
 from upexdyn_mj.runtime.model_info import ModelInfo
 
-__all__ = ["MujocoPaths", "path_samples", "pose_arrays", "joint_velocity_maps", "valid_reference"]
+__all__ = ["TendonSamples", "sample_tendons", "pose_arrays", "joint_velocity_maps", "valid_reference"]
 
 
 @dataclass
-class MujocoPaths:
-    tendons: list[str]
+class TendonSamples:
+    """MuJoCo's side of :class:`upexdyn_mj.opensim_engine.PathSamples`: the same first four fields."""
+
+    muscles: list[str]
+    """tendon names: each muscle's tendon is named after it"""
     coordinates: list[str]
     length_m: np.ndarray
     """(n_pose, n_tendon)"""
@@ -75,8 +78,8 @@ def pose_arrays(model: mujoco.MjModel, info: ModelInfo, poses: Sequence[Mapping[
     return qpos, maps
 
 
-def path_samples(model: mujoco.MjModel, info: ModelInfo, poses: Sequence[Mapping[str, float]],
-                 tendons: Sequence[str] | None = None, coordinates: Sequence[str] | None = None) -> MujocoPaths:
+def sample_tendons(model: mujoco.MjModel, info: ModelInfo, poses: Sequence[Mapping[str, float]],
+                   tendons: Sequence[str] | None = None, coordinates: Sequence[str] | None = None) -> TendonSamples:
     """Lengths and moment arms at ``poses`` (independent coordinate values, rad or m; others 0)."""
     names = list(tendons) if tendons is not None else [model.tendon(i).name for i in range(model.ntendon)]
     coords = list(coordinates) if coordinates is not None else list(info.independent)
@@ -97,7 +100,7 @@ def path_samples(model: mujoco.MjModel, info: ModelInfo, poses: Sequence[Mapping
         arms[i] = -(jac @ maps.T)
         for k, site_ids in enumerate(sites):
             straight[i, k] = np.linalg.norm(np.diff(data.site_xpos[site_ids], axis=0), axis=1).sum()
-    return MujocoPaths(names, coords, lengths, arms, straight)
+    return TendonSamples(names, coords, lengths, arms, straight)
 
 
 def _tendon_sites(model: mujoco.MjModel, tendon: int) -> list[int]:

@@ -13,8 +13,8 @@ from converters.model import Model, MotionType
 from converters.osim import read_osim
 from upexdyn_mj.errors import InputError
 from upexdyn_mj.harness import reference_runs
-from upexdyn_mj.harness.conversions import fitted_spec, writer_spec
 from upexdyn_mj.harness.experiments import Experiment, Family
+from upexdyn_mj.harness.models import fitted_spec, writer_spec
 from upexdyn_mj.harness.mujoco_engine import prepare, simulate
 from upexdyn_mj.harness.outcome import Outcome
 from upexdyn_mj.harness.scoring import score

@@ -46,7 +46,7 @@ from upexdyn_mj.fitting.mujoco_paths import valid_reference
 from upexdyn_mj.fitting.poses import random_poses, sweep_poses
 from upexdyn_mj.runtime.model_info import describe
 
-__all__ = ["PathFit", "convert_with_reference", "fitting_poses", "FIT_SEED"]
+__all__ = ["PathFit", "fit_paths", "fitting_poses", "FIT_SEED"]
 
 FIT_SEED = 1000
 _MM = 1e3
@@ -278,7 +278,7 @@ def _mask_invalid(conversion: Conversion, poses: list[dict[str, float]], referen
                   ) -> dict[str, int]:
     """Set reference samples OpenSim got wrong to NaN (see :func:`valid_reference`); counts per muscle."""
     mj_model = compile_spec(conversion.spec)
-    mine = mujoco_paths.path_samples(mj_model, describe(conversion.spec), poses, reference.muscles,
+    mine = mujoco_paths.sample_tendons(mj_model, describe(conversion.spec), poses, reference.muscles,
                                      reference.coordinates)
     valid = valid_reference(reference.length_m, mine.straight_m, reference.suspect)
     reference.length_m[~valid] = np.nan
@@ -289,7 +289,7 @@ def _mask_invalid(conversion: Conversion, poses: list[dict[str, float]], referen
     return {name: int((~valid[:, k]).sum()) for k, name in enumerate(reference.muscles) if (~valid[:, k]).any()}
 
 
-def convert_with_reference(osim_path: Path, *, cache_dir: Path | None = None, fit: bool = True,
+def fit_paths(osim_path: Path, *, cache_dir: Path | None = None, fit: bool = True,
                            progress: Callable[[str], None] | None = None,
                            show_progress: bool = False) -> tuple[Conversion, PathFit]:
     """Read ``osim_path`` and write its MJCF, paths chosen and fitted against OpenSim 4.6.

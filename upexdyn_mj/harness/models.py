@@ -1,4 +1,4 @@
-"""Models as the harness runs them: the writer's MJCF, or the paths fitted against OpenSim 4.6 (cached)."""
+"""Models as the harness runs them: the writer's MJCF, or with paths fitted against OpenSim 4.6 (cached)."""
 
 from __future__ import annotations
 
@@ -13,7 +13,11 @@ from converters.mjcf.save import save_mjcf
 from converters.model import Model
 from upexdyn_mj.config import cache_dir
 
-__all__ = ["fitted_spec", "fitted_spec_path", "writer_spec"]
+__all__ = ["fitted_spec", "fitted_spec_path", "writer_spec", "CONVERTER_FORMAT"]
+
+CONVERTER_FORMAT = 2
+"""Part of the cache key: raise it when the writer or the fit changes what a model converts to
+(2: Millard control bounds as OpenSim 4.6 holds them, ligaments' paths fitted)."""
 
 
 def writer_spec(model: Model) -> mujoco.MjSpec:
@@ -22,9 +26,10 @@ def writer_spec(model: Model) -> mujoco.MjSpec:
 
 
 def fitted_spec_path(model_path: Path, cache: Path | None = None) -> Path:
-    """Where :func:`fitted_spec` keeps the conversion of ``model_path``: keyed by the file's sha256."""
+    """Where :func:`fitted_spec` keeps the conversion of ``model_path``: keyed by the file's sha256 and
+    :data:`CONVERTER_FORMAT`."""
     digest = hashlib.sha256(Path(model_path).read_bytes()).hexdigest()[:32]
-    return cache_dir(cache) / "mjcf" / f"{Path(model_path).stem}_{digest}.xml"
+    return cache_dir(cache) / "mjcf" / f"{Path(model_path).stem}_{digest}_v{CONVERTER_FORMAT}.xml"
 
 
 def fitted_spec(model_path: Path, cache: Path | None = None,
@@ -36,14 +41,14 @@ def fitted_spec(model_path: Path, cache: Path | None = None,
     such a jump), and a stiff tendon turns a jump into a force spike.
     ``announce`` hears one line before a fit that is not cached yet (a minute or two).
     """
-    from upexdyn_mj.fitting.conversion import convert_with_reference  # OpenSim only when not cached
+    from upexdyn_mj.fitting.fit import fit_paths  # OpenSim only when not cached
 
     path = fitted_spec_path(model_path, cache)
     if not path.exists():
         if announce:
             announce(f"fitting the muscle paths of {model_path} against OpenSim 4.6 once (1-3 min); "
                      f"cached as {path}")
-        conversion, _ = convert_with_reference(Path(model_path), cache_dir=cache_dir(cache) / "opensim_paths",
+        conversion, _ = fit_paths(Path(model_path), cache_dir=cache_dir(cache) / "opensim_paths",
                                                show_progress=announce is not None)
         save_mjcf(conversion.spec, path)
     return mujoco.MjSpec.from_file(str(path))
