@@ -19,7 +19,6 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import least_squares
 
 from converters.mjcf.transforms import matrix_from_quat, quat_from_matrix
 from converters.rotations import axis_angle
@@ -163,6 +162,8 @@ def fit_tendon(model: mujoco.MjModel, tendon: str, geoms: list[tuple[str, str | 
     def fun(x: NDArray[np.float64]) -> NDArray[np.float64]:
         apply(x)
         return np.concatenate([residual_mm(model, data, t_id, target), _PRIOR_WEIGHT * x * np.sqrt(len(before))])
+
+    from scipy.optimize import least_squares  # here: importing this module (a model run does) needs no scipy
 
     x0 = np.zeros(n_params)
     solution = least_squares(fun, x0, method="trf", diff_step=1e-3, max_nfev=max_evaluations, x_scale=1.0,

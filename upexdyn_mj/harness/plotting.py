@@ -1,14 +1,14 @@
-"""The figure of a run: each free coordinate against time, with its references."""
+"""The figure of a run: each free coordinate against time, with its references.
+
+matplotlib is imported when a figure is drawn, not with this module, and only its
+``Figure`` with the Agg canvas: no pyplot (its import costs more, it sets a
+process-wide backend and keeps figures registered until closed).
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
 from typing import TYPE_CHECKING
-
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
 
 if TYPE_CHECKING:
     from upexdyn_mj.harness.outcome import Outcome
@@ -20,8 +20,13 @@ _STYLE = {"published": ("k", "--", "published (CompareResults)"), "opensim": ("t
 
 
 def plot_run(outcome: Outcome, path: Path) -> None:
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
     names = list(outcome.trajectory_deg)
-    fig, axes = plt.subplots(len(names), 1, figsize=(7, 3.2 * len(names)), squeeze=False)
+    fig = Figure(figsize=(7, 3.2 * len(names)))
+    FigureCanvasAgg(fig)  # the canvas pyplot's Agg backend would give it
+    axes = fig.subplots(len(names), 1, squeeze=False)
     m = outcome.metrics
     for ax, name in zip(axes[:, 0], names, strict=True):
         ax.plot(outcome.time_s, outcome.trajectory_deg[name], color="tab:blue", lw=1.5, label=m["engine"])
@@ -43,4 +48,3 @@ def plot_run(outcome: Outcome, path: Path) -> None:
     fig.suptitle(f"{m['experiment']} ({m['family']}), {m['engine']}: {m['wall_s']:.3f} s wall", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)

@@ -50,6 +50,7 @@ from numpy.typing import NDArray
 from converters.muscles import Muscle
 from upexdyn_mj.runtime import millard_curves as mc
 from upexdyn_mj.runtime.millard_curves import curve_value_derivative as _cvd
+from upexdyn_mj.runtime.registry import CACHE  # numba caches the compiled code, stamped by every runtime source
 
 __all__ = ["PARAMETERS", "pack_muscle", "force_velocity_inverse", "activation_derivative",
            "fiber_velocity_and_force", "rigid_tendon_force", "equilibrium_fiber_length",
@@ -155,12 +156,12 @@ def pack_muscle(muscle: Muscle) -> tuple[NDArray[np.float64], ...]:
     return p, afl.packed(), fv.packed(), fv_inv.packed(), fpe.packed(), tfl.packed()
 
 
-@numba.njit(cache=False, error_model="numpy")
+@numba.njit(cache=CACHE, error_model="numpy")
 def _clamp_activation(p: NDArray[np.float64], activation: float) -> float:
     return min(max(activation, p[AMIN]), 1.0)
 
 
-@numba.njit(cache=False, error_model="numpy")
+@numba.njit(cache=CACHE, error_model="numpy")
 def activation_derivative(p: NDArray[np.float64], excitation: float, activation: float) -> float:
     """d activation / dt [1/s]; 0 when activation dynamics are ignored."""
     if p[NO_ACT] != 0.0:
@@ -173,7 +174,7 @@ def activation_derivative(p: NDArray[np.float64], excitation: float, activation:
     return (excitation - a) / tau
 
 
-@numba.njit(cache=False, error_model="numpy")
+@numba.njit(cache=CACHE, error_model="numpy")
 def pennation_angle(p: NDArray[np.float64], fiber_length: float) -> float:
     """``MuscleFixedWidthPennationModel::calcPennationAngle`` [rad]."""
     if p[ALPHA0] <= _EPS:
@@ -184,7 +185,7 @@ def pennation_angle(p: NDArray[np.float64], fiber_length: float) -> float:
     return p[PHI_MAX]
 
 
-@numba.njit(cache=False, error_model="numpy")
+@numba.njit(cache=CACHE, error_model="numpy")
 def _pennated_fiber_length(p: NDArray[np.float64], mtu_length: float, tendon_length: float) -> float:
     """``MuscleFixedWidthPennationModel::calcFiberLength``."""
     along = mtu_length - tendon_length
@@ -193,7 +194,7 @@ def _pennated_fiber_length(p: NDArray[np.float64], mtu_length: float, tendon_len
     return p[PEN_LMIN]
 
 
-@numba.njit(cache=False, error_model="numpy")
+@numba.njit(cache=CACHE, error_model="numpy")
 def _damped_velocity(p, fv, fv_inv, a, fal, fpe, fse, cos_phi):
     """``calcDampedNormFiberVelocity``: (normalised velocity, f_v, converged)."""
     fiso, beta = p[FISO], p[BETA]
@@ -213,7 +214,7 @@ def _damped_velocity(p, fv, fv_inv, a, fal, fpe, fse, cos_phi):
     return v, fval, abs(err) <= tol
 
 
-@numba.njit(cache=False, error_model="numpy")
+@numba.njit(cache=CACHE, error_model="numpy")
 def fiber_velocity_and_force(p: NDArray[np.float64], afl: NDArray[np.float64], fv: NDArray[np.float64],
                              fv_inv: NDArray[np.float64], fpe: NDArray[np.float64], tfl: NDArray[np.float64],
                              mtu_length: float, mtu_speed: float, activation: float,
@@ -249,7 +250,7 @@ def fiber_velocity_and_force(p: NDArray[np.float64], afl: NDArray[np.float64], f
     return dlce, fse * fiso, fiso * (a * fal * fval + fpas + beta * v), phi, status
 
 
-@numba.njit(cache=False, error_model="numpy")
+@numba.njit(cache=CACHE, error_model="numpy")
 def rigid_tendon_force(p: NDArray[np.float64], afl: NDArray[np.float64], fv: NDArray[np.float64],
                        fpe: NDArray[np.float64], mtu_length: float, mtu_speed: float,
                        activation: float) -> tuple[float, float, float, int]:
@@ -271,7 +272,7 @@ def rigid_tendon_force(p: NDArray[np.float64], afl: NDArray[np.float64], fv: NDA
     return max(fm, 0.0) * cos_phi, lce, dlce, OK
 
 
-@numba.njit(cache=False, error_model="numpy")
+@numba.njit(cache=CACHE, error_model="numpy")
 def _position(p, afl, fpe, tfl, mtu_length, lce):
     """positionFunc + multipliersFunc: (cos, sin, tl_n, fal, dfal, fpe, dfpe, fse, dfse)."""
     phi = pennation_angle(p, lce)
@@ -283,7 +284,7 @@ def _position(p, afl, fpe, tfl, mtu_length, lce):
     return cph, math.sin(phi), tl_n, fal, dfal, fp, dfp, fse, dfse
 
 
-@numba.njit(cache=False, error_model="numpy")
+@numba.njit(cache=CACHE, error_model="numpy")
 def _partials(p, a, fvv, fm, lce, cph, sph, dfal, dfp, dfse):
     """partialsFunc: (dFmAT/dlce, dFmAT/dlceAT, dFt/dtl, dFt/dlce)."""
     fiso, l_opt = p[FISO], p[LOPT]
@@ -295,7 +296,7 @@ def _partials(p, a, fvv, fm, lce, cph, sph, dfal, dfp, dfse):
             dft_dtl * (lce * sph * dphi - cph))
 
 
-@numba.njit(cache=False, error_model="numpy")
+@numba.njit(cache=CACHE, error_model="numpy")
 def _velocity(p, fv, dml, cph, tl_n, dfmat_dlceat, dft_dtl):
     """velocityFunc (not static): (dlce, dlce_n, fv) from the stiffness-weighted velocity sharing."""
     if abs(dfmat_dlceat + dft_dtl) > _SIG and tl_n > 1.0:
@@ -307,7 +308,7 @@ def _velocity(p, fv, dml, cph, tl_n, dfmat_dlceat, dft_dtl):
     return dlce, dlce_n, _cvd(fv, dlce_n)[0]
 
 
-@numba.njit(cache=False, error_model="numpy")
+@numba.njit(cache=CACHE, error_model="numpy")
 def equilibrium_fiber_length(p: NDArray[np.float64], afl: NDArray[np.float64], fv: NDArray[np.float64],
                              fpe: NDArray[np.float64], tfl: NDArray[np.float64], activation: float,
                              mtu_length: float, mtu_speed: float = 0.0,

@@ -33,6 +33,8 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
+from upexdyn_mj.runtime.registry import CACHE  # numba caches the compiled code, stamped by every runtime source
+
 __all__ = ["QuinticCurve", "HEADER", "curve_value_derivative", "corner_control_points", "active_force_length",
            "force_velocity", "fiber_force_length", "tendon_force_length"]
 
@@ -196,7 +198,7 @@ def _bezier_np(u: np.ndarray, p: np.ndarray, order: int) -> np.ndarray:
     return out
 
 
-@numba.njit(cache=False)
+@numba.njit(cache=CACHE)
 def _bezier5(u: float, p: np.ndarray, o: int) -> tuple[float, float]:
     """x(u) and dx/du of the quintic Bezier whose 6 control points are p[o:o+6]."""
     v = 1.0 - u
@@ -209,7 +211,7 @@ def _bezier5(u: float, p: np.ndarray, o: int) -> tuple[float, float]:
     return val, der
 
 
-@numba.njit(cache=False)
+@numba.njit(cache=CACHE)
 def curve_value_derivative(ctrl: np.ndarray, x: float) -> tuple[float, float]:
     """(value, dvalue/dx) of a packed curve (see :meth:`QuinticCurve.packed`) at x.
 

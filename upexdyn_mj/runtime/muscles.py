@@ -13,6 +13,9 @@ parameters at registration, as OpenSim builds them):
   tendon with OpenSim's tendon force.
 
 Activation and fibre length live in ``act`` (``act[actadr]``, ``act[actadr+1]``).
+Every compiled function, the callbacks included, is cached by numba
+(:data:`~upexdyn_mj.runtime.registry.CACHE`): the registry's address comes from a
+process symbol (:attr:`~upexdyn_mj.runtime.registry.Registry.compiled_address`).
 """
 
 from __future__ import annotations
@@ -36,7 +39,7 @@ from converters.muscles import (
     TendonForceLengthCurve,
 )
 from upexdyn_mj.runtime import millard2012
-from upexdyn_mj.runtime.registry import Registration, Registry, address_of, find, pointer
+from upexdyn_mj.runtime.registry import CACHE, Registration, Registry, address_of, find, pointer
 from upexdyn_mj.runtime.registry import row as registry_row
 from upexdyn_mj.runtime.schutte1993 import derivatives, isometric
 
@@ -49,7 +52,7 @@ RELAXED_RATE = 2.0
 # Columns of a registry row after the mjData address.
 _ACT, _ACT_DOT, _CTRL, _LENGTH, _VELOCITY, _TABLE, _NU, _BUFFER, _NBUFFER, _NA, _SCRATCH = range(1, 12)
 _REGISTRY = Registry(12, "muscles")
-_REGISTRY_TABLE, _REGISTRY_COLUMNS = _REGISTRY.address, _REGISTRY.columns
+_REGISTRY_ADDRESS, _REGISTRY_COLUMNS = _REGISTRY.compiled_address, _REGISTRY.columns  # compiled: call it
 _SCHUTTE = schema.SCHUTTE
 _MILLARD = schema.MILLARD
 
@@ -108,13 +111,13 @@ def muscle_table(model: mujoco.MjModel) -> MuscleTable:
     return MuscleTable(rows, np.array(buffer), muscles)
 
 
-@njit(cache=False)
+@njit(cache=CACHE)
 def _array(buffer: np.ndarray, offset: float) -> np.ndarray:
     start = int(offset)
     return buffer[start + 1:start + 1 + int(buffer[start])]
 
 
-@njit(cache=False, error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _fiber_rate(row: np.ndarray, buffer: np.ndarray, length: float, speed: float, excitation: float,
                 activation: float, fiber: float) -> tuple[float, float, float]:
     """(d activation/dt, d fibre length/dt, tendon force) of the elastic-tendon muscle in ``row``."""
@@ -129,7 +132,7 @@ def _fiber_rate(row: np.ndarray, buffer: np.ndarray, length: float, speed: float
     return millard2012.activation_derivative(p, excitation, activation), l_dot, force
 
 
-@njit(cache=False, error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _geometry(row: np.ndarray, buffer: np.ndarray) -> tuple[float, float, float]:
     """(optimal fibre length [m], tendon slack length [m], pennation at optimal [rad])."""
     p = _array(buffer, row[2])
@@ -138,7 +141,7 @@ def _geometry(row: np.ndarray, buffer: np.ndarray) -> tuple[float, float, float]
     return p[millard2012.LOPT], p[millard2012.LSLACK], p[millard2012.ALPHA0]
 
 
-@njit(cache=False, error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _jacobian(row: np.ndarray, buffer: np.ndarray, length: float, activation: float, fiber: float,
               rate: float) -> float:
     """d(fibre rate)/d(fibre length) [1/s] by a forward difference."""
@@ -146,7 +149,7 @@ def _jacobian(row: np.ndarray, buffer: np.ndarray, length: float, activation: fl
     return (_fiber_rate(row, buffer, length, 0.0, activation, activation, fiber + delta)[1] - rate) / delta
 
 
-@njit(cache=False, error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _stiffness(row: np.ndarray, buffer: np.ndarray) -> float:
     """The largest -d(fibre rate)/d(fibre length) [1/s] over fibres of 0.4 to 1.8 optimal lengths,
     tendon strains 0 to 10 % and activations 0.01 to 1."""
@@ -178,7 +181,7 @@ def relaxation_steps(table: MuscleTable, timestep: float, target: float = RELAXE
     return steps
 
 
-@njit(cache=False, error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _relaxed_fiber(row: np.ndarray, buffer: np.ndarray, length: float, speed: float, excitation: float,
                    activation: float, fiber: float, guess: float) -> tuple[float, float, float, float]:
     """(d activation/dt, fibre rate, tendon force, ratio), rate and force such that an explicit
@@ -245,7 +248,7 @@ def _relaxed_fiber(row: np.ndarray, buffer: np.ndarray, length: float, speed: fl
     return a_dot, rate_c, force_c, (c - fiber) / (gh * rate)
 
 
-@njit(cache=False, error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _muscle(row: np.ndarray, buffer: np.ndarray, length: float, speed: float, excitation: float,
             activation: float, fiber: float, guess: float) -> tuple[float, float, float, float]:
     """(d activation/dt, d fibre length/dt, tendon force, relaxation ratio) of the muscle in ``row``."""
@@ -257,13 +260,14 @@ def _muscle(row: np.ndarray, buffer: np.ndarray, length: float, speed: float, ex
     return _relaxed_fiber(row, buffer, length, speed, excitation, activation, fiber, guess)
 
 
-@njit(cache=False)
+@njit(cache=CACHE)
 def _evaluate(d_address: int, i: int, write_derivatives: bool) -> float:
     """The tendon force of actuator ``i`` of the registered data; optionally writes its act_dot."""
-    slot = find(_REGISTRY_TABLE, _REGISTRY_COLUMNS, d_address)
+    table = _REGISTRY_ADDRESS()
+    slot = find(table, _REGISTRY_COLUMNS, d_address)
     if slot < 0:
         return 0.0
-    r = registry_row(_REGISTRY_TABLE, _REGISTRY_COLUMNS, slot)
+    r = registry_row(table, _REGISTRY_COLUMNS, slot)
     nu, na = r[_NU], r[_NA]
     row = carray(pointer(r[_TABLE]), (nu, COLUMNS), np.float64)[i]
     if int(row[0]) == 0:
@@ -286,7 +290,7 @@ def _evaluate(d_address: int, i: int, write_derivatives: bool) -> float:
     return force
 
 
-@njit(cache=False)
+@njit(cache=CACHE)
 def _cached_force(d_address: int, i: int) -> float:
     """The tendon force ``_act_dyn`` computed for actuator ``i`` in this evaluation.
 
@@ -294,25 +298,26 @@ def _cached_force(d_address: int, i: int) -> float:
     before any gain or bias, on the same state, so the bias need not compute
     the muscle a second time.
     """
-    slot = find(_REGISTRY_TABLE, _REGISTRY_COLUMNS, d_address)
+    table = _REGISTRY_ADDRESS()
+    slot = find(table, _REGISTRY_COLUMNS, d_address)
     if slot < 0:
         return 0.0
-    r = registry_row(_REGISTRY_TABLE, _REGISTRY_COLUMNS, slot)
+    r = registry_row(table, _REGISTRY_COLUMNS, slot)
     return carray(pointer(r[_SCRATCH]), (r[_NU],), np.float64)[i]
 
 
-@cfunc(types.float64(types.voidptr, types.voidptr, types.int32))
+@cfunc(types.float64(types.voidptr, types.voidptr, types.int32), cache=CACHE)
 def _act_dyn(m, d, i):  # type: ignore[no-untyped-def]
     _evaluate(address_of(d), i, True)
     return 0.0
 
 
-@cfunc(types.float64(types.voidptr, types.voidptr, types.int32))
+@cfunc(types.float64(types.voidptr, types.voidptr, types.int32), cache=CACHE)
 def _act_gain(m, d, i):  # type: ignore[no-untyped-def]
     return 0.0
 
 
-@cfunc(types.float64(types.voidptr, types.voidptr, types.int32))
+@cfunc(types.float64(types.voidptr, types.voidptr, types.int32), cache=CACHE)
 def _act_bias(m, d, i):  # type: ignore[no-untyped-def]
     return -_cached_force(address_of(d), i)
 

@@ -9,23 +9,92 @@ valid until the :class:`Registration` is closed. The callback finds its row by
 the ``mjData*`` it is given (:func:`find`), which keeps several MjData (and
 models) usable at once. The restraints (:mod:`upexdyn_mj.runtime.restraints`) and the
 muscles (:mod:`upexdyn_mj.runtime.muscles`) each keep one registry.
+
+Compiled code is cached on disk (:data:`CACHE`), so it must not hold anything
+that differs between processes. The table's address does: compiled code gets it
+from :attr:`Registry.compiled_address`, a reference to a process symbol
+(``llvmlite.binding.add_symbol``) that LLVM resolves when the code is loaded,
+from the cache or freshly compiled, in each process. A Python int global would
+be frozen into the cached code as a constant: another process's address.
 """
 
 from __future__ import annotations
 
+import functools
+import hashlib
+import os
 import threading
-from collections.abc import Sequence
-from typing import Any
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
-import mujoco
+import llvmlite.binding as ll
 import numpy as np
+from llvmlite import ir
 from numba import carray, njit, types
-from numba.core import cgutils
+from numba.core import caching, cgutils
 from numba.extending import intrinsic
 
-__all__ = ["Registry", "Registration", "find", "row", "pointer", "address_of", "SLOTS"]
+if TYPE_CHECKING:
+    import mujoco
+
+__all__ = ["Registry", "Registration", "find", "row", "pointer", "address_of", "SLOTS", "CACHE"]
 
 SLOTS = 256
+
+_HERE = Path(__file__).resolve().parent
+_COMPILED = tuple(_HERE / f"{name}.py" for name in
+                  ("registry", "restraints", "muscles", "schutte1993", "millard2012", "millard_curves"))
+"""the modules whose functions numba caches"""
+_SOURCES = (*_COMPILED, _HERE.parents[1] / "converters" / "mjcf" / "schema.py")
+"""what their compiled code depends on: each other (calls, intrinsics, constants) and the schema's kind codes"""
+
+
+@functools.cache
+def _sources_digest() -> str:
+    """One hash of every file in :data:`_SOURCES`, taken at the process's first cache look-up."""
+    digest = hashlib.sha256()
+    for path in _SOURCES:
+        digest.update(path.name.encode())
+        digest.update(path.read_bytes() if path.exists() else b"missing")
+    return digest.hexdigest()
+
+
+class _RuntimeSources:
+    """Mixin for numba's cache locators, for functions of the runtime's compiled modules only.
+
+    numba stamps a cached function with its own file alone: a cached muscle callback
+    would survive an edit of the muscle model it inlines from another module (numba's
+    documented limitation). The stamp here covers every file in :data:`_SOURCES`.
+    Where the cache lives is numba's choice, unchanged (``NUMBA_CACHE_DIR``, else
+    ``__pycache__`` beside the module, else the user-wide cache if that is not writable).
+    """
+
+    @classmethod
+    def from_function(cls, py_func: Callable[..., Any], py_file: str) -> Any:
+        if Path(os.path.realpath(py_file)) not in _COMPILED:
+            return None
+        return super().from_function(py_func, py_file)  # type: ignore[misc]
+
+    def get_source_stamp(self) -> Any:
+        return super().get_source_stamp(), _sources_digest()  # type: ignore[misc]
+
+
+def _numba_caching(name: str) -> Any:
+    return getattr(caching, name, None) or getattr(caching, f"_{name}")  # older numba: private names
+
+
+def _install_locators() -> bool:
+    """Put the runtime's locators first in numba's list (once per process); True: cache."""
+    classes = _numba_caching("CacheImpl")._locator_classes  # shared by every cache implementation: edit in place
+    if not any(issubclass(c, _RuntimeSources) for c in classes):
+        bases = [_numba_caching(f"{kind}CacheLocator") for kind in ("UserProvided", "InTree", "UserWide")]
+        classes[:0] = [type(f"Runtime{base.__name__.lstrip('_')}", (_RuntimeSources, base), {}) for base in bases]
+    return True
+
+
+CACHE = _install_locators()
+"""``cache=`` of every numba function of the runtime (importing this module installs the stamp)"""
 
 
 @intrinsic
@@ -50,7 +119,27 @@ def address_of(typingctx, ptr):  # type: ignore[no-untyped-def]
     return sig, codegen
 
 
-@njit(cache=False)
+def _symbol_address(symbol: str) -> Any:
+    """An intrinsic: the address of the process symbol ``symbol``, as int64 (resolved when the code is loaded)."""
+
+    @intrinsic
+    def symbol_address(typingctx):  # type: ignore[no-untyped-def]
+        def codegen(context, builder, signature, args):  # type: ignore[no-untyped-def]
+            table = builder.module.globals.get(symbol)
+            if table is None:  # an external declaration: the loader finds the symbol add_symbol gave
+                table = ir.GlobalVariable(builder.module, ir.IntType(64), name=symbol)
+                table.align = 8
+            return builder.ptrtoint(table, cgutils.intp_t)
+
+        return types.int64(), codegen
+
+    return symbol_address
+
+
+# One signature each, compiled (or loaded) at import: with the column count a literal, each registry's
+# callers would add a signature, and numba's cache index of a function with several is not safe against
+# two processes saving at once (each may number its entry 1).
+@njit(types.int64(types.int64, types.int64, types.int64), cache=CACHE)
 def find(table_address: int, columns: int, d_address: int) -> int:
     """The slot of the registry at ``table_address`` that holds ``d_address``, -1 if none."""
     table = carray(pointer(table_address), (SLOTS, columns), np.int64)
@@ -60,7 +149,7 @@ def find(table_address: int, columns: int, d_address: int) -> int:
     return -1
 
 
-@njit(cache=False)
+@njit(types.int64[::1](types.int64, types.int64, types.int64), cache=CACHE)
 def row(table_address: int, columns: int, slot: int) -> np.ndarray:
     """Row ``slot`` of the registry at ``table_address``."""
     return carray(pointer(table_address), (SLOTS, columns), np.int64)[slot]
@@ -82,14 +171,31 @@ class Registration:
         self.close()
 
 
+_TABLES: dict[str, tuple[np.ndarray, threading.Lock]] = {}
+"""per symbol, the one table of the process and its lock: loaded code keeps the address until the process ends"""
+
+
 class Registry:
-    """An int64 table of :data:`SLOTS` rows of ``columns``: ``[mjData address, ...]``."""
+    """An int64 table of :data:`SLOTS` rows of ``columns``: ``[mjData address, ...]``.
+
+    Compiled code reads the table at :attr:`compiled_address` (call it: an intrinsic
+    without arguments); :attr:`address` is the same address for Python. Every
+    Registry of one ``what`` in a process shares one table (a module imported again
+    gets the table its loaded callbacks already read).
+    """
 
     def __init__(self, columns: int, what: str) -> None:
         self.columns, self.what = columns, what
-        self.table = np.zeros((SLOTS, columns), dtype=np.int64)
-        self.address = self.table.ctypes.data
-        self._lock = threading.Lock()
+        symbol = f"upexdyn_mj_{what}_registry"
+        if symbol not in _TABLES:
+            table = np.zeros((SLOTS, columns), dtype=np.int64)
+            ll.add_symbol(symbol, table.ctypes.data)  # before any code that reads it is loaded
+            _TABLES[symbol] = table, threading.Lock()
+        self.table, self._lock = _TABLES[symbol]
+        if self.table.shape[1] != columns:
+            raise ValueError(f"the {what} registry has {self.table.shape[1]} columns in this process, not {columns}")
+        self.address: int = self.table.ctypes.data
+        self.compiled_address = _symbol_address(symbol)
 
     def register(self, data: mujoco.MjData, row: Sequence[int], keep: Any = None) -> Registration:
         """Put ``[data address, *row]`` in a free slot; ``keep`` holds what the row's addresses point at."""

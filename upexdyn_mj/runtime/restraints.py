@@ -4,6 +4,9 @@ Each MjData it serves is registered (:mod:`upexdyn_mj.runtime.registry`) with it
 ``qpos``, ``qvel``, ``qfrc_passive`` and a table of restraints
 (:data:`RESTRAINT_COLUMNS` per row, :func:`restraint_table`), read from the
 model's own ``restraint:`` and ``coordinate:`` numerics (:mod:`converters.mjcf.schema`).
+
+Everything here, the callback included, is cached by numba (:data:`~upexdyn_mj.runtime.registry.CACHE`):
+the callback reads the registry's address from a process symbol, not from a Python global.
 """
 
 from __future__ import annotations
@@ -13,18 +16,18 @@ import numpy as np
 from numba import carray, cfunc, njit, types
 
 from converters.mjcf import schema
-from upexdyn_mj.runtime.registry import Registration, Registry, address_of, find, pointer, row
+from upexdyn_mj.runtime.registry import CACHE, Registration, Registry, address_of, find, pointer, row
 
 __all__ = ["register", "passive_callback", "limit_force", "restraint_table", "RESTRAINT_COLUMNS"]
 
 # Columns of a registry row after the mjData address.
 _QPOS, _QVEL, _QFRC_PASSIVE, _RESTRAINTS, _NRESTRAINT, _NQ, _NV = range(1, 8)
 _REGISTRY = Registry(8, "restraints")
-_TABLE, _COLUMNS = _REGISTRY.address, _REGISTRY.columns
+_TABLE_ADDRESS, _COLUMNS = _REGISTRY.compiled_address, _REGISTRY.columns  # compiled code calls _TABLE_ADDRESS()
 RESTRAINT_COLUMNS = 10  # qposadr, dofadr, slope, offset, q_up, q_low, k_up, k_low, damping, transition
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=CACHE, fastmath=False)
 def _step(x: float, x0: float, x1: float, y0: float, y1: float) -> float:
     """Simbody's Function::Step: quintic smooth step from (x0, y0) to (x1, y1)."""
     t = (x - x0) / (x1 - x0)
@@ -35,7 +38,7 @@ def _step(x: float, x0: float, x1: float, y0: float, y1: float) -> float:
     return y0 + (y1 - y0) * t * t * t * (10.0 + t * (6.0 * t - 15.0))
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=CACHE, fastmath=False)
 def limit_force(q: float, qdot: float, q_up: float, q_low: float, k_up: float, k_low: float,
                 damping: float, transition: float) -> float:
     """CoordinateLimitForce::calcLimitForce of OpenSim 4.6, all in SI units [N m or N]."""
@@ -47,7 +50,7 @@ def limit_force(q: float, qdot: float, q_up: float, q_low: float, k_up: float, k
     return f_up + f_low + f_damp
 
 
-@njit(cache=True)
+@njit(cache=CACHE)
 def _apply_restraints(qpos, qvel, qfrc, params, n):  # type: ignore[no-untyped-def]
     for i in range(n):
         qposadr = int(params[i, 0])
@@ -60,12 +63,13 @@ def _apply_restraints(qpos, qvel, qfrc, params, n):  # type: ignore[no-untyped-d
         qfrc[dofadr] += force / slope
 
 
-@cfunc(types.void(types.voidptr, types.voidptr))
+@cfunc(types.void(types.voidptr, types.voidptr), cache=CACHE)
 def _passive(m, d):  # type: ignore[no-untyped-def]
-    slot = find(_TABLE, _COLUMNS, address_of(d))
+    table = _TABLE_ADDRESS()
+    slot = find(table, _COLUMNS, address_of(d))
     if slot < 0:
         return
-    r = row(_TABLE, _COLUMNS, slot)
+    r = row(table, _COLUMNS, slot)
     nq, nv, n = r[_NQ], r[_NV], r[_NRESTRAINT]
     if n == 0:
         return

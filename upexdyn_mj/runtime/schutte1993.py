@@ -31,6 +31,7 @@ from numpy.typing import NDArray
 
 from converters.mjcf.actuators import pack_spline
 from converters.mjcf.schema import SCHUTTE_PARAMETERS
+from upexdyn_mj.runtime.registry import CACHE  # numba caches the compiled code, stamped by every runtime source
 
 __all__ = ["PARAMETERS", "pack_parameters", "pack_spline", "spline_value", "derivatives", "isometric",
            "NO_SPLINE"]
@@ -47,7 +48,7 @@ def pack_parameters(values: dict[str, float]) -> NDArray[np.float64]:
     return np.array([float(values[name]) for name in PARAMETERS])
 
 
-@numba.njit(cache=False)
+@numba.njit(cache=CACHE)
 def spline_value(packed: NDArray[np.float64], x: float) -> float:
     """SimmSpline value, linear beyond the end knots (as converters.functions.CubicSpline)."""
     n = int(packed[0])
@@ -69,7 +70,7 @@ def spline_value(packed: NDArray[np.float64], x: float) -> float:
     return ys[k] + dx * (b[k] + dx * (c[k] + dx * d[k]))
 
 
-@numba.njit(cache=False)
+@numba.njit(cache=CACHE)
 def _pennation(fiber_length: float, optimal_length: float, pennation_at_optimal: float) -> float:
     if fiber_length < 2.220446049250313e-16:
         return 0.0
@@ -81,7 +82,7 @@ def _pennation(fiber_length: float, optimal_length: float, pennation_at_optimal:
     return math.asin(value)
 
 
-@numba.njit(cache=False)
+@numba.njit(cache=CACHE)
 def _passive(passive: NDArray[np.float64], norm_fiber_length: float, damping: float, norm_velocity: float) -> float:
     if passive.shape[0] == 1:
         force = math.exp(8.0 * (norm_fiber_length - 1.0)) / math.exp(4.0)
@@ -90,7 +91,7 @@ def _passive(passive: NDArray[np.float64], norm_fiber_length: float, damping: fl
     return force + damping * norm_velocity
 
 
-@numba.njit(cache=False)
+@numba.njit(cache=CACHE)
 def _fiber_velocity(activation: float, active: float, velocity_force: float, damping: float) -> float:
     kv, slope_k, fmax = 0.15, 0.13, 1.4
     if velocity_force < -damping:
@@ -104,7 +105,7 @@ def _fiber_velocity(activation: float, active: float, velocity_force: float, dam
     return (-b + math.sqrt(b * b - 4.0 * c)) / 2.0
 
 
-@numba.njit(cache=False)
+@numba.njit(cache=CACHE)
 def derivatives(p: NDArray[np.float64], tendon: NDArray[np.float64], active_fl: NDArray[np.float64],
                 passive: NDArray[np.float64], length: float, lengthening_speed: float, excitation: float,
                 activation: float, fiber_length: float) -> tuple[float, float, float, float]:
@@ -143,7 +144,7 @@ def derivatives(p: NDArray[np.float64], tendon: NDArray[np.float64], active_fl: 
             passive_force * f_max)
 
 
-@numba.njit(cache=False)
+@numba.njit(cache=CACHE)
 def isometric(p: NDArray[np.float64], tendon: NDArray[np.float64], active_fl: NDArray[np.float64],
               passive: NDArray[np.float64], length: float, activation: float) -> tuple[float, float]:
     """OpenSim's computeIsometricForce: ``(fibre length [m], tendon force [N])`` at equilibrium."""
@@ -198,7 +199,7 @@ def isometric(p: NDArray[np.float64], tendon: NDArray[np.float64], active_fl: ND
     return fiber, tendon_force
 
 
-@numba.njit(cache=False)
+@numba.njit(cache=CACHE)
 def _lengths(fiber: float, length: float, l_opt: float, l_slack: float, alpha_opt: float,
              width: float) -> tuple[float, float, float]:
     """``(fibre length, cos pennation, tendon length)`` for a fibre-length guess; a tendon shorter than
