@@ -128,7 +128,7 @@ def main() -> None:
     names = [args.only] if args.only else list(COMMANDS)
     print(f"upexdyn-run start-up, median of {args.runs} fresh processes after one warm-up "
           f"(UPEXDYN_CACHE={os.environ.get('UPEXDYN_CACHE', '(default)')}, "
-          f"NUMBA_CACHE_DIR={os.environ.get('NUMBA_CACHE_DIR', '(default: __pycache__)')})")
+          f"NUMBA_CACHE_DIR={os.environ.get('NUMBA_CACHE_DIR', '(default: the cache folder)')})")
     with tempfile.TemporaryDirectory(prefix="startup-") as tmp:
         for name in names:
             out = Path(tmp) / name.replace(" ", "")

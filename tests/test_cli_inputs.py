@@ -46,9 +46,9 @@ def _refused(argv: list[str], capsys: pytest.CaptureFixture[str]) -> str:
     ("--joint", "knee", r"argument --joint: invalid choice: 'knee'"),
 ])
 def test_bad_option_is_refused_before_any_work(option, value, pattern, tmp_path, capsys, monkeypatch):
-    from upexdyn_mj.harness import run as harness_run
+    from upexdyn_mj.harness import mujoco_engine
 
-    monkeypatch.setattr(harness_run, "simulate", _must_not_run)
+    monkeypatch.setattr(mujoco_engine, "simulate", _must_not_run)
     line = _refused([*GRAVITY, option, value, "--out", str(tmp_path / "out")], capsys)
     assert re.search(pattern, line), line
     assert not (tmp_path / "out").exists()
@@ -88,12 +88,12 @@ def test_out_that_is_a_file_or_under_a_file_or_not_writable(tmp_path, capsys, mo
 
 
 def test_existing_results_are_refused_before_the_simulation(tmp_path, capsys, monkeypatch):
-    from upexdyn_mj.harness import run as harness_run
+    from upexdyn_mj.harness import mujoco_engine
 
     run_dir = tmp_path / "module1_elbow_demo"
     run_dir.mkdir()
     (run_dir / "metrics.json").write_text("keep")
-    monkeypatch.setattr(harness_run, "simulate", _must_not_run)
+    monkeypatch.setattr(mujoco_engine, "simulate", _must_not_run)
     line = _refused([*GRAVITY, "--out", str(tmp_path)], capsys)
     assert line.endswith(f"{run_dir / 'metrics.json'} exists; pass --overwrite to replace it")
     assert (run_dir / "metrics.json").read_text() == "keep" and sorted(p.name for p in run_dir.iterdir()) == [

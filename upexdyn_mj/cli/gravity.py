@@ -64,9 +64,10 @@ def _parse_set(items: list[str]) -> dict[str, float]:
 
 
 def run_gravity(args: argparse.Namespace) -> int:
+    from converters.osim import read_osim
     from upexdyn_mj.harness.experiments import experiment_name, load_experiment, load_family
     from upexdyn_mj.harness.outcome import OUTPUT_FILES, refuse_overwrite
-    from upexdyn_mj.harness.run import Request
+    from upexdyn_mj.harness.run import Request, check_request, run
 
     out = writable_folder("--out", Path(args.out))
     experiment = load_experiment(experiment_name(args.joint, args.muscles))
@@ -89,10 +90,15 @@ def run_gravity(args: argparse.Namespace) -> int:
     )
     directory = out / request.label
     refuse_overwrite([directory / name for name in OUTPUT_FILES], args.overwrite)
-    from upexdyn_mj.harness.results import write_outputs
-    from upexdyn_mj.harness.run import run
+    model = read_osim(request.model_path())
+    check_request(request, model)
+    from upexdyn_mj.harness.plotting import load_matplotlib
 
-    outcome = run(request, announce=lambda line: print(line, file=sys.stderr, flush=True))
+    # matplotlib (0.25 s) is imported while the simulations run: they let go of the GIL
+    outcome = run(request, announce=lambda line: print(line, file=sys.stderr, flush=True), model=model,
+                  meanwhile=load_matplotlib)
+    from upexdyn_mj.harness.results import write_outputs
+
     write_outputs(outcome, directory, overwrite=args.overwrite)
     _summarise(outcome.metrics, directory)
     return 0

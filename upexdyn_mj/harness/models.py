@@ -41,10 +41,10 @@ def fitted_spec(model_path: Path, cache: Path | None = None,
     such a jump), and a stiff tendon turns a jump into a force spike.
     ``announce`` hears one line before a fit that is not cached yet (a minute or two).
     """
-    from upexdyn_mj.fitting.fit import fit_paths  # OpenSim only when not cached
-
     path = fitted_spec_path(model_path, cache)
     if not path.exists():
+        from upexdyn_mj.fitting.fit import fit_paths  # the fitting code and OpenSim only when not cached
+
         if announce:
             announce(f"fitting the muscle paths of {model_path} against OpenSim 4.6 once (1-3 min); "
                      f"cached as {path}")

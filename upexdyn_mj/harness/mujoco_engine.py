@@ -3,19 +3,21 @@
 from __future__ import annotations
 
 import time
-from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
+from collections.abc import Callable, Iterable, Mapping
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, replace
 
 import mujoco
 import numpy as np
 from mujoco import rollout
 
 from converters.mjcf import compile_spec
-from upexdyn_mj.runtime.install import installed
+from upexdyn_mj.errors import InputError
+from upexdyn_mj.runtime.install import installed, load_callbacks
 from upexdyn_mj.runtime.locking import lock_coordinates
 from upexdyn_mj.runtime.model_info import ModelInfo
 
-__all__ = ["MujocoRun", "ExperimentModel", "prepare", "simulate"]
+__all__ = ["MujocoRun", "ExperimentModel", "prepare", "without_actuators", "simulate", "simulate_all"]
 
 
 @dataclass(frozen=True)
@@ -39,6 +41,8 @@ class ExperimentModel:
     initial_qpos: np.ndarray
     idle_muscles: tuple[str, ...] = ()
     """muscles left out because their paths span no free coordinate (no force on the motion)"""
+    spec: mujoco.MjSpec | None = None
+    """the locked spec ``model`` was compiled from"""
 
     def coordinate_values(self, qpos: np.ndarray) -> dict[str, np.ndarray]:
         """Free coordinate values from qpos of shape (..., nq)."""
@@ -72,7 +76,25 @@ def prepare(
             edited.delete(edited.actuator(name))
             edited.delete(edited.tendon(name))
         model = compile_spec(edited)
-    return ExperimentModel(model, info, tuple(free), qpos, idle)
+    return ExperimentModel(model, info, tuple(free), qpos, idle, edited)
+
+
+def without_actuators(experiment: ExperimentModel, names: Iterable[str]) -> ExperimentModel:
+    """The same experiment with the actuators ``names`` left out (their tendons stay and pull nothing).
+
+    Equal to preparing the spec without them: locking and the idle-muscle choice do
+    not depend on other actuators, so this only skips doing them again.
+    """
+    if experiment.spec is None:
+        raise ValueError("the experiment model keeps no spec: make it with prepare()")
+    edited = experiment.spec.copy()
+    for name in names:
+        actuator = edited.actuator(name)
+        if actuator is None and name not in experiment.idle_muscles:
+            raise InputError(f"[opensim_reference] leaves out {name!r}, which is no actuator of the model")
+        if actuator is not None:
+            edited.delete(actuator)
+    return replace(experiment, model=compile_spec(edited), spec=edited)
 
 
 def _idle_muscles(model: mujoco.MjModel, qpos: np.ndarray, poses: int = 3, seed: int = 0) -> tuple[str, ...]:
@@ -139,3 +161,19 @@ def simulate(experiment: ExperimentModel, *, duration_s: float, muscles: str = "
     qpos = np.vstack([experiment.initial_qpos, states[:, 1 : 1 + model.nq]])
     integrator = mujoco.mjtIntegrator(model.opt.integrator).name.removeprefix("mjINT_")
     return MujocoRun(time_s, experiment.coordinate_values(qpos), wall, model.opt.timestep, integrator)
+
+
+def simulate_all(runs: list[ExperimentModel], duration_s: float, muscles: str, activation: float | None,
+                 after_start: Callable[[], None] | None = None) -> list[MujocoRun]:
+    """Each experiment model run from rest, in threads of their own (``mujoco.rollout`` lets go of the GIL,
+    and the runtime serves several MjData at once), so the like-for-like run costs little wall time;
+    ``after_start`` runs in this thread meanwhile."""
+    load_callbacks(muscles != "none")  # before the threads: both would wait on the one import
+    if len(runs) == 1 and after_start is None:
+        return [simulate(runs[0], duration_s=duration_s, muscles=muscles, activation=activation)]
+    with ThreadPoolExecutor(max_workers=len(runs)) as pool:
+        futures = [pool.submit(simulate, r, duration_s=duration_s, muscles=muscles, activation=activation)
+                   for r in runs]
+        if after_start is not None:
+            after_start()
+        return [f.result() for f in futures]

@@ -13,10 +13,16 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from upexdyn_mj.harness.outcome import Outcome
 
-__all__ = ["plot_run"]
+__all__ = ["plot_run", "load_matplotlib"]
 
 _STYLE = {"published": ("k", "--", "published (CompareResults)"), "opensim": ("tab:orange", ":", "OpenSim 4.6"),
           "opensim_as_is": ("tab:gray", "-.", "OpenSim 4.6 as is")}
+
+
+def load_matplotlib() -> None:
+    """Import what :func:`plot_run` needs now (about 0.25 s), e.g. in a thread while a simulation runs."""
+    import matplotlib.backends.backend_agg  # noqa: F401
+    import matplotlib.figure  # noqa: F401
 
 
 def plot_run(outcome: Outcome, path: Path) -> None:

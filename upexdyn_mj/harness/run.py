@@ -7,15 +7,12 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import mujoco
-
 from converters.model import Model, MotionType
 from converters.osim import read_osim
 from upexdyn_mj.errors import InputError
 from upexdyn_mj.harness import reference_runs
 from upexdyn_mj.harness.experiments import Experiment, Family
 from upexdyn_mj.harness.models import fitted_spec, writer_spec
-from upexdyn_mj.harness.mujoco_engine import prepare, simulate
 from upexdyn_mj.harness.outcome import Outcome
 from upexdyn_mj.harness.scoring import score
 from upexdyn_mj.runtime.model_info import describe
@@ -98,10 +95,15 @@ def check_request(request: Request, model: Model) -> None:
                              f"[{shown[0]:.6g}, {shown[1]:.6g}] {unit}")
 
 
-def run(request: Request, announce: Callable[[str], None] | None = None) -> Outcome:
-    """Run ``request`` and score it; ``announce`` hears about slow first-time work (path fitting)."""
+def run(request: Request, announce: Callable[[str], None] | None = None, model: Model | None = None,
+        meanwhile: Callable[[], None] | None = None) -> Outcome:
+    """Run ``request`` and score it; ``announce`` hears about slow first-time work (path fitting).
+
+    ``model``: the request's model as read already (:func:`check_request` is run on it again).
+    ``meanwhile``: work to do while MuJoCo's simulations run in their threads (e.g. an import).
+    """
     model_path = request.model_path()
-    model = read_osim(model_path)
+    model = model or read_osim(model_path)
     check_request(request, model)
     experiment = request.experiment
     muscles = experiment.muscles
@@ -116,17 +118,19 @@ def run(request: Request, announce: Callable[[str], None] | None = None) -> Outc
         # muscle runs: RK4 at 0.5 ms unless the experiment says (elbow and wrist: 1 ms); at 1 ms the ms41
         # shoulder drifts 0.13 deg after a bounce on its restraint
         timestep = request.timestep_s or experiment.timestep_s or (MUSCLE_TIMESTEP_S if muscles != "none" else None)
-        result = simulate(prepare(spec, free=free, values=values, timestep_s=timestep), duration_s=duration,
-                          muscles=muscles, activation=experiment.initial_activation)
-        time_s, coords, wall = result.time_s, result.coordinates, result.wall_s
-        engine_detail = {"timestep_s": result.timestep_s, "integrator": result.integrator}
+        from upexdyn_mj.harness.mujoco_engine import prepare, simulate_all, without_actuators
+
+        experiment_model = prepare(spec, free=free, values=values, timestep_s=timestep)
+        runs = [experiment_model]
         if experiment.opensim_without and muscles != "none":
             # like for like with the OpenSim comparison run: the same muscles left out of MuJoCo too
-            like = simulate(prepare(_without_actuators(spec, experiment.opensim_without), free=free, values=values,
-                                    timestep_s=timestep), duration_s=duration, muscles=muscles,
-                            activation=experiment.initial_activation)
-            without_coords = like.coordinates
-            engine_detail["like_for_like_wall_s"] = like.wall_s
+            runs.append(without_actuators(experiment_model, experiment.opensim_without))
+        result, *like = simulate_all(runs, duration, muscles, experiment.initial_activation, meanwhile)
+        time_s, coords, wall = result.time_s, result.coordinates, result.wall_s
+        engine_detail = {"timestep_s": result.timestep_s, "integrator": result.integrator}
+        if like:
+            without_coords = like[0].coordinates
+            engine_detail["like_for_like_wall_s"] = like[0].wall_s
     else:
         from upexdyn_mj import opensim_engine
 
@@ -193,13 +197,3 @@ def _references(request: Request, info, model_path: Path, free: Sequence[str],  
         note += (f"; without {', '.join(experiment.opensim_without)}: {experiment.opensim_without_why} "
                  f"As is: {f'committed {as_is_path}' if as_is else 'not run (stock runs only; make references)'}")
     return sources, note
-
-
-def _without_actuators(spec: mujoco.MjSpec, names: tuple[str, ...]) -> mujoco.MjSpec:
-    edited = spec.copy()
-    for name in names:
-        actuator = edited.actuator(name)
-        if actuator is None:
-            raise InputError(f"[opensim_reference] leaves out {name!r}, which is no actuator of the model")
-        edited.delete(actuator)
-    return edited

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Iterator
 from contextlib import ExitStack, contextmanager
 
@@ -9,9 +10,56 @@ import mujoco
 import numpy as np
 
 from converters.mjcf import schema
-from upexdyn_mj.runtime import restraints
 
-__all__ = ["installed", "equilibrate", "has_muscles"]
+__all__ = ["installed", "equilibrate", "has_muscles", "load_callbacks"]
+
+# MuJoCo's callbacks are process-wide: the first block to enter sets ours and keeps what was there, the
+# last to leave puts it back, so blocks may nest or run in several threads at once.
+_LOCK = threading.Lock()
+_USERS = {"passive": 0, "actuation": 0}
+_SAVED: dict[str, tuple] = {}  # type: ignore[type-arg]
+
+
+def _current(kind: str) -> tuple:  # type: ignore[type-arg]
+    if kind == "passive":
+        return (mujoco.get_mjcb_passive(),)
+    return mujoco.get_mjcb_act_dyn(), mujoco.get_mjcb_act_gain(), mujoco.get_mjcb_act_bias()
+
+
+def _put(kind: str, callbacks: tuple) -> None:  # type: ignore[type-arg]
+    if kind == "passive":
+        mujoco.set_mjcb_passive(callbacks[0])
+        return
+    dyn, gain, bias = callbacks
+    mujoco.set_mjcb_act_dyn(dyn)
+    mujoco.set_mjcb_act_gain(gain)
+    mujoco.set_mjcb_act_bias(bias)
+
+
+def _mine(kind: str) -> tuple:  # type: ignore[type-arg]
+    if kind == "passive":
+        from upexdyn_mj.runtime import restraints
+
+        return (restraints.passive_callback(),)
+    from upexdyn_mj.runtime import muscles  # compiled (or loaded from numba's cache) on first use only
+
+    return muscles.actuation_callbacks()
+
+
+@contextmanager
+def _ours(kind: str) -> Iterator[None]:
+    with _LOCK:
+        if _USERS[kind] == 0:
+            _SAVED[kind] = _current(kind)
+            _put(kind, _mine(kind))
+        _USERS[kind] += 1
+    try:
+        yield
+    finally:
+        with _LOCK:
+            _USERS[kind] -= 1
+            if _USERS[kind] == 0:
+                _put(kind, _SAVED.pop(kind))
 
 
 @contextmanager
@@ -21,31 +69,46 @@ def installed(model: mujoco.MjModel, data: mujoco.MjData, *, muscles: bool = Tru
     model's CoordinateLimitForce restraints and its Schutte1993/Millard2012 muscles.
 
     MuJoCo's callbacks (``mjcb_passive``, ``mjcb_act_dyn``, ``mjcb_act_gain``,
-    ``mjcb_act_bias``) are process-wide: this sets all four, and puts back
-    whatever was installed before when the block ends. Inside the block they
-    act only on the ``MjData`` registered with them (this one, and any other
-    ``installed`` at the same time, up to 256); every other ``MjData`` gets no
-    restraint force and zero from user actuators, so code with callbacks of its
-    own should not run models of its own inside the block. Nested blocks are
-    fine. The registration points at ``data``'s arrays, so keep ``data`` (not a
-    copy) inside the block; ``mujoco.rollout`` with this ``data`` as its
-    scratch data works.
+    ``mjcb_act_bias``) are process-wide: the first ``installed`` block sets them
+    and the last one to end puts back whatever was installed before. Inside,
+    they act only on the ``MjData`` registered with them (this one, and any
+    other ``installed`` at the same time, in this thread or another, up to
+    256); every other ``MjData`` gets no restraint force and zero from user
+    actuators, so code with callbacks of its own should not run models of its
+    own meanwhile. The registration points at ``data``'s arrays, so keep
+    ``data`` (not a copy) inside the block; ``mujoco.rollout`` with this
+    ``data`` as its scratch data works.
 
     ``muscles=False`` installs the restraints alone (user actuators then give
     no force). ``relax``: stiff fibres are relaxed for ``model.opt.timestep``
     as it is on entry (:func:`upexdyn_mj.runtime.muscles.register`).
     """
+    from upexdyn_mj.runtime import restraints
+
     with ExitStack() as stack:
         stack.enter_context(restraints.register(model, data, restraints.restraint_table(model)))
-        previous = mujoco.get_mjcb_passive()
-        mujoco.set_mjcb_passive(restraints.passive_callback())
-        stack.callback(mujoco.set_mjcb_passive, previous)
+        stack.enter_context(_ours("passive"))
         if muscles and has_muscles(model):
-            from upexdyn_mj.runtime import muscles as muscle_runtime  # compiled on first use only
+            from upexdyn_mj.runtime import muscles as muscle_runtime
 
             stack.enter_context(muscle_runtime.register(model, data, relax=relax))
-            stack.enter_context(muscle_runtime.installed())
+            stack.enter_context(_ours("actuation"))
         yield data
+
+
+def load_callbacks(muscles: bool = True) -> None:
+    """Compile the callbacks, or load them from numba's cache, now rather than on first use.
+
+    Importing this module does not do it (an input error should not wait for numba);
+    a caller may do it in a thread while it prepares a model.
+    """
+    from upexdyn_mj.runtime import restraints
+
+    restraints.passive_callback()
+    if muscles:
+        from upexdyn_mj.runtime import muscles as muscle_runtime
+
+        muscle_runtime.actuation_callbacks()
 
 
 def has_muscles(model: mujoco.MjModel) -> bool:

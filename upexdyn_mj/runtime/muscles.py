@@ -43,7 +43,7 @@ from upexdyn_mj.runtime.registry import CACHE, Registration, Registry, address_o
 from upexdyn_mj.runtime.registry import row as registry_row
 from upexdyn_mj.runtime.schutte1993 import derivatives, isometric
 
-__all__ = ["MuscleTable", "muscle_table", "register", "installed", "equilibrate", "COLUMNS"]
+__all__ = ["MuscleTable", "muscle_table", "register", "installed", "actuation_callbacks", "equilibrate", "COLUMNS"]
 
 COLUMNS = 9  # kind, actadr, offsets of the parameters and of up to five curves in the buffer, relaxation step
 _RELAX = 8
@@ -149,7 +149,7 @@ def _jacobian(row: np.ndarray, buffer: np.ndarray, length: float, activation: fl
     return (_fiber_rate(row, buffer, length, 0.0, activation, activation, fiber + delta)[1] - rate) / delta
 
 
-@njit(cache=CACHE, error_model="numpy")
+@njit(cache=CACHE, error_model="numpy", nogil=True)  # two runs register at once, in threads
 def _stiffness(row: np.ndarray, buffer: np.ndarray) -> float:
     """The largest -d(fibre rate)/d(fibre length) [1/s] over fibres of 0.4 to 1.8 optimal lengths,
     tendon strains 0 to 10 % and activations 0.01 to 1."""
@@ -337,6 +337,11 @@ def register(model: mujoco.MjModel, data: mujoco.MjData, table: MuscleTable | No
               data.actuator_length.ctypes.data, data.actuator_velocity.ctypes.data, rows.ctypes.data, model.nu,
               table.buffer.ctypes.data, len(table.buffer), model.na, scratch.ctypes.data)
     return _REGISTRY.register(data, values, keep=(table, rows, scratch))
+
+
+def actuation_callbacks() -> tuple:  # type: ignore[type-arg]
+    """The compiled (``mjcb_act_dyn``, ``mjcb_act_gain``, ``mjcb_act_bias``) as ctypes functions."""
+    return _act_dyn.ctypes, _act_gain.ctypes, _act_bias.ctypes
 
 
 @contextmanager

@@ -66,8 +66,6 @@ class _RuntimeSources:
     numba stamps a cached function with its own file alone: a cached muscle callback
     would survive an edit of the muscle model it inlines from another module (numba's
     documented limitation). The stamp here covers every file in :data:`_SOURCES`.
-    Where the cache lives is numba's choice, unchanged (``NUMBA_CACHE_DIR``, else
-    ``__pycache__`` beside the module, else the user-wide cache if that is not writable).
     """
 
     @classmethod
@@ -84,12 +82,31 @@ def _numba_caching(name: str) -> Any:
     return getattr(caching, name, None) or getattr(caching, f"_{name}")  # older numba: private names
 
 
+class _ProjectCache:
+    """Mixin for numba's in-tree locator: the project's cache folder instead of ``__pycache__`` beside
+    the module, so that an installed package is never written to (:func:`upexdyn_mj.config.cache_dir`,
+    ``UPEXDYN_CACHE``)."""
+
+    def __init__(self, py_func: Callable[..., Any], py_file: str) -> None:
+        from upexdyn_mj.config import cache_dir
+
+        super().__init__(py_func, py_file)  # type: ignore[call-arg]
+        self._cache_path = str(cache_dir() / "numba" / self.get_suitable_cache_subpath(py_file))  # type: ignore[attr-defined]
+
+
 def _install_locators() -> bool:
-    """Put the runtime's locators first in numba's list (once per process); True: cache."""
+    """Put the runtime's locators first in numba's list (once per process); True: cache.
+
+    In order: ``NUMBA_CACHE_DIR`` if set, else the project's cache folder, else (not writable)
+    numba's user-wide folder; each with the stamp of :class:`_RuntimeSources`.
+    """
     classes = _numba_caching("CacheImpl")._locator_classes  # shared by every cache implementation: edit in place
     if not any(issubclass(c, _RuntimeSources) for c in classes):
-        bases = [_numba_caching(f"{kind}CacheLocator") for kind in ("UserProvided", "InTree", "UserWide")]
-        classes[:0] = [type(f"Runtime{base.__name__.lstrip('_')}", (_RuntimeSources, base), {}) for base in bases]
+        user, in_tree, user_wide = (_numba_caching(f"{kind}CacheLocator") for kind in ("UserProvided", "InTree",
+                                                                                       "UserWide"))
+        classes[:0] = [type("RuntimeUserProvidedCacheLocator", (_RuntimeSources, user), {}),
+                       type("RuntimeProjectCacheLocator", (_RuntimeSources, _ProjectCache, in_tree), {}),
+                       type("RuntimeUserWideCacheLocator", (_RuntimeSources, user_wide), {})]
     return True
 
 
