@@ -8,12 +8,13 @@ into a message and exit code 2. Anything else is a bug and keeps its traceback.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from typing import NoReturn
 
 from upexdyn_mj.errors import UpexdynError
 
-__all__ = ["main", "build_parser"]
+__all__ = ["main", "console", "build_parser"]
 
 PROG = "upexdyn-run"
 
@@ -43,3 +44,16 @@ def main(argv: list[str] | None = None) -> int:
     except UpexdynError as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 2
+
+
+def console() -> NoReturn:
+    """The ``upexdyn-run`` command: :func:`main`, then the process ends without Python's teardown.
+
+    After a muscle run, tearing the interpreter down frees numba's compiled code and MuJoCo's
+    models one object at a time, 0.25-0.45 s of what the operating system frees at once. Every
+    file ``main`` writes is closed when it returns; standard output and error are flushed here.
+    """
+    code = main()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)

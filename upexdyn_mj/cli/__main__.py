@@ -1,5 +1,3 @@
-import sys
+from upexdyn_mj.cli import console
 
-from upexdyn_mj.cli import main
-
-sys.exit(main())
+console()

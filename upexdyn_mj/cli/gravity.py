@@ -88,10 +88,10 @@ def run_gravity(args: argparse.Namespace) -> int:
         duration_s=args.duration, model_file=model_file, release=args.release, tutorial33=args.tutorial33,
         timestep_s=args.timestep, cache=Path(args.cache) if args.cache else None,
     )
-    directory = out / request.label
-    refuse_overwrite([directory / name for name in OUTPUT_FILES], args.overwrite)
     model = read_osim(request.model_path())
     check_request(request, model)
+    directory = out / request.label
+    refuse_overwrite([directory / name for name in OUTPUT_FILES], args.overwrite)
     from upexdyn_mj.harness.plotting import load_matplotlib
 
     # matplotlib (0.25 s) is imported while the simulations run: they let go of the GIL
