@@ -1,7 +1,7 @@
 """Modules 2 and 3 speed and step-size benchmark: MuJoCo against OpenSim 4.6 on the same experiments.
 
 Per family, joint and module: the wall time of the 5 s run in MuJoCo (RK4 at the
-experiment's ``timestep_s`` or ``runner.MUSCLE_TIMESTEP_S``, muscles passive, fitted paths) and in OpenSim 4.6
+experiment's ``timestep_s`` or ``harness.run.MUSCLE_TIMESTEP_S``, muscles passive, fitted paths) and in OpenSim 4.6
 (the experiment's comparison run: RK-Merson, accuracy 1e-5, without the forces
 its ``[opensim_reference]`` leaves out), their ratio, and the largest change of
 the MuJoCo result when the step is halved (goal: under a tenth of the 0.5 deg

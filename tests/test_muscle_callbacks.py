@@ -16,6 +16,7 @@ from converters.mjcf import compile_spec, write_mjcf
 from converters.osim import read_osim
 from upexdyn_mj.runtime import muscles as muscle_callbacks
 from upexdyn_mj.runtime import schutte1993
+from upexdyn_mj.runtime.install import callbacks_installed
 
 
 @pytest.fixture(scope="module")
@@ -36,7 +37,7 @@ def _random_muscle_state(compiled, *, activation, excitation, spread, seed, rela
     rng = np.random.default_rng(seed)
     registration = muscle_callbacks.register(compiled, data, table, relax=relax)
     try:
-        with muscle_callbacks.installed():
+        with callbacks_installed():
             mujoco.mj_forward(compiled, data)
             muscle_callbacks.equilibrate(compiled, data, activation, table)
             data.ctrl[:] = rng.uniform(*excitation, compiled.nu)
@@ -122,7 +123,7 @@ def test_without_registration_the_muscles_are_inert(schutte):
     data = mujoco.MjData(compiled)
     mujoco.mj_resetDataKeyframe(compiled, data, compiled.key("default").id)
     data.ctrl[:] = 1.0
-    with muscle_callbacks.installed():
+    with callbacks_installed():
         mujoco.mj_forward(compiled, data)
     assert not data.actuator_force.any() and not data.act_dot.any()
 

@@ -32,7 +32,8 @@ from converters.mjcf.actuators import add_muscles
 from converters.mjcf.schema import MUSCLE_KINDS
 from converters.model import Model
 from converters.muscles import Muscle
-from upexdyn_mj.runtime import muscles as muscle_callbacks
+from upexdyn_mj.runtime import muscles as muscle_runtime
+from upexdyn_mj.runtime.install import callbacks_installed
 
 __all__ = ["Bench", "BENCH", "checked_muscles", "mtu_length", "oscillation", "excitation", "mujoco_bench",
            "mujoco_equilibrium", "mujoco_trajectory"]
@@ -108,18 +109,18 @@ def mujoco_bench(model: Model) -> mujoco.MjModel:
 def mujoco_equilibrium(mj_model: mujoco.MjModel, muscles: list[Muscle], bench: Bench = BENCH) -> np.ndarray:
     """Tendon force [N], shape (len(norm_fiber_lengths), len(activations), muscles), at equilibrium."""
     data = mujoco.MjData(mj_model)
-    table = muscle_callbacks.muscle_table(mj_model)
+    table = muscle_runtime.muscle_table(mj_model)
     forces = np.zeros((len(bench.norm_fiber_lengths), len(bench.activations), len(muscles)))
-    registration = muscle_callbacks.register(mj_model, data, table)
+    registration = muscle_runtime.register(mj_model, data, table)
     try:
-        with muscle_callbacks.installed():
+        with callbacks_installed():
             for i, norm_length in enumerate(bench.norm_fiber_lengths):
                 data.qpos[:] = [mtu_length(m, norm_length) for m in muscles]
                 data.qvel[:] = 0.0
                 for j, activation in enumerate(bench.activations):
                     data.ctrl[:] = activation
                     mujoco.mj_forward(mj_model, data)
-                    muscle_callbacks.equilibrate(mj_model, data, activation, table)
+                    muscle_runtime.equilibrate(mj_model, data, activation, table)
                     mujoco.mj_forward(mj_model, data)
                     forces[i, j] = -data.actuator_force
     finally:
@@ -133,7 +134,7 @@ def mujoco_trajectory(mj_model: mujoco.MjModel, muscles: list[Muscle], bench: Be
     (``relax``: :func:`upexdyn_mj.runtime.muscles.register`)."""
     mj_model.opt.timestep = bench.timestep_s
     data = mujoco.MjData(mj_model)
-    table = muscle_callbacks.muscle_table(mj_model)
+    table = muscle_runtime.muscle_table(mj_model)
 
     center, amplitude = np.array([oscillation(m, bench) for m in muscles]).T
     omega = bench.omega_rad_s
@@ -151,11 +152,11 @@ def mujoco_trajectory(mj_model: mujoco.MjModel, muscles: list[Muscle], bench: Be
     steps_per_report = round(bench.report_interval_s / bench.timestep_s)
     h = bench.timestep_s
     forces = np.zeros((len(times), len(muscles)))
-    registration = muscle_callbacks.register(mj_model, data, table, relax=relax)
+    registration = muscle_runtime.register(mj_model, data, table, relax=relax)
     try:
-        with muscle_callbacks.installed():
+        with callbacks_installed():
             act_dot(0.0, data.act)
-            muscle_callbacks.equilibrate(mj_model, data, float(excitation(0.0, bench)), table)
+            muscle_runtime.equilibrate(mj_model, data, float(excitation(0.0, bench)), table)
             act = data.act.copy()
             for n, t_s in enumerate(times):
                 act_dot(t_s, act)  # the state's own force, not a stage's

@@ -11,7 +11,7 @@ import numpy as np
 
 from converters.mjcf import schema
 
-__all__ = ["installed", "equilibrate", "has_muscles", "load_callbacks"]
+__all__ = ["installed", "callbacks_installed", "equilibrate", "has_muscles", "load_callbacks"]
 
 # MuJoCo's callbacks are process-wide: the first block to enter sets ours and keeps what was there, the
 # last to leave puts it back, so blocks may nest or run in several threads at once.
@@ -60,6 +60,18 @@ def _ours(kind: str) -> Iterator[None]:
             _USERS[kind] -= 1
             if _USERS[kind] == 0:
                 _put(kind, _SAVED.pop(kind))
+
+
+@contextmanager
+def callbacks_installed(*, muscles: bool = True) -> Iterator[None]:
+    """MuJoCo's callbacks set to the runtime's while the block runs, for the MjData registered by hand
+    (:func:`upexdyn_mj.runtime.restraints.register`, :func:`upexdyn_mj.runtime.muscles.register`);
+    :func:`installed` does both for one MjData."""
+    with ExitStack() as stack:
+        stack.enter_context(_ours("passive"))
+        if muscles:
+            stack.enter_context(_ours("actuation"))
+        yield
 
 
 @contextmanager

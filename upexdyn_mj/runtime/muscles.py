@@ -21,8 +21,6 @@ process symbol (:attr:`~upexdyn_mj.runtime.registry.Registry.compiled_address`).
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
-from contextlib import contextmanager
 
 import mujoco
 import numpy as np
@@ -43,7 +41,7 @@ from upexdyn_mj.runtime.registry import CACHE, Registration, Registry, address_o
 from upexdyn_mj.runtime.registry import row as registry_row
 from upexdyn_mj.runtime.schutte1993 import derivatives, isometric
 
-__all__ = ["MuscleTable", "muscle_table", "register", "installed", "actuation_callbacks", "equilibrate", "COLUMNS"]
+__all__ = ["MuscleTable", "muscle_table", "register", "actuation_callbacks", "equilibrate", "COLUMNS"]
 
 COLUMNS = 9  # kind, actadr, offsets of the parameters and of up to five curves in the buffer, relaxation step
 _RELAX = 8
@@ -342,21 +340,6 @@ def register(model: mujoco.MjModel, data: mujoco.MjData, table: MuscleTable | No
 def actuation_callbacks() -> tuple:  # type: ignore[type-arg]
     """The compiled (``mjcb_act_dyn``, ``mjcb_act_gain``, ``mjcb_act_bias``) as ctypes functions."""
     return _act_dyn.ctypes, _act_gain.ctypes, _act_bias.ctypes
-
-
-@contextmanager
-def installed() -> Iterator[None]:
-    """Install the three actuator callbacks for the duration of the block (MuJoCo's are global)."""
-    previous = (mujoco.get_mjcb_act_dyn(), mujoco.get_mjcb_act_gain(), mujoco.get_mjcb_act_bias())
-    mujoco.set_mjcb_act_dyn(_act_dyn.ctypes)
-    mujoco.set_mjcb_act_gain(_act_gain.ctypes)
-    mujoco.set_mjcb_act_bias(_act_bias.ctypes)
-    try:
-        yield
-    finally:
-        mujoco.set_mjcb_act_dyn(previous[0])
-        mujoco.set_mjcb_act_gain(previous[1])
-        mujoco.set_mjcb_act_bias(previous[2])
 
 
 def equilibrate(model: mujoco.MjModel, data: mujoco.MjData, activation: float | np.ndarray | None = None,
