@@ -67,6 +67,8 @@ def run_gravity(args: argparse.Namespace) -> int:
     from converters.osim import read_osim
     from upexdyn_mj.harness.experiments import experiment_name, load_experiment, load_family
     from upexdyn_mj.harness.outcome import OUTPUT_FILES, refuse_overwrite
+    from upexdyn_mj.harness.plotting import load_matplotlib
+    from upexdyn_mj.harness.results import write_outputs
     from upexdyn_mj.harness.run import Request, check_request, run
 
     out = writable_folder("--out", Path(args.out))
@@ -92,13 +94,9 @@ def run_gravity(args: argparse.Namespace) -> int:
     check_request(request, model)
     directory = out / request.label
     refuse_overwrite([directory / name for name in OUTPUT_FILES], args.overwrite)
-    from upexdyn_mj.harness.plotting import load_matplotlib
-
     # matplotlib (0.25 s) is imported while the simulations run: they let go of the GIL
     outcome = run(request, announce=lambda line: print(line, file=sys.stderr, flush=True), model=model,
                   meanwhile=load_matplotlib)
-    from upexdyn_mj.harness.results import write_outputs
-
     write_outputs(outcome, directory, overwrite=args.overwrite)
     _summarise(outcome.metrics, directory)
     return 0
