@@ -40,6 +40,8 @@ from pathlib import Path
 
 import numpy as np
 
+from upexdyn_mj.errors import InputError
+
 __all__ = ["Table", "read_storage", "write_storage"]
 
 PathLike = str | os.PathLike[str]
@@ -90,9 +92,9 @@ class Table:
         )
 
 
-def _fail(path: PathLike, line_no: int, message: str) -> ValueError:
-    """Build the ValueError used for every malformed-file condition."""
-    return ValueError(f"{os.fspath(path)}:{line_no}: {message}")
+def _fail(path: PathLike, line_no: int, message: str) -> InputError:
+    """The error of every malformed-file condition: a user's file, so an :class:`InputError` (a ValueError)."""
+    return InputError(f"{os.fspath(path)}:{line_no}: {message}")
 
 
 def _parse_header(
