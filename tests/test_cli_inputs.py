@@ -140,6 +140,18 @@ def test_an_opensim_failure_in_the_reference_run_is_an_error_not_a_missing_refer
     assert not any(tmp_path.iterdir())
 
 
+def test_an_opensim_failure_of_an_opensim_run_is_one_line(tmp_path, capsys, monkeypatch):
+    from upexdyn_mj import opensim_engine
+
+    def fail(*args, **kwargs):  # noqa: ANN002, ANN003, ANN202
+        raise RuntimeError("SimTK Exception thrown at Assembler.cpp: assembly failed")
+
+    monkeypatch.setattr(opensim_engine, "run_forward", fail)
+    line = _refused([*GRAVITY, "--engine", "opensim", "--out", str(tmp_path)], capsys)
+    assert "OpenSim 4.6 failed on module1_elbow" in line and "assembly failed" in line
+    assert not any(tmp_path.iterdir())
+
+
 def _subcommands() -> dict[str, argparse.ArgumentParser]:
     action = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
     return dict(action.choices)

@@ -9,7 +9,7 @@ from pathlib import Path
 
 from converters.model import Model, MotionType
 from converters.osim import read_osim
-from upexdyn_mj.errors import InputError
+from upexdyn_mj.errors import InputError, OpenSimFailed, UpexdynError
 from upexdyn_mj.harness import reference_runs
 from upexdyn_mj.harness.experiments import Experiment, Family
 from upexdyn_mj.harness.models import fitted_spec, writer_spec
@@ -118,6 +118,7 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
         # muscle runs: RK4 at 0.5 ms unless the experiment says (elbow and wrist: 1 ms); at 1 ms the ms41
         # shoulder drifts 0.13 deg after a bounce on its restraint
         timestep = request.timestep_s or experiment.timestep_s or (MUSCLE_TIMESTEP_S if muscles != "none" else None)
+        # imported here, not at the top: an input error found above should not wait for MuJoCo's engine
         from upexdyn_mj.harness.mujoco_engine import prepare, simulate_all, without_actuators
 
         experiment_model = prepare(spec, free=free, values=values, timestep_s=timestep)
@@ -135,9 +136,14 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
         from upexdyn_mj import opensim_engine
 
         without = () if request.as_is else experiment.opensim_without
-        os_run = opensim_engine.run_forward(model_path, free=free, pose=values, duration_s=duration,
-                                            muscles=muscles, disable_forces=without,
-                                            initial_activation=experiment.initial_activation)
+        try:
+            os_run = opensim_engine.run_forward(model_path, free=free, pose=values, duration_s=duration,
+                                                muscles=muscles, disable_forces=without,
+                                                initial_activation=experiment.initial_activation)
+        except UpexdynError:
+            raise
+        except Exception as exc:  # OpenSim's own exceptions are RuntimeErrors of its SWIG layer
+            raise OpenSimFailed(f"OpenSim 4.6 failed on {experiment.name} with {model_path}: {exc}") from exc
         time_s, coords, wall = os_run.time_s, {c: os_run.coordinates[c] for c in free}, os_run.wall_s
         engine_detail = {"opensim_version": os_run.opensim_version, "accuracy": 1e-5, "forces_off": list(without)}
     trajectory = {c: info.coordinates[c].to_degrees(coords[c]) for c in free}
