@@ -127,28 +127,20 @@ def test_experiment_files_are_checked_on_load(edit, message, tmp_path, capsys, m
     assert f"{experiment}: " in line and message in line, line
 
 
-def test_an_opensim_failure_in_the_reference_run_is_an_error_not_a_missing_reference(tmp_path, capsys, monkeypatch):
+@pytest.mark.parametrize(("options", "message"), [
+    # a non-stock run (--duration): no committed reference, so OpenSim runs live; its failure is no "no reference"
+    (["--duration", "0.1"], "OpenSim 4.6 failed on the reference run of module1_elbow"),
+    (["--engine", "opensim"], "OpenSim 4.6 failed on module1_elbow"),
+])
+def test_an_opensim_failure_is_an_error_of_one_line(options, message, tmp_path, capsys, monkeypatch):
     from upexdyn_mj import opensim_engine
 
     def fail(*args, **kwargs):  # noqa: ANN002, ANN003, ANN202
         raise RuntimeError("SimTK Exception thrown at Assembler.cpp: assembly failed")
 
     monkeypatch.setattr(opensim_engine, "run_forward", fail)
-    # a non-stock run (--duration): no committed reference, so OpenSim runs live
-    line = _refused([*GRAVITY, "--duration", "0.1", "--out", str(tmp_path)], capsys)
-    assert "OpenSim 4.6 failed on the reference run of module1_elbow" in line and "assembly failed" in line
-    assert not any(tmp_path.iterdir())
-
-
-def test_an_opensim_failure_of_an_opensim_run_is_one_line(tmp_path, capsys, monkeypatch):
-    from upexdyn_mj import opensim_engine
-
-    def fail(*args, **kwargs):  # noqa: ANN002, ANN003, ANN202
-        raise RuntimeError("SimTK Exception thrown at Assembler.cpp: assembly failed")
-
-    monkeypatch.setattr(opensim_engine, "run_forward", fail)
-    line = _refused([*GRAVITY, "--engine", "opensim", "--out", str(tmp_path)], capsys)
-    assert "OpenSim 4.6 failed on module1_elbow" in line and "assembly failed" in line
+    line = _refused([*GRAVITY, *options, "--out", str(tmp_path)], capsys)
+    assert message in line and "assembly failed" in line
     assert not any(tmp_path.iterdir())
 
 

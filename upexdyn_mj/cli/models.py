@@ -9,6 +9,7 @@ from pathlib import Path
 
 from upexdyn_mj.cli.options import HELP_FORMAT, writable_folder
 from upexdyn_mj.errors import InputError
+from upexdyn_mj.harness.outcome import refuse_overwrite
 
 __all__ = ["add_commands"]
 
@@ -70,12 +71,6 @@ def _model_file(args: argparse.Namespace) -> Path:
     return path
 
 
-def _refuse(targets: list[Path], overwrite: bool) -> None:
-    from upexdyn_mj.harness.outcome import refuse_overwrite
-
-    refuse_overwrite(targets, overwrite)
-
-
 def _conversion(args: argparse.Namespace):  # noqa: ANN202 (Conversion, PathFit)
     from upexdyn_mj.fitting.fit import fit_paths
 
@@ -96,7 +91,7 @@ def run_convert(args: argparse.Namespace) -> int:
     writable_folder("-o", out.parent)
     if args.report:
         writable_folder("--report", Path(args.report).parent)
-    _refuse([out] + ([Path(args.report)] if args.report else []), args.overwrite)
+    refuse_overwrite([out] + ([Path(args.report)] if args.report else []), args.overwrite)
     conversion, fit = _conversion(args)
     save_mjcf(conversion.spec, out)
     print(f"wrote {out}: {len(conversion.coordinates)} coordinates, {len(conversion.couplings)} couplings, "
@@ -129,7 +124,7 @@ def run_paths(args: argparse.Namespace) -> int:
     from upexdyn_mj.checks.paths import path_report, write_path_report
 
     out = writable_folder("--out", Path(args.out))
-    _refuse([out / "paths.json", out / "paths.md"], args.overwrite)
+    refuse_overwrite([out / "paths.json", out / "paths.md"], args.overwrite)
     conversion, _ = _conversion(args)
     report, arrays = path_report(Path(args.model), read_osim(args.model), conversion,
                                  cache_dir=Path(args.cache) if args.cache else None,
@@ -155,7 +150,7 @@ def run_muscles(args: argparse.Namespace) -> int:
     )
 
     out, model_path = writable_folder("--out", Path(args.out)), _model_file(args)
-    _refuse([out / "muscles.json", out / "muscles.md"], args.overwrite)
+    refuse_overwrite([out / "muscles.json", out / "muscles.md"], args.overwrite)
     model = read_osim(model_path)
     stored = Path(args.answers) if args.answers else None
     if stored is None and args.cache:

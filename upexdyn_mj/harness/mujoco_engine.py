@@ -13,7 +13,7 @@ from mujoco import rollout
 
 from converters.mjcf import compile_spec
 from upexdyn_mj.errors import InputError
-from upexdyn_mj.runtime.install import installed, load_callbacks
+from upexdyn_mj.runtime.install import equilibrate, installed, load_callbacks
 from upexdyn_mj.runtime.locking import lock_coordinates
 from upexdyn_mj.runtime.model_info import ModelInfo
 
@@ -121,16 +121,6 @@ def _idle_muscles(model: mujoco.MjModel, qpos: np.ndarray, poses: int = 3, seed:
                  and not moving[model.actuator_trnid[i, 0]])
 
 
-def _equilibrate_passive(model: mujoco.MjModel, data: mujoco.MjData, activation: float | None) -> None:
-    """Activations set, fibres at isometric equilibrium, excitation 0 (OpenSim's equilibrateMuscles)."""
-    from upexdyn_mj.runtime import muscles
-
-    mujoco.mj_forward(model, data)
-    muscles.equilibrate(model, data, activation)
-    data.ctrl[:] = 0.0
-    mujoco.mj_forward(model, data)
-
-
 def simulate(experiment: ExperimentModel, *, duration_s: float, muscles: str = "none",
              activation: float | None = 0.0) -> MujocoRun:
     """Integrate from rest at the initial pose; records every step.
@@ -151,7 +141,8 @@ def simulate(experiment: ExperimentModel, *, duration_s: float, muscles: str = "
     state0 = np.empty(mujoco.mj_stateSize(model, spec))
     with installed(model, data, muscles=muscles == "passive"):
         if muscles == "passive":
-            _equilibrate_passive(model, data, activation)
+            data.ctrl[:] = 0.0  # excitation 0
+            equilibrate(model, data, activation)
         mujoco.mj_getState(model, data, state0, spec)
         start = time.perf_counter()
         states, _ = rollout.rollout(model, data, state0, nstep=nstep)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import time
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -14,7 +15,11 @@ from upexdyn_mj.harness.experiments import Experiment, Family
 from upexdyn_mj.harness.storage import read_storage, write_storage
 from upexdyn_mj.runtime.model_info import ModelInfo
 
-__all__ = ["Trajectories", "reference_path", "stored_run", "published_run", "live_opensim_run", "write_reference"]
+if TYPE_CHECKING:
+    from upexdyn_mj.opensim_engine import OpenSimRun
+
+__all__ = ["Trajectories", "reference_path", "stored_run", "published_run", "opensim_forward", "live_opensim_run",
+           "write_reference"]
 
 Trajectories = tuple[np.ndarray, dict[str, np.ndarray]]
 """(time_s, coordinate -> values in deg, or m for translations)"""
@@ -45,6 +50,22 @@ def published_run(family: Family, experiment: Experiment, info: ModelInfo, free:
     return table.time_s, values
 
 
+def opensim_forward(model_path: Path, experiment: Experiment, free: Sequence[str], values: Mapping[str, float],
+                    duration_s: float, *, disable_forces: Sequence[str], what: str) -> OpenSimRun:
+    """``experiment`` in OpenSim 4.6 from ``values`` [rad or m]; an OpenSim exception becomes
+    :class:`OpenSimFailed` naming ``what`` ran, so it reaches the user as one line."""
+    from upexdyn_mj import opensim_engine
+
+    try:
+        return opensim_engine.run_forward(model_path, free=free, pose=values, duration_s=duration_s,
+                                          muscles=experiment.muscles, disable_forces=disable_forces,
+                                          initial_activation=experiment.initial_activation)
+    except UpexdynError:
+        raise
+    except Exception as exc:  # OpenSim's own exceptions are RuntimeErrors of its SWIG layer
+        raise OpenSimFailed(f"OpenSim 4.6 failed on {what} with {model_path}: {exc}") from exc
+
+
 def live_opensim_run(model_path: Path, experiment: Experiment, info: ModelInfo, free: Sequence[str],
                      values: Mapping[str, float], duration_s: float) -> tuple[Trajectories | None, str]:
     """The same experiment run now in OpenSim 4.6, and a note saying what it was.
@@ -53,20 +74,13 @@ def live_opensim_run(model_path: Path, experiment: Experiment, info: ModelInfo, 
     why; an OpenSim failure is raised as :class:`OpenSimFailed`, never
     reported as a missing reference.
     """
-    from upexdyn_mj import opensim_engine
-
     start = time.perf_counter()
     try:
-        run = opensim_engine.run_forward(model_path, free=free, pose=values, duration_s=duration_s,
-                                         muscles=experiment.muscles, disable_forces=experiment.opensim_without,
-                                         initial_activation=experiment.initial_activation)
+        run = opensim_forward(model_path, experiment, free, values, duration_s,
+                              disable_forces=experiment.opensim_without,
+                              what=f"the reference run of {experiment.name}")
     except OpenSimUnavailable as exc:
         return None, f"not run: {exc}"
-    except UpexdynError:
-        raise
-    except Exception as exc:  # OpenSim's own exceptions are RuntimeErrors of its SWIG layer
-        raise OpenSimFailed(f"OpenSim 4.6 failed on the reference run of {experiment.name} with {model_path}: "
-                            f"{exc}") from exc
     trajectories = {c: info.coordinates[c].to_degrees(run.coordinates[c]) for c in free}
     note = f"live OpenSim {run.opensim_version} run ({time.perf_counter() - start:.1f} s)"
     return (run.time_s, trajectories), note

@@ -9,7 +9,7 @@ from pathlib import Path
 
 from converters.model import Model, MotionType
 from converters.osim import read_osim
-from upexdyn_mj.errors import InputError, OpenSimFailed, UpexdynError
+from upexdyn_mj.errors import InputError
 from upexdyn_mj.harness import reference_runs
 from upexdyn_mj.harness.experiments import Experiment, Family
 from upexdyn_mj.harness.models import fitted_spec, writer_spec
@@ -133,17 +133,9 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
             without_coords = like[0].coordinates
             engine_detail["like_for_like_wall_s"] = like[0].wall_s
     else:
-        from upexdyn_mj import opensim_engine
-
         without = () if request.as_is else experiment.opensim_without
-        try:
-            os_run = opensim_engine.run_forward(model_path, free=free, pose=values, duration_s=duration,
-                                                muscles=muscles, disable_forces=without,
-                                                initial_activation=experiment.initial_activation)
-        except UpexdynError:
-            raise
-        except Exception as exc:  # OpenSim's own exceptions are RuntimeErrors of its SWIG layer
-            raise OpenSimFailed(f"OpenSim 4.6 failed on {experiment.name} with {model_path}: {exc}") from exc
+        os_run = reference_runs.opensim_forward(model_path, experiment, free, values, duration,
+                                                disable_forces=without, what=experiment.name)
         time_s, coords, wall = os_run.time_s, {c: os_run.coordinates[c] for c in free}, os_run.wall_s
         engine_detail = {"opensim_version": os_run.opensim_version, "accuracy": 1e-5, "forces_off": list(without)}
     trajectory = {c: info.coordinates[c].to_degrees(coords[c]) for c in free}
