@@ -89,7 +89,11 @@ def test_a_control_naming_no_actuator_or_a_short_span_is_refused(ms41_dir):
     ("controls\nversion=1\nnRows=1\nnColumns=2\nendheader\ntime\tA\n0\tx\n", r":7: non-numeric value"),
     ("<OpenSimDocument><ControlSet><objects><ControlLinear name='A'><x_nodes><ControlLinearNode><t>0</t>"
      "</ControlLinearNode></x_nodes></ControlLinear></objects></ControlSet></OpenSimDocument>",
-     r"ControlLinear\[@name='A'\]|ControlLinear: a ControlLinearNode lacks <t> or <value>"),
+     r"ControlLinear(\[@name='A'\])?/x_nodes: a ControlLinearNode lacks <t> or <value>"),
+    ("<OpenSimDocument><ControlSet><objects><ControlLinear name='A'><x_nodes><ControlLinearNode><t>0</t>"
+     "<value>1</value></ControlLinearNode></x_nodes><max_nodes><ControlLinearNode><t>1</t><value>x</value>"
+     "</ControlLinearNode></max_nodes></ControlLinear></objects></ControlSet></OpenSimDocument>",
+     r"ControlLinear(\[@name='A'\])?/max_nodes/ControlLinearNode/value: not a number: 'x'"),
     ("<OpenSimDocument><ControlSet><objects><ControlSpline name='A'/></objects></ControlSet></OpenSimDocument>",
      r"<ControlSpline> is not supported"),
     ("<OpenSimDocument><ControlSet><objects>", r"not well-formed XML"),
@@ -100,3 +104,35 @@ def test_bad_controls_files_name_the_file_and_what_is_wrong(tmp_path, text, mess
     with pytest.raises(InputError, match=message) as raised:
         read_controls(path)
     assert str(path) in str(raised.value)
+
+
+@pytest.mark.parametrize("use_steps", [False, True])
+@pytest.mark.parametrize("extrapolate", [False, True])
+def test_the_prescribed_function_equals_opensims_control_linear(osim, use_steps, extrapolate):
+    # the OpenSim runs drive muscles with a PrescribedController (the package wraps no ControlSetController)
+    from upexdyn_mj.opensim_engine.controls import control_function
+
+    control = osim.ControlLinear()
+    control.setUseSteps(use_steps)
+    control.setExtrapolate(extrapolate)
+    for t, v in NODES:
+        control.setControlValue(t, v)
+    curve = ControlCurve("c", np.array([t for t, _ in NODES]), np.array([v for _, v in NODES]), use_steps, extrapolate)
+    function = control_function(osim, curve)
+    # off the nodes: at a node itself a step curve may take either neighbour's value in a binary search
+    times = np.array([t + 1e-6 for t in TIMES] + [t - 1e-6 for t in TIMES])
+    values = np.array([function.calcValue(osim.Vector(1, float(t))) for t in times])
+    np.testing.assert_allclose(values, _opensim_values(control, times), rtol=0, atol=1e-12)
+
+
+def test_bound_nodes_are_read_where_present_and_labels_may_be_paths(tmp_path):
+    path = tmp_path / "controls.xml"
+    path.write_text(
+        "<OpenSimDocument><ControlSet><objects><ControlLinear name='/forceset/A.excitation'><x_nodes>"
+        "<ControlLinearNode><t>0</t><value>0.5</value></ControlLinearNode></x_nodes><min_nodes>"
+        "<ControlLinearNode><t>0</t><value>0.1</value></ControlLinearNode><ControlLinearNode><t>1</t>"
+        "<value>0.2</value></ControlLinearNode></min_nodes><max_nodes/></ControlLinear></objects></ControlSet>"
+        "</OpenSimDocument>")
+    curve = read_controls(path).curves["A"]  # the path and the .excitation suffix both name actuator A
+    assert set(curve.bound_nodes) == {"min"}
+    np.testing.assert_array_equal(curve.bound_nodes["min"][1], [0.1, 0.2])

@@ -27,12 +27,14 @@ class OneLineParser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from upexdyn_mj.cli import gravity, models
+    from upexdyn_mj.cli import driven, forward, gravity, models
 
     parser = OneLineParser(prog=PROG, description=__doc__.split("\n")[0],
                            formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     commands = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
     gravity.add_command(commands)
+    driven.add_commands(commands)
+    forward.add_command(commands)
     models.add_commands(commands)
     return parser
 

@@ -16,13 +16,15 @@ values; step curves (``use_steps``) take on ``(t[i-1], t[i]]`` the value of node
 ``i`` and hold the end values whatever ``extrapolate`` says. The controller reads
 the control named like the actuator, else ``<actuator>.excitation``, and applies
 the value as it is: ``default_min``/``default_max`` are kept here for what reads
-them (CMC), not applied.
+them (CMC), not applied. A storage's ``inDegrees`` flag does not apply to controls:
+neither ``ControlSet(Storage)`` nor the PrescribedController converts them
+(opensim-core 4.6 source), and neither does this module.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -47,6 +49,9 @@ class ControlCurve:
     extrapolate: bool = True
     default_min: float = 0.0
     default_max: float = 1.0
+    bound_nodes: dict[str, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)
+    """``min_nodes``/``max_nodes`` of the XML where present, as "min"/"max" -> (time_s, value); like the
+    defaults, bounds for CMC to read, not applied to the control"""
 
     def at(self, t_s: float | np.ndarray) -> np.ndarray:
         """The control at times ``t_s`` [s]."""
@@ -119,6 +124,9 @@ def read_controls(path: str | Path) -> Controls:
 
 
 def _actuator(name: str) -> str:
+    """The actuator a control label names: ``BIClong``, ``BIClong.excitation`` or a component path
+    ``/forceset/BIClong``, as OpenSim 4.6's PrescribedController accepts it."""
+    name = name.rsplit("/", 1)[-1]
     return name[: -len(EXCITATION_SUFFIX)] if name.endswith(EXCITATION_SUFFIX) else name
 
 
@@ -164,6 +172,18 @@ def _number(path: Path, element: etree._Element, tag: str, default: float) -> fl
         raise InputError(f"{path}: {element.getroottree().getpath(found)}: not a number: {found.text!r}") from exc
 
 
+def _nodes(path: Path, control: etree._Element, tag: str, where: str) -> tuple[np.ndarray, np.ndarray]:
+    """(time_s, value) of the ControlLinearNodes under ``tag`` (empty arrays if none)."""
+    nodes = control.findall(f"{tag}/ControlLinearNode")
+    time_s = np.array([_number(path, n, "t", np.nan) for n in nodes])
+    value = np.array([_number(path, n, "value", np.nan) for n in nodes])
+    if np.isnan(time_s).any() or np.isnan(value).any():
+        raise InputError(f"{path}: {where}/{tag}: a ControlLinearNode lacks <t> or <value>")
+    if len(nodes):
+        _increasing(path, f"{where}/{tag}", time_s)
+    return time_s, value
+
+
 def _from_xml(path: Path) -> dict[str, ControlCurve]:
     try:
         root = etree.parse(str(path)).getroot()
@@ -179,15 +199,16 @@ def _from_xml(path: Path) -> dict[str, ControlCurve]:
         if control.tag == "ControlConstant":
             curve = ControlCurve(name, np.zeros(1), np.array([_number(path, control, "value", 0.0)]))
         elif control.tag == "ControlLinear":
-            nodes = control.findall("x_nodes/ControlLinearNode")
-            time_s = np.array([_number(path, n, "t", np.nan) for n in nodes])
-            value = np.array([_number(path, n, "value", np.nan) for n in nodes])
-            if np.isnan(time_s).any() or np.isnan(value).any():
-                raise InputError(f"{path}: {where}: a ControlLinearNode lacks <t> or <value>")
-            _increasing(path, where, time_s)
+            time_s, value = _nodes(path, control, "x_nodes", where)
+            if not len(time_s):
+                raise InputError(f"{path}: {where}: no nodes")
+            bounds = {}
+            for kind in ("min", "max"):
+                if len((bound := _nodes(path, control, f"{kind}_nodes", where))[0]):
+                    bounds[kind] = bound
             curve = ControlCurve(name, time_s, value, _flag(control, "use_steps", False),
                                  _flag(control, "extrapolate", True), _number(path, control, "default_min", 0.0),
-                                 _number(path, control, "default_max", 1.0))
+                                 _number(path, control, "default_max", 1.0), bounds)
         else:
             raise InputError(f"{path}: {where}: <{control.tag}> is not supported (ControlLinear, ControlConstant)")
         curves[_actuator(name)] = curve

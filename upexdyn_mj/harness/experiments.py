@@ -7,12 +7,14 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from upexdyn_mj.config import data_root, experiments_dir, read_toml
-from upexdyn_mj.errors import InputError
+from upexdyn_mj.errors import DataNotFound, InputError
 
 __all__ = ["Family", "Experiment", "load_family", "load_experiment", "family_names", "JOINT_EXPERIMENTS",
-           "MUSCLE_MODULES", "experiment_name"]
+           "MUSCLE_MODULES", "MUSCLES", "experiment_name", "EMG_EXPERIMENTS", "REACH_EXPERIMENT", "stock_experiments"]
 
 JOINT_EXPERIMENTS = {"shoulder": "module1_shoulder", "elbow": "module1_elbow", "wrist": "module1_wrist"}
+EMG_EXPERIMENTS = {"shoulder": "module4_shoulder", "elbow": "module4_elbow", "wrist": "module4_wrist"}
+REACH_EXPERIMENT = "module7_reach"
 MUSCLE_MODULES = {"none": 1, "passive": 2, "identical": 3}
 """``--muscles`` of the CLI: module 1 (no muscles), 2 (all passive), 3 (the identical ones passive)"""
 
@@ -22,14 +24,17 @@ _EXPERIMENT_KEYS: dict[str, tuple[bool, tuple[type, ...]]] = {
     "name": (True, (str,)), "module": (True, (int,)), "description": (False, (str,)), "model": (True, (str,)),
     "free": (True, (list,)), "pose": (False, (dict,)), "duration_s": (True, _NUMBER), "muscles": (False, (str,)),
     "published": (False, (str,)), "opensim_reference": (False, (dict,)), "initial_activation": (False, _NUMBER),
-    "timestep_s": (False, _NUMBER),
+    "timestep_s": (False, _NUMBER), "controls": (False, (str,)), "states": (False, (str,)),
+    "start_s": (False, _NUMBER), "tracked": (False, (str,)),
 }
 _REFERENCE_KEYS: dict[str, tuple[bool, tuple[type, ...]]] = {"without": (True, (list,)), "why": (True, (str,))}
 _FAMILY_KEYS: dict[str, tuple[bool, tuple[type, ...]]] = {
     "root": (True, (str,)), "folder": (True, (str,)), "results": (False, (str,)),
     "coupled_in_degrees": (False, (bool,)), "models": (True, (dict,)), "aliases": (False, (dict,)),
+    "inputs": (False, (str,)), "inputs_from": (False, (str,)),
 }
-_MUSCLES = ("none", "passive")
+MUSCLES = ("none", "passive", "driven")
+"""none: no muscle force; passive: excitation 0; driven: excitations from the experiment's controls"""
 
 
 @dataclass(frozen=True)
@@ -41,6 +46,10 @@ class Family:
     coupled_in_degrees: bool
     models: dict[str, str]
     aliases: dict[str, str] = field(default_factory=dict)
+    inputs: str = ""
+    """the folder of the family's input files (setups, controls, states), relative to ``folder``"""
+    inputs_from: str = ""
+    """the family whose input file serves where this one has none (the 2014 tutorial has no controls)"""
 
     def model_path(self, role: str, *, release: str | None = None, tutorial33: str | None = None) -> Path:
         if role not in self.models:
@@ -53,6 +62,22 @@ class Family:
         if not self.results or not relative:
             return None
         return self._base(release, tutorial33) / self.results / relative
+
+    def input_path(self, template: str, *, release: str | None = None, tutorial33: str | None = None) -> Path:
+        """An experiment's input file: ``template`` relative to the family's folder, ``{inputs}`` and
+        ``{results}`` standing for its inputs and results folders; where the family has no such file,
+        :attr:`inputs_from`'s. :class:`DataNotFound` names every place looked in."""
+        looked = []
+        family: Family | None = self
+        while family is not None:
+            relative = template.format(inputs=family.inputs or ".", results=family.results or ".")
+            path = family._base(release, tutorial33) / relative
+            if path.is_file():
+                return path
+            looked.append(str(path))
+            family = load_family(family.inputs_from) if family.inputs_from else None
+        raise DataNotFound(f"input file {template!r} of family {self.name} not found: looked for "
+                           f"{' and '.join(looked)}")
 
     def _base(self, release: str | None, tutorial33: str | None) -> Path:
         override = {"release": release, "tutorial33": tutorial33}.get(self.root)
@@ -84,6 +109,13 @@ class Experiment:
     """every muscle's activation at the start, in both engines (None: each file's default_activation)"""
     timestep_s: float | None = None
     """MuJoCo's RK4 step for this experiment (None: the runner's default)"""
+    controls: str = ""
+    """the excitations of a ``driven`` run: an input file (:meth:`Family.input_path`), or a path"""
+    states: str = ""
+    """initial states (an input file, or a path); what it leaves out comes from ``pose`` or equilibration"""
+    start_s: float = 0.0
+    tracked: str = ""
+    """the kinematics the controls were made to follow (module 7: CMC's ``ikfiltered.sto``), scored too"""
 
     def for_family(self, family: Family) -> Experiment:
         """Coordinate names translated to ``family``'s (for the demo arm)."""
@@ -118,8 +150,11 @@ def load_family(name: str) -> Family:
         raise InputError(f"unknown family {name!r}; choose from {', '.join(sorted(families))}")
     raw = families[name]
     _check_keys(path, f"[{name}]", raw, _FAMILY_KEYS)
+    if raw.get("inputs_from") and raw["inputs_from"] not in families:
+        raise InputError(f"{path}: [{name}] inputs_from names no family: {raw['inputs_from']!r}")
     return Family(name, raw["root"], raw["folder"], raw.get("results", ""), raw.get("coupled_in_degrees", False),
-                  dict(raw["models"]), dict(raw.get("aliases", {})))
+                  dict(raw["models"]), dict(raw.get("aliases", {})), raw.get("inputs", ""),
+                  raw.get("inputs_from", ""))
 
 
 def load_experiment(name: str) -> Experiment:
@@ -137,8 +172,14 @@ def load_experiment(name: str) -> Experiment:
     if timestep is not None and not (math.isfinite(timestep) and timestep > 0):
         raise InputError(f"{path}: timestep_s must be positive, got {timestep}")
     muscles = raw.get("muscles", "none")
-    if muscles not in _MUSCLES:
-        raise InputError(f"{path}: muscles must be one of {', '.join(_MUSCLES)}, got {muscles!r}")
+    if muscles not in MUSCLES:
+        raise InputError(f"{path}: muscles must be one of {', '.join(MUSCLES)}, got {muscles!r}")
+    if (muscles == "driven") != bool(raw.get("controls")):
+        raise InputError(f"{path}: a 'driven' experiment names its controls, and only it: muscles = {muscles!r}, "
+                         f"controls = {raw.get('controls', '')!r}")
+    start = float(raw.get("start_s", 0.0))
+    if not math.isfinite(start) or start < 0:
+        raise InputError(f"{path}: start_s must be a time >= 0 s, got {start}")
     if not all(isinstance(c, str) for c in raw["free"]):
         raise InputError(f"{path}: 'free' must list coordinate names, got {raw['free']!r}")
     pose = raw.get("pose", {})
@@ -150,7 +191,14 @@ def load_experiment(name: str) -> Experiment:
     return Experiment(raw["name"], int(raw["module"]), raw.get("description", ""), raw["model"],
                       tuple(raw["free"]), {k: float(v) for k, v in pose.items()},
                       duration, muscles, raw.get("published", ""), path, tuple(reference.get("without", ())),
-                      reference.get("why", ""), raw.get("initial_activation"), timestep)
+                      reference.get("why", ""), raw.get("initial_activation"), timestep, raw.get("controls", ""),
+                      raw.get("states", ""), start, raw.get("tracked", ""))
+
+
+def stock_experiments() -> list[str]:
+    """Every experiment of the benchmark: modules 1-3 per joint, module 4 per joint, module 7."""
+    gravity = [experiment_name(joint, muscles) for muscles in MUSCLE_MODULES for joint in JOINT_EXPERIMENTS]
+    return gravity + list(EMG_EXPERIMENTS.values()) + [REACH_EXPERIMENT]
 
 
 def experiment_name(joint: str, muscles: str) -> str:

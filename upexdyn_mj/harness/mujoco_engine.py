@@ -5,7 +5,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Iterable, Mapping
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import mujoco
 import numpy as np
@@ -13,6 +13,7 @@ from mujoco import rollout
 
 from converters.mjcf import compile_spec
 from upexdyn_mj.errors import InputError
+from upexdyn_mj.harness.inputs import Start
 from upexdyn_mj.runtime.install import equilibrate, installed, load_callbacks
 from upexdyn_mj.runtime.locking import lock_coordinates
 from upexdyn_mj.runtime.model_info import ModelInfo
@@ -29,6 +30,10 @@ class MujocoRun:
     wall_s: float
     timestep_s: float
     integrator: str
+    speeds: dict[str, np.ndarray] = field(default_factory=dict)
+    """free coordinate speeds, each (n,) [rad/s or m/s]"""
+    muscle_states: dict[str, np.ndarray] = field(default_factory=dict)
+    """``<muscle>/activation`` and ``<muscle>/fiber_length`` [m], each (n,), as OpenSim names its states"""
 
 
 @dataclass
@@ -43,6 +48,8 @@ class ExperimentModel:
     """muscles left out because their paths span no free coordinate (no force on the motion)"""
     spec: mujoco.MjSpec | None = None
     """the locked spec ``model`` was compiled from"""
+    values: dict[str, float] = field(default_factory=dict)
+    """the independent coordinate values the model was locked at [rad or m]"""
 
     def coordinate_values(self, qpos: np.ndarray) -> dict[str, np.ndarray]:
         """Free coordinate values from qpos of shape (..., nq)."""
@@ -51,6 +58,27 @@ class ExperimentModel:
             c = self.info.coordinates[name]
             out[name] = c.from_qpos(qpos[..., self.model.joint(c.joint).qposadr[0]])
         return out
+
+    def coordinate_speeds(self, qvel: np.ndarray) -> dict[str, np.ndarray]:
+        """Free coordinate speeds from qvel of shape (..., nv) (``qpos = slope * value + offset``)."""
+        return {name: qvel[..., self.model.joint(self.info.coordinates[name].joint).dofadr[0]]
+                / self.info.coordinates[name].slope for name in self.free}
+
+    def initial_qvel(self, speeds: Mapping[str, float], step: float = 1e-6) -> np.ndarray:
+        """qvel of every remaining joint for free coordinate ``speeds``: dependent joints move with the
+        coupling's derivative (a central difference of the joint values, exact for its polynomial to
+        the step squared)."""
+        qvel = np.zeros(self.model.nv)
+        if not any(speeds.values()):
+            return qvel
+        plus = self.info.joint_values({n: self.values.get(n, 0.0) + step * speeds.get(n, 0.0)
+                                       for n in set(self.values) | set(speeds)})
+        minus = self.info.joint_values({n: self.values.get(n, 0.0) - step * speeds.get(n, 0.0)
+                                        for n in set(self.values) | set(speeds)})
+        for j in range(self.model.njnt):
+            name = self.model.joint(j).name
+            qvel[self.model.jnt_dofadr[j]] = (plus[name] - minus[name]) / (2 * step)
+        return qvel
 
 
 def prepare(
@@ -76,7 +104,7 @@ def prepare(
             edited.delete(edited.actuator(name))
             edited.delete(edited.tendon(name))
         model = compile_spec(edited)
-    return ExperimentModel(model, info, tuple(free), qpos, idle, edited)
+    return ExperimentModel(model, info, tuple(free), qpos, idle, edited, dict(values))
 
 
 def without_actuators(experiment: ExperimentModel, names: Iterable[str]) -> ExperimentModel:
@@ -121,50 +149,107 @@ def _idle_muscles(model: mujoco.MjModel, qpos: np.ndarray, poses: int = 3, seed:
                  and not moving[model.actuator_trnid[i, 0]])
 
 
+def _control_table(experiment: ExperimentModel, start: Start, nstep: int) -> np.ndarray | None:
+    """ctrl per step, (nstep, nu): each control at the middle of its step, which RK4 holds over the step
+    (the mean over the step of a control linear in time; step controls change on the 10 ms node times)."""
+    if start.controls is None:
+        return None
+    model = experiment.model
+    h = model.opt.timestep
+    times = start.time_s + (np.arange(nstep) + 0.5) * h
+    names = [model.actuator(i).name for i in range(model.nu)]
+    table = start.controls.at(times, names)
+    limited = model.actuator_ctrllimited.astype(bool)
+    lo, hi = model.actuator_ctrlrange[:, 0], model.actuator_ctrlrange[:, 1]
+    return np.where(limited, np.clip(table, lo, hi), table)  # as mj_step clamps
+
+
+def _set_muscle_start(model: mujoco.MjModel, data: mujoco.MjData, start: Start) -> None:
+    """Activations (every muscle's, then the named), equilibrium fibres, then the named fibre lengths."""
+    named = {model.actuator(i).name: i for i in range(model.nu)}
+    equilibrate(model, data, start.activation)
+    if start.activations or not start.equilibrate:
+        activation = data.act[model.actuator_actadr].copy()
+        for name, value in start.activations.items():
+            if name in named:  # muscles left out (idle or like for like) are not in the model
+                activation[named[name]] = value
+        if start.equilibrate:
+            equilibrate(model, data, activation)
+        else:
+            data.act[model.actuator_actadr] = activation
+    for name, value in start.fiber_lengths_m.items():
+        if name in named and model.actuator_actnum[named[name]] == 2:
+            data.act[model.actuator_actadr[named[name]] + 1] = value
+    mujoco.mj_forward(model, data)
+
+
+def _muscle_states(model: mujoco.MjModel, act: np.ndarray) -> dict[str, np.ndarray]:
+    out = {}
+    for i in range(model.nu):
+        if model.actuator_actnum[i] >= 1 and model.actuator_dyntype[i] == mujoco.mjtDyn.mjDYN_USER:
+            name, adr = model.actuator(i).name, model.actuator_actadr[i]
+            out[f"{name}/activation"] = act[:, adr]
+            if model.actuator_actnum[i] == 2:
+                out[f"{name}/fiber_length"] = act[:, adr + 1]
+    return out
+
+
 def simulate(experiment: ExperimentModel, *, duration_s: float, muscles: str = "none",
-             activation: float | None = 0.0) -> MujocoRun:
-    """Integrate from rest at the initial pose; records every step.
+             activation: float | None = 0.0, start: Start | None = None) -> MujocoRun:
+    """Integrate from the initial pose (at rest unless ``start`` gives speeds); records every step.
 
     ``muscles``: ``"none"`` leaves actuators without callbacks (no force);
     ``"passive"`` runs every muscle actuator with excitation 0 from
     ``activation`` (None: each muscle's default_activation) and its isometric fibre length
-    (OpenSim's equilibrateMuscles).
+    (OpenSim's equilibrateMuscles); ``"driven"`` takes the excitations from ``start.controls``.
+    ``start`` (which then gives the activations too): the start time, speeds, muscle states and controls.
     """
-    if muscles not in ("none", "passive"):
-        raise ValueError(f"muscles must be 'none' or 'passive', got {muscles!r}")
+    if muscles not in ("none", "passive", "driven"):
+        raise ValueError(f"muscles must be 'none', 'passive' or 'driven', got {muscles!r}")
+    if (muscles == "driven") != (start is not None and start.controls is not None):
+        raise ValueError("a 'driven' run needs start.controls, and only it has them")
+    start = start or Start(0.0, dict(experiment.values), activation=activation)
     model = experiment.model
     data = mujoco.MjData(model)
+    data.time = start.time_s
     data.qpos[:] = experiment.initial_qpos
+    data.qvel[:] = experiment.initial_qvel(start.speeds)
     mujoco.mj_forward(model, data)
     nstep = int(round(duration_s / model.opt.timestep))
+    controls = _control_table(experiment, start, nstep)
     spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
     state0 = np.empty(mujoco.mj_stateSize(model, spec))
-    with installed(model, data, muscles=muscles == "passive"):
-        if muscles == "passive":
-            data.ctrl[:] = 0.0  # excitation 0
-            equilibrate(model, data, activation)
+    with installed(model, data, muscles=muscles != "none"):
+        data.ctrl[:] = 0.0 if controls is None else controls[0]
+        if muscles != "none":
+            _set_muscle_start(model, data, start)
         mujoco.mj_getState(model, data, state0, spec)
-        start = time.perf_counter()
-        states, _ = rollout.rollout(model, data, state0, nstep=nstep)
-        wall = time.perf_counter() - start
-    states = states[0]
-    time_s = np.concatenate([[0.0], states[:, 0]])
-    qpos = np.vstack([experiment.initial_qpos, states[:, 1 : 1 + model.nq]])
+        begin = time.perf_counter()
+        states, _ = rollout.rollout(model, data, state0, controls[None] if controls is not None else None,
+                                    nstep=nstep)
+        wall = time.perf_counter() - begin
+    states = np.vstack([state0, states[0]])
+    # FULLPHYSICS is time, qpos, qvel, act, ... in the order of the mjtState bits
+    qpos_at = 1
+    qvel_at = qpos_at + model.nq
+    act_at = qvel_at + model.nv
     integrator = mujoco.mjtIntegrator(model.opt.integrator).name.removeprefix("mjINT_")
-    return MujocoRun(time_s, experiment.coordinate_values(qpos), wall, model.opt.timestep, integrator)
+    return MujocoRun(states[:, 0], experiment.coordinate_values(states[:, qpos_at:qvel_at]), wall,
+                     model.opt.timestep, integrator, experiment.coordinate_speeds(states[:, qvel_at:act_at]),
+                     _muscle_states(model, states[:, act_at:act_at + model.na]))
 
 
 def simulate_all(runs: list[ExperimentModel], duration_s: float, muscles: str, activation: float | None,
-                 after_start: Callable[[], None] | None = None) -> list[MujocoRun]:
+                 after_start: Callable[[], None] | None = None, start: Start | None = None) -> list[MujocoRun]:
     """Each experiment model run from rest, in threads of their own (``mujoco.rollout`` lets go of the GIL,
     and the runtime serves several MjData at once), so the like-for-like run costs little wall time;
     ``after_start`` runs in this thread meanwhile."""
     load_callbacks(muscles != "none")  # before the threads: both would wait on the one import
     if len(runs) == 1 and after_start is None:
-        return [simulate(runs[0], duration_s=duration_s, muscles=muscles, activation=activation)]
+        return [simulate(runs[0], duration_s=duration_s, muscles=muscles, activation=activation, start=start)]
     with ThreadPoolExecutor(max_workers=len(runs)) as pool:
-        futures = [pool.submit(simulate, r, duration_s=duration_s, muscles=muscles, activation=activation)
-                   for r in runs]
+        futures = [pool.submit(simulate, r, duration_s=duration_s, muscles=muscles, activation=activation,
+                               start=start) for r in runs]
         if after_start is not None:
             after_start()
         return [f.result() for f in futures]

@@ -11,7 +11,7 @@ from upexdyn_mj.errors import OutputExists
 
 __all__ = ["Outcome", "OUTPUT_FILES", "refuse_overwrite"]
 
-OUTPUT_FILES = ("trajectory.csv", "metrics.json", "plot.png")
+OUTPUT_FILES = ("trajectory.csv", "metrics.json", "plot.png", "states.sto")
 
 
 @dataclass
@@ -23,6 +23,8 @@ class Outcome:
     """per free coordinate: reference name -> (time_s, values_deg), None where there is none"""
     without_deg: dict[str, np.ndarray] = field(default_factory=dict)
     """MuJoCo without the experiment's ``opensim_without`` muscles (scored against "opensim"), if run"""
+    states_columns: dict[str, np.ndarray] = field(default_factory=dict)
+    """the run as OpenSim names its states (rad, m), for ``states.sto``"""
 
 
 def refuse_overwrite(targets: list[Path], overwrite: bool) -> None:

@@ -12,14 +12,18 @@ import numpy as np
 from upexdyn_mj.config import references_dir
 from upexdyn_mj.errors import OpenSimFailed, OpenSimUnavailable, UpexdynError
 from upexdyn_mj.harness.experiments import Experiment, Family
+from upexdyn_mj.harness.inputs import Start
 from upexdyn_mj.harness.storage import read_storage, write_storage
 from upexdyn_mj.runtime.model_info import ModelInfo
 
 if TYPE_CHECKING:
     from upexdyn_mj.opensim_engine import OpenSimRun
 
-__all__ = ["Trajectories", "reference_path", "stored_run", "published_run", "opensim_forward", "live_opensim_run",
-           "write_reference"]
+__all__ = ["Trajectories", "reference_path", "stored_run", "published_run", "kinematics_run", "opensim_forward",
+           "live_opensim_run", "write_reference", "OPENSIM_ACCURACY"]
+
+OPENSIM_ACCURACY = 1e-5
+"""RungeKuttaMerson accuracy of every OpenSim run: the release's ForwardTool setups"""
 
 Trajectories = tuple[np.ndarray, dict[str, np.ndarray]]
 """(time_s, coordinate -> values in deg, or m for translations)"""
@@ -50,16 +54,32 @@ def published_run(family: Family, experiment: Experiment, info: ModelInfo, free:
     return table.time_s, values
 
 
-def opensim_forward(model_path: Path, experiment: Experiment, free: Sequence[str], values: Mapping[str, float],
+def kinematics_run(path: Path, info: ModelInfo, free: Sequence[str]) -> Trajectories:
+    """A kinematics file (module 7's ``ikfiltered.sto``) in degrees: rotational coordinates as the file's
+    ``inDegrees`` says, coupled ones in radians in OpenSim 4 files (as :mod:`~upexdyn_mj.harness.states`)."""
+    table = read_storage(path)
+    values = {}
+    for c in free:
+        column = np.asarray(table.coordinate(c))
+        motion = info.coordinates[c].motion_type
+        in_degrees = bool(table.in_degrees) and motion == "rotational"
+        values[c] = column if in_degrees or motion == "translational" else np.rad2deg(column)
+    return table.time_s, values
+
+
+def opensim_forward(model_path: Path, experiment: Experiment, free: Sequence[str], start: Start,
                     duration_s: float, *, disable_forces: Sequence[str], what: str) -> OpenSimRun:
-    """``experiment`` in OpenSim 4.6 from ``values`` [rad or m]; an OpenSim exception becomes
+    """``experiment`` in OpenSim 4.6 from ``start``; an OpenSim exception becomes
     :class:`OpenSimFailed` naming ``what`` ran, so it reaches the user as one line."""
     from upexdyn_mj import opensim_engine
 
     try:
-        return opensim_engine.run_forward(model_path, free=free, pose=values, duration_s=duration_s,
-                                          muscles=experiment.muscles, disable_forces=disable_forces,
-                                          initial_activation=experiment.initial_activation)
+        return opensim_engine.run_forward(
+            model_path, free=free, pose=start.values, duration_s=duration_s, muscles=experiment.muscles,
+            disable_forces=disable_forces, initial_activation=start.activation, accuracy=OPENSIM_ACCURACY,
+            controls=start.controls.curves if start.controls is not None else None, start_s=start.time_s,
+            speeds=start.speeds, activations=start.activations, fiber_lengths_m=start.fiber_lengths_m,
+            equilibrate=start.equilibrate)
     except UpexdynError:
         raise
     except Exception as exc:  # OpenSim's own exceptions are RuntimeErrors of its SWIG layer
@@ -67,22 +87,22 @@ def opensim_forward(model_path: Path, experiment: Experiment, free: Sequence[str
 
 
 def live_opensim_run(model_path: Path, experiment: Experiment, info: ModelInfo, free: Sequence[str],
-                     values: Mapping[str, float], duration_s: float) -> tuple[Trajectories | None, str]:
+                     start: Start, duration_s: float) -> tuple[Trajectories | None, str]:
     """The same experiment run now in OpenSim 4.6, and a note saying what it was.
 
     Without the ``opensim`` package there is no live reference and the note says
     why; an OpenSim failure is raised as :class:`OpenSimFailed`, never
     reported as a missing reference.
     """
-    start = time.perf_counter()
+    began = time.perf_counter()
     try:
-        run = opensim_forward(model_path, experiment, free, values, duration_s,
+        run = opensim_forward(model_path, experiment, free, start, duration_s,
                               disable_forces=experiment.opensim_without,
                               what=f"the reference run of {experiment.name}")
     except OpenSimUnavailable as exc:
         return None, f"not run: {exc}"
     trajectories = {c: info.coordinates[c].to_degrees(run.coordinates[c]) for c in free}
-    note = f"live OpenSim {run.opensim_version} run ({time.perf_counter() - start:.1f} s)"
+    note = f"live OpenSim {run.opensim_version} run ({time.perf_counter() - began:.1f} s)"
     return (run.time_s, trajectories), note
 
 

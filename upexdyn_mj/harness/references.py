@@ -2,15 +2,23 @@
 
 For every stock experiment and family, run OpenSim 4.6 and write
 ``reference_results/opensim46/<family>/<experiment>.sto`` (degrees for every
-angle). These are simulation outputs of ours, not copies of release files.
+angle), and its provenance (OpenSim version, integrator, accuracy, wall time,
+date, the model file's SHA-256 and the inputs) in ``provenance.json`` beside it.
+These are simulation outputs of ours, not copies of release files.
 """
 
 from __future__ import annotations
 
 import argparse
+import datetime
+import hashlib
+import json
 import sys
+from pathlib import Path
 
-from upexdyn_mj.harness.experiments import JOINT_EXPERIMENTS, load_experiment, load_family
+from upexdyn_mj.config import data_root
+from upexdyn_mj.harness.experiments import load_experiment, load_family, stock_experiments
+from upexdyn_mj.harness.outcome import Outcome
 from upexdyn_mj.harness.reference_runs import write_reference
 from upexdyn_mj.harness.run import Request, run
 
@@ -27,7 +35,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--only-as-is", action="store_true")
     args = parser.parse_args(argv)
     families = args.family or ["ms41", "schutte2014", "demo"]
-    experiments = args.experiment or list(JOINT_EXPERIMENTS.values())
+    experiments = args.experiment or stock_experiments()
     for family_name in families:
         family = load_family(family_name)
         for name in experiments:
@@ -36,11 +44,41 @@ def main(argv: list[str] | None = None) -> int:
             if (args.as_is or args.only_as_is) and experiment.opensim_without:
                 variants.append(True)
             for as_is in variants:
-                outcome = run(Request(experiment=experiment, family=family, engine="opensim", as_is=as_is))
+                request = Request(experiment=experiment, family=family, engine="opensim", as_is=as_is)
+                outcome = run(request)
                 path = write_reference(outcome.time_s, outcome.trajectory_deg, family_name, name,
                                        overwrite=args.overwrite, as_is=as_is)
+                record_provenance(path, outcome, request.model_path())
                 print(f"{path}: {outcome.metrics['wall_s']:.2f} s wall", flush=True)
     return 0
+
+
+def _portable(text: str) -> str:
+    """``text`` with this machine's data folders written as the variables that name them."""
+    for root, variable in (("release", "$UPEXDYN_RELEASE"), ("tutorial33", "$UPEXDYN_TUTORIAL33")):
+        text = text.replace(str(data_root(root, None)), variable)
+    return text
+
+
+def record_provenance(path: Path, outcome: Outcome, model_path: Path) -> None:
+    """How the reference ``path`` was made, under its file name in ``provenance.json`` beside it."""
+    book = path.parent / "provenance.json"
+    entries = json.loads(book.read_text()) if book.exists() else {}
+    metrics = outcome.metrics
+    entries[path.name] = {
+        "opensim_version": metrics["opensim_version"],
+        "integrator": metrics["integrator"],
+        "accuracy": metrics["accuracy"],
+        "wall_s": round(metrics["wall_s"], 2),
+        "date": datetime.date.today().isoformat(),
+        "model": Path(model_path).name,
+        "model_sha256": hashlib.sha256(Path(model_path).read_bytes()).hexdigest(),
+        "forces_off": metrics["forces_off"],
+        "start_s": metrics["start_s"],
+        "sim_time_s": metrics["sim_time_s"],
+        "inputs": {k: _portable(str(v)) for k, v in metrics["inputs"].items()},
+    }
+    book.write_text(json.dumps(dict(sorted(entries.items())), indent=2) + "\n")
 
 
 if __name__ == "__main__":

@@ -1,4 +1,4 @@
-"""A run's results folder: ``trajectory.csv``, ``metrics.json`` and ``plot.png``."""
+"""A run's results folder: ``trajectory.csv``, ``metrics.json``, ``plot.png`` and ``states.sto``."""
 
 from __future__ import annotations
 
@@ -9,12 +9,18 @@ import numpy as np
 
 from upexdyn_mj.harness.outcome import OUTPUT_FILES, Outcome, refuse_overwrite
 from upexdyn_mj.harness.plotting import plot_run
+from upexdyn_mj.harness.storage import write_storage
 
 __all__ = ["write_outputs"]
 
 
 def write_outputs(outcome: Outcome, directory: Path, *, overwrite: bool = False) -> Path:
-    """``trajectory.csv``, ``metrics.json`` and ``plot.png`` under ``directory``."""
+    """``trajectory.csv``, ``metrics.json``, ``plot.png`` and ``states.sto`` under ``directory``.
+
+    ``states.sto`` holds the free coordinates' values and speeds and every muscle's activation and
+    fibre length with OpenSim 4's state names, in rad and m (``inDegrees=no``), so OpenSim reads it
+    as states (a ForwardTool ``states_file``, ``TimeSeriesTable``) and our ``--states`` takes a row.
+    """
     targets = [directory / name for name in OUTPUT_FILES]
     refuse_overwrite(targets, overwrite)
     directory.mkdir(parents=True, exist_ok=True)
@@ -25,4 +31,6 @@ def write_outputs(outcome: Outcome, directory: Path, *, overwrite: bool = False)
     np.savetxt(targets[0], table, delimiter=",", header=header, comments="", fmt="%.10g")
     targets[1].write_text(json.dumps(outcome.metrics, indent=2) + "\n")
     plot_run(outcome, targets[2])
+    write_storage(targets[3], outcome.time_s, outcome.states_columns, in_degrees=False,
+                  name=f"{outcome.metrics['experiment']}_states", overwrite=True)
     return directory

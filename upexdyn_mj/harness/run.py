@@ -7,14 +7,16 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from converters.model import Model, MotionType
-from converters.osim import read_osim
+import numpy as np
+
 from upexdyn_mj.errors import InputError
 from upexdyn_mj.harness import reference_runs
 from upexdyn_mj.harness.experiments import Experiment, Family
+from upexdyn_mj.harness.inputs import Start, input_file, resolve_start
 from upexdyn_mj.harness.models import fitted_spec, writer_spec
 from upexdyn_mj.harness.outcome import Outcome
 from upexdyn_mj.harness.scoring import score
+from upexdyn_mj.harness.subject import Subject, read_subject
 from upexdyn_mj.runtime.model_info import describe
 
 __all__ = ["Request", "Outcome", "run", "check_request", "MUSCLE_TIMESTEP_S"]
@@ -42,10 +44,19 @@ class Request:
     """engine opensim: keep the forces the experiment's [opensim_reference] leaves out"""
     cache: Path | None = None
     """where fitted conversions are kept (None: :func:`upexdyn_mj.config.cache_dir`)"""
+    controls_file: Path | None = None
+    """the controls instead of the experiment's (``upexdyn-run forward --controls``)"""
+    states_file: Path | None = None
+    """the initial states instead of the experiment's"""
+    start_s: float | None = None
+    """the start time instead of the experiment's (None: the states file's first row, if one is given)"""
+    compare: bool = True
+    """a MuJoCo run is scored against OpenSim 4.6 too (committed, else run live); ``forward`` asks for it"""
 
     @property
     def stock(self) -> bool:
-        return not self.set_values and self.free is None and self.duration_s is None and self.model_file is None
+        return (not self.set_values and self.free is None and self.duration_s is None and self.model_file is None
+                and self.controls_file is None and self.states_file is None and self.start_s is None)
 
     @property
     def label(self) -> str:
@@ -59,13 +70,23 @@ class Request:
             return self.model_file
         return self.family.model_path(self.experiment.model, release=self.release, tutorial33=self.tutorial33)
 
+    def input_path(self, kind: str) -> Path | None:
+        """The run's ``controls``, ``states`` or ``tracked`` file: the request's own, else the experiment's."""
+        given = {"controls": self.controls_file, "states": self.states_file}.get(kind)
+        if given is not None:
+            return Path(given)
+        template = getattr(self.experiment, kind)
+        if not template:
+            return None
+        return input_file(template, self.family, release=self.release, tutorial33=self.tutorial33)
+
 
 def _positive(name: str, value: float | None) -> None:
     if value is not None and not (math.isfinite(value) and value > 0):
         raise InputError(f"{name} must be a positive number of seconds, got {value}")
 
 
-def check_request(request: Request, model: Model) -> None:
+def check_request(request: Request, model: Subject) -> None:
     """Every option of ``request`` valid for ``model``, before any work; :class:`InputError` names the first bad one.
 
     ``--set`` values must lie within the coordinate's range (OpenSim refuses a
@@ -73,29 +94,35 @@ def check_request(request: Request, model: Model) -> None:
     rotational coordinates).
     """
     _positive("--duration", request.duration_s)
+    for option, path in (("--controls", request.controls_file), ("--states", request.states_file)):
+        if path is not None and not Path(path).is_file():
+            raise InputError(f"{option} {path}: no such file")
     _positive("--timestep", request.timestep_s)
     if request.engine not in ("mujoco", "opensim"):
         raise InputError(f"unknown engine {request.engine!r}; choose mujoco or opensim")
-    where = Path(model.source_file).name
-    independent = model.independent_coordinates
+    if request.engine == "opensim" and model.is_mjcf:
+        raise InputError(f"--engine opensim runs the .osim file, not an MJCF ({model.path.name}); "
+                         "give the .osim it was converted from")
+    where = model.path.name
+    independent = model.independent
     free = request.free if request.free is not None else request.experiment.free
     display = {**request.experiment.pose, **request.set_values}
     for name in list(free) + list(display):
         if name not in independent:
             raise InputError(f"{where}: {name!r} is not an independent coordinate; choose from {sorted(independent)}")
     for name, value in request.set_values.items():
-        coordinate = model.coordinate(name)
-        rotational = coordinate.motion_type == MotionType.ROTATIONAL
+        coordinate = model.coordinates[name]
+        rotational = coordinate.motion_type == "rotational"
         internal = math.radians(value) if rotational else value
         lo, hi = coordinate.range
         if not math.isfinite(value) or not lo - _RANGE_TOL <= internal <= hi + _RANGE_TOL:
-            unit = "deg" if rotational else ("m" if coordinate.motion_type == MotionType.TRANSLATIONAL else "rad")
+            unit = "deg" if rotational else ("m" if coordinate.motion_type == "translational" else "rad")
             shown = (math.degrees(lo), math.degrees(hi)) if rotational else (lo, hi)
             raise InputError(f"--set {name}={value:g}: outside the range of {name} in {where}, "
                              f"[{shown[0]:.6g}, {shown[1]:.6g}] {unit}")
 
 
-def run(request: Request, announce: Callable[[str], None] | None = None, model: Model | None = None,
+def run(request: Request, announce: Callable[[str], None] | None = None, model: Subject | None = None,
         meanwhile: Callable[[], None] | None = None) -> Outcome:
     """Run ``request`` and score it; ``announce`` hears about slow first-time work (path fitting).
 
@@ -103,16 +130,25 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
     ``meanwhile``: work to do while MuJoCo's simulations run in their threads (e.g. an import).
     """
     model_path = request.model_path()
-    model = model or read_osim(model_path)
+    model = model or read_subject(model_path)
     check_request(request, model)
     experiment = request.experiment
     muscles = experiment.muscles
-    spec = fitted_spec(model_path, request.cache, announce) if muscles != "none" else writer_spec(model)
+    if model.spec is not None:
+        spec = model.spec.copy()  # a converted MJCF runs as it is: its paths were fitted, or not, when converted
+    elif muscles != "none":
+        spec = fitted_spec(model_path, request.cache, announce)
+    else:
+        spec = writer_spec(model.osim)
     info = describe(spec)
     free = request.free if request.free is not None else experiment.free
     duration = request.duration_s if request.duration_s is not None else experiment.duration_s
-    display = {**experiment.pose, **request.set_values}
-    values = {name: info.coordinates[name].to_internal(v) for name, v in display.items()}
+    start = resolve_start(experiment=experiment, muscles=model.muscles, info=info, free=free,
+                          set_values=request.set_values, controls_path=request.input_path("controls"),
+                          states_path=request.input_path("states"),
+                          start_s=request.start_s if request.start_s is not None else
+                          None if request.states_file is not None else experiment.start_s,
+                          duration_s=duration)
     without_coords = None
     if request.engine == "mujoco":
         # muscle runs: RK4 at 0.5 ms unless the experiment says (elbow and wrist: 1 ms); at 1 ms the ms41
@@ -121,25 +157,28 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
         # imported here, not at the top: an input error found above should not wait for MuJoCo's engine
         from upexdyn_mj.harness.mujoco_engine import prepare, simulate_all, without_actuators
 
-        experiment_model = prepare(spec, free=free, values=values, timestep_s=timestep)
+        experiment_model = prepare(spec, free=free, values=start.values, timestep_s=timestep)
         runs = [experiment_model]
         if experiment.opensim_without and muscles != "none":
             # like for like with the OpenSim comparison run: the same muscles left out of MuJoCo too
             runs.append(without_actuators(experiment_model, experiment.opensim_without))
-        result, *like = simulate_all(runs, duration, muscles, experiment.initial_activation, meanwhile)
+        result, *like = simulate_all(runs, duration, muscles, start.activation, meanwhile, start)
         time_s, coords, wall = result.time_s, result.coordinates, result.wall_s
+        speeds, muscle_states = result.speeds, result.muscle_states
         engine_detail = {"timestep_s": result.timestep_s, "integrator": result.integrator}
         if like:
             without_coords = like[0].coordinates
             engine_detail["like_for_like_wall_s"] = like[0].wall_s
     else:
         without = () if request.as_is else experiment.opensim_without
-        os_run = reference_runs.opensim_forward(model_path, experiment, free, values, duration,
+        os_run = reference_runs.opensim_forward(model_path, experiment, free, start, duration,
                                                 disable_forces=without, what=experiment.name)
         time_s, coords, wall = os_run.time_s, {c: os_run.coordinates[c] for c in free}, os_run.wall_s
-        engine_detail = {"opensim_version": os_run.opensim_version, "accuracy": 1e-5, "forces_off": list(without)}
+        speeds, muscle_states = {c: os_run.speeds[c] for c in free}, os_run.muscle_states
+        engine_detail = {"opensim_version": os_run.opensim_version, "integrator": "RungeKuttaMerson",
+                         "accuracy": reference_runs.OPENSIM_ACCURACY, "forces_off": list(without)}
     trajectory = {c: info.coordinates[c].to_degrees(coords[c]) for c in free}
-    sources, opensim_note = _references(request, info, model_path, free, values, duration)
+    sources, opensim_note = _references(request, info, model_path, free, start, duration)
     metrics = {
         "experiment": experiment.name,
         "family": request.family.name,
@@ -147,17 +186,21 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
         "model": str(model_path),
         "stock": request.stock,
         "coordinates": list(free),
-        "pose": display,
+        "pose": {**experiment.pose, **request.set_values},
+        "start_s": start.time_s,
         "sim_time_s": duration,
         "wall_s": wall,
         **engine_detail,
+        "muscles": muscles,
+        "inputs": start.notes,
         "opensim_reference": opensim_note,
         "opensim_without": list(experiment.opensim_without),
         "scores": {},
+        "opensim_scores": {},
     }
-    references = {}
     without_deg = ({c: info.coordinates[c].to_degrees(without_coords[c]) for c in free}
                    if without_coords else {})
+    references = {}
     for c in free:
         entry = {}
         for key, ref in sources:
@@ -167,12 +210,45 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
             ours = without_deg[c] if key == "opensim" and without_deg else trajectory[c]
             entry[key] = score(time_s, ours, ref[0], ref[1][c]).as_dict()
         metrics["scores"][c] = entry
+        metrics["opensim_scores"][c] = _opensim_scores(dict(sources), c)
         references[c] = {k: (r[0], r[1][c]) if r is not None and c in r[1] else None for k, r in sources}
-    return Outcome(metrics, time_s, trajectory, references, without_deg)
+    columns = _states_columns(model, free, coords, speeds, muscle_states)
+    return Outcome(metrics, time_s, trajectory, references, without_deg, columns)
+
+
+def _opensim_scores(sources: Mapping, coordinate: str) -> dict:  # type: ignore[type-arg]
+    """OpenSim 4.6 (like for like, and as is) against the published and tracked kinematics: the figure
+    MuJoCo's own scores stand beside."""
+    out = {}
+    for ours in ("opensim", "opensim_as_is"):
+        for theirs in ("published", "tracked"):
+            a, b = sources.get(ours), sources.get(theirs)
+            if a is None or b is None or coordinate not in a[1] or coordinate not in b[1]:
+                continue
+            out[f"{ours}_vs_{theirs}"] = score(a[0], a[1][coordinate], b[0], b[1][coordinate]).as_dict()
+    return out
+
+
+def _states_columns(model: Subject, free: Sequence[str], values: Mapping[str, np.ndarray],
+                    speeds: Mapping[str, np.ndarray], muscle_states: Mapping[str, np.ndarray]
+                    ) -> dict[str, np.ndarray]:
+    """The run as OpenSim 4 names its states: ``/jointset/<joint>/<coordinate>/value`` and ``speed``
+    (rad, m), ``/forceset/<muscle>/activation`` and ``fiber_length`` (m); for an MJCF, which keeps
+    no joint names, OpenSim 3's ``<coordinate>``, ``<coordinate>_u`` and ``<muscle>.activation``."""
+    columns = {}
+    for c in free:
+        joint = model.coordinates[c].joint
+        columns[f"/jointset/{joint}/{c}/value" if joint else c] = np.asarray(values[c])
+        if c in speeds:
+            columns[f"/jointset/{joint}/{c}/speed" if joint else f"{c}_u"] = np.asarray(speeds[c])
+    for name, column in muscle_states.items():
+        muscle, _, state = name.partition("/")
+        columns[f"/forceset/{name}" if not model.is_mjcf else f"{muscle}.{state}"] = np.asarray(column)
+    return columns
 
 
 def _references(request: Request, info, model_path: Path, free: Sequence[str],  # type: ignore[no-untyped-def]
-                values: Mapping[str, float], duration: float) -> tuple[list, str]:
+                start: Start, duration: float) -> tuple[list, str]:
     """(name, trajectories or None) per reference, and a note on where the OpenSim one came from."""
     experiment = request.experiment
     published = None
@@ -185,9 +261,14 @@ def _references(request: Request, info, model_path: Path, free: Sequence[str],  
         opensim_ref, note = reference_runs.stored_run(stored, free), f"committed {stored}"
     elif request.engine == "opensim":
         opensim_ref, note = None, "engine is opensim"
+    elif not request.compare:
+        opensim_ref, note = None, "not run: add --compare to run the same in OpenSim 4.6 and score against it"
     else:
-        opensim_ref, note = reference_runs.live_opensim_run(model_path, experiment, info, free, values, duration)
+        opensim_ref, note = reference_runs.live_opensim_run(model_path, experiment, info, free, start, duration)
     sources = [("published", published), ("opensim", opensim_ref)]
+    tracked = request.input_path("tracked")
+    if tracked is not None:
+        sources.insert(1, ("tracked", reference_runs.kinematics_run(tracked, info, free)))
     if experiment.opensim_without:
         as_is_path = reference_runs.reference_path(request.family.name, experiment.name, as_is=True)
         as_is = reference_runs.stored_run(as_is_path, free) if request.stock and as_is_path.exists() else None

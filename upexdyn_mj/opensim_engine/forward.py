@@ -49,6 +49,7 @@ from typing import Any
 
 import numpy as np
 
+from upexdyn_mj.opensim_engine.controls import ControlNodes, add_prescribed_controller
 from upexdyn_mj.opensim_engine.model import (
     apply_pose,
     check_independent,
@@ -78,6 +79,7 @@ class OpenSimRun:
         opensim_version: ``opensim.GetVersion()``.
         speeds: name -> (n,) speed, rad/s or m/s.
         interpolated: (n,) bool, True at grid points that are not steps.
+        muscle_states: muscle activations and fibre lengths (linear between steps).
     """
 
     time_s: np.ndarray
@@ -86,6 +88,8 @@ class OpenSimRun:
     opensim_version: str
     speeds: dict[str, np.ndarray] = field(default_factory=dict)
     interpolated: np.ndarray = field(default_factory=lambda: np.zeros(0, bool))
+    muscle_states: dict[str, np.ndarray] = field(default_factory=dict)
+    """``<muscle>/activation`` and ``<muscle>/fiber_length`` [m] -> (n,)"""
 
 
 def _configure(model: Any, couplers: Mapping[str, Any], values: Mapping[str, float],
@@ -108,14 +112,47 @@ def _disable_forces(model: Any, names: Sequence[str]) -> None:
         fs.get(name).set_appliesForce(False)
 
 
-def _prepare_muscles(model: Any, muscles: str) -> None:
+MUSCLE_MODES = ("none", "passive", "driven")
+
+
+def _prepare_muscles(osim: Any, model: Any, muscles: str, controls: Mapping[str, ControlNodes] | None) -> None:
     """``none``: leave the model; ``passive``: disable every controller, so all
-    actuator controls (muscle excitations) are OpenSim's default, 0."""
-    if muscles not in ("none", "passive"):
-        raise ValueError(f"muscles must be 'none' or 'passive', got {muscles!r}")
+    actuator controls (muscle excitations) are OpenSim's default, 0; ``driven``:
+    the model's controllers replaced by one giving ``controls``."""
+    if muscles not in MUSCLE_MODES:
+        raise ValueError(f"muscles must be one of {MUSCLE_MODES}, got {muscles!r}")
+    if (muscles == "driven") != (controls is not None):
+        raise ValueError("controls are given with muscles='driven', and only then")
     cset = model.getControllerSet()
-    for i in range(cset.getSize() if muscles == "passive" else 0):
+    for i in range(cset.getSize() if muscles != "none" else 0):
         cset.get(i).set_enabled(False)
+    if controls is not None:
+        add_prescribed_controller(osim, model, controls)
+
+
+def _start_muscles(model: Any, state: Any, *, initial_activation: float | None, activations: Mapping[str, float],
+                   fiber_lengths_m: Mapping[str, float], equilibrate: bool) -> None:
+    """Activations (every muscle's, then those named), fibres at equilibrium, then the fibre lengths named.
+
+    States are set by path (``/forceset/<muscle>/activation``), which every muscle class
+    has; ``Muscle::setActivation`` clamps to a Millard muscle's minimum activation, the
+    state value is what a states file gives and is set as it is.
+    """
+    muscle_set = model.getMuscles()
+    paths = {muscle_set.get(i).getName(): muscle_set.get(i).getAbsolutePathString()
+             for i in range(muscle_set.getSize())}
+    if missing := sorted((set(activations) | set(fiber_lengths_m)) - set(paths)):
+        raise ValueError(f"initial states for {missing}, which are no muscles of the model")
+    if initial_activation is not None:
+        # Muscle::setActivation (Millard clamps to its minimum; Schutte has no default_activation property)
+        for i in range(muscle_set.getSize()):
+            muscle_set.get(i).setActivation(state, float(initial_activation))
+    for name, value in activations.items():
+        model.setStateVariableValue(state, f"{paths[name]}/activation", float(value))
+    if equilibrate:
+        model.equilibrateMuscles(state)
+    for name, value in fiber_lengths_m.items():
+        model.setStateVariableValue(state, f"{paths[name]}/fiber_length", float(value))
 
 
 def _make_manager(osim: Any, model: Any, accuracy: float) -> Any:
@@ -129,9 +166,10 @@ def _make_manager(osim: Any, model: Any, accuracy: float) -> Any:
     return manager
 
 
-def _states_arrays(model: Any, table: Any) -> tuple[np.ndarray, dict, dict]:
-    """Times (s), coordinate values and speeds from a Manager states table,
-    with repeated time stamps removed (the last sample wins)."""
+def _states_arrays(model: Any, table: Any) -> tuple[np.ndarray, dict, dict, dict]:
+    """Times (s), coordinate values and speeds, and muscle states (``<muscle>/activation``,
+    ``<muscle>/fiber_length``) from a Manager states table, with repeated time stamps
+    removed (the last sample wins)."""
     t = np.asarray(table.getIndependentColumn(), dtype=float)
     keep = np.append(np.diff(t) > 0, True)
     cs = model.getCoordinateSet()
@@ -141,7 +179,15 @@ def _states_arrays(model: Any, table: Any) -> tuple[np.ndarray, dict, dict]:
          for n, p in paths.items()}
     u = {n: table.getDependentColumn(p + "/speed").to_numpy()[keep]
          for n, p in paths.items()}
-    return t[keep], q, u
+    labels = set(table.getColumnLabels())
+    muscle_set = model.getMuscles()
+    muscle_states = {}
+    for i in range(muscle_set.getSize()):
+        muscle = muscle_set.get(i)
+        for state in ("activation", "fiber_length"):
+            if (label := f"{muscle.getAbsolutePathString()}/{state}") in labels:
+                muscle_states[f"{muscle.getName()}/{state}"] = table.getDependentColumn(label).to_numpy()[keep]
+    return t[keep], q, u, muscle_states
 
 
 def _hermite(t: np.ndarray, y: np.ndarray, dy: np.ndarray, tq: np.ndarray) -> np.ndarray:
@@ -154,11 +200,12 @@ def _hermite(t: np.ndarray, y: np.ndarray, dy: np.ndarray, tq: np.ndarray) -> np
     return h00 * y[k] + h10 * h * dy[k] + h01 * y[k + 1] + h11 * h * dy[k + 1]
 
 
-def _with_grid(t: np.ndarray, q: dict, u: dict, dt: float, hermite: Mapping[str, bool]
-               ) -> tuple[np.ndarray, dict, dict, np.ndarray]:
-    """Merge the uniform grid k*dt (0 <= k*dt <= t[-1]) into the step samples;
-    grid points within 1e-9 s of a step are not added (the step is kept)."""
-    grid = np.arange(int(np.floor(t[-1] / dt + 1e-9)) + 1) * dt
+def _with_grid(t: np.ndarray, q: dict, u: dict, dt: float, hermite: Mapping[str, bool], linear: dict
+               ) -> tuple[np.ndarray, dict, dict, dict, np.ndarray]:
+    """Merge the uniform grid t[0] + k*dt (<= t[-1]) into the step samples;
+    grid points within 1e-9 s of a step are not added (the step is kept); ``linear`` values are
+    interpolated linearly."""
+    grid = t[0] + np.arange(int(np.floor((t[-1] - t[0]) / dt + 1e-9)) + 1) * dt
     idx = np.searchsorted(t, grid)
     gap = np.minimum(np.abs(grid - t[np.clip(idx - 1, 0, t.size - 1)]),
                      np.abs(grid - t[np.clip(idx, 0, t.size - 1)]))
@@ -171,7 +218,8 @@ def _with_grid(t: np.ndarray, q: dict, u: dict, dt: float, hermite: Mapping[str,
         qn = _hermite(t, values, speed, new) if hermite[name] else np.interp(new, t, values)
         out_q[name] = np.concatenate([values, qn])[order]
         out_u[name] = np.concatenate([speed, np.interp(new, t, speed)])[order]
-    return np.concatenate([t, new])[order], out_q, out_u, mask
+    out_linear = {name: np.concatenate([v, np.interp(new, t, v)])[order] for name, v in linear.items()}
+    return np.concatenate([t, new])[order], out_q, out_u, out_linear, mask
 
 
 def run_forward(
@@ -185,6 +233,12 @@ def run_forward(
     disable_forces: Sequence[str] = (),
     muscles: str = "none",
     initial_activation: float | None = None,
+    controls: Mapping[str, ControlNodes] | None = None,
+    start_s: float = 0.0,
+    speeds: Mapping[str, float] | None = None,
+    activations: Mapping[str, float] | None = None,
+    fiber_lengths_m: Mapping[str, float] | None = None,
+    equilibrate: bool = True,
 ) -> OpenSimRun:
     """Forward-simulate a model from rest (benchmark module 1; reused later).
 
@@ -196,14 +250,21 @@ def run_forward(
         model_path: ``.osim`` file.
         free: independent coordinates left free.
         pose: initial values of independent coordinates, rad or m (others 0).
-        duration_s: simulated time, s (starts at 0).
+        duration_s: simulated time, s (from ``start_s``).
         accuracy: RungeKuttaMerson accuracy (the release used 1e-5).
         report_dt_s: spacing of the uniform report grid, s.
         disable_forces: names of forces in the ForceSet to switch off.
         initial_activation: every muscle's activation at the start (None: the file's).
-        muscles: ``"none"`` (leave the model as it is) or ``"passive"``
-            (controllers disabled, so excitations are 0; activations start at
-            the file's ``default_activation``; ``model.equilibrateMuscles``).
+        muscles: ``"none"`` (leave the model as it is), ``"passive"``
+            (controllers disabled, so excitations are 0) or ``"driven"`` (the
+            model's controllers replaced by a PrescribedController giving
+            ``controls``, actuator name -> curve, as a ControlSetController would).
+            With muscles, activations start at the file's ``default_activation``
+            (or ``initial_activation``, then ``activations`` by muscle), fibres
+            at equilibrium (``model.equilibrateMuscles``, if ``equilibrate``),
+            then at ``fiber_lengths_m`` by muscle.
+        start_s: the time the run starts at, s (controls are read from it on).
+        speeds: initial speeds of unlocked coordinates, rad/s or m/s (others 0).
 
     Returns:
         An :class:`OpenSimRun` with all integrator steps plus the grid.
@@ -217,26 +278,25 @@ def run_forward(
     values = full_pose(osim, model, couplers, pose)
     _configure(model, couplers, values, free)
     _disable_forces(model, disable_forces)
-    _prepare_muscles(model, muscles)
+    _prepare_muscles(osim, model, muscles, controls)
     state = model.initSystem()
+    state.setTime(float(start_s))
     apply_pose(model, state, values)
-    if muscles == "passive" and initial_activation is not None:
-        # Muscle::setActivation (Millard clamps to its minimum; Schutte has no default_activation property)
-        muscle_set = model.getMuscles()
-        for i in range(muscle_set.getSize()):
-            muscle_set.get(i).setActivation(state, float(initial_activation))
-    if muscles == "passive":
-        model.equilibrateMuscles(state)
+    cs = model.getCoordinateSet()
+    for name, speed in (speeds or {}).items():
+        if not cs.get(name).getLocked(state):
+            cs.get(name).setSpeedValue(state, float(speed))
+    if muscles != "none":
+        _start_muscles(model, state, initial_activation=initial_activation, activations=activations or {},
+                       fiber_lengths_m=fiber_lengths_m or {}, equilibrate=equilibrate)
     manager = _make_manager(osim, model, accuracy)
-    state.setTime(0.0)
     manager.initialize(state)
     start = time.perf_counter()
-    manager.integrate(float(duration_s))
+    manager.integrate(float(start_s + duration_s))
     wall = time.perf_counter() - start
-    t, q, u = _states_arrays(model, manager.getStatesTable())
-    cs = model.getCoordinateSet()
+    t, q, u, muscle_states = _states_arrays(model, manager.getStatesTable())
     hermite = {cs.get(i).getName(): cs.get(i).getJoint().getConcreteClassName()
                in _HERMITE_JOINTS for i in range(cs.getSize())}  # qdot == u
-    t, q, u, mask = _with_grid(t, q, u, float(report_dt_s), hermite)
-    return OpenSimRun(time_s=t, coordinates=q, wall_s=wall,
-                      opensim_version=osim.GetVersion(), speeds=u, interpolated=mask)
+    t, q, u, muscle_states, mask = _with_grid(t, q, u, float(report_dt_s), hermite, muscle_states)
+    return OpenSimRun(time_s=t, coordinates=q, wall_s=wall, opensim_version=osim.GetVersion(), speeds=u,
+                      interpolated=mask, muscle_states=muscle_states)

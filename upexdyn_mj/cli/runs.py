@@ -1,0 +1,97 @@
+"""What every simulation command shares: its run options, and running a request to its results folder."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from upexdyn_mj.cli.options import cache_option, data_options
+from upexdyn_mj.errors import InputError
+
+if TYPE_CHECKING:
+    from upexdyn_mj.harness.run import Request
+    from upexdyn_mj.harness.subject import Subject
+
+__all__ = ["add_run_options", "parse_set", "parse_free", "execute"]
+
+
+def add_run_options(parser: argparse.ArgumentParser, *, duration: str, free: str) -> None:
+    """--engine, --set, --free, --duration, --timestep, --out, --overwrite, the data folders and --cache."""
+    parser.add_argument("--engine", default="mujoco", choices=("mujoco", "opensim"),
+                        help="mujoco, or the same run in OpenSim 4.6 (slow)")
+    parser.add_argument("--set", action="append", default=[], metavar="COORD=VALUE",
+                        help="initial value, repeatable: degrees for rotational coordinates, else the "
+                             "coordinate's own unit (rad for the coupled wrist coordinates, m); must lie in the "
+                             "coordinate's range")
+    parser.add_argument("--free", action="append", metavar="COORD", help=free)
+    parser.add_argument("--duration", type=float, metavar="S", help=duration)
+    parser.add_argument("--timestep", type=float, metavar="S",
+                        help="MuJoCo RK4 step [s] (default: the experiment's; 1 ms without muscles, 0.5 ms for "
+                             "muscle runs that state none)")
+    parser.add_argument("--out", default="results", metavar="DIR", help="results folder")
+    parser.add_argument("--overwrite", action="store_true", help="replace the results of an earlier run")
+    data_options(parser)
+    cache_option(parser, "fitted muscle-path conversions")
+
+
+def parse_set(items: list[str]) -> dict[str, float]:
+    values = {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        try:
+            number = float(value)
+        except ValueError:
+            sep = ""
+        if not sep or not name.strip():
+            raise InputError(f"--set expects COORD=VALUE (degrees, or the coordinate's own unit), got {item!r}")
+        values[name.strip()] = number
+    return values
+
+
+def parse_free(items: list[str] | None) -> tuple[str, ...] | None:
+    """``--free a --free b`` and ``--free a,b`` alike; None when not given."""
+    if items is None:
+        return None
+    return tuple(name for item in items for name in item.split(",") if name)
+
+
+def execute(request: Request, args: argparse.Namespace, model: Subject | None = None) -> int:
+    """Check ``request``, run it and write its results to ``OUT/<label>/``; prints a summary."""
+    from upexdyn_mj.cli.options import writable_folder
+    from upexdyn_mj.harness.outcome import OUTPUT_FILES, refuse_overwrite
+    from upexdyn_mj.harness.plotting import load_matplotlib
+    from upexdyn_mj.harness.results import write_outputs
+    from upexdyn_mj.harness.run import check_request, run
+    from upexdyn_mj.harness.subject import read_subject
+
+    out = writable_folder("--out", Path(args.out))
+    model = model or read_subject(request.model_path())
+    check_request(request, model)
+    directory = out / request.label
+    refuse_overwrite([directory / name for name in OUTPUT_FILES], args.overwrite)
+    # matplotlib (0.25 s) is imported while the simulations run: they let go of the GIL
+    outcome = run(request, announce=lambda line: print(line, file=sys.stderr, flush=True), model=model,
+                  meanwhile=load_matplotlib)
+    write_outputs(outcome, directory, overwrite=args.overwrite)
+    summarise(outcome.metrics, directory)
+    return 0
+
+
+def summarise(metrics: dict, directory: Path) -> None:
+    print(f"{metrics['experiment']} [{metrics['family']}, {metrics['engine']}]: "
+          f"{metrics['sim_time_s']:g} s simulated in {metrics['wall_s']:.3f} s wall -> {directory}")
+    note = metrics.get("opensim_reference", "")
+    for name, scores in metrics["scores"].items():
+        for key, s in scores.items():
+            if s is not None:
+                print(f"  {name} vs {key}: RMSE {s['rmse_deg']:.4f} deg, max {s['max_abs_deg']:.4f} deg, "
+                      f"final {s['final_mean_deg']:.3f} vs {s['reference_final_mean_deg']:.3f} deg")
+            elif key == "opensim" and note.startswith("not run"):
+                print(f"  {name} vs {key}: {note}")
+            else:
+                print(f"  {name} vs {key}: no reference")
+        for key, s in metrics.get("opensim_scores", {}).get(name, {}).items():
+            print(f"  ({name}, {key.replace('_vs_', ' vs ')}: RMSE {s['rmse_deg']:.4f} deg, "
+                  f"max {s['max_abs_deg']:.4f} deg)")
