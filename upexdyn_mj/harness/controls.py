@@ -54,19 +54,21 @@ class ControlCurve:
     defaults, bounds for CMC to read, not applied to the control"""
 
     def at(self, t_s: float | np.ndarray) -> np.ndarray:
-        """The control at times ``t_s`` [s]."""
-        t = np.asarray(t_s, dtype=float)
+        """The control at times ``t_s`` [s], in the shape of ``t_s``."""
+        shape = np.shape(t_s)
+        t = np.atleast_1d(np.asarray(t_s, dtype=float))
         x, y = self.time_s, self.value
         if len(x) == 1:
-            return np.full(t.shape, y[0])
-        if self.use_steps:
-            return y[np.clip(np.searchsorted(x, t, side="left"), 0, len(x) - 1)]
-        out = np.interp(t, x, y)
-        if self.extrapolate:
-            before, after = t < x[0], t > x[-1]
-            out[before] = y[0] + (t[before] - x[0]) * (y[1] - y[0]) / (x[1] - x[0])
-            out[after] = y[-1] + (t[after] - x[-1]) * (y[-1] - y[-2]) / (x[-1] - x[-2])
-        return out
+            out = np.full(t.shape, y[0])
+        elif self.use_steps:
+            out = y[np.clip(np.searchsorted(x, t, side="left"), 0, len(x) - 1)]
+        else:
+            out = np.interp(t, x, y)
+            if self.extrapolate:
+                before, after = t < x[0], t > x[-1]
+                out[before] = y[0] + (t[before] - x[0]) * (y[1] - y[0]) / (x[1] - x[0])
+                out[after] = y[-1] + (t[after] - x[-1]) * (y[-1] - y[-2]) / (x[-1] - x[-2])
+        return out.reshape(shape)
 
 
 @dataclass(frozen=True)

@@ -16,7 +16,8 @@ if TYPE_CHECKING:
 __all__ = ["plot_run", "load_matplotlib"]
 
 _STYLE = {"published": ("k", "--", "published (CompareResults)"), "opensim": ("tab:orange", ":", "OpenSim 4.6"),
-          "opensim_as_is": ("tab:gray", "-.", "OpenSim 4.6 as is")}
+          "opensim_as_is": ("tab:gray", "-.", "OpenSim 4.6 as is"),
+          "tracked": ("tab:green", "--", "kinematics CMC tracked")}
 
 
 def load_matplotlib() -> None:
