@@ -42,7 +42,7 @@ MODULE6_7_schutte2014 = $(UPEXDYN_TUTORIAL33)/ModelFiles/MoBL_ARMS_module6_7_CMC
 MODULE6_7_demo = assets/osim/demo_arm.osim
 
 .PHONY: setup test test-all lint convert paths muscles gravity-shoulder gravity-elbow gravity-wrist gravity-all demo \
-        references benchmark startup clean
+        emg-shoulder emg-elbow emg-wrist emg-all reach reach-all references benchmark startup clean
 
 setup:
 	test -x .venv/bin/python || python3 -m venv .venv
@@ -101,14 +101,39 @@ gravity-all:
 demo:
 	$(CLI) gravity --joint elbow --model demo --out "$(OUT)" --overwrite
 
-# Regenerates the committed OpenSim 4.6 runs in reference_results/opensim46/ (needs the data and OpenSim).
+# Module 4: EMG-driven, one joint free (the wrist: deviation and flexion), FAMILY's module 2/4 file.
+emg-shoulder:
+	$(CLI) emg --joint shoulder --family $(FAMILY) --out "$(OUT)" --cache "$(CACHE)" --overwrite
+
+emg-elbow:
+	$(CLI) emg --joint elbow --family $(FAMILY) --out "$(OUT)" --cache "$(CACHE)" --overwrite
+
+emg-wrist:
+	$(CLI) emg --joint wrist --family $(FAMILY) --out "$(OUT)" --cache "$(CACHE)" --overwrite
+
+emg-all:
+	$(MAKE) emg-shoulder emg-elbow emg-wrist FAMILY=ms41
+	$(MAKE) emg-shoulder emg-elbow emg-wrist FAMILY=schutte2014
+
+# Module 7: the CMC-driven reach from the states CMC reached at 0.62 s.
+reach:
+	$(CLI) reach --family $(FAMILY) --out "$(OUT)" --cache "$(CACHE)" --overwrite
+
+reach-all:
+	$(MAKE) reach FAMILY=ms41
+	$(MAKE) reach FAMILY=schutte2014
+
+# Regenerates the committed OpenSim 4.6 runs in reference_results/opensim46/ (needs the data and OpenSim; about an
+# hour: the module 4 runs take 1-3 min each, the reach 5-10 min). EXPERIMENTS=module4_elbow limits it.
 references:
-	$(PYTHON) -m upexdyn_mj.harness.references --family ms41 --family schutte2014 --family demo --overwrite
+	$(PYTHON) -m upexdyn_mj.harness.references --family ms41 --family schutte2014 --family demo --overwrite \
+		$(foreach e,$(EXPERIMENTS),--experiment $(e))
 
 benchmark:
 	$(PYTHON) benchmarks/module1_speed.py
 	$(PYTHON) benchmarks/paths_speed.py
 	$(PYTHON) benchmarks/modules23_speed.py
+	$(PYTHON) benchmarks/driven_speed.py
 	$(PYTHON) benchmarks/startup.py
 
 # Results and caches only: never assets/ (assets/osim is source; assets/mjcf holds the committed demo MJCF).

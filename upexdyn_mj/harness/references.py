@@ -40,6 +40,8 @@ def main(argv: list[str] | None = None) -> int:
         family = load_family(family_name)
         for name in experiments:
             experiment = load_experiment(name).for_family(family)
+            if experiment.model not in family.models:
+                continue  # the demo arm has the module 1 model only
             variants = [] if args.only_as_is else [False]
             if (args.as_is or args.only_as_is) and experiment.opensim_without:
                 variants.append(True)
