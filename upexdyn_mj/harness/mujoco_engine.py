@@ -17,6 +17,7 @@ from upexdyn_mj.harness.inputs import Start
 from upexdyn_mj.runtime.install import equilibrate, installed, load_callbacks
 from upexdyn_mj.runtime.locking import lock_coordinates
 from upexdyn_mj.runtime.model_info import ModelInfo
+from upexdyn_mj.runtime.pruning import drop_muscles
 
 __all__ = ["MujocoRun", "ExperimentModel", "prepare", "without_actuators", "simulate", "simulate_all"]
 
@@ -100,9 +101,7 @@ def prepare(
         qpos[model.joint(name).qposadr[0]] = value
     idle = _idle_muscles(model, qpos) if drop_idle_muscles else ()
     if idle:
-        for name in idle:
-            edited.delete(edited.actuator(name))
-            edited.delete(edited.tendon(name))
+        drop_muscles(edited, model, idle)  # with the path sites and wrap geoms only they used
         model = compile_spec(edited)
     return ExperimentModel(model, info, tuple(free), qpos, idle, edited, dict(values))
 

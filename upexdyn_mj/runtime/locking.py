@@ -5,11 +5,16 @@ joint that follows it, is folded into the body's fixed pose and deleted, so
 the experiment's model has only the degrees of freedom that move. Folding is
 exact: a hinge turned by a constant C after free joints J1..Jk satisfies
 ``J1..Jk C = C J1'..Jk'`` with each earlier axis rotated by ``C^T``.
+
+A moving path point whose slides all follow the one free coordinate linearly
+moves on a straight line, so its slides become one (:func:`merge_slides`):
+fewer degrees of freedom and equalities for MuJoCo's constraint solver.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
+from dataclasses import replace
 
 import mujoco
 import numpy as np
@@ -17,9 +22,9 @@ import numpy as np
 from converters.mjcf import schema
 from converters.mjcf.transforms import matrix_from_quat, quat_from_matrix
 from converters.rotations import axis_angle
-from upexdyn_mj.runtime.model_info import ModelInfo, describe
+from upexdyn_mj.runtime.model_info import CouplingInfo, ModelInfo, describe
 
-__all__ = ["lock_coordinates", "fold_joint"]
+__all__ = ["lock_coordinates", "fold_joint", "merge_slides"]
 
 
 def fold_joint(spec: mujoco.MjSpec, joint: mujoco.MjsJoint, qpos: float) -> None:
@@ -58,8 +63,9 @@ def lock_coordinates(
         values: Values of independent coordinates [rad or m]; others are 0.
 
     Returns:
-        The edited copy, the info of the *original* model, and the initial
-        qpos of every joint that remains, by joint name.
+        The edited copy, the info of the *original* model (with the couplings of
+        the slides :func:`merge_slides` made), and the initial qpos of every
+        joint that remains, by joint name.
     """
     info = describe(spec)
     free = set(free)
@@ -83,7 +89,95 @@ def lock_coordinates(
             edited.delete(numeric)
     for key in list(edited.keys):
         edited.delete(key)
+    merged = merge_slides(edited)
+    if _equalities_only(edited):
+        # Newton's one step solves equalities alone exactly from any start, and they all meet at the free
+        # coordinate (one island): the warm start's extra cost evaluation and the island search buy nothing
+        edited.option.disableflags |= mujoco.mjtDisableBit.mjDSBL_WARMSTART | mujoco.mjtDisableBit.mjDSBL_ISLAND
+    info = replace(info, couplings=info.couplings + tuple(merged))
+    qpos.update({c.joint: c.value(qpos[c.root_joint]) for c in merged})
+    remaining = {j.name for j in edited.joints}
     return edited, info, {name: value for name, value in qpos.items() if name in remaining}
+
+
+def merge_slides(spec: mujoco.MjSpec) -> list[CouplingInfo]:
+    """Replace the slides of each moving point that follow one root joint linearly by one slide.
+
+    The slides ``k`` of such a point's body (orthonormal axes ``a_k``, each with
+    ``qpos_k = c_k qpos_root``, same armature, no spring, damper or limit) move it by
+    ``qpos_root * v`` with ``v = sum_k c_k a_k``; one slide along ``v / |v|`` with
+    ``qpos = |v| qpos_root`` moves it the same way with the same armature energy
+    (``sum_k c_k^2 = |v|^2``). In module 2's shoulder this leaves 29 of 45 degrees of
+    freedom, and each equality left is one the solver factorizes no more.
+
+    Points on a body fixed to the world are left as they are: MuJoCo compiles such a
+    body with axis-aligned slides as "simple" and gives its slides the inverse weight
+    of the body's mass alone (1e12 for the 1e-12 kg point, the armature left out), so their
+    equalities are regularized to almost nothing and the points drift from their
+    coordinate's path (2 cm in module 2's shoulder); one oblique slide would not be
+    simple and would follow its path, which changes the motion (0.06 deg there).
+
+    Returns the couplings of the new slides (named ``<body>/xyz``, equality ``couple:<body>/xyz``).
+    """
+    equalities = {eq.name1: eq for eq in spec.equalities if eq.type == mujoco.mjtEq.mjEQ_JOINT}
+    merged = []
+    for body in list(spec.bodies):
+        joints = list(body.joints)
+        if len(joints) < 2 or body.parent is None or body.parent.name == spec.worldbody.name:
+            continue
+        couplings = [equalities.get(j.name) for j in joints]
+        if not all(eq is not None and _linear(eq) for eq in couplings) or not _plain_slides(joints):
+            continue
+        first = couplings[0]
+        if any(eq.name2 != first.name2 or list(eq.solref) != list(first.solref)
+               or list(eq.solimp) != list(first.solimp) or eq.active != first.active for eq in couplings):
+            continue
+        axes = np.array([np.asarray(j.axis, dtype=float) / np.linalg.norm(j.axis) for j in joints])
+        if not np.allclose(axes @ axes.T, np.eye(len(joints)), atol=1e-12):
+            continue
+        v = np.array([eq.data[1] for eq in couplings]) @ axes
+        speed = float(np.linalg.norm(v))
+        if speed == 0.0:
+            continue
+        name, armature, root = f"{body.name}/xyz", joints[0].armature, first.name2
+        solref, solimp, active = list(first.solref), list(first.solimp), first.active
+        for joint, eq in zip(joints, couplings, strict=True):
+            spec.delete(eq)
+            spec.delete(joint)
+        slide = body.add_joint(name=name, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=v / speed)
+        slide.armature = armature
+        slide.limited = mujoco.mjtLimited.mjLIMITED_FALSE
+        eq = spec.add_equality(name=f"couple:{name}", type=mujoco.mjtEq.mjEQ_JOINT,
+                               objtype=mujoco.mjtObj.mjOBJ_JOINT, name1=name, name2=root)
+        eq.data[:5] = [0.0, speed, 0.0, 0.0, 0.0]
+        eq.solref, eq.solimp, eq.active = solref, solimp, active
+        merged.append(CouplingInfo(eq.name, name, root, (0.0, speed, 0.0, 0.0, 0.0)))
+    return merged
+
+
+def _equalities_only(spec: mujoco.MjSpec) -> bool:
+    """Whether equalities are the only constraints: no contact, limit or friction loss."""
+    if not spec.option.disableflags & mujoco.mjtDisableBit.mjDSBL_CONTACT:
+        return False
+    for element in (*spec.joints, *spec.tendons):
+        unlimited = element.limited == mujoco.mjtLimited.mjLIMITED_FALSE or (
+            element.limited == mujoco.mjtLimited.mjLIMITED_AUTO and not element.range[0] < element.range[1])
+        if not unlimited or np.any(element.frictionloss):
+            return False
+    return True
+
+
+def _linear(eq: mujoco.MjsEquality) -> bool:
+    """``qpos_1 - ref_1 = c (qpos_2 - ref_2)``: no constant, no higher power."""
+    return eq.data[0] == 0.0 and all(c == 0.0 for c in eq.data[2:5])
+
+
+def _plain_slides(joints: list[mujoco.MjsJoint]) -> bool:
+    """Slides at reference 0 with one armature and nothing else acting on them."""
+    return all(j.type == mujoco.mjtJoint.mjJNT_SLIDE and j.ref == 0.0 and j.armature == joints[0].armature
+               and not np.any(j.stiffness) and j.springref == 0.0 and j.frictionloss == 0.0
+               and not np.any(j.damping) and j.limited != mujoco.mjtLimited.mjLIMITED_TRUE
+               and j.actfrclimited != mujoco.mjtLimited.mjLIMITED_TRUE for j in joints)
 
 
 def _acting_on(acts_on: Mapping[str, str], restraint: str) -> str:

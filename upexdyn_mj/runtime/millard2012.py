@@ -49,7 +49,8 @@ from numpy.typing import NDArray
 
 from converters.muscles import Muscle
 from upexdyn_mj.runtime import millard_curves as mc
-from upexdyn_mj.runtime.millard_curves import curve_value_derivative as _cvd
+from upexdyn_mj.runtime.quintic import GUESS_NODES
+from upexdyn_mj.runtime.quintic import curve_value_derivative as _cvd
 from upexdyn_mj.runtime.registry import CACHE  # numba caches the compiled code, stamped by every runtime source
 
 __all__ = ["PARAMETERS", "pack_muscle", "force_velocity_inverse", "activation_derivative",
@@ -93,7 +94,8 @@ def force_velocity_inverse(con_slope_at_vmax: float, con_slope_near_vmax: float,
 def pack_muscle(muscle: Muscle) -> tuple[NDArray[np.float64], ...]:
     """``(params, afl, fv, fv_inverse, fpe, tfl)``: packed parameters and curves after OpenSim's load-time changes.
 
-    ``params`` follows :data:`PARAMETERS`; the curves are :meth:`QuinticCurve.packed` arrays.
+    ``params`` follows :data:`PARAMETERS`; the curves are :meth:`QuinticCurve.packed` arrays with a guess
+    table (:mod:`upexdyn_mj.runtime.quintic`).
     Raises ValueError where OpenSim's ``extendFinalizeFromProperties`` throws.
     """
     if muscle.kind != "Millard2012EquilibriumMuscle":
@@ -153,7 +155,7 @@ def pack_muscle(muscle: Muscle) -> tuple[NDArray[np.float64], ...]:
                                                                   phi_max, sin_max, lmin)
     p[[RIGID, DAMPED, NO_ACT]] = (float(muscle.ignore_tendon_compliance), float(damped),
                                   float(muscle.ignore_activation_dynamics))
-    return p, afl.packed(), fv.packed(), fv_inv.packed(), fpe.packed(), tfl.packed()
+    return tuple([p] + [curve.packed(GUESS_NODES) for curve in (afl, fv, fv_inv, fpe, tfl)])
 
 
 @numba.njit(cache=CACHE, error_model="numpy")

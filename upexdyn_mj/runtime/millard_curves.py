@@ -23,23 +23,21 @@ tendon length (tendon length / tendon slack length). Values are normalised force
 
 The u-solve differs from OpenSim only in its initial guess (OpenSim uses a cubic
 spline fit of u(x); here a bisection-safeguarded Newton iteration from a linear
-guess); both stop at ``|x(u) - x| <= 100 * eps``, so results agree to ~1e-13.
+guess, or in the compiled evaluator from a table, :mod:`upexdyn_mj.runtime.quintic`);
+all stop at ``|x(u) - x| <= 100 * eps``, so results agree to ~1e-13.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numba
 import numpy as np
 
-from upexdyn_mj.runtime.registry import CACHE  # numba caches the compiled code, stamped by every runtime source
+from upexdyn_mj.runtime.quintic import HEADER, curve_value_derivative, guess_table
 
 __all__ = ["QuinticCurve", "HEADER", "curve_value_derivative", "corner_control_points", "active_force_length",
            "force_velocity", "fiber_force_length", "tendon_force_length"]
 
-#: Length of the header of a packed curve (see :meth:`QuinticCurve.packed`).
-HEADER = 8
 _UTOL = float(np.finfo(float).eps) * 100.0  # OpenSim's UTOL (tolerance on x(u) - x)
 _MAXITER = 200  # bisection-safeguarded, so convergence is guaranteed well before this
 _ROOT_EPS = float(np.sqrt(np.finfo(float).eps))
@@ -112,16 +110,18 @@ class QuinticCurve:
         """Number of quintic Bezier segments."""
         return int(self.points.shape[0])
 
-    def packed(self) -> np.ndarray:
-        """Flat float64 array for :func:`curve_value_derivative`, shape (8 + 12 * n_segments,).
+    def packed(self, guess_nodes: int = 0) -> np.ndarray:
+        """Flat float64 array for :func:`curve_value_derivative`, shape (8 + 12 * n_segments,),
+        plus ``2 * guess_nodes`` per segment with a guess table (:func:`~upexdyn_mj.runtime.quintic.guess_table`).
 
-        Layout: ``[n_segments, x0, x1, y0, y1, dydx0, dydx1, 0.0]`` then, for each
+        Layout: ``[n_segments, x0, x1, y0, y1, dydx0, dydx1, guess_nodes]`` then, for each
         segment k, its 6 x control points followed by its 6 y control points, i.e.
-        ``packed[8 + 12k : 8 + 12k + 6]`` = x, ``packed[8 + 12k + 6 : 8 + 12k + 12]`` = y.
+        ``packed[8 + 12k : 8 + 12k + 6]`` = x, ``packed[8 + 12k + 6 : 8 + 12k + 12]`` = y; then the table.
         """
-        head = [self.n_segments, self.x0, self.x1, self.y0, self.y1, self.dydx0, self.dydx1, 0.0]
+        head = [self.n_segments, self.x0, self.x1, self.y0, self.y1, self.dydx0, self.dydx1, float(guess_nodes)]
         body = np.transpose(self.points, (0, 2, 1)).reshape(-1)  # (n, 2, 6): x-row then y-row
-        return np.concatenate([np.asarray(head, dtype=np.float64), body]).astype(np.float64)
+        packed = np.concatenate([np.asarray(head, dtype=np.float64), body]).astype(np.float64)
+        return np.concatenate([packed, guess_table(packed, guess_nodes)]) if guess_nodes else packed
 
     def _solve(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Segment index and Bezier parameter u for points inside [x0, x1] (``calcIndex``, ``calcU``)."""
@@ -196,60 +196,6 @@ def _bezier_np(u: np.ndarray, p: np.ndarray, order: int) -> np.ndarray:
     for i in range(n + 1):
         out = out + binom[i] * u**i * v ** (n - i) * coef[:, i]
     return out
-
-
-@numba.njit(cache=CACHE)
-def _bezier5(u: float, p: np.ndarray, o: int) -> tuple[float, float]:
-    """x(u) and dx/du of the quintic Bezier whose 6 control points are p[o:o+6]."""
-    v = 1.0 - u
-    u2, v2 = u * u, v * v
-    val = (v2 * v2 * v * p[o] + 5.0 * u * v2 * v2 * p[o + 1] + 10.0 * u2 * v2 * v * p[o + 2]
-           + 10.0 * u2 * u * v2 * p[o + 3] + 5.0 * u2 * u2 * v * p[o + 4] + u2 * u2 * u * p[o + 5])
-    der = 5.0 * (v2 * v2 * (p[o + 1] - p[o]) + 4.0 * u * v2 * v * (p[o + 2] - p[o + 1])
-                 + 6.0 * u2 * v2 * (p[o + 3] - p[o + 2]) + 4.0 * u2 * u * v * (p[o + 4] - p[o + 3])
-                 + u2 * u2 * (p[o + 5] - p[o + 4]))
-    return val, der
-
-
-@numba.njit(cache=CACHE)
-def curve_value_derivative(ctrl: np.ndarray, x: float) -> tuple[float, float]:
-    """(value, dvalue/dx) of a packed curve (see :meth:`QuinticCurve.packed`) at x.
-
-    Pure numba: no Python objects, no allocation. Outside [x0, x1] the curve is
-    the line through the end point with the end slope, as in OpenSim.
-    """
-    x0, x1 = ctrl[1], ctrl[2]
-    if x < x0:
-        return ctrl[3] + ctrl[5] * (x - x0), ctrl[5]
-    if x > x1:
-        return ctrl[4] + ctrl[6] * (x - x1), ctrl[6]
-    n = int(ctrl[0])
-    k = n - 1
-    for i in range(n):  # calcIndex: first segment with x_start <= x < x_end
-        if x < ctrl[HEADER + 12 * i + 5]:
-            k = i
-            break
-    ox = HEADER + 12 * k
-    oy = ox + 6
-    lo, hi = 0.0, 1.0
-    u = (x - ctrl[ox]) / (ctrl[ox + 5] - ctrl[ox])
-    u = min(max(u, 0.0), 1.0)
-    for _ in range(_MAXITER):  # calcU, safeguarded by bisection
-        xu, dxu = _bezier5(u, ctrl, ox)
-        f = xu - x
-        if abs(f) <= _UTOL:
-            break
-        if f < 0.0:
-            lo = u
-        else:
-            hi = u
-        un = u - f / dxu if dxu != 0.0 else -1.0
-        if not (lo < un < hi):
-            un = 0.5 * (lo + hi)
-        u = un
-    _, dxu = _bezier5(u, ctrl, ox)
-    yu, dyu = _bezier5(u, ctrl, oy)
-    return yu, dyu / dxu
 
 
 def _curve(segments: list[np.ndarray], x0: float, x1: float, y0: float, y1: float,

@@ -44,7 +44,7 @@ SLOTS = 256
 
 _HERE = Path(__file__).resolve().parent
 _COMPILED = tuple(_HERE / f"{name}.py" for name in
-                  ("registry", "restraints", "muscles", "schutte1993", "millard2012", "millard_curves"))
+                  ("registry", "restraints", "muscles", "schutte1993", "millard2012", "quintic"))
 """the modules whose functions numba caches"""
 _SOURCES = (*_COMPILED, _HERE.parents[1] / "converters" / "mjcf" / "schema.py")
 """what their compiled code depends on: each other (calls, intrinsics, constants) and the schema's kind codes"""
