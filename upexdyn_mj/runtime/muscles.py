@@ -209,6 +209,8 @@ def _relaxed_fiber(row: np.ndarray, buffer: np.ndarray, length: float, speed: fl
     b = fiber + first * gh * rate
     _, rate_b, force_b = _fiber_rate(row, buffer, length, speed, excitation, activation, b)
     r_b = b - fiber - gh * rate_b
+    if abs(r_b) <= 1e-14:  # the last ratio holds (often, at the state's fibre side of the root: no bracket)
+        return a_dot, rate_b, force_b, first
     if math.isfinite(r_b) and r_a * r_b > 0.0:
         a, r_a = b, r_b
         for widen in (1.0, 2.0, 4.0, 8.0):
