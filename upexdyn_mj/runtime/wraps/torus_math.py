@@ -1,0 +1,399 @@
+"""The pieces of OpenSim 4.6's ``WrapTorus::wrapLine``, compiled: vector helpers, MINPACK for one unknown,
+the closest point on the torus's centre circle (``WrapTorus::findClosestPoint``).
+
+Every helper repeats OpenSim's (and SimTK's) floating-point operations in the same order, so that
+the two agree to rounding, not merely to a tolerance: ``SimTK::Vec3::norm`` is ``sqrt(x*x + y*y + z*z)``,
+``WrapMath::NormalizeOrZero`` multiplies by ``1/|v|`` (zero below ``SimTK::Eps``), ``UnitVec3(v)``
+divides by ``|v|``, ``%`` is the cross product. Vectors are 3-tuples of float64 (metres where they
+are positions).
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+__all__ = ["EPS", "sub", "add", "scale", "dot", "cross", "norm", "normalize_or_zero", "unit_vec",
+           "closest_point_on_line", "intersect_lines", "intersect_line_seg_plane", "dsign",
+           "lmdif_circle", "find_closest_point"]
+
+EPS = 2.220446049250313e-16
+"""``SimTK::Eps``: ``NormalizeOrZero`` returns zero for shorter vectors"""
+_ROUNDOFF_ERROR = 0.0000000000002
+"""``SimmMacros.h``: ``IntersectLines`` calls lines parallel when ``|cross|^2`` is within it of 0"""
+_LINE_EPSILON = 0.00001
+"""``WrapMath.cpp``: ``IntersectLineSegPlane``'s tolerance"""
+_MACHEP = 1.2e-16
+"""``Lmdif.cpp``'s machine precision (not the true one: OpenSim's constant)"""
+_DWARF = 1.0e-38
+_RDWARF, _RGIANT = 3.834e-20, 1.304e19
+"""``enorm``'s thresholds"""
+
+
+@njit(error_model="numpy")
+def sub(a, b):
+    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
+
+
+@njit(error_model="numpy")
+def add(a, b):
+    return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
+
+
+@njit(error_model="numpy")
+def scale(s, a):
+    return (s * a[0], s * a[1], s * a[2])
+
+
+@njit(error_model="numpy")
+def dot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+@njit(error_model="numpy")
+def cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+@njit(error_model="numpy")
+def norm(a):
+    return math.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
+
+
+@njit(error_model="numpy")
+def normalize_or_zero(a):
+    """``WrapMath::NormalizeOrZero``: (a * (1/|a|), |a|), or zeros when |a| < Eps (also when NaN)."""
+    mag = norm(a)
+    if mag >= EPS:
+        inv = 1.0 / mag
+        return (a[0] * inv, a[1] * inv, a[2] * inv), mag
+    return (0.0, 0.0, 0.0), mag
+
+
+@njit(error_model="numpy")
+def unit_vec(a):
+    """``SimTK::UnitVec3(v)``: v / |v| element by element (NaN for a zero vector)."""
+    mag = norm(a)
+    return (a[0] / mag, a[1] / mag, a[2] / mag)
+
+
+@njit(error_model="numpy")
+def closest_point_on_line(pt, line_pt, line):
+    """``WrapMath::GetClosestPointOnLineToPoint``: (closest point, t along ``line``); ``line`` need not be unit."""
+    v1, mag = normalize_or_zero(sub(pt, line_pt))
+    v2, mag2 = normalize_or_zero(line)
+    t = dot(v1, v2) * mag
+    closest = add(line_pt, scale(t, v2))
+    return closest, t / mag2
+
+
+@njit(error_model="numpy")
+def _det_rows(r0, r1, r2):
+    """SimTK's ``det(Mat33)`` of the matrix with rows r0, r1, r2."""
+    return (r0[0] * (r1[1] * r2[2] - r1[2] * r2[1])
+            - r0[1] * (r1[0] * r2[2] - r1[2] * r2[0])
+            + r0[2] * (r1[0] * r2[1] - r1[1] * r2[0]))
+
+
+@njit(error_model="numpy")
+def intersect_lines(p1, p2, p3, p4):
+    """``WrapMath::IntersectLines``: (ok, pInt1, s, pInt2, t).
+
+    Parallel lines give ok False, s = t = NaN, and NaN points: OpenSim leaves its output points as
+    they were (uninitialized Vec3s, NaN in SimTK debug builds); the torus's cylinder only reaches
+    that for a segment within ~5e-7 rad of the tube's axis.
+    """
+    vec1, mag1 = normalize_or_zero(sub(p2, p1))
+    vec2, mag2 = normalize_or_zero(sub(p4, p3))
+    cp = cross(vec1, vec2)
+    denom = cp[0] * cp[0] + cp[1] * cp[1] + cp[2] * cp[2]
+    nan3 = (math.nan, math.nan, math.nan)
+    if abs(denom - 0.0) <= _ROUNDOFF_ERROR:
+        return False, nan3, math.nan, nan3, math.nan
+    row0 = sub(p3, p1)
+    t = _det_rows(row0, vec1, cp) / denom
+    p_int2 = add(p3, scale(t, vec2))
+    s = _det_rows(row0, vec2, cp) / denom
+    p_int1 = add(p1, scale(s, vec1))
+    return True, p_int1, s / mag1, p_int2, t / mag2
+
+
+@njit(error_model="numpy")
+def intersect_line_seg_plane(pt1, pt2, plane, d):
+    """``WrapMath::IntersectLineSegPlane``: (ok, intersection) of segment pt1-pt2 with plane·x + d = 0."""
+    vec = sub(pt2, pt1)
+    dotprod = dot(vec, plane)
+    if abs(dotprod) < _LINE_EPSILON:
+        return False, pt1
+    t = (-d - plane[0] * pt1[0] - plane[1] * pt1[1] - plane[2] * pt1[2]) / dotprod
+    if t < -_LINE_EPSILON or t > 1.0 + _LINE_EPSILON:
+        return False, pt1
+    return True, add(pt1, scale(t, vec))
+
+
+@njit(error_model="numpy")
+def dsign(a):
+    """``DSIGN``: 1 for a >= 0, else -1 (NaN gives -1)."""
+    return 1 if a >= 0.0 else -1
+
+
+@njit(error_model="numpy")
+def _enorm1(x):
+    """MINPACK ``enorm`` of one number, branch for branch (it is |x|, NaN for NaN)."""
+    xabs = abs(x)
+    if _RDWARF < xabs < _RGIANT:
+        return math.sqrt(xabs * xabs)
+    if xabs > _RDWARF:
+        return xabs * math.sqrt(1.0 + (0.0 / xabs) / xabs)
+    if xabs > 0.0:
+        return xabs * math.sqrt(1.0)
+    if xabs != 0.0:  # NaN: s3 = NaN/0
+        return 0.0 * math.nan
+    return 0.0
+
+
+@njit(error_model="numpy")
+def _circle_resid(a, b, radius_m, u):
+    """``WrapTorus::calcCircleResids`` with cb->p1 = a, cb->p2 = b: d/du of the squared distance
+    from a + u n (n = unit a->b) to the circle of ``radius_m`` in the z = 0 plane."""
+    mag = math.sqrt((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1])
+                    + (b[2] - a[2]) * (b[2] - a[2]))
+    nx = (b[0] - a[0]) / mag
+    ny = (b[1] - a[1]) / mag
+    nz = (b[2] - a[2]) / mag
+    c2 = 2.0 * (a[0] * nx + a[1] * ny + a[2] * nz)
+    c3 = a[0] * nx + a[1] * ny
+    c4 = nx * nx + ny * ny
+    c5 = a[0] * a[0] + a[1] * a[1]
+    return c2 + 2.0 * u - 2.0 * radius_m * (2.0 * c4 * u + 2.0 * c3) / math.sqrt(u * u * c4 + 2.0 * c3 * u + c5)
+
+
+@njit(error_model="numpy")
+def _lmpar1(r, diag, qtb, delta, par):
+    """MINPACK ``lmpar`` for n = 1 (OpenSim's Lmdif.cpp): (par, x, sdiag)."""
+    # Gauss-Newton direction (a zero r is "rank deficient": direction 0)
+    wa1 = qtb
+    nsing = 1
+    if r == 0.0:
+        nsing = 0
+        wa1 = 0.0
+    if nsing >= 1:
+        wa1 = wa1 / r
+    x = wa1
+    sdiag = math.nan  # lmpar leaves sdiag untouched when it accepts Gauss-Newton
+    it = 0
+    wa2 = diag * x
+    dxnorm = _enorm1(wa2)
+    fp = dxnorm - delta
+    if fp <= 0.1 * delta:
+        return 0.0, x, sdiag
+    parl = 0.0
+    if nsing >= 1:
+        wa1 = diag * (wa2 / dxnorm)
+        wa1 = (wa1 - 0.0) / r
+        temp = _enorm1(wa1)
+        parl = ((fp / delta) / temp) / temp
+    sum_ = 0.0 + r * qtb
+    wa1 = sum_ / diag
+    gnorm = _enorm1(wa1)
+    paru = gnorm / delta
+    if paru == 0.0:
+        paru = _DWARF / (delta if delta <= 0.1 else 0.1)
+    par = par if par >= parl else parl
+    par = par if par <= paru else paru
+    if par == 0.0:
+        par = gnorm / dxnorm
+    while True:
+        it += 1
+        if par == 0.0:
+            par = _DWARF if _DWARF >= 0.001 * paru else 0.001 * paru
+        d1 = math.sqrt(par) * diag
+        # qrsolv for n = 1: one Givens rotation eliminates sqrt(par)*diag
+        wa = qtb
+        r_kk = r
+        if d1 != 0.0:
+            sd = d1
+            qtbpj = 0.0
+            if abs(r_kk) < abs(sd):
+                cotan = r_kk / sd
+                sin_ = 0.5 / math.sqrt(0.25 + 0.25 * cotan * cotan)
+                cos_ = sin_ * cotan
+            else:
+                tan_ = sd / r_kk
+                cos_ = 0.5 / math.sqrt(0.25 + 0.25 * tan_ * tan_)
+                sin_ = cos_ * tan_
+            r_kk = cos_ * r_kk + sin_ * sd
+            temp = cos_ * wa + sin_ * qtbpj
+            wa = temp
+        sdiag = r_kk
+        if sdiag == 0.0:
+            wa = 0.0
+        else:
+            wa = (wa - 0.0) / sdiag
+        x = wa
+        wa2 = diag * x
+        dxnorm = _enorm1(wa2)
+        temp = fp
+        fp = dxnorm - delta
+        if abs(fp) <= 0.1 * delta or (parl == 0.0 and fp <= temp and temp < 0.0) or it == 10:
+            return par, x, sdiag
+        wa1 = diag * (wa2 / dxnorm)
+        wa1 = wa1 / sdiag
+        temp = _enorm1(wa1)
+        parc = ((fp / delta) / temp) / temp
+        if fp > 0.0:
+            parl = parl if parl >= par else par
+        if fp < 0.0:
+            paru = paru if paru <= par else par
+        par = parl if parl >= par + parc else par + parc
+
+
+@njit(error_model="numpy")
+def lmdif_circle(a, b, radius_m):
+    """``lmdif_C`` (OpenSim's MINPACK with its changes) on ``calcCircleResids``, one unknown u from 0.
+
+    findClosestPoint's settings: ftol = xtol = 1e-4, gtol = 0, maxfev = 500, mode 1, factor 0.2;
+    OpenSim's changes kept: the Jacobian is a forward difference with a fixed step 1e-5, its
+    evaluations are not counted in nfev, and the first step bound is ``factor`` when
+    |factor * |diag x|| <= 1e-4 (always, since u starts at 0). Returns u [m along a->b].
+    """
+    ftol, xtol, gtol, maxfev, factor = 1e-4, 1e-4, 0.0, 500, 0.2
+    x = 0.0
+    fvec = _circle_resid(a, b, radius_m, x)
+    nfev = 1
+    fnorm = _enorm1(fvec)
+    par = 0.0
+    it = 1
+    diag = 1.0
+    delta = 0.0
+    xnorm = 0.0
+    while True:  # outer loop: Jacobian, QR, scaling
+        h = 1e-5
+        jac = (_circle_resid(a, b, radius_m, x + h) - fvec) / h
+        # qrfac for m = n = 1 with pivoting: R = -jac (rdiag), Householder column 2 (or 0 when jac is 0)
+        acnorm = _enorm1(jac)
+        ajnorm = _enorm1(jac)
+        fjac = jac
+        if ajnorm != 0.0:
+            if fjac < 0.0:
+                ajnorm = -ajnorm
+            fjac = fjac / ajnorm
+            fjac = fjac + 1.0
+        rdiag = -ajnorm
+        wa2 = acnorm
+        if it == 1:
+            diag = wa2
+            if wa2 == 0.0:
+                diag = 1.0
+            xnorm = _enorm1(diag * x)
+            delta = factor * xnorm
+            if abs(delta) <= 1e-4:
+                delta = factor
+        # (q transpose) * fvec
+        wa4 = fvec
+        temp3 = fjac
+        if temp3 != 0.0:
+            sum_ = 0.0 + fjac * wa4
+            temp = -sum_ / temp3
+            wa4 = wa4 + fjac * temp
+        fjac = rdiag
+        qtf = wa4
+        gnorm = 0.0
+        if fnorm != 0.0:
+            if wa2 != 0.0:
+                sum_ = 0.0 + fjac * (qtf / fnorm)
+                g = abs(sum_ / wa2)
+                gnorm = gnorm if gnorm >= g else g
+        if gnorm <= gtol:
+            return x
+        diag = diag if diag >= wa2 else wa2
+        while True:  # inner loop: steps until one is accepted
+            par, p, _sdiag = _lmpar1(fjac, diag, qtf, delta, par)
+            p = -p
+            x_new = x + p
+            pnorm = _enorm1(diag * p)
+            if it == 1:
+                delta = delta if delta <= pnorm else pnorm
+            fvec_new = _circle_resid(a, b, radius_m, x_new)
+            nfev += 1
+            fnorm1 = _enorm1(fvec_new)
+            actred = -1.0
+            if 0.1 * fnorm1 < fnorm:
+                temp = fnorm1 / fnorm
+                actred = 1.0 - temp * temp
+            wa3 = 0.0 + fjac * p
+            temp1 = _enorm1(wa3) / fnorm
+            temp2 = (math.sqrt(par) * pnorm) / fnorm
+            prered = temp1 * temp1 + (temp2 * temp2) / 0.5
+            dirder = -(temp1 * temp1 + temp2 * temp2)
+            ratio = 0.0
+            if prered != 0.0:
+                ratio = actred / prered
+            if ratio <= 0.25:
+                if actred >= 0.0:
+                    temp = 0.5
+                else:
+                    temp = 0.5 * dirder / (dirder + 0.5 * actred)
+                if 0.1 * fnorm1 >= fnorm or temp < 0.1:
+                    temp = 0.1
+                bound = pnorm / 0.1
+                delta = temp * (delta if delta <= bound else bound)
+                par = par / temp
+            elif par == 0.0 or ratio >= 0.75:
+                delta = pnorm / 0.5
+                par = 0.5 * par
+            if ratio >= 1e-4:
+                x = x_new
+                xnorm = _enorm1(diag * x)
+                fvec = fvec_new
+                fnorm = fnorm1
+                it += 1
+            small = abs(actred) <= ftol and prered <= ftol and 0.5 * ratio <= 1.0
+            if small or delta <= xtol * xnorm:
+                return x
+            if nfev >= maxfev:
+                return x
+            if abs(actred) <= _MACHEP and prered <= _MACHEP and 0.5 * ratio <= 1.0:
+                return x
+            if delta <= _MACHEP * xnorm or gnorm <= _MACHEP:
+                return x
+            if not ratio < 1e-4:  # a NaN ratio leaves the inner loop too, as in C
+                break
+
+
+@njit(error_model="numpy")
+def find_closest_point(radius_m, p1, p2, wrap_sign, wrap_axis):
+    """``WrapTorus::findClosestPoint``: (found, closest point on the circle of ``radius_m`` in z = 0).
+
+    Two MINPACK passes, from p1 towards p2 and from p2 towards p1; the nearer result wins, or with a
+    quadrant the one on its side (none on it: not found). ``found`` False is OpenSim's return 0.
+    """
+    mag = math.sqrt((p2[0] - p1[0]) * (p2[0] - p1[0]) + (p2[1] - p1[1]) * (p2[1] - p1[1])
+                    + (p2[2] - p1[2]) * (p2[2] - p1[2]))
+    u = lmdif_circle(p1, p2, radius_m)
+    a1 = (p1[0] + u * ((p2[0] - p1[0]) / mag), p1[1] + u * ((p2[1] - p1[1]) / mag),
+          p1[2] + u * ((p2[2] - p1[2]) / mag))
+    distance1 = math.sqrt(a1[0] * a1[0] + a1[1] * a1[1] + a1[2] * a1[2] + radius_m * radius_m
+                          - 2.0 * radius_m * math.sqrt(a1[0] * a1[0] + a1[1] * a1[1]))
+    u = lmdif_circle(p2, p1, radius_m)
+    a2 = (p2[0] + u * ((p1[0] - p2[0]) / mag), p2[1] + u * ((p1[1] - p2[1]) / mag),
+          p2[2] + u * ((p1[2] - p2[2]) / mag))
+    distance2 = math.sqrt(a2[0] * a2[0] + a2[1] * a2[1] + a2[2] * a2[2] + radius_m * radius_m
+                          - 2.0 * radius_m * math.sqrt(a2[0] * a2[0] + a2[1] * a2[1]))
+    if wrap_sign != 0:
+        on1 = dsign(a1[wrap_axis]) == wrap_sign
+        on2 = dsign(a2[wrap_axis]) == wrap_sign
+        if on1 and on2:
+            better = 0 if distance1 < distance2 else 1
+        elif on1:
+            better = 0
+        elif on2:
+            better = 1
+        else:
+            return False, (0.0, 0.0, 0.0)
+    else:
+        better = 0 if distance1 < distance2 else 1
+    a = a1 if better == 0 else a2
+    m = math.sqrt(a[0] * a[0] + a[1] * a[1])
+    return True, (a[0] * radius_m / m, a[1] * radius_m / m, 0.0)
