@@ -5,7 +5,7 @@ from __future__ import annotations
 from converters.errors import ConversionError, UpexdynError
 
 __all__ = ["UpexdynError", "ConversionError", "InputError", "DataNotFound", "OutputExists", "OpenSimUnavailable",
-           "OpenSimFailed"]
+           "OpenSimFailed", "SimulationFailed"]
 
 
 class InputError(UpexdynError, ValueError):
@@ -26,3 +26,7 @@ class OpenSimUnavailable(UpexdynError, ImportError):
 
 class OpenSimFailed(UpexdynError, RuntimeError):
     """OpenSim raised while computing a reference; the message says which run and what OpenSim said."""
+
+
+class SimulationFailed(UpexdynError):
+    """MuJoCo found the simulation unstable (a huge or NaN acceleration) and reset it."""

@@ -16,7 +16,11 @@ The writer stores what MuJoCo's own elements cannot say in ``<custom>``
   and its curves' :data:`MILLARD_CURVE_FIELDS`;
 - ``muscle:<actuator>:<curve>``: a Schutte1993 curve (:data:`SCHUTTE_CURVES`)
   as ``[n, x(n), y(n), b(n), c(n), d(n)]``, or ``[0]`` for OpenSim's built-in
-  passive curve.
+  passive curve;
+- ``opensim_path:<path>`` and ``opensim_wrap:<wrap object>`` (texts, JSON): each path and wrap object
+  exactly as OpenSim defines it, for the runtime's path engine (:mod:`converters.mjcf.opensim_paths`);
+- ``locked:<coordinate>``: the value [rad or m] of a coordinate an experiment locked and folded away
+  (:mod:`upexdyn_mj.runtime.locking`), which the path engine's moving and conditional points still read.
 
 Writer (:mod:`converters.mjcf`) and readers (:mod:`upexdyn_mj.runtime`) both
 take the names and layouts from here and nowhere else.
@@ -29,11 +33,12 @@ from collections.abc import Iterator
 import mujoco
 import numpy as np
 
-__all__ = ["COORDINATE", "RESTRAINT", "INERTIA", "MUSCLE", "COORDINATE_FIELDS", "MOTION_CODES", "MOTION_NAMES",
+__all__ = ["COORDINATE", "RESTRAINT", "INERTIA", "MUSCLE", "OPENSIM_PATH", "OPENSIM_WRAP", "LOCKED", "COORDINATE_FIELDS", "MOTION_CODES", "MOTION_NAMES",
            "RESTRAINT_FIELDS", "INERTIA_FIELDS", "MUSCLE_KINDS", "SCHUTTE", "MILLARD", "SCHUTTE_PARAMETERS",
            "SCHUTTE_CURVES", "MILLARD_FIELDS", "MILLARD_CURVE_FIELDS", "name_of", "split", "numerics", "texts"]
 
 COORDINATE, RESTRAINT, INERTIA, MUSCLE = "coordinate", "restraint", "inertia", "muscle"
+OPENSIM_PATH, OPENSIM_WRAP, LOCKED = "opensim_path", "opensim_wrap", "locked"
 
 COORDINATE_FIELDS = ("slope", "offset", "motion", "range_min", "range_max", "default_value", "dependent")
 MOTION_CODES = {"rotational": 0.0, "translational": 1.0, "coupled": 2.0}

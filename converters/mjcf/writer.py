@@ -46,6 +46,7 @@ from converters.mjcf.coupling import (
     plan_joints,
 )
 from converters.mjcf.muscle_paths import PathNote, PathOptions, add_paths
+from converters.mjcf.opensim_paths import add_opensim_paths
 from converters.mjcf.tendons import MovingAxis, TendonPlan
 from converters.mjcf.transforms import quat_from_matrix
 from converters.model import Body, CoordinateLimitForce, Frame, Joint, Model, MotionType, RawComponent
@@ -143,6 +144,7 @@ def write_mjcf(model: Model, *, timestep_s: float = 0.001, paths: PathOptions | 
 
     conversion.tendons, conversion.moving_axes, conversion.path_notes = add_paths(
         model, spec, conversion.body_frames, coordinates, default_qpos, paths)
+    add_opensim_paths(model, spec, conversion.body_frames, list(model.paths))
     conversion.omitted.extend(add_muscles(model, spec))
     compiled = compile_spec(spec)
     spec.add_key(name="default", qpos=default_qpos(compiled, conversion.moving_axes))

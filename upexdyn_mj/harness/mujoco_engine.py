@@ -12,7 +12,7 @@ import numpy as np
 from mujoco import rollout
 
 from converters.mjcf import compile_spec
-from upexdyn_mj.errors import InputError
+from upexdyn_mj.errors import InputError, SimulationFailed
 from upexdyn_mj.harness.inputs import Start
 from upexdyn_mj.runtime.install import equilibrate, installed, load_callbacks
 from upexdyn_mj.runtime.locking import lock_coordinates
@@ -157,10 +157,10 @@ def _control_table(experiment: ExperimentModel, start: Start, nstep: int) -> np.
     h = model.opt.timestep
     times = start.time_s + (np.arange(nstep) + 0.5) * h
     names = [model.actuator(i).name for i in range(model.nu)]
-    table = start.controls.at(times, names)
-    limited = model.actuator_ctrllimited.astype(bool)
-    lo, hi = model.actuator_ctrlrange[:, 0], model.actuator_ctrlrange[:, 1]
-    return np.where(limited, np.clip(table, lo, hi), table)  # as mj_step clamps
+    # as they are: OpenSim 4.6's controllers do not clamp a muscle's control to its min_control/max_control
+    # (a Millard muscle of the module 2/4 file, min_control 0.01, stays at activation 0 under a control 0),
+    # and the muscle callbacks read ctrl itself, not MuJoCo's clamped copy
+    return start.controls.at(times, names)
 
 
 def _set_muscle_start(model: mujoco.MjModel, data: mujoco.MjData, start: Start) -> None:
@@ -228,6 +228,11 @@ def simulate(experiment: ExperimentModel, *, duration_s: float, muscles: str = "
                                     nstep=nstep)
         wall = time.perf_counter() - begin
     states = np.vstack([state0, states[0]])
+    if not np.all(np.diff(states[:, 0]) > 0):
+        # MuJoCo resets the data (time back to 0) where it finds a NaN or huge acceleration
+        at = float(states[int(np.argmax(np.diff(states[:, 0]) <= 0)), 0])
+        raise SimulationFailed(f"MuJoCo found the simulation unstable at t = {at:.4f} s and reset it "
+                               f"(step {model.opt.timestep:g} s); try a smaller --timestep")
     # FULLPHYSICS is time, qpos, qvel, act, ... in the order of the mjtState bits
     qpos_at = 1
     qvel_at = qpos_at + model.nq

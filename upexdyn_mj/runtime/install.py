@@ -11,7 +11,8 @@ import numpy as np
 
 from converters.mjcf import schema
 
-__all__ = ["installed", "callbacks_installed", "equilibrate", "has_muscles", "load_callbacks"]
+__all__ = ["installed", "callbacks_installed", "equilibrate", "has_muscles", "load_callbacks", "PATHS",
+           "default_paths"]
 
 # MuJoCo's callbacks are process-wide: the first block to enter sets ours and keeps what was there, the
 # last to leave puts it back, so blocks may nest or run in several threads at once.
@@ -74,9 +75,21 @@ def callbacks_installed(*, muscles: bool = True) -> Iterator[None]:
         yield
 
 
+PATHS = ("opensim", "mujoco")
+"""where a muscle's length, speed and moment arms come from: OpenSim's path (the path engine) or MuJoCo's
+spatial tendon (the converter's fitted stand-ins)"""
+
+
+def default_paths(model: mujoco.MjModel) -> str:
+    """``opensim`` where the MJCF holds OpenSim's paths, else ``mujoco``."""
+    from upexdyn_mj.runtime.opensim_paths.tables import has_opensim_paths
+
+    return "opensim" if has_opensim_paths(model) else "mujoco"
+
+
 @contextmanager
 def installed(model: mujoco.MjModel, data: mujoco.MjData, *, muscles: bool = True,
-              relax: bool = True) -> Iterator[mujoco.MjData]:
+              relax: bool = True, paths: str | None = None) -> Iterator[mujoco.MjData]:
     """While the block runs, ``mj_step``, ``mj_forward`` and ``mujoco.rollout`` on ``data`` apply the
     model's CoordinateLimitForce restraints and its Schutte1993/Millard2012 muscles.
 
@@ -93,7 +106,10 @@ def installed(model: mujoco.MjModel, data: mujoco.MjData, *, muscles: bool = Tru
 
     ``muscles=False`` installs the restraints alone (user actuators then give
     no force). ``relax``: stiff fibres are relaxed for ``model.opt.timestep``
-    as it is on entry (:func:`upexdyn_mj.runtime.muscles.register`).
+    as it is on entry (:func:`upexdyn_mj.runtime.muscles.register`). ``paths``
+    (:data:`PATHS`; None: :func:`default_paths`): ``opensim`` takes each muscle's
+    length, speed and moment arms from OpenSim's own path, computed by the path
+    engine (:mod:`upexdyn_mj.runtime.opensim_paths`); ``mujoco`` from its MuJoCo tendon.
     """
     from upexdyn_mj.runtime import restraints
 
@@ -103,6 +119,13 @@ def installed(model: mujoco.MjModel, data: mujoco.MjData, *, muscles: bool = Tru
         if muscles and has_muscles(model):
             from upexdyn_mj.runtime import muscles as muscle_runtime
 
+            paths = paths or default_paths(model)
+            if paths not in PATHS:
+                raise ValueError(f"paths must be one of {PATHS}, got {paths!r}")
+            if paths == "opensim":
+                from upexdyn_mj.runtime.opensim_paths import forces
+
+                stack.enter_context(forces.register(model, data))
             stack.enter_context(muscle_runtime.register(model, data, relax=relax))
             stack.enter_context(_ours("actuation"))
         yield data

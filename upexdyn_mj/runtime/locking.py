@@ -79,6 +79,11 @@ def lock_coordinates(
         if info.root_coordinate(joint.name) not in free:
             fold_joint(edited, joint, qpos[joint.name])
     remaining = {j.name for j in edited.joints}
+    for name, coordinate in info.coordinates.items():
+        if coordinate.joint not in remaining and coordinate.joint in qpos:
+            # the path engine's moving and conditional points still read the value it is locked at
+            edited.add_numeric(name=schema.name_of(schema.LOCKED, name),
+                               data=[float(coordinate.from_qpos(qpos[coordinate.joint]))])
     for eq in list(edited.equalities):
         if eq.name1 not in remaining or eq.name2 not in remaining:
             edited.delete(eq)

@@ -37,6 +37,7 @@ from converters.muscles import (
     TendonForceLengthCurve,
 )
 from upexdyn_mj.runtime import millard2012
+from upexdyn_mj.runtime.opensim_paths import forces as opensim_forces
 from upexdyn_mj.runtime.registry import CACHE, Registration, Registry, address_of, find, pointer
 from upexdyn_mj.runtime.registry import row as registry_row
 from upexdyn_mj.runtime.schutte1993 import derivatives, isometric
@@ -275,8 +276,12 @@ def _evaluate(d_address: int, i: int, write_derivatives: bool) -> float:
     buffer = carray(pointer(r[_BUFFER]), (r[_NBUFFER],), np.float64)
     act = carray(pointer(r[_ACT]), (na,), np.float64)
     adr = int(row[1])
-    length = carray(pointer(r[_LENGTH]), (nu,), np.float64)[i]
-    speed = carray(pointer(r[_VELOCITY]), (nu,), np.float64)[i]
+    path = opensim_forces.path_of(d_address, i)
+    if path >= 0:  # OpenSim's own path, from the path engine; its force goes in through qfrc_passive
+        length, speed = opensim_forces.length_speed(d_address, i)
+    else:
+        length = carray(pointer(r[_LENGTH]), (nu,), np.float64)[i]
+        speed = carray(pointer(r[_VELOCITY]), (nu,), np.float64)[i]
     excitation = carray(pointer(r[_CTRL]), (nu,), np.float64)[i]
     scratch = carray(pointer(r[_SCRATCH]), (2 * nu,), np.float64)  # forces, then relaxation ratios
     a_dot, l_dot, force, ratio = _muscle(row, buffer, length, speed, excitation, act[adr], act[adr + 1],
@@ -285,8 +290,12 @@ def _evaluate(d_address: int, i: int, write_derivatives: bool) -> float:
         act_dot = carray(pointer(r[_ACT_DOT]), (na,), np.float64)
         act_dot[adr] = a_dot
         act_dot[adr + 1] = l_dot
-        scratch[i] = force
         scratch[nu + i] = ratio
+        if path >= 0:
+            opensim_forces.apply(d_address, i, force)
+            scratch[i] = 0.0  # the actuator itself pulls MuJoCo's tendon with nothing
+        else:
+            scratch[i] = force
     return force
 
 
@@ -353,6 +362,7 @@ def equilibrate(model: mujoco.MjModel, data: mujoco.MjData, activation: float | 
     default); ``actuator_length`` must be computed.
     """
     table = table or muscle_table(model)
+    lengths = opensim_forces.engine_lengths(model, data)  # the path engine's where it serves the data
     for i in range(model.nu):
         row = table.rows[i]
         kind, adr = int(row[0]), int(row[1])
@@ -363,7 +373,7 @@ def equilibrate(model: mujoco.MjModel, data: mujoco.MjData, activation: float | 
         else:
             a = float(table.muscles[i].default_activation) if kind == _MILLARD else 0.0
         arrays = [_array(table.buffer, row[2 + k]) for k in range(6 if kind == _MILLARD else 4)]
-        length = float(data.actuator_length[i])
+        length = float(lengths[i])
         if kind == _SCHUTTE:
             fiber, _ = isometric(arrays[0], arrays[1], arrays[2], arrays[3], length, a)
         else:

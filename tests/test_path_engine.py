@@ -1,0 +1,105 @@
+"""The path engine against OpenSim 4.6: every muscle's length and moment arms, as OpenSim computes them."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+from conftest import RELEASE
+
+from converters.mjcf import write_mjcf
+from converters.osim import read_osim
+from upexdyn_mj.runtime.model_info import describe
+from upexdyn_mj.runtime.opensim_paths.engine import ENTRY_COLUMNS, MAX_ENTRIES, compute_path, generalized_force
+from upexdyn_mj.runtime.opensim_paths.tables import path_tables
+from upexdyn_mj.runtime.wraps.common import RESULT_SIZE, fresh_previous
+
+MODULE2_4 = RELEASE / "Benchmarking Simulations" / "3.3 Model with Millard-Schutte Matched Curves" / \
+    "MOBL_ARMS_module2_4_allmuscles.osim"
+DISTAL = ("elbow_flexion", "pro_sup", "deviation", "flexion")
+ARMS = ("elbow_flexion", "pro_sup", "flexion", "deviation")
+
+
+class Engine:
+    """One model's paths in the engine, evaluated one pose at a time as the runtime does."""
+
+    def __init__(self, spec: mujoco.MjSpec) -> None:
+        self.model = spec.compile()
+        self.data = mujoco.MjData(self.model)
+        self.tables = path_tables(self.model)
+        n = max(len(self.tables.wraps), 1)
+        self.previous = np.zeros((n, RESULT_SIZE))
+        for row in self.previous:
+            fresh_previous(row)
+        self.wrap_length, self.cache = np.zeros(n), np.zeros((n, 2, 4))
+        self.entries, self.q = np.zeros((MAX_ENTRIES, ENTRY_COLUMNS)), np.zeros(self.model.nv)
+
+    def path(self, name: str) -> tuple[float, np.ndarray]:
+        """(length [m], generalized force of a unit tension, nv) of path ``name`` at the data's pose."""
+        t, m, d = self.tables, self.model, self.data
+        n, length = compute_path(t.paths[t.index(name)], t.points, t.functions, t.coordinates, t.wraps, t.objects,
+                                 d.qpos, d.xpos, d.xmat, self.previous, self.wrap_length, self.entries, self.cache)
+        generalized_force(self.entries, n, t.points, t.functions, t.coordinates, d.qpos, d.xpos, d.xmat,
+                          m.body_parentid, m.body_jntadr, m.body_jntnum, m.jnt_type, m.jnt_dofadr, d.xanchor,
+                          d.xaxis, self.cache, self.q)
+        return length, self.q.copy()
+
+
+def _joint_velocities(model: mujoco.MjModel, info, values: dict, name: str, step: float = 1e-6) -> np.ndarray:  # noqa: ANN001
+    """qvel for a unit speed of coordinate ``name``: its joint and the joints coupled to it (the wrist's
+    coupled coordinates move two joints each), by a central difference of the couplings."""
+    plus = info.joint_values({**values, name: values[name] + step})
+    minus = info.joint_values({**values, name: values[name] - step})
+    qvel = np.zeros(model.nv)
+    for joint in plus:
+        qvel[model.joint(joint).dofadr[0]] = (plus[joint] - minus[joint]) / (2 * step)
+    return qvel
+
+
+@pytest.fixture(scope="module")
+def module2_4(release_dir, osim):  # noqa: ARG001 - needs the data and OpenSim
+    from upexdyn_mj.opensim_engine.model import enforced_couplers, load_model
+
+    model = read_osim(MODULE2_4)
+    spec = write_mjcf(model).spec
+    osim_module, opensim_model = load_model(MODULE2_4)
+    state = opensim_model.initSystem()
+    return spec, describe(spec), (osim_module, opensim_model, state, enforced_couplers(osim_module, opensim_model))
+
+
+def test_every_path_and_moment_arm_is_opensims(module2_4):
+    """Random poses of the distal coordinates over their ranges (the shoulder at 25 deg, where MuJoCo's
+    couplings and OpenSim's agree exactly): all 50 muscles, fixed, conditional and moving points and every
+    wrap kind of the file (sphere, cylinder, ellipsoid, torus, several per segment). OpenSim's tangent
+    points of an earlier pass stay in its lengths (the stale ground-location cache of PathWrapPoint), so
+    the engine keeps them too; without that, TMIN was 1.16 mm off at every pose and ECRL up to 8.9 mm."""
+    from upexdyn_mj.opensim_engine.model import apply_pose, full_pose
+
+    spec, info, (osim, model, state, couplers) = module2_4
+    engine = Engine(spec)
+    coordinates = model.getCoordinateSet()
+    muscles = model.getMuscles()
+    rng = np.random.default_rng(7)
+    worst_length = worst_arm = 0.0
+    for _ in range(25):
+        values = {"shoulder_elv": np.radians(25.0)}
+        for name in DISTAL:
+            lo, hi = info.coordinates[name].range
+            values[name] = rng.uniform(lo, hi)
+        for joint, value in info.joint_values(values).items():
+            engine.data.qpos[engine.model.joint(joint).qposadr[0]] = value
+        mujoco.mj_kinematics(engine.model, engine.data)
+        velocities = {name: _joint_velocities(engine.model, info, values, name) for name in ARMS}
+        apply_pose(model, state, full_pose(osim, model, couplers, values))
+        model.realizePosition(state)
+        for i in range(muscles.getSize()):
+            muscle = muscles.get(i)
+            length, q = engine.path(muscle.getName())
+            worst_length = max(worst_length, abs(length - muscle.getLength(state)))
+            for name in ARMS:  # moment arm about the coordinate: Q through every joint the coordinate moves
+                ours = float(q @ velocities[name])
+                worst_arm = max(worst_arm, abs(ours - muscle.computeMomentArm(state, coordinates.get(name))))
+    # both evaluate the same double-precision algorithms; the ellipsoid's 4x4 inverse sums in another
+    # order than OpenBLAS (last bits), which its iterations carry to about 1e-12 m
+    assert worst_length < 1e-9
+    assert worst_arm < 1e-8  # the couplings' central difference: (1e-6 rad)^2 times their curvature

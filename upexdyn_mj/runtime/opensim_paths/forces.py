@@ -1,0 +1,146 @@
+"""Muscle paths from the path engine inside MuJoCo's step: length and speed in, tendon force out.
+
+For an ``MjData`` registered here, the muscle callbacks (:mod:`upexdyn_mj.runtime.muscles`) take a
+muscle's length and lengthening speed from :func:`length_speed` instead of MuJoCo's tendon, and
+apply its tendon force with :func:`apply`: ``qfrc_passive += force * Q``, where ``Q`` is the
+generalized force of a unit tension along OpenSim's path (:func:`~.engine.generalized_force`). The
+muscle's MuJoCo actuator then gives no force of its own. ``mjcb_act_dyn`` runs in
+``mj_fwdActuation``, after ``mj_fwdVelocity`` filled ``qfrc_passive`` and before
+``mj_fwdAcceleration`` reads it, on the kinematics of the same evaluation.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+from numba import carray, njit
+
+from upexdyn_mj.runtime.opensim_paths.engine import ENTRY_COLUMNS, MAX_ENTRIES, compute_path, generalized_force
+from upexdyn_mj.runtime.opensim_paths.tables import (
+    COORDINATE_COLUMNS,
+    OBJECT_COLUMNS,
+    PATH_COLUMNS,
+    POINT_COLUMNS,
+    WRAP_COLUMNS,
+    PathTables,
+    path_tables,
+)
+from upexdyn_mj.runtime.registry import CACHE, Registration, Registry, find, pointer
+from upexdyn_mj.runtime.registry import row as registry_row
+from upexdyn_mj.runtime.wraps.common import RESULT_SIZE, fresh_previous
+
+__all__ = ["register", "length_speed", "apply", "path_of", "engine_lengths"]
+
+# columns of a registry row after the mjData address
+(_QPOS, _QVEL, _XPOS, _XMAT, _XANCHOR, _XAXIS, _QFRC, _NQ, _NV, _NBODY, _NJNT, _PARENT, _JNTADR, _JNTNUM, _JNTTYPE,
+ _DOFADR, _PATHS, _NPATHS, _POINTS, _NPOINTS, _FUNCTIONS, _NFUNCTIONS, _COORDS, _NCOORDS, _WRAPS, _NWRAPS, _OBJECTS,
+ _NOBJECTS, _PREVIOUS, _WRAPLEN, _ENTRIES, _Q, _ACTPATH, _NU, _CACHE) = range(1, 36)
+_REGISTRY = Registry(36, "opensim_paths")
+_REGISTRY_ADDRESS, _REGISTRY_COLUMNS = _REGISTRY.compiled_address, _REGISTRY.columns
+
+
+@njit(cache=CACHE)
+def _row(d_address: int) -> np.ndarray:
+    table = _REGISTRY_ADDRESS()
+    slot = find(table, _REGISTRY_COLUMNS, d_address)
+    if slot < 0:
+        return np.zeros(0, dtype=np.int64)
+    return registry_row(table, _REGISTRY_COLUMNS, slot)
+
+
+@njit(cache=CACHE)
+def path_of(d_address: int, actuator: int) -> int:
+    """The path row of ``actuator`` in the data's registration, -1 if it has none (or none is registered)."""
+    r = _row(d_address)
+    if r.shape[0] == 0:
+        return -1
+    return int(carray(pointer(r[_ACTPATH]), (r[_NU],), np.int64)[actuator])
+
+
+@njit(cache=CACHE, error_model="numpy")
+def length_speed(d_address: int, actuator: int) -> tuple[float, float]:
+    """(length [m], lengthening speed [m/s]) of ``actuator``'s path now; keeps its ``Q`` for :func:`apply`."""
+    r = _row(d_address)
+    nq, nv, nbody, njnt, nu = r[_NQ], r[_NV], r[_NBODY], r[_NJNT], r[_NU]
+    k = int(carray(pointer(r[_ACTPATH]), (nu,), np.int64)[actuator])
+    paths = carray(pointer(r[_PATHS]), (r[_NPATHS], PATH_COLUMNS), np.int64)
+    points = carray(pointer(r[_POINTS]), (r[_NPOINTS], POINT_COLUMNS), np.float64)
+    functions = carray(pointer(r[_FUNCTIONS]), (r[_NFUNCTIONS],), np.float64)
+    coordinates = carray(pointer(r[_COORDS]), (r[_NCOORDS], COORDINATE_COLUMNS), np.float64)
+    wraps = carray(pointer(r[_WRAPS]), (r[_NWRAPS], WRAP_COLUMNS), np.float64)
+    objects = carray(pointer(r[_OBJECTS]), (r[_NOBJECTS], OBJECT_COLUMNS), np.float64)
+    previous = carray(pointer(r[_PREVIOUS]), (max(r[_NWRAPS], 1), RESULT_SIZE), np.float64)
+    wrap_length = carray(pointer(r[_WRAPLEN]), (max(r[_NWRAPS], 1),), np.float64)
+    entries = carray(pointer(r[_ENTRIES]), (MAX_ENTRIES, ENTRY_COLUMNS), np.float64)
+    qpos = carray(pointer(r[_QPOS]), (nq,), np.float64)
+    qvel = carray(pointer(r[_QVEL]), (nv,), np.float64)
+    xpos = carray(pointer(r[_XPOS]), (nbody, 3), np.float64)
+    xmat = carray(pointer(r[_XMAT]), (nbody, 9), np.float64)
+    q = carray(pointer(r[_Q]), (nu, nv), np.float64)[actuator]
+    cache = carray(pointer(r[_CACHE]), (max(r[_NWRAPS], 1), 2, 4), np.float64)
+    n, length = compute_path(paths[k], points, functions, coordinates, wraps, objects, qpos, xpos, xmat, previous,
+                             wrap_length, entries, cache)
+    generalized_force(entries, n, points, functions, coordinates, qpos, xpos, xmat,
+                      carray(pointer(r[_PARENT]), (nbody,), np.int32),
+                      carray(pointer(r[_JNTADR]), (nbody,), np.int32),
+                      carray(pointer(r[_JNTNUM]), (nbody,), np.int32),
+                      carray(pointer(r[_JNTTYPE]), (njnt,), np.int32),
+                      carray(pointer(r[_DOFADR]), (njnt,), np.int32),
+                      carray(pointer(r[_XANCHOR]), (njnt, 3), np.float64),
+                      carray(pointer(r[_XAXIS]), (njnt, 3), np.float64), cache, q)
+    speed = 0.0
+    for dof in range(nv):  # the power of a unit tension is -dL/dt
+        speed -= q[dof] * qvel[dof]
+    return length, speed
+
+
+@njit(cache=CACHE, error_model="numpy")
+def apply(d_address: int, actuator: int, force: float) -> None:
+    """``qfrc_passive += force * Q`` of ``actuator`` (its last :func:`length_speed`)."""
+    r = _row(d_address)
+    nv, nu = r[_NV], r[_NU]
+    q = carray(pointer(r[_Q]), (nu, nv), np.float64)[actuator]
+    qfrc = carray(pointer(r[_QFRC]), (nv,), np.float64)
+    for dof in range(nv):
+        qfrc[dof] += force * q[dof]
+
+
+def register(model: mujoco.MjModel, data: mujoco.MjData, tables: PathTables | None = None) -> Registration:
+    """Let the muscle callbacks take the paths of ``data``'s muscles from the path engine.
+
+    Every muscle actuator whose tendon has an ``opensim_path:`` of the same name is served."""
+    tables = tables or path_tables(model)
+    actuator_path = np.full(max(model.nu, 1), -1, dtype=np.int64)
+    for i in range(model.nu):
+        name = model.actuator(i).name
+        if name in tables.names:
+            actuator_path[i] = tables.index(name)
+    previous = np.zeros((max(len(tables.wraps), 1), RESULT_SIZE))
+    for row in previous:
+        fresh_previous(row)
+    wrap_length = np.zeros(max(len(tables.wraps), 1))
+    entries = np.zeros((MAX_ENTRIES, ENTRY_COLUMNS))
+    cache = np.zeros((max(len(tables.wraps), 1), 2, 4))
+    q = np.zeros((max(model.nu, 1), max(model.nv, 1)))
+    arrays = (tables.paths, tables.points, tables.functions, tables.coordinates, tables.wraps, tables.objects)
+    values = (data.qpos.ctypes.data, data.qvel.ctypes.data, data.xpos.ctypes.data, data.xmat.ctypes.data,
+              data.xanchor.ctypes.data, data.xaxis.ctypes.data, data.qfrc_passive.ctypes.data, model.nq, model.nv,
+              model.nbody, model.njnt, model.body_parentid.ctypes.data, model.body_jntadr.ctypes.data,
+              model.body_jntnum.ctypes.data, model.jnt_type.ctypes.data, model.jnt_dofadr.ctypes.data,
+              tables.paths.ctypes.data, len(tables.paths), tables.points.ctypes.data, len(tables.points),
+              tables.functions.ctypes.data, len(tables.functions), tables.coordinates.ctypes.data,
+              len(tables.coordinates), tables.wraps.ctypes.data, len(tables.wraps), tables.objects.ctypes.data,
+              len(tables.objects), previous.ctypes.data, wrap_length.ctypes.data, entries.ctypes.data,
+              q.ctypes.data, actuator_path.ctypes.data, model.nu, cache.ctypes.data)
+    return _REGISTRY.register(data, values, keep=(tables, arrays, previous, wrap_length, entries, q, actuator_path,
+                                                  model, cache))
+
+
+def engine_lengths(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
+    """Each actuator's path length [m] now (``actuator_length`` for those without a path), for
+    equilibration; ``data`` must be registered and its kinematics computed."""
+    out = np.array(data.actuator_length, dtype=float)
+    for i in range(model.nu):
+        if path_of(data._address, i) >= 0:
+            out[i] = length_speed(data._address, i)[0]
+    return out
