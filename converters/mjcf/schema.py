@@ -33,7 +33,8 @@ from collections.abc import Iterator
 import mujoco
 import numpy as np
 
-__all__ = ["COORDINATE", "RESTRAINT", "INERTIA", "MUSCLE", "OPENSIM_PATH", "OPENSIM_WRAP", "LOCKED", "COORDINATE_FIELDS", "MOTION_CODES", "MOTION_NAMES",
+__all__ = ["COORDINATE", "RESTRAINT", "INERTIA", "MUSCLE", "OPENSIM_PATH", "OPENSIM_WRAP", "LOCKED",
+           "COORDINATE_FIELDS", "MOTION_CODES", "MOTION_NAMES",
            "RESTRAINT_FIELDS", "INERTIA_FIELDS", "MUSCLE_KINDS", "SCHUTTE", "MILLARD", "SCHUTTE_PARAMETERS",
            "SCHUTTE_CURVES", "MILLARD_FIELDS", "MILLARD_CURVE_FIELDS", "name_of", "split", "numerics", "texts"]
 
