@@ -76,7 +76,8 @@ def test_the_reach_starts_from_the_states_file_and_equilibrates_only_what_it_lac
     assert start.values["elv_angle"] == states.values["elv_angle"]  # the states file over the experiment's pose
     assert start.values["pro_sup"] == pytest.approx(math.radians(30.0))  # --set over both
     assert start.values["r_z"] == pytest.approx(math.radians(10.0), abs=1e-6)  # locked where the file has it
-    assert set(start.speeds) == set(experiment.free)  # a locked coordinate does not move
+    coupled = {n for n, c in info.coordinates.items() if c.dependent and info.root_coordinate(n) in experiment.free}
+    assert coupled and set(start.speeds) == set(experiment.free) | coupled  # a locked coordinate does not move
     assert len(start.activations) == 50 and len(start.fiber_lengths_m) == 49 and start.equilibrate
     assert start.notes["equilibrated"] == "1 not in the states file: PECM1"
     assert start.controls is not None and start.controls.curves["DELT1"].use_steps
@@ -184,3 +185,18 @@ def test_opensim_reads_the_states_file(osim, module2_4_mjcf, tmp_path):
     assert labels == ["time", *columns] and not storage.isInDegrees()
     table = osim.TimeSeriesTable(str(tmp_path / "states.sto"))
     assert table.getDependentColumn("/forceset/BIClong/activation").to_numpy()[1] == pytest.approx(0.2)
+
+
+def test_a_recorded_opensim_failure_is_said_instead_of_running_it(tmp_path, monkeypatch):
+    """make references records where OpenSim 4.6 fails (the ms41 module 4 wrist: PL's fibre velocity
+    does not converge at 1.5 s); a stock MuJoCo run then says so instead of running OpenSim again."""
+    from upexdyn_mj.harness import reference_runs
+
+    monkeypatch.setattr(reference_runs, "references_dir", lambda: tmp_path)
+    assert reference_runs.recorded_failure("ms41", "module4_wrist") is None
+    path = reference_runs.failure_path("ms41", "module4_wrist")
+    path.parent.mkdir(parents=True)
+    path.write_text("2026-12-15: PL Fiber velocity Newton method did not converge\n")
+    note = reference_runs.recorded_failure("ms41", "module4_wrist")
+    assert note == (f"no OpenSim 4.6 run, as recorded in {path}: "
+                    "2026-12-15: PL Fiber velocity Newton method did not converge")

@@ -4,12 +4,15 @@ MuJoCo's spatial tendons cannot hold an ellipsoid or torus, a constrained cylind
 a segment, so the writer also stores each path exactly, as OpenSim's GeometryPath has it, for the
 compiled engine of :mod:`upexdyn_mj.runtime.opensim_paths`:
 
-- ``opensim_path:<path>`` (text, JSON): its points in order, each with its MuJoCo body, its pose
+- ``opensim_path:<path>`` (text, JSON, base64): its points in order, each with its MuJoCo body, its pose
   in that body (``rotation`` row-major 3x3 and ``translation`` [m] of the point's frame), its location
   [m] or, for a MovingPathPoint, a function of a coordinate per axis, and for a ConditionalPathPoint
   the coordinate range it is active in; then its wraps in order (object, method, 1-based point range);
-- ``opensim_wrap:<wrap object>`` (text, JSON): kind, MuJoCo body, pose in it, dimensions [m],
+- ``opensim_wrap:<wrap object>`` (text, JSON, base64): kind, MuJoCo body, pose in it, dimensions [m],
   quadrant and whether it is active.
+
+The JSON is stored base64-encoded: MuJoCo 4.0 writes a text with quotes as CDATA, which its own
+parser then reads as empty.
 
 Functions are written as ``{"kind": "cubic", "x", "y", "b", "c", "d"}`` (piecewise cubic, continued
 linearly with the end slopes outside the knots: Constant, Linear, PiecewiseLinear, SimmSpline and
@@ -19,6 +22,7 @@ NaturalCubicSpline, scaled for a MultiplierFunction) or ``{"kind": "polynomial",
 
 from __future__ import annotations
 
+import base64
 import json
 
 import mujoco
@@ -30,7 +34,15 @@ from converters.mjcf import schema
 from converters.mjcf.tendons import frame_in_body
 from converters.model import Frame, GeometryPath, Model, PathPoint, WrapObject
 
-__all__ = ["add_opensim_paths", "function_record"]
+__all__ = ["add_opensim_paths", "function_record", "encode", "decode"]
+
+
+def encode(record: dict) -> str:  # type: ignore[type-arg]
+    return base64.b64encode(json.dumps(record, separators=(",", ":")).encode()).decode()
+
+
+def decode(text: str) -> dict:  # type: ignore[type-arg]
+    return json.loads(base64.b64decode(text))
 
 
 def function_record(function: Function, scale: float = 1.0) -> dict:  # type: ignore[type-arg]
@@ -94,9 +106,8 @@ def add_opensim_paths(model: Model, spec: mujoco.MjSpec, body_frames: dict[str, 
     """``opensim_path:`` and ``opensim_wrap:`` texts for ``paths`` and the wrap objects they use."""
     used = set()
     for path in paths:
-        spec.add_text(name=schema.name_of(schema.OPENSIM_PATH, path.name),
-                      data=json.dumps(_path(body_frames, path), separators=(",", ":")))
+        spec.add_text(name=schema.name_of(schema.OPENSIM_PATH, path.name), data=encode(_path(body_frames, path)))
         used.update(w.wrap_object for w in path.wraps)
     for name in sorted(used):
         spec.add_text(name=schema.name_of(schema.OPENSIM_WRAP, name),
-                      data=json.dumps(_wrap_object(body_frames, model.wrap_object(name)), separators=(",", ":")))
+                      data=encode(_wrap_object(body_frames, model.wrap_object(name))))

@@ -71,5 +71,6 @@ def run_forward(args: argparse.Namespace) -> int:
     request = Request(experiment=experiment, family=family, engine=args.engine, set_values=parse_set(args.set),
                       model_file=model_file, release=args.release, tutorial33=args.tutorial33,
                       timestep_s=args.timestep, cache=Path(args.cache) if args.cache else None,
-                      controls_file=controls_file, states_file=states_file, start_s=start, compare=args.compare)
+                      controls_file=controls_file, states_file=states_file, start_s=start, compare=args.compare,
+                      paths=args.paths)
     return execute(request, args, model)

@@ -30,6 +30,9 @@ def add_run_options(parser: argparse.ArgumentParser, *, duration: str, free: str
     parser.add_argument("--timestep", type=float, metavar="S",
                         help="MuJoCo RK4 step [s] (default: the experiment's; 1 ms without muscles, 0.5 ms for "
                              "muscle runs that state none)")
+    parser.add_argument("--paths", choices=("opensim", "mujoco"),
+                        help="muscle paths in MuJoCo: opensim (OpenSim 4.6's own paths, computed by the path engine; "
+                             "exact, slower) or mujoco (the converter's fitted spatial tendons); default: mujoco")
     parser.add_argument("--out", default="results", metavar="DIR", help="results folder")
     parser.add_argument("--overwrite", action="store_true", help="replace the results of an earlier run")
     data_options(parser)

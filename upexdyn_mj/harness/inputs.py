@@ -32,7 +32,7 @@ class Start:
     values: dict[str, float]
     """every independent coordinate given (pose, states, --set); others are 0"""
     speeds: dict[str, float] = field(default_factory=dict)
-    """free coordinates only"""
+    """free coordinates and those coupled to them (a locked coordinate, and what follows it, does not move)"""
     activation: float | None = None
     """every muscle's activation first (None: each file's default_activation)"""
     activations: dict[str, float] = field(default_factory=dict)
@@ -89,7 +89,12 @@ def resolve_start(
         controls.check(muscles, start, start + duration_s)
         notes["controls"] = f"{controls_path}: {len(controls.curves)} controls, {controls.span_s[0]:g}-" \
                             f"{controls.span_s[1]:g} s"
-    speeds = {n: v for n, v in (states.speeds if states else {}).items() if n in free}
+    # free coordinates move, locked ones do not; a dependent coordinate's speed goes too, so that OpenSim
+    # starts from consistent speeds (else its projection onto the constraints changes the free ones: the
+    # reach's elv_angle started 0.2 rad/s off without shoulder1_r2's); MuJoCo takes them from the couplings
+    moving = set(free) | {n for n, c in info.coordinates.items() if c.dependent and n in info.coordinates
+                          and info.root_coordinate(c.joint) in free}
+    speeds = {n: v for n, v in (states.speeds if states else {}).items() if n in moving}
     fibres = dict(states.fiber_lengths_m) if states else {}
     equilibrated = sorted(set(muscles) - set(fibres))
     if muscles and experiment.muscles != "none":

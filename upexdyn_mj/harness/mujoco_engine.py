@@ -51,6 +51,9 @@ class ExperimentModel:
     """the locked spec ``model`` was compiled from"""
     values: dict[str, float] = field(default_factory=dict)
     """the independent coordinate values the model was locked at [rad or m]"""
+    paths: str | None = None
+    """muscle paths from OpenSim's path (``opensim``) or MuJoCo's tendons (``mujoco``); None: the model's
+    default (:func:`upexdyn_mj.runtime.install.default_paths`)"""
 
     def coordinate_values(self, qpos: np.ndarray) -> dict[str, np.ndarray]:
         """Free coordinate values from qpos of shape (..., nq)."""
@@ -91,6 +94,12 @@ def prepare(
     ``drop_idle_muscles``: leave out the muscles (actuator and tendon) that span no free coordinate.
     """
     edited, info, joint_qpos = lock_coordinates(spec, free=free, values=values)
+    # A moving point on a body fixed to the world (PECM1-3 on the thorax) is a "simple" body whose inverse
+    # weight MuJoCo takes from its 1e-12 kg mass without the slide's armature: its equality then barely
+    # holds, the point drifts 2 cm off its path, and once zero excitations reach the muscles (min_control
+    # not applied, as in OpenSim) PECM2's force blew the module 4 shoulder up at 3.5 s. The exact diagonal
+    # weights it by the armature too (module 2 shoulder: 0.063 deg of change).
+    edited.option.enableflags |= int(mujoco.mjtEnableBit.mjENBL_DIAGEXACT)
     if timestep_s is not None:
         edited.option.timestep = timestep_s
     if integrator is not None:
@@ -218,7 +227,7 @@ def simulate(experiment: ExperimentModel, *, duration_s: float, muscles: str = "
     controls = _control_table(experiment, start, nstep)
     spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
     state0 = np.empty(mujoco.mj_stateSize(model, spec))
-    with installed(model, data, muscles=muscles != "none"):
+    with installed(model, data, muscles=muscles != "none", paths=experiment.paths):
         data.ctrl[:] = 0.0 if controls is None else controls[0]
         if muscles != "none":
             _set_muscle_start(model, data, start)

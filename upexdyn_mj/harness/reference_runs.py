@@ -19,7 +19,8 @@ from upexdyn_mj.runtime.model_info import ModelInfo
 if TYPE_CHECKING:
     from upexdyn_mj.opensim_engine import OpenSimRun
 
-__all__ = ["Trajectories", "reference_path", "stored_run", "published_run", "kinematics_run", "opensim_forward",
+__all__ = ["Trajectories", "reference_path", "failure_path", "recorded_failure", "stored_run", "published_run",
+           "kinematics_run", "opensim_forward",
            "live_opensim_run", "write_reference", "OPENSIM_ACCURACY"]
 
 OPENSIM_ACCURACY = 1e-5
@@ -32,6 +33,17 @@ Trajectories = tuple[np.ndarray, dict[str, np.ndarray]]
 def reference_path(family: str, experiment: str, *, as_is: bool = False) -> Path:
     """The committed OpenSim 4.6 run; ``as_is``: with every force, where the experiment leaves some out."""
     return references_dir() / family / f"{experiment}{'_as_is' if as_is else ''}.sto"
+
+
+def failure_path(family: str, experiment: str, *, as_is: bool = False) -> Path:
+    """Where ``make references`` records that OpenSim 4.6 failed on an experiment, or did not finish it."""
+    return reference_path(family, experiment, as_is=as_is).with_suffix(".failed.txt")
+
+
+def recorded_failure(family: str, experiment: str, *, as_is: bool = False) -> str | None:
+    """The committed note that OpenSim 4.6 cannot run this experiment, if there is one."""
+    path = failure_path(family, experiment, as_is=as_is)
+    return f"no OpenSim 4.6 run, as recorded in {path}: {path.read_text().strip()}" if path.exists() else None
 
 
 def stored_run(path: Path, free: Sequence[str]) -> Trajectories:

@@ -17,9 +17,10 @@ import sys
 from pathlib import Path
 
 from upexdyn_mj.config import data_root
+from upexdyn_mj.errors import OpenSimFailed
 from upexdyn_mj.harness.experiments import load_experiment, load_family, stock_experiments
 from upexdyn_mj.harness.outcome import Outcome
-from upexdyn_mj.harness.reference_runs import write_reference
+from upexdyn_mj.harness.reference_runs import failure_path, write_reference
 from upexdyn_mj.harness.run import Request, run
 
 __all__ = ["main"]
@@ -47,7 +48,14 @@ def main(argv: list[str] | None = None) -> int:
                 variants.append(True)
             for as_is in variants:
                 request = Request(experiment=experiment, family=family, engine="opensim", as_is=as_is)
-                outcome = run(request)
+                try:
+                    outcome = run(request)
+                except OpenSimFailed as exc:  # recorded, so that MuJoCo runs say why there is no reference
+                    failed = failure_path(family_name, name, as_is=as_is)
+                    message = " ".join(str(exc).split())  # OpenSim's message spans lines
+                    failed.write_text(f"{datetime.date.today().isoformat()}: {_portable(message)}\n")
+                    print(f"{failed}: {exc}", flush=True)
+                    continue
                 path = write_reference(outcome.time_s, outcome.trajectory_deg, family_name, name,
                                        overwrite=args.overwrite, as_is=as_is)
                 record_provenance(path, outcome, request.model_path())

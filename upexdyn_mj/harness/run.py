@@ -22,6 +22,8 @@ from upexdyn_mj.runtime.model_info import describe
 __all__ = ["Request", "Outcome", "run", "check_request", "MUSCLE_TIMESTEP_S"]
 
 MUSCLE_TIMESTEP_S = 5e-4
+DEFAULT_PATHS = "mujoco"
+"""paths of a model that holds OpenSim's: the fitted tendons until the path engine is fast enough"""
 _RANGE_TOL = 1e-9  # rad or m: a value on the bound, written in degrees, may round past it
 
 
@@ -52,6 +54,9 @@ class Request:
     """the start time instead of the experiment's (None: the states file's first row, if one is given)"""
     compare: bool = True
     """a MuJoCo run is scored against OpenSim 4.6 too (committed, else run live); ``forward`` asks for it"""
+    paths: str | None = None
+    """MuJoCo's muscle paths: ``opensim`` (the path engine), ``mujoco`` (the fitted tendons), None:
+    :data:`DEFAULT_PATHS` where the model holds OpenSim's paths, else ``mujoco``"""
 
     @property
     def stock(self) -> bool:
@@ -136,9 +141,9 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
     muscles = experiment.muscles
     if model.spec is not None:
         spec = model.spec.copy()  # a converted MJCF runs as it is: its paths were fitted, or not, when converted
-    elif muscles != "none":
+    elif muscles != "none" and request.engine == "mujoco":
         spec = fitted_spec(model_path, request.cache, announce)
-    else:
+    else:  # OpenSim runs need only the coordinate map, which the writer alone gives
         spec = writer_spec(model.osim)
     info = describe(spec)
     free = request.free if request.free is not None else experiment.free
@@ -158,17 +163,22 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
         from upexdyn_mj.harness.mujoco_engine import prepare, simulate_all, without_actuators
 
         experiment_model = prepare(spec, free=free, values=start.values, timestep_s=timestep)
+        experiment_model.paths = paths = _paths(request, spec)
         runs = [experiment_model]
-        if experiment.opensim_without and muscles != "none":
-            # like for like with the OpenSim comparison run: the same muscles left out of MuJoCo too
+        active = [m for m in experiment.opensim_without if m not in experiment_model.idle_muscles]
+        if active and muscles != "none":
+            # like for like with the OpenSim comparison run: the same muscles left out of MuJoCo too (where
+            # they are idle, spanning no free coordinate, the run is the same and is not made twice)
             runs.append(without_actuators(experiment_model, experiment.opensim_without))
         result, *like = simulate_all(runs, duration, muscles, start.activation, meanwhile, start)
         time_s, coords, wall = result.time_s, result.coordinates, result.wall_s
         speeds, muscle_states = result.speeds, result.muscle_states
-        engine_detail = {"timestep_s": result.timestep_s, "integrator": result.integrator}
+        engine_detail = {"timestep_s": result.timestep_s, "integrator": result.integrator, "paths": paths}
         if like:
             without_coords = like[0].coordinates
             engine_detail["like_for_like_wall_s"] = like[0].wall_s
+        elif experiment.opensim_without and muscles != "none":
+            without_coords = coords  # every muscle left out is idle here
     else:
         without = () if request.as_is else experiment.opensim_without
         os_run = reference_runs.opensim_forward(model_path, experiment, free, start, duration,
@@ -216,6 +226,20 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
     return Outcome(metrics, time_s, trajectory, references, without_deg, columns)
 
 
+def _paths(request: Request, spec) -> str:  # type: ignore[no-untyped-def]
+    from upexdyn_mj.runtime.install import PATHS
+    from upexdyn_mj.runtime.opensim_paths.tables import has_opensim_paths
+
+    if request.paths is None:
+        return DEFAULT_PATHS if has_opensim_paths(spec) else "mujoco"
+    if request.paths not in PATHS:
+        raise InputError(f"--paths must be one of {', '.join(PATHS)}, got {request.paths!r}")
+    if request.paths == "opensim" and not has_opensim_paths(spec):
+        raise InputError(f"{request.model_path()}: this conversion holds no OpenSim paths (converted before they "
+                         "were stored); convert it again, or run with --paths mujoco")
+    return request.paths
+
+
 def _opensim_scores(sources: Mapping, coordinate: str) -> dict:  # type: ignore[type-arg]
     """OpenSim 4.6 (like for like, and as is) against the published and tracked kinematics: the figure
     MuJoCo's own scores stand beside."""
@@ -257,8 +281,11 @@ def _references(request: Request, info, model_path: Path, free: Sequence[str],  
         published = reference_runs.published_run(request.family, experiment, info, free, release=request.release,
                                                  tutorial33=request.tutorial33)
     stored = reference_runs.reference_path(request.family.name, experiment.name)
+    failure = reference_runs.recorded_failure(request.family.name, experiment.name) if request.stock else None
     if request.stock and stored.exists():
         opensim_ref, note = reference_runs.stored_run(stored, free), f"committed {stored}"
+    elif failure is not None:
+        opensim_ref, note = None, f"not run: {failure}"
     elif request.engine == "opensim":
         opensim_ref, note = None, "engine is opensim"
     elif not request.compare:

@@ -80,11 +80,9 @@ PATHS = ("opensim", "mujoco")
 spatial tendon (the converter's fitted stand-ins)"""
 
 
-def default_paths(model: mujoco.MjModel) -> str:
-    """``opensim`` where the MJCF holds OpenSim's paths, else ``mujoco``."""
-    from upexdyn_mj.runtime.opensim_paths.tables import has_opensim_paths
-
-    return "opensim" if has_opensim_paths(model) else "mujoco"
+def default_paths(model: mujoco.MjModel) -> str:  # noqa: ARG001 - the choice may depend on the model later
+    """``mujoco``: MuJoCo's tendons, whose forces show in ``actuator_force`` as a MuJoCo user expects."""
+    return "mujoco"
 
 
 @contextmanager
@@ -109,7 +107,8 @@ def installed(model: mujoco.MjModel, data: mujoco.MjData, *, muscles: bool = Tru
     as it is on entry (:func:`upexdyn_mj.runtime.muscles.register`). ``paths``
     (:data:`PATHS`; None: :func:`default_paths`): ``opensim`` takes each muscle's
     length, speed and moment arms from OpenSim's own path, computed by the path
-    engine (:mod:`upexdyn_mj.runtime.opensim_paths`); ``mujoco`` from its MuJoCo tendon.
+    engine (:mod:`upexdyn_mj.runtime.opensim_paths`), and its force goes into
+    ``qfrc_passive`` (``actuator_force`` is then 0); ``mujoco`` from its MuJoCo tendon.
     """
     from upexdyn_mj.runtime import restraints
 

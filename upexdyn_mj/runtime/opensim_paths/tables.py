@@ -21,13 +21,13 @@ Layouts (float64 rows; ids are MuJoCo body ids, coordinates are rows of ``coordi
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 
 import mujoco
 import numpy as np
 
 from converters.mjcf import schema
+from converters.mjcf.opensim_paths import decode
 from upexdyn_mj.runtime.wraps.common import AXIAL, HYBRID, MIDPOINT
 
 __all__ = ["PathTables", "path_tables", "has_opensim_paths", "FIXED", "MOVING", "CONDITIONAL", "POINT_COLUMNS",
@@ -117,7 +117,7 @@ def path_tables(model: mujoco.MjModel, names: list[str] | None = None) -> PathTa
         return found
 
     for name in names:
-        record = json.loads(texts[name])
+        record = decode(texts[name])
         paths.append([len(points), len(record["points"]), len(wraps), len(record["wraps"])])
         for point in record["points"]:
             row = np.zeros(POINT_COLUMNS)
@@ -137,7 +137,7 @@ def path_tables(model: mujoco.MjModel, names: list[str] | None = None) -> PathTa
         for wrap in record["wraps"]:
             obj = wrap["object"]
             if obj not in object_row:
-                entry = json.loads(wrap_texts[obj])
+                entry = decode(wrap_texts[obj])
                 row = np.zeros(OBJECT_COLUMNS)
                 row[0], row[1] = WRAP_KINDS[entry["kind"]], body_id(entry["body"])
                 row[2:11], row[11:14] = entry["rotation"], entry["translation"]
