@@ -16,6 +16,12 @@ construction (its MomentArmSolver applies the same forces), and the lengthening 
 
 The wraps' previous results (``PathWrap::getPreviousWrap``) live in ``previous``, one row per path wrap,
 kept between calls as OpenSim keeps them between realizations.
+
+Speed: 3-vectors are tuples and the buffers of one computation come from one allocation, since a
+heap allocation costs as much as a small wrap; and within one ``compute_path`` a wrap called again
+with bit-identical inputs (the same segment, the same previous wrap: the later passes of
+``applyWrapObjects`` mostly repeat the first) returns its stored result instead of wrapping again.
+Every wrap is a pure function of those inputs, so results are unchanged to the bit.
 """
 
 from __future__ import annotations
@@ -49,6 +55,9 @@ ENTRY_COLUMNS = 6  # kind, row, body, local x, y, z
 # compiled code cannot read MuJoCo's enums: their values, frozen into it by name
 _MJ_HINGE, _MJ_SLIDE = int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE)
 _SIGNIFICANT_M = np.finfo(float).eps ** 0.875  # SimTK::SignificantReal: closer points have no direction
+_SLOTS = 8  # wrap results remembered per path wrap in one computation (one per segment it was tried on)
+_KEY = 6 + RESULT_SIZE  # a remembered wrap's inputs: both ends in the wrap frame, the previous wrap
+_MEMO = _KEY + 1 + RESULT_SIZE  # ... then its code and its result
 
 
 @njit(cache=CACHE, error_model="numpy")
@@ -66,47 +75,66 @@ def _reset(previous: np.ndarray) -> None:
     previous[LENGTH] = 0.0
 
 
-@njit(cache=CACHE, error_model="numpy")
+@njit(cache=CACHE, error_model="numpy", inline="always")
 def _remove(entries: np.ndarray, n: int, at: int) -> int:
     for k in range(at, n - 1):
-        entries[k, :] = entries[k + 1, :]
+        for c in range(ENTRY_COLUMNS):
+            entries[k, c] = entries[k + 1, c]
     return n - 1
 
 
-@njit(cache=CACHE, error_model="numpy")
-def _insert(entries: np.ndarray, n: int, at: int, kind: int, row: int, body: int, local: np.ndarray) -> int:
+@njit(cache=CACHE, error_model="numpy", inline="always")
+def _insert(entries: np.ndarray, n: int, at: int, kind: int, row: int, body: int, x: float, y: float,
+            z: float) -> int:
     for k in range(n, at, -1):
-        entries[k, :] = entries[k - 1, :]
+        for c in range(ENTRY_COLUMNS):
+            entries[k, c] = entries[k - 1, c]
     entries[at, 0], entries[at, 1], entries[at, 2] = kind, row, body
-    entries[at, 3:6] = local
+    entries[at, 3], entries[at, 4], entries[at, 5] = x, y, z
     return n + 1
 
 
-@njit(cache=CACHE, error_model="numpy")
-def _fresh(entries: np.ndarray, k: int, xpos: np.ndarray, xmat: np.ndarray, out: np.ndarray) -> None:
+@njit(cache=CACHE, error_model="numpy", inline="always")
+def _fresh(entries: np.ndarray, k: int, xpos: np.ndarray, xmat: np.ndarray) -> tuple[float, float, float]:
     """Entry ``k`` in ground from its location now (what ``getLocation`` and a frame transform give)."""
-    to_ground(xpos, xmat, int(entries[k, 2]), entries[k, 3:6], out)
+    return to_ground(xpos, xmat, int(entries[k, 2]), entries[k, 3], entries[k, 4], entries[k, 5])
 
 
 @njit(cache=CACHE, error_model="numpy")
-def _ground(entries: np.ndarray, k: int, xpos: np.ndarray, xmat: np.ndarray, cache: np.ndarray,
-            out: np.ndarray) -> None:
+def _ground(entries: np.ndarray, k: int, xpos: np.ndarray, xmat: np.ndarray,
+            cache: np.ndarray) -> tuple[float, float, float]:
     """Entry ``k`` in ground as ``Point::getLocationInGround`` gives it: a tangent point's is cached at its
     first query in the path computation and kept when the wrap moves the point later on
     (``PathWrapPoint::setLocation`` does not invalidate the cache), so OpenSim 4.6 measures lengths and
-    force directions from the tangent points of an earlier pass of ``applyWrapObjects``."""
+    force directions from the tangent points of an earlier pass of ``applyWrapObjects``.
+
+    Every tangent point inserted is queried (by ``path_length``) before it is moved or removed, so
+    caching it at its first insertion (:func:`_cache_tangent_point`) is the same; this reads only (a
+    compiled function that writes an array costs two atomic reference counts a call, in inner loops)."""
     kind = int(entries[k, 0])
     if kind == 0:
-        _fresh(entries, k, xpos, xmat, out)
-        return
+        return _fresh(entries, k, xpos, xmat)
     w, j = int(entries[k, 1]), kind - 1
-    if cache[w, j, 0] == 0.0:
-        _fresh(entries, k, xpos, xmat, cache[w, j, 1:4])
-        cache[w, j, 0] = 1.0
-    out[:] = cache[w, j, 1:4]
+    return cache[w, j, 1], cache[w, j, 2], cache[w, j, 3]
 
 
 @njit(cache=CACHE, error_model="numpy")
+def _cache_tangent_point(entries: np.ndarray, k: int, xpos: np.ndarray, xmat: np.ndarray, cache: np.ndarray) -> None:
+    """The ground location of tangent point entry ``k`` into ``cache`` unless it has one already."""
+    w, j = int(entries[k, 1]), int(entries[k, 0]) - 1
+    if cache[w, j, 0] == 0.0:
+        cache[w, j, 1], cache[w, j, 2], cache[w, j, 3] = _fresh(entries, k, xpos, xmat)
+        cache[w, j, 0] = 1.0
+
+
+@njit(cache=CACHE, error_model="numpy", inline="always")
+def _distance(a: tuple[float, float, float], b: tuple[float, float, float]) -> float:
+    """``(a - b).norm()`` as SimTK's Vec3 computes it: sqrt of the squares summed in order."""
+    dx, dy, dz = a[0] - b[0], a[1] - b[1], a[2] - b[2]
+    return math.sqrt(dx * dx + dy * dy + dz * dz)
+
+
+@njit(cache=CACHE, error_model="numpy", inline="always")
 def _wrap_object_of(entries: np.ndarray, k: int, wraps: np.ndarray) -> int:
     """The wrap object of entry ``k`` (-1 for a path point)."""
     if int(entries[k, 0]) == 0:
@@ -119,59 +147,97 @@ def path_length(entries: np.ndarray, n: int, wraps: np.ndarray, wrap_length: np.
                 xmat: np.ndarray, cache: np.ndarray) -> float:
     """calcLengthAfterPathComputation: straight segments, and each wrap's own length over its surface."""
     length = 0.0
-    a, b = np.empty(3), np.empty(3)
-    _ground(entries, 0, xpos, xmat, cache, a)
+    a = _ground(entries, 0, xpos, xmat, cache)
     for k in range(1, n):
-        _ground(entries, k, xpos, xmat, cache, b)
+        b = _ground(entries, k, xpos, xmat, cache)
         w1, w2 = _wrap_object_of(entries, k - 1, wraps), _wrap_object_of(entries, k, wraps)
         if w1 >= 0 and w1 == w2:
             if int(entries[k, 0]) == 2:  # PathWrapPoint 2 carries the wrap length; point 1 carries 0
                 length += wrap_length[int(entries[k, 1])]
         else:
-            length += math.sqrt((a[0] - b[0]) ** 2 + (a[1] - b[1]) ** 2 + (a[2] - b[2]) ** 2)
-        a[:] = b
+            length += _distance(a, b)
+        a = b
     return length
 
 
 @njit(cache=CACHE, error_model="numpy")
-def _wrap_segment(entries: np.ndarray, k1: int, k2: int, obj: int, objects: np.ndarray, method: int,
-                  single: bool, previous: np.ndarray, result: np.ndarray, xpos: np.ndarray, xmat: np.ndarray) -> int:
-    """WrapObject::wrapPathSegment: the two entries in the wrap object's frame, wrapLine, and the
-    tangent points back in the wrap object's body frame when it wrapped."""
+def _segment_ends(entries: np.ndarray, k1: int, k2: int, obj: int, objects: np.ndarray, xpos: np.ndarray,
+                  xmat: np.ndarray, ends: np.ndarray) -> None:
+    """WrapObject::wrapPathSegment's first half: the two entries in the wrap object's frame (ends[0:6])."""
     body = int(objects[obj, 1])
-    g, local = np.empty(3), np.empty(3)
-    p = np.empty((2, 3))
-    for j, k in enumerate((k1, k2)):
-        _fresh(entries, k, xpos, xmat, g)
-        to_body(xpos, xmat, body, g, local)
+    for j in range(2):
+        g = _fresh(entries, k1 if j == 0 else k2, xpos, xmat)
+        local = to_body(xpos, xmat, body, g[0], g[1], g[2])
         for r in range(3):  # R^T (local - t): the wrap frame in its body is (R, t)
-            p[j, r] = (objects[obj, 2 + r] * (local[0] - objects[obj, 11]) + objects[obj, 5 + r]
-                       * (local[1] - objects[obj, 12]) + objects[obj, 8 + r] * (local[2] - objects[obj, 13]))
-    code = wrap_line(int(objects[obj, 0]), p[0], p[1], objects[obj, 14:17], int(objects[obj, 17]),
+            ends[3 * j + r] = (objects[obj, 2 + r] * (local[0] - objects[obj, 11]) + objects[obj, 5 + r]
+                               * (local[1] - objects[obj, 12]) + objects[obj, 8 + r] * (local[2] - objects[obj, 13]))
+
+
+@njit(cache=CACHE, error_model="numpy")
+def _wrap_ends(obj: int, objects: np.ndarray, method: int, single: bool, previous: np.ndarray,
+               result: np.ndarray, ends: np.ndarray) -> int:
+    """WrapObject::wrapPathSegment's second half: wrapLine, and the tangent points back in the wrap
+    object's body frame when it wrapped."""
+    code = wrap_line(int(objects[obj, 0]), ends[0:3], ends[3:6], objects[obj, 14:17], int(objects[obj, 17]),
                      int(objects[obj, 18]), method, single, previous, result)
     if result[FLAG] == 1.0 and code > 0:
         for start in (R1, R2):
-            v = result[start:start + 3].copy()
+            v0, v1, v2 = result[start], result[start + 1], result[start + 2]
             for r in range(3):
-                result[start + r] = objects[obj, 11 + r] + (objects[obj, 2 + 3 * r] * v[0]
-                                                             + objects[obj, 3 + 3 * r] * v[1]
-                                                             + objects[obj, 4 + 3 * r] * v[2])
+                result[start + r] = objects[obj, 11 + r] + (objects[obj, 2 + 3 * r] * v0
+                                                             + objects[obj, 3 + 3 * r] * v1
+                                                             + objects[obj, 4 + 3 * r] * v2)
     return code
+
+
+@njit(cache=CACHE, error_model="numpy")
+def _recall(memo: np.ndarray, bits: np.ndarray, count: int, i: int, ends_bits: np.ndarray,
+            previous_bits: np.ndarray, result: np.ndarray) -> int:
+    """The code of a remembered wrap of path wrap ``i`` with these exact inputs (its result into
+    ``result``), or -1. Inputs are compared as bits: NaN equals NaN, -0 differs from 0."""
+    for s in range(min(count, _SLOTS)):
+        same = True
+        for k in range(6):
+            if bits[i, s, k] != ends_bits[k]:
+                same = False
+                break
+        if same:
+            for k in range(RESULT_SIZE):
+                if bits[i, s, 6 + k] != previous_bits[k]:
+                    same = False
+                    break
+        if same:
+            for k in range(RESULT_SIZE):
+                result[k] = memo[i, s, _KEY + 1 + k]
+            return int(memo[i, s, _KEY])
+    return -1
+
+
+@njit(cache=CACHE, error_model="numpy")
+def _remember(memo: np.ndarray, counts: np.ndarray, i: int, ends: np.ndarray, previous: np.ndarray, code: int,
+              result: np.ndarray) -> None:
+    s = counts[i] % _SLOTS
+    counts[i] += 1
+    for k in range(6):
+        memo[i, s, k] = ends[k]
+    for k in range(RESULT_SIZE):
+        memo[i, s, 6 + k] = previous[k]
+        memo[i, s, _KEY + 1 + k] = result[k]
+    memo[i, s, _KEY] = code
 
 
 @njit(cache=CACHE, error_model="numpy")
 def _length_change(entries: np.ndarray, k1: int, k2: int, result: np.ndarray, body: int, xpos: np.ndarray,
                    xmat: np.ndarray, cache: np.ndarray) -> float:
     """GeometryPath::calcPathLengthChange: the wrapped segment's length less the straight one's."""
-    a, b, r1, r2 = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
-    _ground(entries, k1, xpos, xmat, cache, a)
-    _ground(entries, k2, xpos, xmat, cache, b)
-    to_ground(xpos, xmat, body, result[R1:R1 + 3], r1)
-    to_ground(xpos, xmat, body, result[R2:R2 + 3], r2)
-    return (np.linalg.norm(a - r1) + result[LENGTH] + np.linalg.norm(r2 - b)) - np.linalg.norm(a - b)
+    a = _ground(entries, k1, xpos, xmat, cache)
+    b = _ground(entries, k2, xpos, xmat, cache)
+    r1 = to_ground(xpos, xmat, body, result[R1], result[R1 + 1], result[R1 + 2])
+    r2 = to_ground(xpos, xmat, body, result[R2], result[R2 + 1], result[R2 + 2])
+    return (_distance(a, r1) + result[LENGTH] + _distance(r2, b)) - _distance(a, b)
 
 
-@njit(cache=CACHE, error_model="numpy")
+@njit(cache=CACHE, error_model="numpy", inline="always")
 def _find_wrap_points(entries: np.ndarray, n: int, w: int) -> int:
     for k in range(n):
         if int(entries[k, 0]) == 1 and int(entries[k, 1]) == w:
@@ -188,13 +254,16 @@ def compute_path(path: np.ndarray, points: np.ndarray, functions: np.ndarray, co
     wraps x 2 x 4) holds the tangent points' ground locations for this computation and what follows it
     (:func:`generalized_force`)."""
     first_point, n_points, first_wrap, n_wraps = path[0], path[1], path[2], path[3]
-    cache[first_wrap:first_wrap + n_wraps, :, 0] = 0.0
+    for w in range(first_wrap, first_wrap + n_wraps):
+        cache[w, 0, 0] = 0.0
+        cache[w, 1, 0] = 0.0
     n = 0
-    local = np.empty(3)
     for i in range(first_point, first_point + n_points):
         if point_active(points, i, coordinates, qpos):
-            point_location(points, i, functions, coordinates, qpos, local)
-            n = _insert(entries, n, n, 0, i, int(points[i, 0]), local)
+            x, y, z = point_location(points, i, functions, coordinates, qpos)
+            entries[n, 0], entries[n, 1], entries[n, 2] = 0, i, int(points[i, 0])  # here, not in a helper that
+            entries[n, 3], entries[n, 4], entries[n, 5] = x, y, z  # writes an array (atomic reference counts)
+            n += 1
     if n_wraps > 0:
         n = _apply_wraps(first_point, n_points, first_wrap, n_wraps, points, coordinates, wraps, objects, qpos,
                          xpos, xmat, previous, wrap_length, entries, n, cache)
@@ -204,21 +273,31 @@ def compute_path(path: np.ndarray, points: np.ndarray, functions: np.ndarray, co
 @njit(cache=CACHE, error_model="numpy")
 def _apply_wraps(first_point, n_points, first_wrap, n_wraps, points, coordinates, wraps, objects, qpos,  # type: ignore[no-untyped-def]
                  xpos, xmat, previous, wrap_length, entries, n, cache) -> int:
-    order = np.arange(n_wraps)
-    result_codes = np.zeros(n_wraps, dtype=np.int64)
-    result, best = np.empty(RESULT_SIZE), np.empty(RESULT_SIZE)
+    buffers = np.zeros(2 * RESULT_SIZE + 6)  # result, best, the segment's ends
+    result, best, ends = buffers[:RESULT_SIZE], buffers[RESULT_SIZE:2 * RESULT_SIZE], buffers[2 * RESULT_SIZE:]
+    ends_bits, previous_bits = ends.view(np.uint64), previous.view(np.uint64)
+    memo = np.empty((n_wraps, _SLOTS, _MEMO))
+    memo_bits = memo.view(np.uint64)
+    counts = np.zeros(n_wraps, dtype=np.int64)
+    swapped = False  # the first two wraps' order
+    code0, code1 = NO_WRAP, NO_WRAP
     max_iterations = 1 if n_wraps < 2 else 8
     last_length = np.inf
     for kk in range(max_iterations):
         for i in range(n_wraps):
-            result_codes[i] = NO_WRAP
-            w = first_wrap + order[i]
+            code_i = NO_WRAP
+            wi = (1 - i) if swapped and i < 2 else i
+            w = first_wrap + wi
             at = _find_wrap_points(entries, n, w)
             if at >= 0:
                 n = _remove(entries, n, at)
                 n = _remove(entries, n, at)
             obj = int(wraps[w, 0])
             if objects[obj, 19] == 0.0:
+                if i == 0:
+                    code0 = code_i
+                elif i == 1:
+                    code1 = code_i
                 continue
             start_point, end_point = int(wraps[w, 2]), int(wraps[w, 3])
             wrap_start = 0 if start_point < 1 else start_point - 1
@@ -247,9 +326,12 @@ def _apply_wraps(first_point, n_points, first_wrap, n_wraps, points, coordinates
                 pt2 = pt1 + 1
                 o1, o2 = _wrap_object_of(entries, pt1, wraps), _wrap_object_of(entries, pt2, wraps)
                 if o1 < 0 or o2 < 0 or o1 != o2:
-                    code = _wrap_segment(entries, pt1, pt2, obj, objects, int(wraps[w, 1]), n_wraps == 1,
-                                         previous[w], result, xpos, xmat)
-                    result_codes[i] = code
+                    _segment_ends(entries, pt1, pt2, obj, objects, xpos, xmat, ends)
+                    code = _recall(memo, memo_bits, counts[wi], wi, ends_bits, previous_bits[w], result)
+                    if code < 0:
+                        code = _wrap_ends(obj, objects, int(wraps[w, 1]), n_wraps == 1, previous[w], result, ends)
+                        _remember(memo, counts, wi, ends, previous[w], code, result)
+                    code_i = code
                     if code == MANDATORY_WRAP:
                         best[:] = result
                         best_end = pt2
@@ -265,42 +347,30 @@ def _apply_wraps(first_point, n_points, first_wrap, n_wraps, points, coordinates
                             _keep(result, previous[w])
                             min_change = change
                             found = True
+            if i == 0:
+                code0 = code_i
+            elif i == 1:
+                code1 = code_i
             if not found:
                 _reset(previous[w])
             else:
                 wrap_length[w] = best[LENGTH]
                 body = int(objects[obj, 1])
-                n = _insert(entries, n, best_end, 1, w, body, best[R1:R1 + 3])
-                n = _insert(entries, n, best_end + 1, 2, w, body, best[R2:R2 + 3])
+                n = _insert(entries, n, best_end, 1, w, body, best[R1], best[R1 + 1], best[R1 + 2])
+                n = _insert(entries, n, best_end + 1, 2, w, body, best[R2], best[R2 + 1], best[R2 + 2])
+                _cache_tangent_point(entries, best_end, xpos, xmat, cache)
+                _cache_tangent_point(entries, best_end + 1, xpos, xmat, cache)
         length = path_length(entries, n, wraps, wrap_length, xpos, xmat, cache)
         if abs(length - last_length) < 0.0005:
             break
         last_length = length
-        if kk == 0 and n_wraps > 1 and result_codes[0] == NO_WRAP and result_codes[1] == INSIDE_RADIUS:
-            order[0], order[1] = 1, 0
+        if kk == 0 and n_wraps > 1 and code0 == NO_WRAP and code1 == INSIDE_RADIUS:
+            swapped = True
             at = _find_wrap_points(entries, n, first_wrap)
             if at >= 0:
                 n = _remove(entries, n, at)
                 n = _remove(entries, n, at)
     return n
-
-
-@njit(cache=CACHE, error_model="numpy")
-def _add_point_force(body: int, point: np.ndarray, force: np.ndarray, body_parentid: np.ndarray,
-                     body_jntadr: np.ndarray, body_jntnum: np.ndarray, jnt_type: np.ndarray,
-                     jnt_dofadr: np.ndarray, xanchor: np.ndarray, xaxis: np.ndarray, out: np.ndarray) -> None:
-    """out += J(point)^T force for a point on ``body``: every hinge and slide from it to the world."""
-    while body > 0:
-        for j in range(body_jntadr[body], body_jntadr[body] + body_jntnum[body]):
-            dof = jnt_dofadr[j]
-            a = xaxis[j]
-            if jnt_type[j] == _MJ_HINGE:
-                r0, r1, r2 = point[0] - xanchor[j, 0], point[1] - xanchor[j, 1], point[2] - xanchor[j, 2]
-                out[dof] += (force[0] * (a[1] * r2 - a[2] * r1) + force[1] * (a[2] * r0 - a[0] * r2)
-                             + force[2] * (a[0] * r1 - a[1] * r0))
-            elif jnt_type[j] == _MJ_SLIDE:
-                out[dof] += force[0] * a[0] + force[1] * a[1] + force[2] * a[2]
-        body = body_parentid[body]
 
 
 @njit(cache=CACHE, error_model="numpy")
@@ -312,44 +382,52 @@ def generalized_force(entries: np.ndarray, n: int, points: np.ndarray, functions
     """``out`` (nv) = the generalized forces of a unit tension along the path (GeometryPath::produceForces):
     directions between the points' (cached) ground locations, each force at the point's location now."""
     out[:] = 0.0
-    here, there, direction, force, slope, slope_g = (np.empty(3), np.empty(3), np.empty(3), np.empty(3),
-                                                     np.empty(3), np.empty(3))
     previous_body = -1
-    previous_direction = np.zeros(3)
-    at = np.empty(3)
+    previous_direction = (0.0, 0.0, 0.0)
     for i in range(n):
         body = int(entries[i, 2])
-        _ground(entries, i, xpos, xmat, cache, here)
-        force[:] = 0.0
+        here = _ground(entries, i, xpos, xmat, cache)
+        force = (0.0, 0.0, 0.0)
         if previous_body >= 0 and body != previous_body:
-            force -= previous_direction
+            force = (0.0 - previous_direction[0], 0.0 - previous_direction[1], 0.0 - previous_direction[2])
         if i < n - 1 and int(entries[i + 1, 2]) != body:
-            _ground(entries, i + 1, xpos, xmat, cache, there)
-            direction[:] = there - here
-            norm = np.linalg.norm(direction)
+            there = _ground(entries, i + 1, xpos, xmat, cache)
+            d0, d1, d2 = there[0] - here[0], there[1] - here[1], there[2] - here[2]
+            norm = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)  # SimTK's Vec3 norm
             if norm >= _SIGNIFICANT_M:
-                direction /= norm
+                d0, d1, d2 = d0 / norm, d1 / norm, d2 / norm
             else:
-                direction[:] = np.nan  # coincident points: NaN, as OpenSim's direction
-            force += direction
+                d0, d1, d2 = np.nan, np.nan, np.nan  # coincident points: NaN, as OpenSim's direction
+            force = (force[0] + d0, force[1] + d1, force[2] + d2)
             for k, sign in ((i, 1.0), (i + 1, -1.0)):  # a moving point's own motion, on its x coordinate
                 if int(entries[k, 0]) == 0 and int(points[int(entries[k, 1]), 16]) == MOVING:
                     row = int(entries[k, 1])
-                    point_slope(points, row, functions, coordinates, qpos, slope)
+                    s0, s1, s2 = point_slope(points, row, functions, coordinates, qpos)
                     b = int(entries[k, 2])
-                    for r in range(3):
-                        slope_g[r] = xmat[b, 3 * r] * slope[0] + xmat[b, 3 * r + 1] * slope[1] + xmat[b, 3 * r + 2] \
-                            * slope[2]
+                    g0 = xmat[b, 0] * s0 + xmat[b, 1] * s1 + xmat[b, 2] * s2
+                    g1 = xmat[b, 3] * s0 + xmat[b, 4] * s1 + xmat[b, 5] * s2
+                    g2 = xmat[b, 6] * s0 + xmat[b, 7] * s1 + xmat[b, 8] * s2
                     c = int(points[row, 17])
                     dof = int(coordinates[c, 1])
                     if dof >= 0:  # value = (qpos - offset) / slope: a force on the value is force / slope on qpos
-                        out[dof] += sign * np.dot(slope_g, direction) / coordinates[c, 2]
+                        out[dof] += sign * (g0 * d0 + g1 * d1 + g2 * d2) / coordinates[c, 2]
             previous_body = body
-            previous_direction[:] = direction
+            previous_direction = (d0, d1, d2)
         else:
             previous_body = -1
-            previous_direction[:] = 0.0
+            previous_direction = (0.0, 0.0, 0.0)
         if force[0] != 0.0 or force[1] != 0.0 or force[2] != 0.0:
-            _fresh(entries, i, xpos, xmat, at)
-            _add_point_force(body, at, force, body_parentid, body_jntadr, body_jntnum, jnt_type, jnt_dofadr,
-                             xanchor, xaxis, out)
+            # out += J(point)^T force for the point on ``body``: every hinge and slide from it to the world
+            point = _fresh(entries, i, xpos, xmat)
+            b = body
+            while b > 0:
+                for j in range(body_jntadr[b], body_jntadr[b] + body_jntnum[b]):
+                    dof = jnt_dofadr[j]
+                    a0, a1, a2 = xaxis[j, 0], xaxis[j, 1], xaxis[j, 2]
+                    if jnt_type[j] == _MJ_HINGE:
+                        r0, r1, r2 = point[0] - xanchor[j, 0], point[1] - xanchor[j, 1], point[2] - xanchor[j, 2]
+                        out[dof] += (force[0] * (a1 * r2 - a2 * r1) + force[1] * (a2 * r0 - a0 * r2)
+                                     + force[2] * (a0 * r1 - a1 * r0))
+                    elif jnt_type[j] == _MJ_SLIDE:
+                        out[dof] += force[0] * a0 + force[1] * a1 + force[2] * a2
+                b = body_parentid[b]

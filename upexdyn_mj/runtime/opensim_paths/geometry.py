@@ -74,7 +74,7 @@ def function_slope(functions: np.ndarray, offset: int, v: float) -> float:
     return b[k] + dx * (2.0 * c[k] + 3.0 * dx * d[k])
 
 
-@njit(cache=CACHE, error_model="numpy")
+@njit(cache=CACHE, error_model="numpy", inline="always")
 def coordinate_value(coordinates: np.ndarray, k: int, qpos: np.ndarray) -> float:
     """Coordinate row ``k``'s value [rad or m]: from its joint, or the value it was locked at."""
     adr = int(coordinates[k, 0])
@@ -83,7 +83,7 @@ def coordinate_value(coordinates: np.ndarray, k: int, qpos: np.ndarray) -> float
     return (qpos[adr] - coordinates[k, 3]) / coordinates[k, 2]
 
 
-@njit(cache=CACHE, error_model="numpy")
+@njit(cache=CACHE, error_model="numpy", inline="always")
 def point_active(points: np.ndarray, i: int, coordinates: np.ndarray, qpos: np.ndarray) -> bool:
     """ConditionalPathPoint::isActive: ``lo <= value <= hi``; every other point is active."""
     if int(points[i, 16]) != CONDITIONAL:
@@ -94,42 +94,44 @@ def point_active(points: np.ndarray, i: int, coordinates: np.ndarray, qpos: np.n
 
 @njit(cache=CACHE, error_model="numpy")
 def point_location(points: np.ndarray, i: int, functions: np.ndarray, coordinates: np.ndarray,
-                   qpos: np.ndarray, out: np.ndarray) -> None:
+                   qpos: np.ndarray) -> tuple[float, float, float]:
     """Point ``i`` in its MuJoCo body's frame [m] (a moving point's x, y, z from its functions)."""
-    local = np.empty(3)
     if int(points[i, 16]) == MOVING:
-        for axis in range(3):
-            value = coordinate_value(coordinates, int(points[i, 17 + 2 * axis]), qpos)
-            local[axis] = function_value(functions, int(points[i, 18 + 2 * axis]), value)
+        x = function_value(functions, int(points[i, 18]), coordinate_value(coordinates, int(points[i, 17]), qpos))
+        y = function_value(functions, int(points[i, 20]), coordinate_value(coordinates, int(points[i, 19]), qpos))
+        z = function_value(functions, int(points[i, 22]), coordinate_value(coordinates, int(points[i, 21]), qpos))
     else:
-        local[:] = points[i, 13:16]
-    for r in range(3):
-        out[r] = points[i, 10 + r] + (points[i, 1 + 3 * r] * local[0] + points[i, 2 + 3 * r] * local[1]
-                                      + points[i, 3 + 3 * r] * local[2])
+        x, y, z = points[i, 13], points[i, 14], points[i, 15]
+    return (points[i, 10] + (points[i, 1] * x + points[i, 2] * y + points[i, 3] * z),
+            points[i, 11] + (points[i, 4] * x + points[i, 5] * y + points[i, 6] * z),
+            points[i, 12] + (points[i, 7] * x + points[i, 8] * y + points[i, 9] * z))
 
 
 @njit(cache=CACHE, error_model="numpy")
 def point_slope(points: np.ndarray, i: int, functions: np.ndarray, coordinates: np.ndarray,
-                qpos: np.ndarray, out: np.ndarray) -> None:
+                qpos: np.ndarray) -> tuple[float, float, float]:
     """MovingPathPoint::getdPointdQ in the MuJoCo body's frame: each axis's function derivative."""
-    local = np.empty(3)
-    for axis in range(3):
-        value = coordinate_value(coordinates, int(points[i, 17 + 2 * axis]), qpos)
-        local[axis] = function_slope(functions, int(points[i, 18 + 2 * axis]), value)
-    for r in range(3):
-        out[r] = (points[i, 1 + 3 * r] * local[0] + points[i, 2 + 3 * r] * local[1]
-                  + points[i, 3 + 3 * r] * local[2])
+    x = function_slope(functions, int(points[i, 18]), coordinate_value(coordinates, int(points[i, 17]), qpos))
+    y = function_slope(functions, int(points[i, 20]), coordinate_value(coordinates, int(points[i, 19]), qpos))
+    z = function_slope(functions, int(points[i, 22]), coordinate_value(coordinates, int(points[i, 21]), qpos))
+    return (points[i, 1] * x + points[i, 2] * y + points[i, 3] * z,
+            points[i, 4] * x + points[i, 5] * y + points[i, 6] * z,
+            points[i, 7] * x + points[i, 8] * y + points[i, 9] * z)
 
 
-@njit(cache=CACHE, error_model="numpy")
-def to_ground(xpos: np.ndarray, xmat: np.ndarray, body: int, local: np.ndarray, out: np.ndarray) -> None:
-    for r in range(3):
-        out[r] = xpos[body, r] + (xmat[body, 3 * r] * local[0] + xmat[body, 3 * r + 1] * local[1]
-                                  + xmat[body, 3 * r + 2] * local[2])
+# frames as 3-tuples: no heap allocation in compiled code (the engine calls these in its inner loops)
+@njit(cache=CACHE, error_model="numpy", inline="always")
+def to_ground(xpos: np.ndarray, xmat: np.ndarray, body: int, x: float, y: float,
+              z: float) -> tuple[float, float, float]:
+    return (xpos[body, 0] + (xmat[body, 0] * x + xmat[body, 1] * y + xmat[body, 2] * z),
+            xpos[body, 1] + (xmat[body, 3] * x + xmat[body, 4] * y + xmat[body, 5] * z),
+            xpos[body, 2] + (xmat[body, 6] * x + xmat[body, 7] * y + xmat[body, 8] * z))
 
 
-@njit(cache=CACHE, error_model="numpy")
-def to_body(xpos: np.ndarray, xmat: np.ndarray, body: int, ground: np.ndarray, out: np.ndarray) -> None:
-    for r in range(3):
-        out[r] = (xmat[body, r] * (ground[0] - xpos[body, 0]) + xmat[body, 3 + r] * (ground[1] - xpos[body, 1])
-                  + xmat[body, 6 + r] * (ground[2] - xpos[body, 2]))
+@njit(cache=CACHE, error_model="numpy", inline="always")
+def to_body(xpos: np.ndarray, xmat: np.ndarray, body: int, x: float, y: float,
+            z: float) -> tuple[float, float, float]:
+    dx, dy, dz = x - xpos[body, 0], y - xpos[body, 1], z - xpos[body, 2]
+    return (xmat[body, 0] * dx + xmat[body, 3] * dy + xmat[body, 6] * dz,
+            xmat[body, 1] * dx + xmat[body, 4] * dy + xmat[body, 7] * dz,
+            xmat[body, 2] * dx + xmat[body, 5] * dy + xmat[body, 8] * dz)
