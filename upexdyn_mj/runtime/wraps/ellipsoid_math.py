@@ -26,8 +26,8 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["ROUNDOFF_ERROR", "closest_point_to_ellipse", "find_closest_point", "invert4", "normalize_or_zero",
-           "calc_tangent_point"]
+__all__ = ["ROUNDOFF_ERROR", "closest_point_to_ellipse", "closest_point", "find_closest_point", "invert4",
+           "normalize_or_zero", "calc_tangent_point"]
 
 ROUNDOFF_ERROR = 0.0000000000002
 """SimmMacros.h: ``EQUAL_WITHIN_ERROR(a, b)`` is ``|a - b| <= ROUNDOFF_ERROR``"""
@@ -99,15 +99,16 @@ def closest_point_to_ellipse(a, b, u, v):
 
 
 @njit(error_model="numpy")
-def find_closest_point(a, b, c, u, v, w, dims_m, special_case_axis, out, row):
+def closest_point(a, b, c, u, v, w, d0, d1, d2, special_case_axis):
     """``findClosestPoint``: the point of the ellipsoid (x/a)^2+(y/b)^2+(z/c)^2 = 1 closest to (u, v, w).
 
     a, b, c, u, v, w: float (normalized); dims_m: float64[3], the unnormalized radii [m] (only for the
     choice of plane); special_case_axis: int, -1 lets the function pick a coordinate plane the point
     lies on (within ROUNDOFF_ERROR), 0/1/2 forces the 2-d problem in the plane where that coordinate is
-    constant. The point is written to out[row, :] (out: float64[n, 3]). Returns the distance, or -1.0
-    when the 3-d Newton iteration does not converge in 64 steps: then out[row] is left as it was
-    (OpenSim leaves its output untouched, and wrapLine goes on with whatever was there).
+    constant. Returns (found, x, y, z, distance); found is False when the 3-d Newton iteration does not
+    converge in 64 steps (OpenSim leaves its output untouched then, and wrapLine goes on with whatever
+    was there). It writes no array: the fan calls it 298 times, and a compiled function that writes an
+    array pays for reference counting at each call; :func:`find_closest_point` is the writing form.
     """
     if special_case_axis < 0:
         min_ellipse_radii_sum = np.inf
@@ -117,28 +118,19 @@ def find_closest_point(a, b, c, u, v, w, dims_m, special_case_axis, out, row):
                 ellipse_radii_sum = 0.0
                 for j in range(3):
                     if j != i:
-                        ellipse_radii_sum += dims_m[j]
+                        ellipse_radii_sum += d0 if j == 0 else (d1 if j == 1 else d2)
                 if min_ellipse_radii_sum > ellipse_radii_sum:
                     special_case_axis = i
                     min_ellipse_radii_sum = ellipse_radii_sum
     if special_case_axis == 0:  # elliptical cross-section in the yz plane
         y, z, d = closest_point_to_ellipse(b, c, v, w)
-        out[row, 0] = u
-        out[row, 1] = y
-        out[row, 2] = z
-        return d
+        return True, u, y, z, d
     if special_case_axis == 1:  # in the xz plane (OpenSim passes (c, a, w, u))
         z, x, d = closest_point_to_ellipse(c, a, w, u)
-        out[row, 0] = x
-        out[row, 1] = v
-        out[row, 2] = z
-        return d
+        return True, x, v, z, d
     if special_case_axis == 2:  # in the xy plane
         x, y, d = closest_point_to_ellipse(a, b, u, v)
-        out[row, 0] = x
-        out[row, 1] = y
-        out[row, 2] = w
-        return d
+        return True, x, y, w, d
 
     a2 = a * a
     b2 = b * b
@@ -170,20 +162,29 @@ def find_closest_point(a, b, c, u, v, w, dims_m, special_case_axis, out, row):
             x = a2 * u / p
             y = b2 * v / q
             z = c2 * w / r
-            out[row, 0] = x
-            out[row, 1] = y
-            out[row, 2] = z
             dx = x - u
             dy = y - v
             dz = z - w
-            return math.sqrt(dx * dx + dy * dy + dz * dz)
+            return True, x, y, z, math.sqrt(dx * dx + dy * dy + dz * dz)
         pq = p * q
         pr = p * r
         qr = q * r
         pqr = p * q * r
         fp = 2.0 * (pqr * (qr + pr + pq) - a2u2 * qr * (q + r) - b2v2 * pr * (p + r) - c2w2 * pq * (p + q))
         t -= f / fp
-    return -1.0
+    return False, math.nan, math.nan, math.nan, -1.0
+
+
+@njit(error_model="numpy")
+def find_closest_point(a, b, c, u, v, w, dims_m, special_case_axis, out, row):
+    """:func:`closest_point` into out[row, :] (out: float64[n, 3]; dims_m: float64[3]), left as it was when
+    not found; returns the distance, or -1.0 when not found."""
+    found, x, y, z, d = closest_point(a, b, c, u, v, w, dims_m[0], dims_m[1], dims_m[2], special_case_axis)
+    if found:
+        out[row, 0] = x
+        out[row, 1] = y
+        out[row, 2] = z
+    return d
 
 
 @njit(error_model="numpy")
