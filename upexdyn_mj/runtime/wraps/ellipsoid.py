@@ -56,7 +56,7 @@ from upexdyn_mj.runtime.wraps.common import (
 from upexdyn_mj.runtime.wraps.ellipsoid_math import (
     ROUNDOFF_ERROR,
     calc_tangent_point,
-    closest_point,
+    fan_sum,
     find_closest_point,
     normalize_or_zero,
 )
@@ -306,20 +306,10 @@ def wrap_ellipsoid(p1_m, p2_m, dims_m, wrap_axis, wrap_sign, method, single_wrap
             v_sum = np.zeros(3)
             for i in range(3):
                 t_sv[2, i] = r1[i] + 0.5 * r1r2[i]
-            # in scalars: the closest point of a blade not found keeps the one before (t_c1[0], as OpenSim)
-            cx, cy, cz = t_c1[0, 0], t_c1[0, 1], t_c1[0, 2]
-            sx, sy, sz = t_sv[0, 0], t_sv[0, 1], t_sv[0, 2]
-            vx, vy, vz = v_sum[0], v_sum[1], v_sum[2]
-            for i in range(1, NUM_FAN_SAMPLES - 1):
-                tt = float(i) / NUM_FAN_SAMPLES
-                sx, sy, sz = r1[0] + tt * r1r2[0], r1[1] + tt * r1r2[1], r1[2] + tt * r1r2[2]
-                found, x, y, z, _ = closest_point(a[0], a[1], a[2], sx, sy, sz, dims_m[0], dims_m[1], dims_m[2], -1)
-                if found:
-                    cx, cy, cz = x, y, z
-                v = normalize_or_zero(cx - sx, cy - sy, cz - sz)
-                vx, vy, vz = vx + v[0], vy + v[1], vz + v[2]
-            t_c1[0, 0], t_c1[0, 1], t_c1[0, 2] = cx, cy, cz
-            t_sv[0, 0], t_sv[0, 1], t_sv[0, 2] = sx, sy, sz
+            # the closest point of a blade not found keeps the one before (t_c1[0], as OpenSim)
+            vx, vy, vz, t_c1[0, 0], t_c1[0, 1], t_c1[0, 2], t_sv[0, 0], t_sv[0, 1], t_sv[0, 2] = fan_sum(
+                a[0], a[1], a[2], (r1[0], r1[1], r1[2]), (r1r2[0], r1r2[1], r1r2[2]), dims_m[0], dims_m[1],
+                dims_m[2], t_c1[0, 0], t_c1[0, 1], t_c1[0, 2], NUM_FAN_SAMPLES)
             v_sum[0], v_sum[1], v_sum[2] = vx, vy, vz
             vx, vy, vz = normalize_or_zero(v_sum[0], v_sum[1], v_sum[2])
             t_c1[0, 0] = t_sv[2, 0] + vx

@@ -387,3 +387,66 @@ def calc_tangent_point(p1e, r1, p1, m, a, vs, vs4):
         ssq = _residuals(r1, d1, p1, m, a, vs, vs4, nr1, ee)
         ssqo = ssq
     return True
+
+
+@njit(error_model="numpy")
+def fan_sum(a, b, c, r1, r1r2, d0, d1, d2, cx, cy, cz, blades):
+    """wrapLine's hybrid fan: the sum of the unit vectors from the chord points r1 + (i/blades) r1r2,
+    i = 1 .. blades - 2, to their closest surface points, a blade whose point is not found using the
+    blade before's (starting from (cx, cy, cz), as OpenSim's t_c1[0]). Returns (sum x, y, z, the last
+    closest point x, y, z, the last chord point x, y, z).
+
+    The same arithmetic as :func:`closest_point` blade by blade, but four blades' Newton iterations in
+    lockstep: each is a chain of dependent divisions, and four independent chains keep the CPU busy
+    where one leaves it waiting (the fan is most of an ellipsoid's time). Blades on a coordinate plane
+    go through :func:`closest_point` itself.
+    """
+    lanes = 4
+    buf = np.empty((8, lanes))  # u, v, w, t, x, y, z, state (0 iterating, 1 found, 2 not found)
+    a2, b2, c2 = a * a, b * b, c * c
+    largest = b if b > a else a  # closest_point's comparisons
+    largest = c if c > largest else largest
+    vx, vy, vz = 0.0, 0.0, 0.0
+    u, v, w = 0.0, 0.0, 0.0
+    i = 1
+    while i < blades - 1:
+        k = min(lanes, blades - 1 - i)
+        for lane in range(k):
+            tt = float(i + lane) / blades
+            u, v, w = r1[0] + tt * r1r2[0], r1[1] + tt * r1r2[1], r1[2] + tt * r1r2[2]
+            buf[0, lane], buf[1, lane], buf[2, lane] = u, v, w
+            if abs(0.0 - u) <= ROUNDOFF_ERROR or abs(0.0 - v) <= ROUNDOFF_ERROR or abs(0.0 - w) <= ROUNDOFF_ERROR:
+                found, buf[4, lane], buf[5, lane], buf[6, lane], _ = closest_point(a, b, c, u, v, w, d0, d1, d2, -1)
+                buf[7, lane] = 1.0 if found else 2.0
+            else:
+                inside = (u / a) * (u / a) + (v / b) * (v / b) + (w / c) * (w / c) < 1.0
+                buf[3, lane] = 0.0 if inside else largest * math.sqrt(u * u + v * v + w * w)
+                buf[7, lane] = 0.0
+        for _ in range(64):
+            running = False
+            for lane in range(k):
+                if buf[7, lane] != 0.0:
+                    continue
+                u, v, w, t = buf[0, lane], buf[1, lane], buf[2, lane], buf[3, lane]
+                a2u2, b2v2, c2w2 = a2 * (u * u), b2 * (v * v), c2 * (w * w)
+                p, q, r = t + a2, t + b2, t + c2
+                p2, q2, r2 = p * p, q * q, r * r
+                f = p2 * q2 * r2 - a2u2 * q2 * r2 - b2v2 * p2 * r2 - c2w2 * p2 * q2
+                if abs(f) < 1e-09:
+                    buf[4, lane], buf[5, lane], buf[6, lane] = a2 * u / p, b2 * v / q, c2 * w / r
+                    buf[7, lane] = 1.0
+                    continue
+                pq, pr, qr, pqr = p * q, p * r, q * r, p * q * r
+                fp = 2.0 * (pqr * (qr + pr + pq) - a2u2 * qr * (q + r) - b2v2 * pr * (p + r) - c2w2 * pq * (p + q))
+                buf[3, lane] = t - f / fp
+                running = True
+            if not running:
+                break
+        for lane in range(k):  # in blade order, as OpenSim sums
+            u, v, w = buf[0, lane], buf[1, lane], buf[2, lane]
+            if buf[7, lane] == 1.0:
+                cx, cy, cz = buf[4, lane], buf[5, lane], buf[6, lane]
+            e = normalize_or_zero(cx - u, cy - v, cz - w)
+            vx, vy, vz = vx + e[0], vy + e[1], vz + e[2]
+        i += k
+    return vx, vy, vz, cx, cy, cz, u, v, w
