@@ -28,7 +28,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from upexdyn_mj.harness.experiments import EMG_EXPERIMENTS, REACH_EXPERIMENT, load_experiment, load_family
-from upexdyn_mj.harness.reference_runs import reference_path
+from upexdyn_mj.harness.reference_runs import recorded_failure, reference_path
 from upexdyn_mj.harness.run import MUSCLE_TIMESTEP_S, Request, run
 
 PROCESS_GOAL_S = {"module4": 2.0, "module7": 3.0}
@@ -60,6 +60,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--family", action="append", help="default: ms41 and schutte2014")
     parser.add_argument("--experiment", action="append", help="default: module4_* and module7_reach")
+    parser.add_argument("--paths", default="mujoco", choices=("mujoco", "opensim"), help="MuJoCo's muscle paths")
+    parser.add_argument("--no-opensim", action="store_true",
+                        help="take OpenSim 4.6's wall time from the reference's provenance instead of running it")
     args = parser.parse_args()
     print(f"{'family':12} {'experiment':17} {'process_s':>9} {'mujoco_s':>8} {'opensim_s':>9} {'ratio':>6}  "
           "figures vs OpenSim 4.6 (RMSE/max deg) at dt and dt/2")
@@ -67,18 +70,25 @@ def main() -> None:
         family = load_family(family_name)
         for name in args.experiment or list(COMMANDS):
             experiment = load_experiment(name)
+            if (failure := recorded_failure(family_name, name)) is not None:
+                print(f"{family_name:12} {name:17} {failure}")
+                continue
             if not reference_path(family_name, name).exists():
                 print(f"{family_name:12} {name:17} no committed OpenSim 4.6 reference: make references first")
                 continue
-            process = process_wall_s(COMMANDS[name], family_name)
+            process = process_wall_s([*COMMANDS[name], "--paths", args.paths], family_name)
             step = experiment.timestep_s or MUSCLE_TIMESTEP_S
-            request = Request(experiment=experiment, family=family)
+            request = Request(experiment=experiment, family=family, paths=args.paths)
             outcome = run(request)
             mujoco_s = outcome.metrics.get("like_for_like_wall_s", outcome.metrics["wall_s"])
             at_step = {c: (s["opensim"]["rmse_deg"], s["opensim"]["max_abs_deg"])
                        for c, s in outcome.metrics["scores"].items() if s.get("opensim")}
             at_half = figures(replace(request, timestep_s=step / 2))
-            opensim_s = run(replace(request, engine="opensim")).metrics["wall_s"]
+            if args.no_opensim:
+                book = json.loads((reference_path(family_name, name).parent / "provenance.json").read_text())
+                opensim_s = book[reference_path(family_name, name).name]["wall_s"]
+            else:
+                opensim_s = run(replace(request, engine="opensim")).metrics["wall_s"]
             module = f"module{experiment.module}"
             flags = [f"process over {PROCESS_GOAL_S[module]:g} s"] * (process > PROCESS_GOAL_S[module])
             flags += [f"under {RATIO_GOAL:g}x"] * (opensim_s / mujoco_s < RATIO_GOAL)
