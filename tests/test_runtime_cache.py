@@ -123,7 +123,7 @@ def test_every_module_with_cached_numba_code_is_in_the_cache_stamp():
     """A compiled module left out of registry._COMPILED would be cached under numba's own per-file
     stamp: an edit of a module it calls into would leave its cached code stale."""
     runtime = REPO / "upexdyn_mj" / "runtime"
-    cached = {p.resolve() for p in runtime.glob("*.py") if re.search(r"\b(njit|cfunc)\(", p.read_text())}
+    cached = {p.resolve() for p in runtime.rglob("*.py") if re.search(r"\b(njit|cfunc)\(", p.read_text())}
     assert cached == set(registry._COMPILED)
     assert all(path.exists() for path in registry._SOURCES)
     assert all("cache=False" not in p.read_text() for p in cached)

@@ -94,12 +94,6 @@ def prepare(
     ``drop_idle_muscles``: leave out the muscles (actuator and tendon) that span no free coordinate.
     """
     edited, info, joint_qpos = lock_coordinates(spec, free=free, values=values)
-    # A moving point on a body fixed to the world (PECM1-3 on the thorax) is a "simple" body whose inverse
-    # weight MuJoCo takes from its 1e-12 kg mass without the slide's armature: its equality then barely
-    # holds, the point drifts 2 cm off its path, and once zero excitations reach the muscles (min_control
-    # not applied, as in OpenSim) PECM2's force blew the module 4 shoulder up at 3.5 s. The exact diagonal
-    # weights it by the armature too (module 2 shoulder: 0.063 deg of change).
-    edited.option.enableflags |= int(mujoco.mjtEnableBit.mjENBL_DIAGEXACT)
     if timestep_s is not None:
         edited.option.timestep = timestep_s
     if integrator is not None:

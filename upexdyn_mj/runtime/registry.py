@@ -44,9 +44,14 @@ SLOTS = 256
 
 _HERE = Path(__file__).resolve().parent
 _COMPILED = tuple(_HERE / f"{name}.py" for name in
-                  ("registry", "restraints", "muscles", "schutte1993", "millard2012", "quintic"))
+                  ("registry", "restraints", "muscles", "schutte1993", "millard2012", "quintic",
+                   "opensim_paths/engine", "opensim_paths/forces", "opensim_paths/geometry",
+                   "opensim_paths/produced_forces", "opensim_paths/wrapping", "wraps/ellipsoid",
+                   "wraps/ellipsoid_math", "wraps/ellipsoid_surface", "wraps/ellipsoid_tangent",
+                   "wraps/sphere_cylinder", "wraps/sphere_cylinder_math", "wraps/torus", "wraps/torus_math"))
 """the modules whose functions numba caches"""
-_SOURCES = (*_COMPILED, _HERE.parents[1] / "converters" / "mjcf" / "schema.py")
+_SOURCES = (*_COMPILED, _HERE.parents[1] / "converters" / "mjcf" / "schema.py", _HERE / "opensim_paths" / "tables.py",
+            _HERE / "wraps" / "common.py")
 """what their compiled code depends on: each other (calls, intrinsics, constants) and the schema's kind codes"""
 
 

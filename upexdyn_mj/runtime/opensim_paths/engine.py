@@ -32,8 +32,15 @@ import mujoco
 import numpy as np
 from numba import njit
 
-from upexdyn_mj.runtime.opensim_paths.geometry import point_active, point_location, point_slope, to_body, to_ground
-from upexdyn_mj.runtime.opensim_paths.tables import MOVING
+from upexdyn_mj.runtime.opensim_paths.geometry import (
+    entry_ground,
+    entry_location,
+    point_active,
+    point_location,
+    to_body,
+    to_ground,
+)
+from upexdyn_mj.runtime.opensim_paths.produced_forces import generalized_force
 from upexdyn_mj.runtime.opensim_paths.wrapping import wrap_line
 from upexdyn_mj.runtime.registry import CACHE
 from upexdyn_mj.runtime.wraps.common import (
@@ -94,36 +101,12 @@ def _insert(entries: np.ndarray, n: int, at: int, kind: int, row: int, body: int
     return n + 1
 
 
-@njit(cache=CACHE, error_model="numpy", inline="always")
-def _fresh(entries: np.ndarray, k: int, xpos: np.ndarray, xmat: np.ndarray) -> tuple[float, float, float]:
-    """Entry ``k`` in ground from its location now (what ``getLocation`` and a frame transform give)."""
-    return to_ground(xpos, xmat, int(entries[k, 2]), entries[k, 3], entries[k, 4], entries[k, 5])
-
-
-@njit(cache=CACHE, error_model="numpy")
-def _ground(entries: np.ndarray, k: int, xpos: np.ndarray, xmat: np.ndarray,
-            cache: np.ndarray) -> tuple[float, float, float]:
-    """Entry ``k`` in ground as ``Point::getLocationInGround`` gives it: a tangent point's is cached at its
-    first query in the path computation and kept when the wrap moves the point later on
-    (``PathWrapPoint::setLocation`` does not invalidate the cache), so OpenSim 4.6 measures lengths and
-    force directions from the tangent points of an earlier pass of ``applyWrapObjects``.
-
-    Every tangent point inserted is queried (by ``path_length``) before it is moved or removed, so
-    caching it at its first insertion (:func:`_cache_tangent_point`) is the same; this reads only (a
-    compiled function that writes an array costs two atomic reference counts a call, in inner loops)."""
-    kind = int(entries[k, 0])
-    if kind == 0:
-        return _fresh(entries, k, xpos, xmat)
-    w, j = int(entries[k, 1]), kind - 1
-    return cache[w, j, 1], cache[w, j, 2], cache[w, j, 3]
-
-
 @njit(cache=CACHE, error_model="numpy")
 def _cache_tangent_point(entries: np.ndarray, k: int, xpos: np.ndarray, xmat: np.ndarray, cache: np.ndarray) -> None:
     """The ground location of tangent point entry ``k`` into ``cache`` unless it has one already."""
     w, j = int(entries[k, 1]), int(entries[k, 0]) - 1
     if cache[w, j, 0] == 0.0:
-        cache[w, j, 1], cache[w, j, 2], cache[w, j, 3] = _fresh(entries, k, xpos, xmat)
+        cache[w, j, 1], cache[w, j, 2], cache[w, j, 3] = entry_location(entries, k, xpos, xmat)
         cache[w, j, 0] = 1.0
 
 
@@ -147,9 +130,9 @@ def path_length(entries: np.ndarray, n: int, wraps: np.ndarray, wrap_length: np.
                 xmat: np.ndarray, cache: np.ndarray) -> float:
     """calcLengthAfterPathComputation: straight segments, and each wrap's own length over its surface."""
     length = 0.0
-    a = _ground(entries, 0, xpos, xmat, cache)
+    a = entry_ground(entries, 0, xpos, xmat, cache)
     for k in range(1, n):
-        b = _ground(entries, k, xpos, xmat, cache)
+        b = entry_ground(entries, k, xpos, xmat, cache)
         w1, w2 = _wrap_object_of(entries, k - 1, wraps), _wrap_object_of(entries, k, wraps)
         if w1 >= 0 and w1 == w2:
             if int(entries[k, 0]) == 2:  # PathWrapPoint 2 carries the wrap length; point 1 carries 0
@@ -166,7 +149,7 @@ def _segment_ends(entries: np.ndarray, k1: int, k2: int, obj: int, objects: np.n
     """WrapObject::wrapPathSegment's first half: the two entries in the wrap object's frame (ends[0:6])."""
     body = int(objects[obj, 1])
     for j in range(2):
-        g = _fresh(entries, k1 if j == 0 else k2, xpos, xmat)
+        g = entry_location(entries, k1 if j == 0 else k2, xpos, xmat)
         local = to_body(xpos, xmat, body, g[0], g[1], g[2])
         for r in range(3):  # R^T (local - t): the wrap frame in its body is (R, t)
             ends[3 * j + r] = (objects[obj, 2 + r] * (local[0] - objects[obj, 11]) + objects[obj, 5 + r]
@@ -230,8 +213,8 @@ def _remember(memo: np.ndarray, counts: np.ndarray, i: int, ends: np.ndarray, pr
 def _length_change(entries: np.ndarray, k1: int, k2: int, result: np.ndarray, body: int, xpos: np.ndarray,
                    xmat: np.ndarray, cache: np.ndarray) -> float:
     """GeometryPath::calcPathLengthChange: the wrapped segment's length less the straight one's."""
-    a = _ground(entries, k1, xpos, xmat, cache)
-    b = _ground(entries, k2, xpos, xmat, cache)
+    a = entry_ground(entries, k1, xpos, xmat, cache)
+    b = entry_ground(entries, k2, xpos, xmat, cache)
     r1 = to_ground(xpos, xmat, body, result[R1], result[R1 + 1], result[R1 + 2])
     r2 = to_ground(xpos, xmat, body, result[R2], result[R2 + 1], result[R2 + 2])
     return (_distance(a, r1) + result[LENGTH] + _distance(r2, b)) - _distance(a, b)
@@ -371,63 +354,3 @@ def _apply_wraps(first_point, n_points, first_wrap, n_wraps, points, coordinates
                 n = _remove(entries, n, at)
                 n = _remove(entries, n, at)
     return n
-
-
-@njit(cache=CACHE, error_model="numpy")
-def generalized_force(entries: np.ndarray, n: int, points: np.ndarray, functions: np.ndarray,
-                      coordinates: np.ndarray, qpos: np.ndarray, xpos: np.ndarray, xmat: np.ndarray,
-                      body_parentid: np.ndarray, body_jntadr: np.ndarray, body_jntnum: np.ndarray,
-                      jnt_type: np.ndarray, jnt_dofadr: np.ndarray, xanchor: np.ndarray, xaxis: np.ndarray,
-                      cache: np.ndarray, out: np.ndarray) -> None:
-    """``out`` (nv) = the generalized forces of a unit tension along the path (GeometryPath::produceForces):
-    directions between the points' (cached) ground locations, each force at the point's location now."""
-    out[:] = 0.0
-    previous_body = -1
-    previous_direction = (0.0, 0.0, 0.0)
-    for i in range(n):
-        body = int(entries[i, 2])
-        here = _ground(entries, i, xpos, xmat, cache)
-        force = (0.0, 0.0, 0.0)
-        if previous_body >= 0 and body != previous_body:
-            force = (0.0 - previous_direction[0], 0.0 - previous_direction[1], 0.0 - previous_direction[2])
-        if i < n - 1 and int(entries[i + 1, 2]) != body:
-            there = _ground(entries, i + 1, xpos, xmat, cache)
-            d0, d1, d2 = there[0] - here[0], there[1] - here[1], there[2] - here[2]
-            norm = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)  # SimTK's Vec3 norm
-            if norm >= _SIGNIFICANT_M:
-                d0, d1, d2 = d0 / norm, d1 / norm, d2 / norm
-            else:
-                d0, d1, d2 = np.nan, np.nan, np.nan  # coincident points: NaN, as OpenSim's direction
-            force = (force[0] + d0, force[1] + d1, force[2] + d2)
-            for k, sign in ((i, 1.0), (i + 1, -1.0)):  # a moving point's own motion, on its x coordinate
-                if int(entries[k, 0]) == 0 and int(points[int(entries[k, 1]), 16]) == MOVING:
-                    row = int(entries[k, 1])
-                    s0, s1, s2 = point_slope(points, row, functions, coordinates, qpos)
-                    b = int(entries[k, 2])
-                    g0 = xmat[b, 0] * s0 + xmat[b, 1] * s1 + xmat[b, 2] * s2
-                    g1 = xmat[b, 3] * s0 + xmat[b, 4] * s1 + xmat[b, 5] * s2
-                    g2 = xmat[b, 6] * s0 + xmat[b, 7] * s1 + xmat[b, 8] * s2
-                    c = int(points[row, 17])
-                    dof = int(coordinates[c, 1])
-                    if dof >= 0:  # value = (qpos - offset) / slope: a force on the value is force / slope on qpos
-                        out[dof] += sign * (g0 * d0 + g1 * d1 + g2 * d2) / coordinates[c, 2]
-            previous_body = body
-            previous_direction = (d0, d1, d2)
-        else:
-            previous_body = -1
-            previous_direction = (0.0, 0.0, 0.0)
-        if force[0] != 0.0 or force[1] != 0.0 or force[2] != 0.0:
-            # out += J(point)^T force for the point on ``body``: every hinge and slide from it to the world
-            point = _fresh(entries, i, xpos, xmat)
-            b = body
-            while b > 0:
-                for j in range(body_jntadr[b], body_jntadr[b] + body_jntnum[b]):
-                    dof = jnt_dofadr[j]
-                    a0, a1, a2 = xaxis[j, 0], xaxis[j, 1], xaxis[j, 2]
-                    if jnt_type[j] == _MJ_HINGE:
-                        r0, r1, r2 = point[0] - xanchor[j, 0], point[1] - xanchor[j, 1], point[2] - xanchor[j, 2]
-                        out[dof] += (force[0] * (a1 * r2 - a2 * r1) + force[1] * (a2 * r0 - a0 * r2)
-                                     + force[2] * (a0 * r1 - a1 * r0))
-                    elif jnt_type[j] == _MJ_SLIDE:
-                        out[dof] += force[0] * a0 + force[1] * a1 + force[2] * a2
-                b = body_parentid[b]

@@ -12,8 +12,8 @@ from numba import njit
 from upexdyn_mj.runtime.opensim_paths.tables import CONDITIONAL, MOVING
 from upexdyn_mj.runtime.registry import CACHE
 
-__all__ = ["function_value", "function_slope", "coordinate_value", "point_location", "point_active",
-           "point_slope", "to_ground", "to_body"]
+__all__ = ["entry_location", "entry_ground", "function_value", "function_slope", "coordinate_value",
+           "point_location", "point_active", "point_slope", "to_ground", "to_body"]
 
 
 @njit(cache=CACHE, error_model="numpy")
@@ -135,3 +135,27 @@ def to_body(xpos: np.ndarray, xmat: np.ndarray, body: int, x: float, y: float,
     return (xmat[body, 0] * dx + xmat[body, 3] * dy + xmat[body, 6] * dz,
             xmat[body, 1] * dx + xmat[body, 4] * dy + xmat[body, 7] * dz,
             xmat[body, 2] * dx + xmat[body, 5] * dy + xmat[body, 8] * dz)
+
+
+@njit(cache=CACHE, error_model="numpy", inline="always")
+def entry_location(entries: np.ndarray, k: int, xpos: np.ndarray, xmat: np.ndarray) -> tuple[float, float, float]:
+    """Entry ``k`` in ground from its location now (what ``getLocation`` and a frame transform give)."""
+    return to_ground(xpos, xmat, int(entries[k, 2]), entries[k, 3], entries[k, 4], entries[k, 5])
+
+
+@njit(cache=CACHE, error_model="numpy")
+def entry_ground(entries: np.ndarray, k: int, xpos: np.ndarray, xmat: np.ndarray,
+            cache: np.ndarray) -> tuple[float, float, float]:
+    """Entry ``k`` in ground as ``Point::getLocationInGround`` gives it: a tangent point's is cached at its
+    first query in the path computation and kept when the wrap moves the point later on
+    (``PathWrapPoint::setLocation`` does not invalidate the cache), so OpenSim 4.6 measures lengths and
+    force directions from the tangent points of an earlier pass of ``applyWrapObjects``.
+
+    Every tangent point inserted is queried (by ``path_length``) before it is moved or removed, so
+    caching it at its first insertion (``engine._cache_tangent_point``) is the same; this reads only (a
+    compiled function that writes an array costs two atomic reference counts a call, in inner loops)."""
+    kind = int(entries[k, 0])
+    if kind == 0:
+        return entry_location(entries, k, xpos, xmat)
+    w, j = int(entries[k, 1]), kind - 1
+    return cache[w, j, 1], cache[w, j, 2], cache[w, j, 3]

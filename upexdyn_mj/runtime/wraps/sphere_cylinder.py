@@ -27,6 +27,8 @@ import math
 
 from numba import njit
 
+from upexdyn_mj.runtime.registry import CACHE
+
 from .common import C1, FACTOR, FLAG, INSIDE_RADIUS, LENGTH, MANDATORY_WRAP, NO_WRAP, R1, R2, RESULT_SIZE, SV, WRAPPED
 from .sphere_cylinder_math import (
     DN,
@@ -58,7 +60,7 @@ _SEGMENT_M = 0.002
 """length of one drawn wrap segment; the cylinder adjusts tangency only with two or more"""
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _begin(previous, result):
     """A fresh ``WrapResult`` (NaN) given ``previous``'s r1 * factor, r2 * factor, c1, sv and factor.
 
@@ -76,7 +78,7 @@ def _begin(previous, result):
     return r1, r2
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _end(result, code, r1, r2, length_m, flag):
     """Write r1, r2 [m], wrap_path_length [m] and aFlag; return ``code``."""
     for k in range(3):
@@ -87,7 +89,7 @@ def _end(result, code, r1, r2, length_m, flag):
     return code
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _sphere_candidates(p, n, radius_m):
     """``WrapSphere``'s two tangent points from p in the plane of normal n: (a, b) for +/- asin(r/|p|)."""
     y, _ = normalize_or_zero(sub(ORIGIN, p))
@@ -107,7 +109,7 @@ def _sphere_candidates(p, n, radius_m):
     return ra, rb
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def wrap_sphere(p1, p2, dims, wrap_axis, wrap_sign, method, single_wrap, previous, result):
     """``WrapSphere::wrapLine``; dims = [radius_m]; returns the ``WrapAction`` code (int).
 
@@ -193,7 +195,7 @@ def wrap_sphere(p1, p2, dims, wrap_axis, wrap_sign, method, single_wrap, previou
     return _end(result, return_code, r1, r2, radius_m * angle_rad, True)
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _distance_sq_to_axis(point):
     """``WrapMath::CalcDistanceSquaredPointToLine(point, p0, dn)`` [m^2]."""
     to_line = sub(P0, point)
@@ -202,7 +204,7 @@ def _distance_sq_to_axis(point):
     return dot(off, off)
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _cylinder_candidates(p, radius_m):
     """The preliminary tangent points from p: (p11, |p - p11| [m], a, b), p11 p's foot on the axis."""
     p11, _ = closest_point_on_line(p, P0, DN)
@@ -215,7 +217,7 @@ def _cylinder_candidates(p, radius_m):
     return p11, p11_dist_m, add(pp, scale(uu, dist_m)), sub(pp, scale(uu, dist_m))
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _spiral_point(r1, theta_rad, axial_m, sense, t):
     """``CalcSpiralWrapPoint(t)``: r1 turned by sense t theta about the axis and moved t axial along it."""
     turned = rotate_about_z(sense * t * theta_rad, r1)
@@ -223,7 +225,7 @@ def _spiral_point(r1, theta_rad, axial_m, sense, t):
     return (turned[0] + DN[0] * shift_m, turned[1] + DN[1] * shift_m, turned[2] + DN[2] * shift_m)
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _adjust_tangent_point(pt, r, w):
     """``WrapCylinder::_adjust_tangent_point``: (r, moved) with r slid along the axis unless pt-r and r-w
     make the same angle with it to within the threshold (it overshoots by 1.5, as OpenSim does)."""
@@ -239,7 +241,7 @@ def _adjust_tangent_point(pt, r, w):
     return r, False
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _spiral_path(pt1, pt2, r1, r2, radius_m, far_side_wrap, single_wrap):
     """``WrapCylinder::_make_spiral_path`` without the drawn points: (r1, r2, wrap_path_length [m]).
 
@@ -274,7 +276,7 @@ def _spiral_path(pt1, pt2, r1, r2, radius_m, far_side_wrap, single_wrap):
         iterations += 1
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def wrap_cylinder(p1, p2, dims, wrap_axis, wrap_sign, method, single_wrap, previous, result):
     """``WrapCylinder::wrapLine``; dims = [radius_m, length_m], axis z, centred; returns the ``WrapAction``.
 

@@ -12,6 +12,8 @@ import math
 
 from numba import njit
 
+from upexdyn_mj.runtime.registry import CACHE
+
 __all__ = ["EPS", "ORIGIN", "P0", "DN", "add", "sub", "scale", "dot", "cross", "norm", "normalize_or_zero",
            "unit_vec", "closest_point_on_line", "intersect_lines", "intersect_line_seg_plane", "dsign",
            "two_pi_minus", "rotate_about_z"]
@@ -32,43 +34,43 @@ DN = (0.0, 0.0, 1.0)
 """``WrapCylinder.cpp``'s static ``dn``: the cylinder's axis"""
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def add(a, b):
     """a + b; (float, float, float) each."""
     return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def sub(a, b):
     """a - b."""
     return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def scale(a, s):
     """a * s (s: float)."""
     return (a[0] * s, a[1] * s, a[2] * s)
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def dot(a, b):
     """``~a * b``, summed left to right as SimTK does."""
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def cross(a, b):
     """``a % b``."""
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def norm(a):
     """``a.norm()`` = sqrt(normSqr)."""
     return math.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def normalize_or_zero(a):
     """``WrapMath::NormalizeOrZero``: (a * (1 / |a|), |a|), or (0, |a|) when |a| < Eps (also when |a| is NaN)."""
     mag = norm(a)
@@ -78,14 +80,14 @@ def normalize_or_zero(a):
     return (0.0, 0.0, 0.0), mag
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def unit_vec(a):
     """``SimTK::UnitVec3(a)``: a / |a|, NaN for a zero vector (no check)."""
     mag = norm(a)
     return (a[0] / mag, a[1] / mag, a[2] / mag)
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def closest_point_on_line(pt, line_pt, line):
     """``WrapMath::GetClosestPointOnLineToPoint``: (closest point, t) with t in units of |line|.
 
@@ -98,7 +100,7 @@ def closest_point_on_line(pt, line_pt, line):
     return closest, t / mag2
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _det_rows(a, b, c):
     """``SimTK::det`` of the 3x3 matrix with rows a, b, c."""
     return (a[0] * (b[1] * c[2] - b[2] * c[1])
@@ -106,7 +108,7 @@ def _det_rows(a, b, c):
             + a[2] * (b[0] * c[1] - b[1] * c[0]))
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def intersect_lines(p1, p2, p3, p4):
     """``WrapMath::IntersectLines``: (ok, point on p1p2, s, point on p3p4, t), s and t as fractions.
 
@@ -129,7 +131,7 @@ def intersect_lines(p1, p2, p3, p4):
     return True, p_int1, s / mag1, p_int2, t / mag2
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def intersect_line_seg_plane(pt1, pt2, plane, d):
     """``WrapMath::IntersectLineSegPlane``: (ok, intersection) of segment pt1pt2 and plane.x + d = 0."""
     vec = sub(pt2, pt1)
@@ -142,13 +144,13 @@ def intersect_line_seg_plane(pt1, pt2, plane, d):
     return True, add(pt1, scale(vec, t))
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def dsign(a):
     """``DSIGN``: 1 for a >= 0, else -1 (NaN too)."""
     return 1 if a >= 0.0 else -1
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def two_pi_minus(x):
     """``2 * SimTK_PI - x`` [rad] as OpenSim's long double evaluation rounds it (to within an ulp)."""
     s = _TWO_PI_HI - x
@@ -158,7 +160,7 @@ def two_pi_minus(x):
     return s + (err + _TWO_PI_LO)
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def rotate_about_z(angle_rad, v):
     """``SimTK::Rotation(angle, dn) * v`` for dn = z: SimTK builds it from the quaternion (cos a/2, sin a/2 dn)."""
     ca2 = math.cos(angle_rad / 2.0)

@@ -29,6 +29,8 @@ import math
 import numpy as np
 from numba import njit
 
+from upexdyn_mj.runtime.registry import CACHE
+
 from .common import C1, FACTOR, FLAG, LENGTH, NO_WRAP, R1, R2, SV, WRAPPED
 from .torus_math import (
     add,
@@ -63,13 +65,13 @@ _SEGMENT_M = 0.002
 """``_make_spiral_path``'s wrap point spacing"""
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _dist_sq(a, b):
     d = sub(a, b)
     return d[0] * d[0] + d[1] * d[1] + d[2] * d[2]
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _dist_sq_to_axis(pt):
     """``WrapMath::CalcDistanceSquaredPointToLine(pt, p0, dn)``."""
     d = sub(_P0, pt)
@@ -77,7 +79,7 @@ def _dist_sq_to_axis(pt):
     return _dist_sq(d, scale(dot(d, n), n))
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _spiral_point(r1, theta, axial_m, sense, t):
     """``CalcSpiralWrapPoint``: ``Rotation(sense t theta, dn) * r1 + dn (t axial)``, SimTK's quaternion route."""
     a = sense * t * theta
@@ -96,7 +98,7 @@ def _spiral_point(r1, theta, axial_m, sense, t):
     return add((dot(row0, r1), dot(row1, r1), dot(row2, r1)), scale(s, _DN))
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _adjust_tangent_point(pt1, r1, w1):
     """``WrapCylinder::_adjust_tangent_point``: (adjusted, r1 slid 1.5x towards tangency)."""
     pr_vec, _ = normalize_or_zero(sub(r1, pt1))
@@ -112,7 +114,7 @@ def _adjust_tangent_point(pt1, r1, w1):
     return False, r1
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _make_spiral_path(p1, p2, far_side_wrap, r1, r2, radius_m, single_wrap):
     """``WrapCylinder::_make_spiral_path`` without a model: (r1, r2, wrap_path_length [m])."""
     sense = -1.0 if far_side_wrap else 1.0
@@ -144,7 +146,7 @@ def _make_spiral_path(p1, p2, far_side_wrap, r1, r2, radius_m, single_wrap):
         iterations += 1
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _tangent_candidates(pt, radius_m):
     """The two tangent points from ``pt`` on the cylinder (WrapCylinder's r1a/r1b), its axis point, distance."""
     p_axis, _ = closest_point_on_line(pt, _P0, _DN)
@@ -159,7 +161,7 @@ def _tangent_candidates(pt, radius_m):
     return ra, rb, p_axis, dist_m
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _cylinder_wrap(p1, p2, radius_m, single_wrap, r1, r2):
     """The torus's ``WrapCylinder::wrapLine`` (quadrant +x, length 10000) in the cylinder's frame.
 
@@ -247,12 +249,12 @@ def _cylinder_wrap(p1, p2, radius_m, single_wrap, r1, r2):
     return code, True, r1, r2, length_m
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _mat_vec(r0, r1, r2, v):
     return (dot(r0, v), dot(r1, v), dot(r2, v))
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def wrap_torus(p1, p2, dims, wrap_axis, wrap_sign, method, single_wrap, previous, result):
     """``WrapTorus::wrapLine``: see :mod:`upexdyn_mj.runtime.wraps.common` for the arguments and result.
 
@@ -303,7 +305,7 @@ def wrap_torus(p1, p2, dims, wrap_axis, wrap_sign, method, single_wrap, previous
     return WRAPPED
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _rotation_from_approximate(row0, row1, row2):
     """``Rotation_::setRotationFromApproximateMat33``: matrix -> quaternion (Spurrier) -> matrix."""
     r00, r01, r02 = row0

@@ -14,9 +14,10 @@ import math
 
 from numba import njit
 
-__all__ = ["EPS", "sub", "add", "scale", "dot", "cross", "norm", "normalize_or_zero", "unit_vec",
-           "closest_point_on_line", "intersect_lines", "intersect_line_seg_plane", "dsign",
-           "lmdif_circle", "find_closest_point"]
+from upexdyn_mj.runtime.registry import CACHE
+
+__all__ = ["EPS", "sub", "add", "scale", "dot", "cross", "norm", "normalize_or_zero", "unit_vec", "dsign",
+           "closest_point_on_line", "intersect_lines", "intersect_line_seg_plane", "lmdif_circle", "find_closest_point"]
 
 EPS = 2.220446049250313e-16
 """``SimTK::Eps``: ``NormalizeOrZero`` returns zero for shorter vectors"""
@@ -31,37 +32,37 @@ _RDWARF, _RGIANT = 3.834e-20, 1.304e19
 """``enorm``'s thresholds"""
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def sub(a, b):
     return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def add(a, b):
     return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def scale(s, a):
     return (s * a[0], s * a[1], s * a[2])
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def dot(a, b):
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def cross(a, b):
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def norm(a):
     return math.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def normalize_or_zero(a):
     """``WrapMath::NormalizeOrZero``: (a * (1/|a|), |a|), or zeros when |a| < Eps (also when NaN)."""
     mag = norm(a)
@@ -71,14 +72,14 @@ def normalize_or_zero(a):
     return (0.0, 0.0, 0.0), mag
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def unit_vec(a):
     """``SimTK::UnitVec3(v)``: v / |v| element by element (NaN for a zero vector)."""
     mag = norm(a)
     return (a[0] / mag, a[1] / mag, a[2] / mag)
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def closest_point_on_line(pt, line_pt, line):
     """``WrapMath::GetClosestPointOnLineToPoint``: (closest point, t along ``line``); ``line`` need not be unit."""
     v1, mag = normalize_or_zero(sub(pt, line_pt))
@@ -88,7 +89,7 @@ def closest_point_on_line(pt, line_pt, line):
     return closest, t / mag2
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _det_rows(r0, r1, r2):
     """SimTK's ``det(Mat33)`` of the matrix with rows r0, r1, r2."""
     return (r0[0] * (r1[1] * r2[2] - r1[2] * r2[1])
@@ -96,7 +97,7 @@ def _det_rows(r0, r1, r2):
             + r0[2] * (r1[0] * r2[1] - r1[1] * r2[0]))
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def intersect_lines(p1, p2, p3, p4):
     """``WrapMath::IntersectLines``: (ok, pInt1, s, pInt2, t).
 
@@ -119,7 +120,7 @@ def intersect_lines(p1, p2, p3, p4):
     return True, p_int1, s / mag1, p_int2, t / mag2
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def intersect_line_seg_plane(pt1, pt2, plane, d):
     """``WrapMath::IntersectLineSegPlane``: (ok, intersection) of segment pt1-pt2 with plane·x + d = 0."""
     vec = sub(pt2, pt1)
@@ -132,13 +133,13 @@ def intersect_line_seg_plane(pt1, pt2, plane, d):
     return True, add(pt1, scale(t, vec))
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def dsign(a):
     """``DSIGN``: 1 for a >= 0, else -1 (NaN gives -1)."""
     return 1 if a >= 0.0 else -1
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _enorm1(x):
     """MINPACK ``enorm`` of one number, branch for branch (it is |x|, NaN for NaN)."""
     xabs = abs(x)
@@ -153,7 +154,7 @@ def _enorm1(x):
     return 0.0
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _circle_resid(a, b, radius_m, u):
     """``WrapTorus::calcCircleResids`` with cb->p1 = a, cb->p2 = b: d/du of the squared distance
     from a + u n (n = unit a->b) to the circle of ``radius_m`` in the z = 0 plane."""
@@ -169,7 +170,7 @@ def _circle_resid(a, b, radius_m, u):
     return c2 + 2.0 * u - 2.0 * radius_m * (2.0 * c4 * u + 2.0 * c3) / math.sqrt(u * u * c4 + 2.0 * c3 * u + c5)
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _lmpar1(r, diag, qtb, delta, par):
     """MINPACK ``lmpar`` for n = 1 (OpenSim's Lmdif.cpp): (par, x, sdiag)."""
     # Gauss-Newton direction (a zero r is "rank deficient": direction 0)
@@ -249,7 +250,7 @@ def _lmpar1(r, diag, qtb, delta, par):
         par = parl if parl >= par + parc else par + parc
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def lmdif_circle(a, b, radius_m):
     """``lmdif_C`` (OpenSim's MINPACK with its changes) on ``calcCircleResids``, one unknown u from 0.
 
@@ -362,7 +363,7 @@ def lmdif_circle(a, b, radius_m):
                 break
 
 
-@njit(error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def find_closest_point(radius_m, p1, p2, wrap_sign, wrap_axis):
     """``WrapTorus::findClosestPoint``: (found, closest point on the circle of ``radius_m`` in z = 0).
 
