@@ -103,3 +103,30 @@ def test_every_path_and_moment_arm_is_opensims(module2_4):
     # order than OpenBLAS (last bits), which its iterations carry to about 1e-12 m
     assert worst_length < 1e-9
     assert worst_arm < 1e-8  # the couplings' central difference: (1e-6 rad)^2 times their curvature
+
+
+def test_wraps_kept_between_computations_change_no_length(module2_4):
+    """The runtime keeps each wrap's result between computations (``near``) and reuses it where a segment
+    comes back at its ends (a segment between bodies locked to each other): over an elbow sweep of the
+    locked model every length stays within round-off of the computation without it."""
+    from upexdyn_mj.harness.mujoco_engine import prepare
+    from upexdyn_mj.runtime.opensim_paths.engine import NEAR_COLUMNS, NEAR_SLOTS
+
+    spec, _, _ = module2_4
+    experiment = prepare(spec, free=["elbow_flexion"], values={"shoulder_elv": 0.44, "elbow_flexion": 0.26})
+    engines = [Engine(experiment.spec), Engine(experiment.spec)]
+    near = np.zeros((max(len(engines[1].tables.wraps), 1) + 1, NEAR_SLOTS, NEAR_COLUMNS))
+    adr = engines[0].model.joint("elbow_flexion").qposadr[0]
+    worst = 0.0
+    for step in range(120):
+        lengths = []
+        for k, engine in enumerate(engines):
+            engine.data.qpos[:] = experiment.initial_qpos
+            engine.data.qpos[adr] = 0.26 + 0.01 * step
+            mujoco.mj_kinematics(engine.model, engine.data)
+            t, d = engine.tables, engine.data
+            lengths.append([compute_path(t.paths[i], t.points, t.functions, t.coordinates, t.wraps, t.objects,
+                                         d.qpos, d.xpos, d.xmat, engine.previous, engine.wrap_length, engine.entries,
+                                         engine.cache, *((near,) if k else ()))[1] for i in range(len(t.paths))])
+        worst = max(worst, float(np.max(np.abs(np.subtract(*lengths)))))
+    assert worst < 1e-12  # NEAR_M = 1e-13 m of reuse moves a length by about as much

@@ -65,6 +65,14 @@ _SIGNIFICANT_M = np.finfo(float).eps ** 0.875  # SimTK::SignificantReal: closer 
 _SLOTS = 8  # wrap results remembered per path wrap in one computation (one per segment it was tried on)
 _KEY = 6 + RESULT_SIZE  # a remembered wrap's inputs: both ends in the wrap frame, the previous wrap
 _MEMO = _KEY + 1 + RESULT_SIZE  # ... then its code and its result
+_ELLIPSOID = 2  # tables.WRAP_KINDS["ellipsoid"]
+NEAR_SLOTS = 4
+"""wrap results kept per path wrap between computations (:func:`compute_path`'s ``near``)"""
+NEAR_COLUMNS = _MEMO + 1  # a remembered wrap, then the computation it was last used in
+NEAR_M = 1e-13
+"""ends of a segment closer than this to a kept wrap's [m] reuse its result: a segment between bodies that do
+not move relative to each other (the wrist and hand wraps of an elbow experiment) comes back at the same
+ends up to round-off, 1e-16 m, and the tangent points and length move less than the ends do"""
 
 
 @njit(cache=CACHE, error_model="numpy")
@@ -197,6 +205,54 @@ def _recall(memo: np.ndarray, bits: np.ndarray, count: int, i: int, ends_bits: n
 
 
 @njit(cache=CACHE, error_model="numpy")
+def _recall_near(near: np.ndarray, w: int, ends: np.ndarray, previous_bits: np.ndarray, result: np.ndarray,
+                 clock: float, with_previous: bool) -> int:
+    """The code of a wrap kept for path wrap ``w`` whose ends are within :data:`NEAR_M` of ``ends`` (and,
+    ``with_previous``, whose previous wrap is this one, bit for bit), its result into ``result``; or -1.
+
+    Only the ellipsoid reads the previous wrap (its c1, where its 3-d closest-point search fails); the
+    sphere, cylinder and torus read it only through a factor that is always NaN, so their results do
+    not depend on it (the wrap ports' tests), and a kept one serves whatever the previous wrap was."""
+    bits = near.view(np.uint64)
+    for s in range(NEAR_SLOTS):
+        if near[w, s, _MEMO] <= 0.0:
+            continue
+        same = True
+        for k in range(6):
+            if not abs(near[w, s, k] - ends[k]) <= NEAR_M:  # NaN ends never match
+                same = False
+                break
+        if same and with_previous:
+            for k in range(RESULT_SIZE):
+                if bits[w, s, 6 + k] != previous_bits[k]:
+                    same = False
+                    break
+        if same:
+            for k in range(RESULT_SIZE):
+                result[k] = near[w, s, _KEY + 1 + k]
+            near[w, s, _MEMO] = clock
+            return int(near[w, s, _KEY])
+    return -1
+
+
+@njit(cache=CACHE, error_model="numpy")
+def _keep_near(near: np.ndarray, w: int, ends: np.ndarray, previous: np.ndarray, code: int, result: np.ndarray,
+               clock: float) -> None:
+    """Keep a computed wrap in path wrap ``w``'s least recently used slot."""
+    slot, oldest = 0, np.inf
+    for s in range(NEAR_SLOTS):
+        if near[w, s, _MEMO] < oldest:
+            slot, oldest = s, near[w, s, _MEMO]
+    for k in range(6):
+        near[w, slot, k] = ends[k]
+    for k in range(RESULT_SIZE):
+        near[w, slot, 6 + k] = previous[k]
+        near[w, slot, _KEY + 1 + k] = result[k]
+    near[w, slot, _KEY] = code
+    near[w, slot, _MEMO] = clock
+
+
+@njit(cache=CACHE, error_model="numpy")
 def _remember(memo: np.ndarray, counts: np.ndarray, i: int, ends: np.ndarray, previous: np.ndarray, code: int,
               result: np.ndarray) -> None:
     s = counts[i] % _SLOTS
@@ -232,10 +288,12 @@ def _find_wrap_points(entries: np.ndarray, n: int, w: int) -> int:
 def compute_path(path: np.ndarray, points: np.ndarray, functions: np.ndarray, coordinates: np.ndarray,
                  wraps: np.ndarray, objects: np.ndarray, qpos: np.ndarray, xpos: np.ndarray, xmat: np.ndarray,
                  previous: np.ndarray, wrap_length: np.ndarray, entries: np.ndarray,
-                 cache: np.ndarray) -> tuple[int, float]:
+                 cache: np.ndarray, near=None) -> tuple[int, float]:  # type: ignore[no-untyped-def]
     """(number of entries, length [m]) of the path ``path`` (a row of the paths table); ``cache`` (path
     wraps x 2 x 4) holds the tangent points' ground locations for this computation and what follows it
-    (:func:`generalized_force`)."""
+    (:func:`generalized_force`). ``near`` (path wraps + 1 x :data:`NEAR_SLOTS` x :data:`NEAR_COLUMNS`,
+    zeros at first; its last row counts the computations) keeps wraps between computations: a segment
+    back at its ends (:data:`NEAR_M`) reuses its wrap instead of computing it again."""
     first_point, n_points, first_wrap, n_wraps = path[0], path[1], path[2], path[3]
     for w in range(first_wrap, first_wrap + n_wraps):
         cache[w, 0, 0] = 0.0
@@ -248,17 +306,20 @@ def compute_path(path: np.ndarray, points: np.ndarray, functions: np.ndarray, co
             entries[n, 3], entries[n, 4], entries[n, 5] = x, y, z  # writes an array (atomic reference counts)
             n += 1
     if n_wraps > 0:
+        if near is not None:  # the clock of least recent use: its last row counts the computations
+            near[near.shape[0] - 1, 0, 0] += 1.0
         n = _apply_wraps(first_point, n_points, first_wrap, n_wraps, points, coordinates, wraps, objects, qpos,
-                         xpos, xmat, previous, wrap_length, entries, n, cache)
+                         xpos, xmat, previous, wrap_length, entries, n, cache, near)
     return n, path_length(entries, n, wraps, wrap_length, xpos, xmat, cache)
 
 
 @njit(cache=CACHE, error_model="numpy")
 def _apply_wraps(first_point, n_points, first_wrap, n_wraps, points, coordinates, wraps, objects, qpos,  # type: ignore[no-untyped-def]
-                 xpos, xmat, previous, wrap_length, entries, n, cache) -> int:
+                 xpos, xmat, previous, wrap_length, entries, n, cache, near) -> int:
     buffers = np.zeros(2 * RESULT_SIZE + 6)  # result, best, the segment's ends
     result, best, ends = buffers[:RESULT_SIZE], buffers[RESULT_SIZE:2 * RESULT_SIZE], buffers[2 * RESULT_SIZE:]
     ends_bits, previous_bits = ends.view(np.uint64), previous.view(np.uint64)
+    clock = near[near.shape[0] - 1, 0, 0] if near is not None else 0.0
     memo = np.empty((n_wraps, _SLOTS, _MEMO))
     memo_bits = memo.view(np.uint64)
     counts = np.zeros(n_wraps, dtype=np.int64)
@@ -311,9 +372,14 @@ def _apply_wraps(first_point, n_points, first_wrap, n_wraps, points, coordinates
                 if o1 < 0 or o2 < 0 or o1 != o2:
                     _segment_ends(entries, pt1, pt2, obj, objects, xpos, xmat, ends)
                     code = _recall(memo, memo_bits, counts[wi], wi, ends_bits, previous_bits[w], result)
+                    if code < 0 and near is not None:
+                        code = _recall_near(near, w, ends, previous_bits[w], result, clock,
+                                            int(objects[obj, 0]) == _ELLIPSOID)
                     if code < 0:
                         code = _wrap_ends(obj, objects, int(wraps[w, 1]), n_wraps == 1, previous[w], result, ends)
-                        _remember(memo, counts, wi, ends, previous[w], code, result)
+                        if near is not None:
+                            _keep_near(near, w, ends, previous[w], code, result, clock)
+                    _remember(memo, counts, wi, ends, previous[w], code, result)
                     code_i = code
                     if code == MANDATORY_WRAP:
                         best[:] = result

@@ -15,7 +15,14 @@ import mujoco
 import numpy as np
 from numba import carray, njit
 
-from upexdyn_mj.runtime.opensim_paths.engine import ENTRY_COLUMNS, MAX_ENTRIES, compute_path, generalized_force
+from upexdyn_mj.runtime.opensim_paths.engine import (
+    ENTRY_COLUMNS,
+    MAX_ENTRIES,
+    NEAR_COLUMNS,
+    NEAR_SLOTS,
+    compute_path,
+    generalized_force,
+)
 from upexdyn_mj.runtime.opensim_paths.tables import (
     COORDINATE_COLUMNS,
     OBJECT_COLUMNS,
@@ -34,8 +41,8 @@ __all__ = ["register", "length_speed", "apply", "path_of", "engine_lengths"]
 # columns of a registry row after the mjData address
 (_QPOS, _QVEL, _XPOS, _XMAT, _XANCHOR, _XAXIS, _QFRC, _NQ, _NV, _NBODY, _NJNT, _PARENT, _JNTADR, _JNTNUM, _JNTTYPE,
  _DOFADR, _PATHS, _NPATHS, _POINTS, _NPOINTS, _FUNCTIONS, _NFUNCTIONS, _COORDS, _NCOORDS, _WRAPS, _NWRAPS, _OBJECTS,
- _NOBJECTS, _PREVIOUS, _WRAPLEN, _ENTRIES, _Q, _ACTPATH, _NU, _CACHE) = range(1, 36)
-_REGISTRY = Registry(36, "opensim_paths")
+ _NOBJECTS, _PREVIOUS, _WRAPLEN, _ENTRIES, _Q, _ACTPATH, _NU, _CACHE, _NEAR) = range(1, 37)
+_REGISTRY = Registry(37, "opensim_paths")
 _REGISTRY_ADDRESS, _REGISTRY_COLUMNS = _REGISTRY.compiled_address, _REGISTRY.columns
 
 
@@ -78,8 +85,9 @@ def length_speed(d_address: int, actuator: int) -> tuple[float, float]:
     xmat = carray(pointer(r[_XMAT]), (nbody, 9), np.float64)
     q = carray(pointer(r[_Q]), (nu, nv), np.float64)[actuator]
     cache = carray(pointer(r[_CACHE]), (max(r[_NWRAPS], 1), 2, 4), np.float64)
+    near = carray(pointer(r[_NEAR]), (max(r[_NWRAPS], 1) + 1, NEAR_SLOTS, NEAR_COLUMNS), np.float64)
     n, length = compute_path(paths[k], points, functions, coordinates, wraps, objects, qpos, xpos, xmat, previous,
-                             wrap_length, entries, cache)
+                             wrap_length, entries, cache, near)
     generalized_force(entries, n, points, functions, coordinates, qpos, xpos, xmat,
                       carray(pointer(r[_PARENT]), (nbody,), np.int32),
                       carray(pointer(r[_JNTADR]), (nbody,), np.int32),
@@ -121,6 +129,7 @@ def register(model: mujoco.MjModel, data: mujoco.MjData, tables: PathTables | No
     wrap_length = np.zeros(max(len(tables.wraps), 1))
     entries = np.zeros((MAX_ENTRIES, ENTRY_COLUMNS))
     cache = np.zeros((max(len(tables.wraps), 1), 2, 4))
+    near = np.zeros((max(len(tables.wraps), 1) + 1, NEAR_SLOTS, NEAR_COLUMNS))
     q = np.zeros((max(model.nu, 1), max(model.nv, 1)))
     arrays = (tables.paths, tables.points, tables.functions, tables.coordinates, tables.wraps, tables.objects)
     values = (data.qpos.ctypes.data, data.qvel.ctypes.data, data.xpos.ctypes.data, data.xmat.ctypes.data,
@@ -131,9 +140,9 @@ def register(model: mujoco.MjModel, data: mujoco.MjData, tables: PathTables | No
               tables.functions.ctypes.data, len(tables.functions), tables.coordinates.ctypes.data,
               len(tables.coordinates), tables.wraps.ctypes.data, len(tables.wraps), tables.objects.ctypes.data,
               len(tables.objects), previous.ctypes.data, wrap_length.ctypes.data, entries.ctypes.data,
-              q.ctypes.data, actuator_path.ctypes.data, model.nu, cache.ctypes.data)
+              q.ctypes.data, actuator_path.ctypes.data, model.nu, cache.ctypes.data, near.ctypes.data)
     return _REGISTRY.register(data, values, keep=(tables, arrays, previous, wrap_length, entries, q, actuator_path,
-                                                  model, cache))
+                                                  model, cache, near))
 
 
 def engine_lengths(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
