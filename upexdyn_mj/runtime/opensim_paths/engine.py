@@ -40,6 +40,7 @@ from upexdyn_mj.runtime.opensim_paths.geometry import (
     to_body,
     to_ground,
 )
+from upexdyn_mj.runtime.opensim_paths.kept_wraps import ELLIPSOID, NEAR_COLUMNS, NEAR_SLOTS, keep_wrap, recall_kept
 from upexdyn_mj.runtime.opensim_paths.produced_forces import generalized_force
 from upexdyn_mj.runtime.opensim_paths.wrapping import wrap_line
 from upexdyn_mj.runtime.registry import CACHE
@@ -55,7 +56,8 @@ from upexdyn_mj.runtime.wraps.common import (
     WRAPPED,
 )
 
-__all__ = ["compute_path", "path_length", "generalized_force", "MAX_ENTRIES", "ENTRY_COLUMNS"]
+__all__ = ["compute_path", "path_length", "generalized_force", "MAX_ENTRIES", "ENTRY_COLUMNS", "NEAR_SLOTS",
+           "NEAR_COLUMNS"]
 
 MAX_ENTRIES = 64
 ENTRY_COLUMNS = 6  # kind, row, body, local x, y, z
@@ -65,14 +67,6 @@ _SIGNIFICANT_M = np.finfo(float).eps ** 0.875  # SimTK::SignificantReal: closer 
 _SLOTS = 8  # wrap results remembered per path wrap in one computation (one per segment it was tried on)
 _KEY = 6 + RESULT_SIZE  # a remembered wrap's inputs: both ends in the wrap frame, the previous wrap
 _MEMO = _KEY + 1 + RESULT_SIZE  # ... then its code and its result
-_ELLIPSOID = 2  # tables.WRAP_KINDS["ellipsoid"]
-NEAR_SLOTS = 4
-"""wrap results kept per path wrap between computations (:func:`compute_path`'s ``near``)"""
-NEAR_COLUMNS = _MEMO + 1  # a remembered wrap, then the computation it was last used in
-NEAR_M = 1e-13
-"""ends of a segment closer than this to a kept wrap's [m] reuse its result: a segment between bodies that do
-not move relative to each other (the wrist and hand wraps of an elbow experiment) comes back at the same
-ends up to round-off, 1e-16 m, and the tangent points and length move less than the ends do"""
 
 
 @njit(cache=CACHE, error_model="numpy")
@@ -205,54 +199,6 @@ def _recall(memo: np.ndarray, bits: np.ndarray, count: int, i: int, ends_bits: n
 
 
 @njit(cache=CACHE, error_model="numpy")
-def _recall_near(near: np.ndarray, w: int, ends: np.ndarray, previous_bits: np.ndarray, result: np.ndarray,
-                 clock: float, with_previous: bool) -> int:
-    """The code of a wrap kept for path wrap ``w`` whose ends are within :data:`NEAR_M` of ``ends`` (and,
-    ``with_previous``, whose previous wrap is this one, bit for bit), its result into ``result``; or -1.
-
-    Only the ellipsoid reads the previous wrap (its c1, where its 3-d closest-point search fails); the
-    sphere, cylinder and torus read it only through a factor that is always NaN, so their results do
-    not depend on it (the wrap ports' tests), and a kept one serves whatever the previous wrap was."""
-    bits = near.view(np.uint64)
-    for s in range(NEAR_SLOTS):
-        if near[w, s, _MEMO] <= 0.0:
-            continue
-        same = True
-        for k in range(6):
-            if not abs(near[w, s, k] - ends[k]) <= NEAR_M:  # NaN ends never match
-                same = False
-                break
-        if same and with_previous:
-            for k in range(RESULT_SIZE):
-                if bits[w, s, 6 + k] != previous_bits[k]:
-                    same = False
-                    break
-        if same:
-            for k in range(RESULT_SIZE):
-                result[k] = near[w, s, _KEY + 1 + k]
-            near[w, s, _MEMO] = clock
-            return int(near[w, s, _KEY])
-    return -1
-
-
-@njit(cache=CACHE, error_model="numpy")
-def _keep_near(near: np.ndarray, w: int, ends: np.ndarray, previous: np.ndarray, code: int, result: np.ndarray,
-               clock: float) -> None:
-    """Keep a computed wrap in path wrap ``w``'s least recently used slot."""
-    slot, oldest = 0, np.inf
-    for s in range(NEAR_SLOTS):
-        if near[w, s, _MEMO] < oldest:
-            slot, oldest = s, near[w, s, _MEMO]
-    for k in range(6):
-        near[w, slot, k] = ends[k]
-    for k in range(RESULT_SIZE):
-        near[w, slot, 6 + k] = previous[k]
-        near[w, slot, _KEY + 1 + k] = result[k]
-    near[w, slot, _KEY] = code
-    near[w, slot, _MEMO] = clock
-
-
-@njit(cache=CACHE, error_model="numpy")
 def _remember(memo: np.ndarray, counts: np.ndarray, i: int, ends: np.ndarray, previous: np.ndarray, code: int,
               result: np.ndarray) -> None:
     s = counts[i] % _SLOTS
@@ -373,12 +319,12 @@ def _apply_wraps(first_point, n_points, first_wrap, n_wraps, points, coordinates
                     _segment_ends(entries, pt1, pt2, obj, objects, xpos, xmat, ends)
                     code = _recall(memo, memo_bits, counts[wi], wi, ends_bits, previous_bits[w], result)
                     if code < 0 and near is not None:
-                        code = _recall_near(near, w, ends, previous_bits[w], result, clock,
-                                            int(objects[obj, 0]) == _ELLIPSOID)
+                        code = recall_kept(near, w, ends, previous_bits[w], result, clock,
+                                            int(objects[obj, 0]) == ELLIPSOID)
                     if code < 0:
                         code = _wrap_ends(obj, objects, int(wraps[w, 1]), n_wraps == 1, previous[w], result, ends)
                         if near is not None:
-                            _keep_near(near, w, ends, previous[w], code, result, clock)
+                            keep_wrap(near, w, ends, previous[w], code, result, clock)
                     _remember(memo, counts, wi, ends, previous[w], code, result)
                     code_i = code
                     if code == MANDATORY_WRAP:
