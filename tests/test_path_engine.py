@@ -130,3 +130,25 @@ def test_wraps_kept_between_computations_change_no_length(module2_4):
                                          engine.cache, *((near,) if k else ()))[1] for i in range(len(t.paths))])
         worst = max(worst, float(np.max(np.abs(np.subtract(*lengths)))))
     assert worst < 1e-12  # NEAR_M = 1e-13 m of reuse moves a length by about as much
+
+
+def test_the_report_samples_the_engine_as_opensim_computes(module2_4):
+    """sample_engine, the path report's column for --paths opensim: lengths and moment arms at poses taken in
+    order, as OpenSim gives them."""
+    from upexdyn_mj.fitting.engine_paths import sample_engine
+    from upexdyn_mj.opensim_engine.model import apply_pose, full_pose
+
+    spec, info, (osim, model, state, couplers) = module2_4
+    rng = np.random.default_rng(11)
+    poses = [{"shoulder_elv": np.radians(25.0), **{n: rng.uniform(*info.coordinates[n].range) for n in DISTAL}}
+             for _ in range(5)]
+    samples = sample_engine(spec.compile(), info, poses, ["EDCM", "ECRL", "BRA"], list(ARMS))
+    for i, pose in enumerate(poses):
+        apply_pose(model, state, full_pose(osim, model, couplers, pose))
+        model.realizePosition(state)
+        for k, name in enumerate(samples.muscles):
+            muscle = model.getMuscles().get(name)
+            assert samples.length_m[i, k] == pytest.approx(muscle.getLength(state), abs=1e-9)
+            for j, coordinate in enumerate(ARMS):
+                expected = muscle.computeMomentArm(state, model.getCoordinateSet().get(coordinate))
+                assert samples.moment_arm_m[i, k, j] == pytest.approx(expected, abs=1e-8)

@@ -98,6 +98,7 @@ def path_report(osim_path: Path, model: Model, conversion: Conversion, *, cache_
     arm_error_dl = (mine.moment_arm_m[plan.random] - derivative.moment_arm_m) * _MM
     arm_error_dl[~valid[plan.random]] = np.nan
     caveats = moving_point_caveats(model)
+    engine = _engine_errors(mj_model, info, plan, reference, derivative, valid)
     muscles = {}
     for k, name in enumerate(reference.muscles):
         entry: dict = {
@@ -109,6 +110,11 @@ def path_report(osim_path: Path, model: Model, conversion: Conversion, *, cache_
             "length_rms_mm_by_conditional_point": _by_conditional(model, name, length_error[:, k], reference),
         }
         entry["causes"] += _located_errors(entry)
+        if engine is not None:
+            entry["opensim_paths"] = {"length_rms_mm": _rms(engine[0][:, k]), "length_max_mm": _max(engine[0][:, k]),
+                                      "moment_arm_rms_mm_vs_dLdq": {c: _rms(engine[1][:, k, j])
+                                                                    for j, c in enumerate(reference.coordinates)
+                                                                    if np.isfinite(engine[1][:, k, j]).any()}}
         for j, coordinate in enumerate(reference.coordinates):
             if not np.isfinite(reference.moment_arm_m[:, k, j]).any():
                 continue
@@ -123,8 +129,37 @@ def path_report(osim_path: Path, model: Model, conversion: Conversion, *, cache_
                         if plan.sweeps else 0, "random": plan.random.stop - plan.random.start,
                         "total": len(plan.poses)},
               "summary": _summary(muscles), "muscles": muscles}
+    if engine is not None:
+        report["opensim_paths_summary"] = _engine_summary(muscles)
     arrays = {"plan": plan, "reference": reference, "mine": mine, "valid": valid}
     return report, arrays
+
+
+def _engine_errors(mj_model, info, plan, reference, derivative, valid):  # type: ignore[no-untyped-def]
+    """(length error (n_pose, n_muscle), moment-arm error against OpenSim's -dL/dq at the random poses) [mm]
+    of the path engine (``--paths opensim``), where the MJCF holds OpenSim's paths; else None."""
+    from upexdyn_mj.fitting.engine_paths import sample_engine
+    from upexdyn_mj.runtime.opensim_paths.tables import has_opensim_paths
+
+    if not has_opensim_paths(mj_model):
+        return None
+    exact = sample_engine(mj_model, info, plan.poses, reference.muscles, reference.coordinates)
+    length = np.where(valid, exact.length_m - reference.length_m, np.nan) * _MM
+    arm = (exact.moment_arm_m[plan.random] - derivative.moment_arm_m) * _MM
+    arm[~valid[plan.random]] = np.nan
+    return length, arm
+
+
+def _engine_summary(muscles: dict) -> dict:
+    lengths = [m["opensim_paths"]["length_rms_mm"] for m in muscles.values()]
+    maxima = [m["opensim_paths"]["length_max_mm"] for m in muscles.values()]
+    arms = [v for m in muscles.values() for v in m["opensim_paths"]["moment_arm_rms_mm_vs_dLdq"].values()]
+    finite = [v for v in lengths if np.isfinite(v)]
+    return {"length_rms_mm_median": float(np.median(finite)) if finite else float("nan"),
+            "length_rms_mm_worst": float(np.nanmax(lengths)), "length_max_mm_worst": float(np.nanmax(maxima)),
+            "moment_arm_rms_mm_vs_dLdq_worst": float(np.nanmax(arms)) if arms else float("nan"),
+            "muscles_over_0.1_mm": sorted(n for n, m in muscles.items()
+                                          if m["opensim_paths"]["length_rms_mm"] > 0.1)}
 
 
 def _by_wrap(error_mm: np.ndarray, wrapping: list | None, column: int) -> dict[str, dict]:
