@@ -378,7 +378,7 @@ def wrap_cylinder(p1, p2, dims, wrap_axis, wrap_sign, method, single_wrap, previ
         if dot(e1, e1) < dot(e2, e2):
             r1 = r1p
     if hit2:
-        foot, _ = closest_point_on_line(r2p, p22, p11)
+        foot, _ = closest_point_on_line(r2p, p11, p22)  # (sic) as for r1: WrapCylinder.cpp passes p11, p22
         e1, e2 = sub(foot, p11), sub(p22, p11)
         if dot(e1, e1) < dot(e2, e2):
             r2 = r2p
