@@ -49,7 +49,7 @@ _COMPILED = tuple(_HERE / f"{name}.py" for name in
                    "opensim_paths/produced_forces", "opensim_paths/wrapping", "opensim_paths/kept_wraps",
                    "wraps/ellipsoid",
                    "wraps/ellipsoid_math", "wraps/ellipsoid_surface", "wraps/ellipsoid_tangent",
-                   "wraps/sphere_cylinder", "wraps/sphere_cylinder_math", "wraps/torus", "wraps/torus_math"))
+                   "wraps/sphere_cylinder", "wraps/wrap_math", "wraps/torus", "wraps/torus_math"))
 """the modules whose functions numba caches"""
 _SOURCES = (*_COMPILED, _HERE.parents[1] / "converters" / "mjcf" / "schema.py", _HERE / "opensim_paths" / "tables.py",
             _HERE / "wraps" / "common.py")

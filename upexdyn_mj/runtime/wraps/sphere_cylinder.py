@@ -30,7 +30,7 @@ from numba import njit
 from upexdyn_mj.runtime.registry import CACHE
 
 from .common import C1, FACTOR, FLAG, INSIDE_RADIUS, LENGTH, MANDATORY_WRAP, NO_WRAP, R1, R2, RESULT_SIZE, SV, WRAPPED
-from .sphere_cylinder_math import (
+from .wrap_math import (
     DN,
     ORIGIN,
     P0,

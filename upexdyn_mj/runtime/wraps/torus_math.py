@@ -1,11 +1,9 @@
-"""The pieces of OpenSim 4.6's ``WrapTorus::wrapLine``, compiled: vector helpers, MINPACK for one unknown,
-the closest point on the torus's centre circle (``WrapTorus::findClosestPoint``).
+"""The pieces of OpenSim 4.6's ``WrapTorus::wrapLine``, compiled: MINPACK for one unknown and the closest
+point on the torus's centre circle (``WrapTorus::findClosestPoint``).
 
-Every helper repeats OpenSim's (and SimTK's) floating-point operations in the same order, so that
-the two agree to rounding, not merely to a tolerance: ``SimTK::Vec3::norm`` is ``sqrt(x*x + y*y + z*z)``,
-``WrapMath::NormalizeOrZero`` multiplies by ``1/|v|`` (zero below ``SimTK::Eps``), ``UnitVec3(v)``
-divides by ``|v|``, ``%`` is the cross product. Vectors are 3-tuples of float64 (metres where they
-are positions).
+Every function repeats OpenSim's floating-point operations in the same order, so that the two agree to
+rounding, not merely to a tolerance. Vectors are 3-tuples of float64 (metres where they are positions);
+the vector arithmetic and ``WrapMath`` helpers are :mod:`upexdyn_mj.runtime.wraps.wrap_math`'s.
 """
 
 from __future__ import annotations
@@ -15,128 +13,15 @@ import math
 from numba import njit
 
 from upexdyn_mj.runtime.registry import CACHE
+from upexdyn_mj.runtime.wraps.wrap_math import dsign
 
-__all__ = ["EPS", "sub", "add", "scale", "dot", "cross", "norm", "normalize_or_zero", "unit_vec", "dsign",
-           "closest_point_on_line", "intersect_lines", "intersect_line_seg_plane", "lmdif_circle", "find_closest_point"]
+__all__ = ["lmdif_circle", "find_closest_point"]
 
-EPS = 2.220446049250313e-16
-"""``SimTK::Eps``: ``NormalizeOrZero`` returns zero for shorter vectors"""
-_ROUNDOFF_ERROR = 0.0000000000002
-"""``SimmMacros.h``: ``IntersectLines`` calls lines parallel when ``|cross|^2`` is within it of 0"""
-_LINE_EPSILON = 0.00001
-"""``WrapMath.cpp``: ``IntersectLineSegPlane``'s tolerance"""
 _MACHEP = 1.2e-16
 """``Lmdif.cpp``'s machine precision (not the true one: OpenSim's constant)"""
 _DWARF = 1.0e-38
 _RDWARF, _RGIANT = 3.834e-20, 1.304e19
 """``enorm``'s thresholds"""
-
-
-@njit(cache=CACHE, error_model="numpy")
-def sub(a, b):
-    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
-
-
-@njit(cache=CACHE, error_model="numpy")
-def add(a, b):
-    return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
-
-
-@njit(cache=CACHE, error_model="numpy")
-def scale(s, a):
-    return (s * a[0], s * a[1], s * a[2])
-
-
-@njit(cache=CACHE, error_model="numpy")
-def dot(a, b):
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-@njit(cache=CACHE, error_model="numpy")
-def cross(a, b):
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
-
-
-@njit(cache=CACHE, error_model="numpy")
-def norm(a):
-    return math.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
-
-
-@njit(cache=CACHE, error_model="numpy")
-def normalize_or_zero(a):
-    """``WrapMath::NormalizeOrZero``: (a * (1/|a|), |a|), or zeros when |a| < Eps (also when NaN)."""
-    mag = norm(a)
-    if mag >= EPS:
-        inv = 1.0 / mag
-        return (a[0] * inv, a[1] * inv, a[2] * inv), mag
-    return (0.0, 0.0, 0.0), mag
-
-
-@njit(cache=CACHE, error_model="numpy")
-def unit_vec(a):
-    """``SimTK::UnitVec3(v)``: v / |v| element by element (NaN for a zero vector)."""
-    mag = norm(a)
-    return (a[0] / mag, a[1] / mag, a[2] / mag)
-
-
-@njit(cache=CACHE, error_model="numpy")
-def closest_point_on_line(pt, line_pt, line):
-    """``WrapMath::GetClosestPointOnLineToPoint``: (closest point, t along ``line``); ``line`` need not be unit."""
-    v1, mag = normalize_or_zero(sub(pt, line_pt))
-    v2, mag2 = normalize_or_zero(line)
-    t = dot(v1, v2) * mag
-    closest = add(line_pt, scale(t, v2))
-    return closest, t / mag2
-
-
-@njit(cache=CACHE, error_model="numpy")
-def _det_rows(r0, r1, r2):
-    """SimTK's ``det(Mat33)`` of the matrix with rows r0, r1, r2."""
-    return (r0[0] * (r1[1] * r2[2] - r1[2] * r2[1])
-            - r0[1] * (r1[0] * r2[2] - r1[2] * r2[0])
-            + r0[2] * (r1[0] * r2[1] - r1[1] * r2[0]))
-
-
-@njit(cache=CACHE, error_model="numpy")
-def intersect_lines(p1, p2, p3, p4):
-    """``WrapMath::IntersectLines``: (ok, pInt1, s, pInt2, t).
-
-    Parallel lines give ok False, s = t = NaN, and NaN points: OpenSim leaves its output points as
-    they were (uninitialized Vec3s, NaN in SimTK debug builds); the torus's cylinder only reaches
-    that for a segment within ~5e-7 rad of the tube's axis.
-    """
-    vec1, mag1 = normalize_or_zero(sub(p2, p1))
-    vec2, mag2 = normalize_or_zero(sub(p4, p3))
-    cp = cross(vec1, vec2)
-    denom = cp[0] * cp[0] + cp[1] * cp[1] + cp[2] * cp[2]
-    nan3 = (math.nan, math.nan, math.nan)
-    if abs(denom - 0.0) <= _ROUNDOFF_ERROR:
-        return False, nan3, math.nan, nan3, math.nan
-    row0 = sub(p3, p1)
-    t = _det_rows(row0, vec1, cp) / denom
-    p_int2 = add(p3, scale(t, vec2))
-    s = _det_rows(row0, vec2, cp) / denom
-    p_int1 = add(p1, scale(s, vec1))
-    return True, p_int1, s / mag1, p_int2, t / mag2
-
-
-@njit(cache=CACHE, error_model="numpy")
-def intersect_line_seg_plane(pt1, pt2, plane, d):
-    """``WrapMath::IntersectLineSegPlane``: (ok, intersection) of segment pt1-pt2 with plane·x + d = 0."""
-    vec = sub(pt2, pt1)
-    dotprod = dot(vec, plane)
-    if abs(dotprod) < _LINE_EPSILON:
-        return False, pt1
-    t = (-d - plane[0] * pt1[0] - plane[1] * pt1[1] - plane[2] * pt1[2]) / dotprod
-    if t < -_LINE_EPSILON or t > 1.0 + _LINE_EPSILON:
-        return False, pt1
-    return True, add(pt1, scale(t, vec))
-
-
-@njit(cache=CACHE, error_model="numpy")
-def dsign(a):
-    """``DSIGN``: 1 for a >= 0, else -1 (NaN gives -1)."""
-    return 1 if a >= 0.0 else -1
 
 
 @njit(cache=CACHE, error_model="numpy")

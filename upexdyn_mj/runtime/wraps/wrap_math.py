@@ -1,4 +1,5 @@
-"""The 3-vector arithmetic, ``WrapMath`` helpers and SimTK pieces that OpenSim 4.6's sphere and cylinder use.
+"""The 3-vector arithmetic, ``WrapMath`` helpers and SimTK pieces OpenSim 4.6's wrap objects use (the
+sphere, the cylinder, and the torus, which wraps over a cylinder and shares ``DSIGN``).
 
 Vectors are float64 3-tuples (no allocation in numba). Every helper evaluates in the order SimTK's
 small-matrix code does (``dot`` left to right, ``normSqr`` then ``sqrt``, ``NormalizeOrZero`` multiplying
