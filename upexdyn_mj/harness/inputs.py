@@ -92,8 +92,8 @@ def resolve_start(
     # free coordinates move, locked ones do not; a dependent coordinate's speed goes too, so that OpenSim
     # starts from consistent speeds (else its projection onto the constraints changes the free ones: the
     # reach's elv_angle started 0.2 rad/s off without shoulder1_r2's); MuJoCo takes them from the couplings
-    moving = set(free) | {n for n, c in info.coordinates.items() if c.dependent and n in info.coordinates
-                          and info.root_coordinate(c.joint) in free}
+    moving = set(free) | {n for n, c in info.coordinates.items()
+                          if c.dependent and info.root_coordinate(c.joint) in free}
     speeds = {n: v for n, v in (states.speeds if states else {}).items() if n in moving}
     fibres = dict(states.fiber_lengths_m) if states else {}
     equilibrated = sorted(set(muscles) - set(fibres))
