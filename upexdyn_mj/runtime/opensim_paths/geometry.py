@@ -83,13 +83,19 @@ def coordinate_value(coordinates: np.ndarray, k: int, qpos: np.ndarray) -> float
     return (qpos[adr] - coordinates[k, 3]) / coordinates[k, 2]
 
 
+_ACTIVE_MARGIN = 1e-5
+"""rad or m: ConditionalPathPoint::isActive's tolerance on its range"""
+
+
 @njit(cache=CACHE, error_model="numpy", inline="always")
 def point_active(points: np.ndarray, i: int, coordinates: np.ndarray, qpos: np.ndarray) -> bool:
-    """ConditionalPathPoint::isActive: ``lo <= value <= hi``; every other point is active."""
+    """ConditionalPathPoint::isActive: ``lo - 1e-5 <= value <= hi + 1e-5`` (rad or m, OpenSim 4.6's own
+    margin, so a point is active at a range bound written with fewer digits than the coordinate's);
+    every other point is active."""
     if int(points[i, 16]) != CONDITIONAL:
         return True
     value = coordinate_value(coordinates, int(points[i, 23]), qpos)
-    return points[i, 24] <= value <= points[i, 25]
+    return points[i, 24] - _ACTIVE_MARGIN <= value <= points[i, 25] + _ACTIVE_MARGIN
 
 
 @njit(cache=CACHE, error_model="numpy")
