@@ -114,23 +114,30 @@ def test_activations_follow_the_controls_as_the_activation_dynamics_say(module2_
     np.testing.assert_allclose(ours, exact.y[0], rtol=0, atol=1e-5)
 
 
-def test_a_forward_run_continues_from_its_own_states_file(module2_4_mjcf, tmp_path):
-    base = ["forward", "--model", str(module2_4_mjcf), "--controls", str(EMG_ELBOW), *ELBOW]
+# With the paths computed once per step, the restart's first step has no previous exact path to carry a
+# secant from (its moment arms are held for the three stages between): 4e-7 rad and 1.2e-8 m of fibre at
+# 0.4 s here.
+@pytest.mark.parametrize(("evaluation", "tolerance_rad", "fibre_tolerance_m"),
+                         [("stage", 1e-7, 1e-8), ("step", 1e-6, 1e-7)])
+def test_a_forward_run_continues_from_its_own_states_file(module2_4_mjcf, tmp_path, evaluation, tolerance_rad,
+                                                          fibre_tolerance_m):
+    base = ["forward", "--model", str(module2_4_mjcf), "--controls", str(EMG_ELBOW), *ELBOW,
+            "--path-evaluation", evaluation]
     assert main([*base, "--duration", "0.4", "--out", str(tmp_path / "whole")]) == 0
     assert main([*base, "--duration", "0.2", "--out", str(tmp_path / "first")]) == 0
     first = tmp_path / "first" / "forward_module2_4" / "states.sto"
     # the second half from the first half's last row: --start picks the row, the file gives the rest
     assert main(["forward", "--model", str(module2_4_mjcf), "--controls", str(EMG_ELBOW), "--free", "elbow_flexion",
                  "--set", "shoulder_elv=25", "--states", str(first), "--start", "0.2", "--duration", "0.2",
-                 "--out", str(tmp_path / "second")]) == 0
+                 "--path-evaluation", evaluation, "--out", str(tmp_path / "second")]) == 0
     whole = read_states(tmp_path / "whole" / "forward_module2_4" / "states.sto", at_s=0.4,
                         coordinates=["elbow_flexion"])
     second_dir = tmp_path / "second" / "forward_module2_4"
     second = read_states(second_dir / "states.sto", at_s=0.4, coordinates=["elbow_flexion"])
     # the same steps and controls; only the constraint solver's warm start differs at the restart
-    assert second.values["elbow_flexion"] == pytest.approx(whole.values["elbow_flexion"], abs=1e-7)
+    assert second.values["elbow_flexion"] == pytest.approx(whole.values["elbow_flexion"], abs=tolerance_rad)
     assert second.activations == pytest.approx(whole.activations, abs=1e-9)
-    assert second.fiber_lengths_m == pytest.approx(whole.fiber_lengths_m, abs=1e-8)
+    assert second.fiber_lengths_m == pytest.approx(whole.fiber_lengths_m, abs=fibre_tolerance_m)
     metrics = json.loads((second_dir / "metrics.json").read_text())
     assert metrics["start_s"] == pytest.approx(0.2) and "states" in metrics["inputs"]
 

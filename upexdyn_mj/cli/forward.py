@@ -72,5 +72,5 @@ def run_forward(args: argparse.Namespace) -> int:
                       model_file=model_file, release=args.release, tutorial33=args.tutorial33,
                       timestep_s=args.timestep, cache=Path(args.cache) if args.cache else None,
                       controls_file=controls_file, states_file=states_file, start_s=start, compare=args.compare,
-                      paths=args.paths)
+                      paths=args.paths, path_evaluation=args.path_evaluation)
     return execute(request, args, model)

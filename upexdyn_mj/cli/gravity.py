@@ -65,5 +65,5 @@ def request_of(args: argparse.Namespace, experiment, family, model_file: Path | 
         experiment=experiment, family=family, engine=args.engine, set_values=parse_set(args.set),
         free=parse_free(args.free), duration_s=args.duration, model_file=model_file, release=args.release,
         tutorial33=args.tutorial33, timestep_s=args.timestep, cache=Path(args.cache) if args.cache else None,
-        paths=args.paths,
+        paths=args.paths, path_evaluation=args.path_evaluation,
     )

@@ -32,7 +32,11 @@ def add_run_options(parser: argparse.ArgumentParser, *, duration: str, free: str
                              "muscle runs that state none)")
     parser.add_argument("--paths", choices=("opensim", "mujoco"),
                         help="muscle paths in MuJoCo: opensim (OpenSim 4.6's own paths, computed by the path engine; "
-                             "exact, slower) or mujoco (the converter's fitted spatial tendons); default: mujoco")
+                             "exact, slower) or mujoco (the converter's fitted spatial tendons); default: the model's "
+                             "recorded choice (opensim for conversions by this version, mujoco for older ones)")
+    parser.add_argument("--path-evaluation", choices=("step", "stage"), default="step",
+                        help="with --paths opensim: compute each path once per RK4 step and carry it over to the "
+                             "step's other three evaluations (step), or at every evaluation (stage, 3-4 times slower)")
     parser.add_argument("--out", default="results", metavar="DIR", help="results folder")
     parser.add_argument("--overwrite", action="store_true", help="replace the results of an earlier run")
     data_options(parser)

@@ -54,6 +54,8 @@ class ExperimentModel:
     paths: str | None = None
     """muscle paths from OpenSim's path (``opensim``) or MuJoCo's tendons (``mujoco``); None: the model's
     default (:func:`upexdyn_mj.runtime.install.default_paths`)"""
+    path_evaluation: str = "step"
+    """with ``opensim`` paths: exact once per step (``step``) or at every RK4 stage (``stage``)"""
 
     def coordinate_values(self, qpos: np.ndarray) -> dict[str, np.ndarray]:
         """Free coordinate values from qpos of shape (..., nq)."""
@@ -221,7 +223,8 @@ def simulate(experiment: ExperimentModel, *, duration_s: float, muscles: str = "
     controls = _control_table(experiment, start, nstep)
     spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
     state0 = np.empty(mujoco.mj_stateSize(model, spec))
-    with installed(model, data, muscles=muscles != "none", paths=experiment.paths):
+    with installed(model, data, muscles=muscles != "none", paths=experiment.paths,
+                   path_evaluation=experiment.path_evaluation):
         data.ctrl[:] = 0.0 if controls is None else controls[0]
         if muscles != "none":
             _set_muscle_start(model, data, start)

@@ -22,8 +22,6 @@ from upexdyn_mj.runtime.model_info import describe
 __all__ = ["Request", "Outcome", "run", "check_request", "MUSCLE_TIMESTEP_S"]
 
 MUSCLE_TIMESTEP_S = 5e-4
-DEFAULT_PATHS = "mujoco"
-"""paths of a model that holds OpenSim's: the fitted tendons until the path engine is fast enough"""
 _RANGE_TOL = 1e-9  # rad or m: a value on the bound, written in degrees, may round past it
 
 
@@ -56,7 +54,9 @@ class Request:
     """a MuJoCo run is scored against OpenSim 4.6 too (committed, else run live); ``forward`` asks for it"""
     paths: str | None = None
     """MuJoCo's muscle paths: ``opensim`` (the path engine), ``mujoco`` (the fitted tendons), None:
-    :data:`DEFAULT_PATHS` where the model holds OpenSim's paths, else ``mujoco``"""
+    the model's recorded choice (:func:`upexdyn_mj.runtime.install.default_paths`)"""
+    path_evaluation: str = "step"
+    """with ``opensim`` paths: exact once per RK4 step, carried over between (``step``), or every stage"""
 
     @property
     def stock(self) -> bool:
@@ -164,6 +164,7 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
 
         experiment_model = prepare(spec, free=free, values=start.values, timestep_s=timestep)
         experiment_model.paths = paths = _paths(request, spec)
+        experiment_model.path_evaluation = request.path_evaluation
         runs = [experiment_model]
         active = [m for m in experiment.opensim_without if m not in experiment_model.idle_muscles]
         if active and muscles != "none":
@@ -173,7 +174,8 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
         result, *like = simulate_all(runs, duration, muscles, start.activation, meanwhile, start)
         time_s, coords, wall = result.time_s, result.coordinates, result.wall_s
         speeds, muscle_states = result.speeds, result.muscle_states
-        engine_detail = {"timestep_s": result.timestep_s, "integrator": result.integrator, "paths": paths}
+        engine_detail = {"timestep_s": result.timestep_s, "integrator": result.integrator, "paths": paths,
+                         **({"path_evaluation": request.path_evaluation} if paths == "opensim" else {})}
         if like:
             without_coords = like[0].coordinates
             engine_detail["like_for_like_wall_s"] = like[0].wall_s
@@ -227,11 +229,14 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
 
 
 def _paths(request: Request, spec) -> str:  # type: ignore[no-untyped-def]
-    from upexdyn_mj.runtime.install import PATHS
+    from upexdyn_mj.runtime.install import PATHS, default_paths
     from upexdyn_mj.runtime.opensim_paths.tables import has_opensim_paths
 
     if request.paths is None:
-        return DEFAULT_PATHS if has_opensim_paths(spec) else "mujoco"
+        try:
+            return default_paths(spec)
+        except ValueError as error:
+            raise InputError(f"{request.model_path()}: {error}") from None
     if request.paths not in PATHS:
         raise InputError(f"--paths must be one of {', '.join(PATHS)}, got {request.paths!r}")
     if request.paths == "opensim" and not has_opensim_paths(spec):

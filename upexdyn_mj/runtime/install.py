@@ -12,7 +12,7 @@ import numpy as np
 from converters.mjcf import schema
 
 __all__ = ["installed", "callbacks_installed", "equilibrate", "has_muscles", "load_callbacks", "PATHS",
-           "default_paths"]
+           "PATH_EVALUATIONS", "default_paths"]
 
 # MuJoCo's callbacks are process-wide: the first block to enter sets ours and keeps what was there, the
 # last to leave puts it back, so blocks may nest or run in several threads at once.
@@ -75,19 +75,35 @@ def callbacks_installed(*, muscles: bool = True) -> Iterator[None]:
         yield
 
 
-PATHS = ("opensim", "mujoco")
+PATH_EVALUATIONS = ("step", "stage")
+"""how often the path engine computes a path exactly: once per time step, or at every evaluation"""
+_RK4_STAGES = 4
+PATHS = schema.PATHS_CHOICES
 """where a muscle's length, speed and moment arms come from: OpenSim's path (the path engine) or MuJoCo's
 spatial tendon (the converter's fitted stand-ins)"""
 
 
-def default_paths(model: mujoco.MjModel) -> str:  # noqa: ARG001 - the choice may depend on the model later
-    """``mujoco``: MuJoCo's tendons, whose forces show in ``actuator_force`` as a MuJoCo user expects."""
-    return "mujoco"
+def default_paths(model: mujoco.MjModel | mujoco.MjSpec) -> str:
+    """The paths the conversion recorded (``paths:default``); ``mujoco`` for a file from before the choice.
+
+    Raises:
+        ValueError: the recorded choice is not one of :data:`PATHS`, or it is ``opensim`` and the
+            file holds no ``opensim_path:`` texts (a hand-edited file).
+    """
+    recorded = schema.texts(model, schema.PATHS).get("default")
+    if recorded is None:
+        return "mujoco"
+    recorded = recorded.strip()
+    if recorded not in PATHS:
+        raise ValueError(f"the model's {schema.PATHS_DEFAULT} text is {recorded!r}; it must be one of {PATHS}")
+    if recorded == "opensim" and not schema.texts(model, schema.OPENSIM_PATH):
+        raise ValueError(f"the model's {schema.PATHS_DEFAULT} is 'opensim' but it holds no opensim_path: texts")
+    return recorded
 
 
 @contextmanager
 def installed(model: mujoco.MjModel, data: mujoco.MjData, *, muscles: bool = True,
-              relax: bool = True, paths: str | None = None) -> Iterator[mujoco.MjData]:
+              relax: bool = True, paths: str | None = None, path_evaluation: str = "step") -> Iterator[mujoco.MjData]:
     """While the block runs, ``mj_step``, ``mj_forward`` and ``mujoco.rollout`` on ``data`` apply the
     model's CoordinateLimitForce restraints and its Schutte1993/Millard2012 muscles.
 
@@ -107,8 +123,12 @@ def installed(model: mujoco.MjModel, data: mujoco.MjData, *, muscles: bool = Tru
     as it is on entry (:func:`upexdyn_mj.runtime.muscles.register`). ``paths``
     (:data:`PATHS`; None: :func:`default_paths`): ``opensim`` takes each muscle's
     length, speed and moment arms from OpenSim's own path, computed by the path
-    engine (:mod:`upexdyn_mj.runtime.opensim_paths`), and its force goes into
-    ``qfrc_passive`` (``actuator_force`` is then 0); ``mujoco`` from its MuJoCo tendon.
+    engine (:mod:`upexdyn_mj.runtime.opensim_paths`); its force is in ``actuator_force`` as ever, which
+    MuJoCo applies along the tendon (``qfrc_actuator``), and the engine adds the rest of OpenSim's force
+    to ``qfrc_passive``; ``mujoco`` from its MuJoCo tendon.
+    ``path_evaluation`` (:data:`PATH_EVALUATIONS`): with ``opensim`` paths and RK4, ``step`` computes
+    each path once per step and carries it over to the step's other three evaluations
+    (:mod:`upexdyn_mj.runtime.opensim_paths.between_steps`), ``stage`` at every evaluation.
     """
     from upexdyn_mj.runtime import restraints
 
@@ -121,10 +141,14 @@ def installed(model: mujoco.MjModel, data: mujoco.MjData, *, muscles: bool = Tru
             paths = paths or default_paths(model)
             if paths not in PATHS:
                 raise ValueError(f"paths must be one of {PATHS}, got {paths!r}")
+            if path_evaluation not in PATH_EVALUATIONS:
+                raise ValueError(f"path_evaluation must be one of {PATH_EVALUATIONS}, got {path_evaluation!r}")
             if paths == "opensim":
                 from upexdyn_mj.runtime.opensim_paths import forces
 
-                stack.enter_context(forces.register(model, data))
+                rk4 = model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4
+                every = _RK4_STAGES if rk4 and path_evaluation == "step" else 1
+                stack.enter_context(forces.register(model, data, every=every))
             stack.enter_context(muscle_runtime.register(model, data, relax=relax))
             stack.enter_context(_ours("actuation"))
         yield data

@@ -291,11 +291,9 @@ def _evaluate(d_address: int, i: int, write_derivatives: bool) -> float:
         act_dot[adr] = a_dot
         act_dot[adr + 1] = l_dot
         scratch[nu + i] = ratio
-        if path >= 0:
+        if path >= 0:  # MuJoCo applies it along its tendon, the engine adds the difference to OpenSim's path
             opensim_forces.apply(d_address, i, force)
-            scratch[i] = 0.0  # the actuator itself pulls MuJoCo's tendon with nothing
-        else:
-            scratch[i] = force
+        scratch[i] = force
     return force
 
 

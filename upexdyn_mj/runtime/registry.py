@@ -47,6 +47,7 @@ _COMPILED = tuple(_HERE / f"{name}.py" for name in
                   ("registry", "restraints", "muscles", "schutte1993", "millard2012", "quintic",
                    "opensim_paths/engine", "opensim_paths/forces", "opensim_paths/geometry",
                    "opensim_paths/produced_forces", "opensim_paths/wrapping", "opensim_paths/kept_wraps",
+                   "opensim_paths/between_steps",
                    "wraps/ellipsoid",
                    "wraps/ellipsoid_math", "wraps/ellipsoid_surface", "wraps/ellipsoid_tangent",
                    "wraps/sphere_cylinder", "wraps/wrap_math", "wraps/torus", "wraps/torus_math"))

@@ -1,12 +1,14 @@
 """Muscle paths from the path engine inside MuJoCo's step: length and speed in, tendon force out.
 
 For an ``MjData`` registered here, the muscle callbacks (:mod:`upexdyn_mj.runtime.muscles`) take a
-muscle's length and lengthening speed from :func:`length_speed` instead of MuJoCo's tendon, and
-apply its tendon force with :func:`apply`: ``qfrc_passive += force * Q``, where ``Q`` is the
-generalized force of a unit tension along OpenSim's path (:func:`~.engine.generalized_force`). The
-muscle's MuJoCo actuator then gives no force of its own. ``mjcb_act_dyn`` runs in
+muscle's length and lengthening speed from :func:`length_speed` instead of MuJoCo's tendon. Its
+tendon force stays the actuator's force, as for any MuJoCo muscle (``actuator_force`` is minus the
+tension), which MuJoCo applies along its own tendon (``qfrc_actuator``); :func:`apply` adds the rest
+of OpenSim's force to ``qfrc_passive``: ``force * (Q + moment)``, where ``Q`` is the generalized force
+of a unit tension along OpenSim's path (:func:`~.engine.generalized_force`) and ``moment`` the
+actuator's row of ``actuator_moment``. The two sum to ``force * Q``. ``mjcb_act_dyn`` runs in
 ``mj_fwdActuation``, after ``mj_fwdVelocity`` filled ``qfrc_passive`` and before
-``mj_fwdAcceleration`` reads it, on the kinematics of the same evaluation.
+``mj_fwdAcceleration`` reads it, on the kinematics (and ``actuator_moment``) of the same evaluation.
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ import mujoco
 import numpy as np
 from numba import carray, njit
 
+from upexdyn_mj.runtime.opensim_paths.between_steps import STATE_COLUMNS, carried, due, record_exact
 from upexdyn_mj.runtime.opensim_paths.engine import (
     ENTRY_COLUMNS,
     MAX_ENTRIES,
@@ -41,8 +44,9 @@ __all__ = ["register", "length_speed", "apply", "path_of", "engine_lengths"]
 # columns of a registry row after the mjData address
 (_QPOS, _QVEL, _XPOS, _XMAT, _XANCHOR, _XAXIS, _QFRC, _NQ, _NV, _NBODY, _NJNT, _PARENT, _JNTADR, _JNTNUM, _JNTTYPE,
  _DOFADR, _PATHS, _NPATHS, _POINTS, _NPOINTS, _FUNCTIONS, _NFUNCTIONS, _COORDS, _NCOORDS, _WRAPS, _NWRAPS, _OBJECTS,
- _NOBJECTS, _PREVIOUS, _WRAPLEN, _ENTRIES, _Q, _ACTPATH, _NU, _CACHE, _NEAR) = range(1, 37)
-_REGISTRY = Registry(37, "opensim_paths")
+ _NOBJECTS, _PREVIOUS, _WRAPLEN, _ENTRIES, _Q, _ACTPATH, _NU, _CACHE, _NEAR, _EVERY, _STATE, _QE, _QP, _QFE,
+ _QFP, _DOFQPOS, _MROWNNZ, _MROWADR, _MCOLIND, _MOMENT, _NJMOM) = range(1, 49)
+_REGISTRY = Registry(49, "opensim_paths")
 _REGISTRY_ADDRESS, _REGISTRY_COLUMNS = _REGISTRY.compiled_address, _REGISTRY.columns
 
 
@@ -86,16 +90,29 @@ def length_speed(d_address: int, actuator: int) -> tuple[float, float]:
     q = carray(pointer(r[_Q]), (nu, nv), np.float64)[actuator]
     cache = carray(pointer(r[_CACHE]), (max(r[_NWRAPS], 1), 2, 4), np.float64)
     near = carray(pointer(r[_NEAR]), (max(r[_NWRAPS], 1) + 1, NEAR_SLOTS, NEAR_COLUMNS), np.float64)
-    n, length = compute_path(paths[k], points, functions, coordinates, wraps, objects, qpos, xpos, xmat, previous,
-                             wrap_length, entries, cache, near)
-    generalized_force(entries, n, points, functions, coordinates, qpos, xpos, xmat,
-                      carray(pointer(r[_PARENT]), (nbody,), np.int32),
-                      carray(pointer(r[_JNTADR]), (nbody,), np.int32),
-                      carray(pointer(r[_JNTNUM]), (nbody,), np.int32),
-                      carray(pointer(r[_JNTTYPE]), (njnt,), np.int32),
-                      carray(pointer(r[_DOFADR]), (njnt,), np.int32),
-                      carray(pointer(r[_XANCHOR]), (njnt, 3), np.float64),
-                      carray(pointer(r[_XAXIS]), (njnt, 3), np.float64), cache, q)
+    every = r[_EVERY]
+    state = carray(pointer(r[_STATE]), (nu, STATE_COLUMNS), np.float64)[actuator]
+    qe = carray(pointer(r[_QE]), (nu, nv), np.float64)[actuator]
+    qp = carray(pointer(r[_QP]), (nu, nv), np.float64)[actuator]
+    Qe = carray(pointer(r[_QFE]), (nu, nv), np.float64)[actuator]
+    Qp = carray(pointer(r[_QFP]), (nu, nv), np.float64)[actuator]
+    dof_qpos = carray(pointer(r[_DOFQPOS]), (nv,), np.int64)
+    done, length = False, 0.0
+    if not due(state, every):
+        done, length = carried(state, q, qe, qp, Qe, Qp, qpos, dof_qpos)
+    if not done:
+        n, length = compute_path(paths[k], points, functions, coordinates, wraps, objects, qpos, xpos, xmat,
+                                 previous, wrap_length, entries, cache, near)
+        generalized_force(entries, n, points, functions, coordinates, qpos, xpos, xmat,
+                          carray(pointer(r[_PARENT]), (nbody,), np.int32),
+                          carray(pointer(r[_JNTADR]), (nbody,), np.int32),
+                          carray(pointer(r[_JNTNUM]), (nbody,), np.int32),
+                          carray(pointer(r[_JNTTYPE]), (njnt,), np.int32),
+                          carray(pointer(r[_DOFADR]), (njnt,), np.int32),
+                          carray(pointer(r[_XANCHOR]), (njnt, 3), np.float64),
+                          carray(pointer(r[_XAXIS]), (njnt, 3), np.float64), cache, q)
+        if every > 1:
+            record_exact(state, length, q, qe, qp, Qe, Qp, qpos, dof_qpos)
     speed = 0.0
     for dof in range(nv):  # the power of a unit tension is -dL/dt
         speed -= q[dof] * qvel[dof]
@@ -104,20 +121,38 @@ def length_speed(d_address: int, actuator: int) -> tuple[float, float]:
 
 @njit(cache=CACHE, error_model="numpy")
 def apply(d_address: int, actuator: int, force: float) -> None:
-    """``qfrc_passive += force * Q`` of ``actuator`` (its last :func:`length_speed`)."""
+    """``qfrc_passive += force * (Q + moment)`` of ``actuator`` (Q of its last :func:`length_speed`): with
+    MuJoCo's ``-force * moment`` in ``qfrc_actuator``, the force OpenSim applies."""
     r = _row(d_address)
     nv, nu = r[_NV], r[_NU]
     q = carray(pointer(r[_Q]), (nu, nv), np.float64)[actuator]
     qfrc = carray(pointer(r[_QFRC]), (nv,), np.float64)
     for dof in range(nv):
         qfrc[dof] += force * q[dof]
+    start = carray(pointer(r[_MROWADR]), (nu,), np.int32)[actuator]
+    count = carray(pointer(r[_MROWNNZ]), (nu,), np.int32)[actuator]
+    columns = carray(pointer(r[_MCOLIND]), (r[_NJMOM],), np.int32)
+    moment = carray(pointer(r[_MOMENT]), (r[_NJMOM],), np.float64)
+    for j in range(start, start + count):
+        qfrc[columns[j]] += force * moment[j]
 
 
-def register(model: mujoco.MjModel, data: mujoco.MjData, tables: PathTables | None = None) -> Registration:
+def register(model: mujoco.MjModel, data: mujoco.MjData, tables: PathTables | None = None, *,
+             every: int = 1) -> Registration:
     """Let the muscle callbacks take the paths of ``data``'s muscles from the path engine.
 
-    Every muscle actuator whose tendon has an ``opensim_path:`` of the same name is served."""
+    Every muscle actuator whose tendon has an ``opensim_path:`` of the same name is served. ``every``:
+    each path is computed exactly at one evaluation in ``every`` (4: once per RK4 step) and carried
+    over from its last two exact computations in between (:mod:`.between_steps`); 1 computes every
+    evaluation. Models with ball or free joints are always computed exactly."""
     tables = tables or path_tables(model)
+    if any(mujoco.mjtJoint(int(t)) not in (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE)
+           for t in model.jnt_type):
+        every = 1
+    nu, nv = max(model.nu, 1), max(model.nv, 1)
+    state = np.zeros((nu, STATE_COLUMNS))
+    exact = [np.zeros((nu, nv)) for _ in range(4)]  # q_e, q_p, Q_e, Q_p
+    dof_qpos = np.array([model.jnt_qposadr[model.dof_jntid[i]] for i in range(model.nv)] or [0], dtype=np.int64)
     actuator_path = np.full(max(model.nu, 1), -1, dtype=np.int64)
     for i in range(model.nu):
         name = model.actuator(i).name
@@ -140,9 +175,12 @@ def register(model: mujoco.MjModel, data: mujoco.MjData, tables: PathTables | No
               tables.functions.ctypes.data, len(tables.functions), tables.coordinates.ctypes.data,
               len(tables.coordinates), tables.wraps.ctypes.data, len(tables.wraps), tables.objects.ctypes.data,
               len(tables.objects), previous.ctypes.data, wrap_length.ctypes.data, entries.ctypes.data,
-              q.ctypes.data, actuator_path.ctypes.data, model.nu, cache.ctypes.data, near.ctypes.data)
+              q.ctypes.data, actuator_path.ctypes.data, model.nu, cache.ctypes.data, near.ctypes.data, int(every),
+              state.ctypes.data, *(a.ctypes.data for a in exact), dof_qpos.ctypes.data,
+              data.moment_rownnz.ctypes.data, data.moment_rowadr.ctypes.data, data.moment_colind.ctypes.data,
+              data.actuator_moment.ctypes.data, len(data.actuator_moment))
     return _REGISTRY.register(data, values, keep=(tables, arrays, previous, wrap_length, entries, q, actuator_path,
-                                                  model, cache, near))
+                                                  model, cache, near, state, exact, dof_qpos))
 
 
 def engine_lengths(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:

@@ -1,0 +1,122 @@
+"""The path engine once per RK4 step: a path carried over between its exact computations.
+
+The carry-over (:mod:`upexdyn_mj.runtime.opensim_paths.between_steps`) is checked on a length with a
+known form, then in a run against the same run computed at every evaluation.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from upexdyn_mj.runtime.opensim_paths.between_steps import (
+    MAX_STEP,
+    STATE_COLUMNS,
+    carried,
+    due,
+    record_exact,
+)
+
+# L(q) = a + b q + c q^2 in one coordinate, Q = -dL/dq: a moment arm changing 2c = 40 mm per rad
+_A, _B, _C = 0.25, 0.02, 0.02
+
+
+def _length(q: float) -> float:
+    return _A + _B * q + _C * q * q
+
+
+def _force(q: float) -> np.ndarray:
+    return np.array([-(_B + 2 * _C * q)])
+
+
+class _Path:
+    """One actuator's carry-over arrays, as the registration keeps them."""
+
+    def __init__(self) -> None:
+        self.state = np.zeros(STATE_COLUMNS)
+        self.qe, self.qp, self.Qe, self.Qp = (np.zeros(1) for _ in range(4))
+        self.dof_qpos = np.zeros(1, dtype=np.int64)
+
+    def exact(self, q: float) -> None:
+        record_exact(self.state, _length(q), _force(q), self.qe, self.qp, self.Qe, self.Qp, np.array([q]),
+                     self.dof_qpos)
+
+    def carry(self, q: float) -> tuple[bool, float, float]:
+        out = np.zeros(1)
+        done, length = carried(self.state, out, self.qe, self.qp, self.Qe, self.Qp, np.array([q]), self.dof_qpos)
+        return done, length, float(out[0])
+
+
+def test_carried_force_is_exact_and_length_second_order_for_a_quadratic_length():
+    path = _Path()
+    h = 2e-3  # rad: one 1 ms step at 2 rad/s
+    path.exact(0.3 - h)
+    path.exact(0.3)
+    for dq in (0.5 * h, h, -0.5 * h):
+        done, length, force = path.carry(0.3 + dq)
+        assert done
+        # the secant of a linear Q is Q itself: only round-off
+        assert force == pytest.approx(_force(0.3 + dq)[0], abs=1e-15)
+        # the length's secant through q_p, q_e misses c dq (dq + h), 2e-7 m at dq = h
+        assert abs(length - _length(0.3 + dq)) == pytest.approx(abs(_C * dq * (dq + h)), rel=1e-6)
+
+
+def test_without_a_previous_exact_pose_the_force_is_held():
+    path = _Path()
+    path.exact(0.3)
+    done, length, force = path.carry(0.301)
+    assert done
+    assert force == _force(0.3)[0]
+    assert length == pytest.approx(_length(0.3) - _force(0.3)[0] * 0.001, abs=1e-15)
+
+
+def test_too_far_from_the_exact_pose_is_computed_again():
+    path = _Path()
+    path.exact(0.3 - 1e-3)
+    path.exact(0.3)
+    assert not path.carry(0.3 + 1.01 * MAX_STEP)[0]
+    assert path.carry(0.3 + 0.99 * MAX_STEP)[0]
+
+
+def test_a_jump_between_the_exact_poses_gives_no_secant():
+    path = _Path()
+    path.exact(0.0)
+    path.exact(0.3)  # a restart elsewhere, not the last step
+    _, _, force = path.carry(0.301)
+    assert force == _force(0.3)[0]
+
+
+def test_one_evaluation_in_four_is_due_and_the_first_always():
+    state = np.zeros(STATE_COLUMNS)
+    assert due(state, 4)  # nothing computed yet
+    state[2] = 1.0  # q_e set
+    assert [due(state, 4) for _ in range(8)] == [False, False, False, True] * 2
+    assert all(due(state, 1) for _ in range(3))
+
+
+@pytest.fixture(scope="module")
+def elbow_experiment(release_dir):
+    from converters.mjcf import write_mjcf
+    from converters.osim import read_osim
+    from upexdyn_mj.harness.mujoco_engine import prepare
+
+    path = (release_dir / "Benchmarking Simulations" / "3.3 Model with Millard-Schutte Matched Curves"
+            / "MOBL_ARMS_module2_4_allmuscles.osim")
+    experiment = prepare(write_mjcf(read_osim(path)).spec, free=["elbow_flexion"],
+                         values={"shoulder_elv": np.radians(25.0), "elbow_flexion": np.radians(15.0)})
+    experiment.paths = "opensim"
+    return experiment
+
+
+def test_a_run_with_paths_once_per_step_follows_the_run_computing_them_every_stage(elbow_experiment):
+    """Module 2's elbow falling for 1 s: the carry-over moves it by 1.0e-4 deg (measured; the bound
+    allows 10x), against 0.002 deg RMSE between MuJoCo and OpenSim 4.6 over the 5 s run; and it is not
+    the same run, so the carry-over is in use."""
+    from upexdyn_mj.harness.mujoco_engine import simulate
+
+    runs = {}
+    for evaluation in ("stage", "step"):
+        elbow_experiment.path_evaluation = evaluation
+        runs[evaluation] = simulate(elbow_experiment, duration_s=1.0, muscles="passive", activation=0.0)
+    gap_deg = np.degrees(np.abs(runs["step"].coordinates["elbow_flexion"] - runs["stage"].coordinates["elbow_flexion"]))
+    assert 0.0 < gap_deg.max() < 1e-3
