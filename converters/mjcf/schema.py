@@ -20,7 +20,11 @@ The writer stores what MuJoCo's own elements cannot say in ``<custom>``
 - ``opensim_path:<path>`` and ``opensim_wrap:<wrap object>`` (texts, JSON): each path and wrap object
   exactly as OpenSim defines it, for the runtime's path engine (:mod:`converters.mjcf.opensim_paths`);
 - ``locked:<coordinate>``: the value [rad or m] of a coordinate an experiment locked and folded away
-  (:mod:`upexdyn_mj.runtime.locking`), which the path engine's moving and conditional points still read.
+  (:mod:`upexdyn_mj.runtime.locking`), which the path engine's moving and conditional points still read;
+- ``paths:default`` (text): where the runtime takes the muscles' lengths and moment arms from unless a
+  run says otherwise, one of :data:`PATHS_CHOICES`: ``opensim`` (the path engine on the
+  ``opensim_path:`` texts) or ``mujoco`` (the spatial tendons). A file without it predates the choice
+  and runs its tendons.
 
 Writer (:mod:`converters.mjcf`) and readers (:mod:`upexdyn_mj.runtime`) both
 take the names and layouts from here and nowhere else.
@@ -33,13 +37,16 @@ from collections.abc import Iterator
 import mujoco
 import numpy as np
 
-__all__ = ["COORDINATE", "RESTRAINT", "INERTIA", "MUSCLE", "OPENSIM_PATH", "OPENSIM_WRAP", "LOCKED",
+__all__ = ["COORDINATE", "RESTRAINT", "INERTIA", "MUSCLE", "OPENSIM_PATH", "OPENSIM_WRAP", "LOCKED", "PATHS",
+           "PATHS_DEFAULT", "PATHS_CHOICES",
            "COORDINATE_FIELDS", "MOTION_CODES", "MOTION_NAMES",
            "RESTRAINT_FIELDS", "INERTIA_FIELDS", "MUSCLE_KINDS", "SCHUTTE", "MILLARD", "SCHUTTE_PARAMETERS",
            "SCHUTTE_CURVES", "MILLARD_FIELDS", "MILLARD_CURVE_FIELDS", "name_of", "split", "numerics", "texts"]
 
 COORDINATE, RESTRAINT, INERTIA, MUSCLE = "coordinate", "restraint", "inertia", "muscle"
 OPENSIM_PATH, OPENSIM_WRAP, LOCKED = "opensim_path", "opensim_wrap", "locked"
+PATHS, PATHS_DEFAULT = "paths", "paths:default"
+PATHS_CHOICES = ("opensim", "mujoco")
 
 COORDINATE_FIELDS = ("slope", "offset", "motion", "range_min", "range_max", "default_value", "dependent")
 MOTION_CODES = {"rotational": 0.0, "translational": 1.0, "coupled": 2.0}

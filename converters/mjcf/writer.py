@@ -56,6 +56,7 @@ __all__ = [
     "Approximation",
     "Conversion",
     "write_mjcf",
+    "record_default_paths",
     "restraint_si",
     "MOTION_CODES",
     "EQUALITY_SOLREF",
@@ -116,8 +117,15 @@ def restraint_si(force: CoordinateLimitForce, motion: MotionType) -> tuple[float
     )
 
 
-def write_mjcf(model: Model, *, timestep_s: float = 0.001, paths: PathOptions | None = None) -> Conversion:
-    """Build an MjSpec of ``model``: skeleton, coordinate couplings, restraints and muscle paths."""
+def write_mjcf(model: Model, *, timestep_s: float = 0.001, paths: PathOptions | None = None,
+               default_paths: str = "opensim") -> Conversion:
+    """Build an MjSpec of ``model``: skeleton, coordinate couplings, restraints and muscle paths.
+
+    ``default_paths`` (:data:`schema.PATHS_CHOICES`) is recorded as ``paths:default``: the paths the
+    runtime uses unless a run says otherwise (``mujoco`` for a model without muscle paths).
+    """
+    if default_paths not in schema.PATHS_CHOICES:
+        raise ValueError(f"default_paths must be one of {schema.PATHS_CHOICES}, got {default_paths!r}")
     axis_joints, coordinates, couplings = plan_joints(model)
     spec = mujoco.MjSpec()
     spec.modelname = model.name
@@ -145,11 +153,29 @@ def write_mjcf(model: Model, *, timestep_s: float = 0.001, paths: PathOptions | 
     conversion.tendons, conversion.moving_axes, conversion.path_notes = add_paths(
         model, spec, conversion.body_frames, coordinates, default_qpos, paths)
     add_opensim_paths(model, spec, conversion.body_frames, list(model.paths))
+    spec.add_text(name=schema.PATHS_DEFAULT, data=default_paths if model.paths else "mujoco")
     conversion.omitted.extend(add_muscles(model, spec))
     compiled = compile_spec(spec)
     spec.add_key(name="default", qpos=default_qpos(compiled, conversion.moving_axes))
     conversion.omitted.extend(_omission(model, c) for c in model.unconverted)
     return conversion
+
+
+def record_default_paths(spec: mujoco.MjSpec, choice: str) -> None:
+    """Set the ``paths:default`` text of a converted spec (:data:`schema.PATHS_CHOICES`).
+
+    Raises:
+        ValueError: an unknown choice, or ``opensim`` for a spec without OpenSim's paths.
+    """
+    if choice not in schema.PATHS_CHOICES:
+        raise ValueError(f"paths must be one of {schema.PATHS_CHOICES}, got {choice!r}")
+    if choice == "opensim" and not schema.texts(spec, schema.OPENSIM_PATH):
+        raise ValueError("this model has no muscle paths for the path engine; its paths can only be 'mujoco'")
+    for text in spec.texts:
+        if text.name == schema.PATHS_DEFAULT:
+            text.data = choice
+            return
+    spec.add_text(name=schema.PATHS_DEFAULT, data=choice)
 
 
 def _omission(model: Model, component: RawComponent) -> tuple[str, str, str]:

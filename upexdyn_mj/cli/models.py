@@ -27,6 +27,11 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
     convert.add_argument("--poses", type=int, default=500, help="random poses of the report's kinematics check")
     convert.add_argument("--seed", type=int, default=0, help="seed of those poses")
     convert.add_argument("--overwrite", action="store_true", help="replace existing output files")
+    convert.add_argument("--paths", choices=("opensim", "mujoco"), default="opensim",
+                         help="the muscle paths the MJCF runs by default (recorded as its paths:default text): "
+                              "opensim (OpenSim's own paths, computed by the runtime's path engine) or mujoco (the "
+                              "fitted spatial tendons: plain MuJoCo, e.g. for MJX); the tendons are in the file "
+                              "either way, and a run's --paths overrides")
     _conversion_options(convert)
     convert.set_defaults(handler=run_convert)
 
@@ -84,6 +89,7 @@ def _conversion(args: argparse.Namespace):  # noqa: ANN202 (Conversion, PathFit)
 
 
 def run_convert(args: argparse.Namespace) -> int:
+    from converters.mjcf import record_default_paths
     from converters.mjcf.save import save_mjcf
 
     out = Path(args.output)
@@ -93,6 +99,7 @@ def run_convert(args: argparse.Namespace) -> int:
         writable_folder("--report", Path(args.report).parent)
     refuse_overwrite([out] + ([Path(args.report)] if args.report else []), args.overwrite)
     conversion, fit = _conversion(args)
+    record_default_paths(conversion.spec, args.paths)
     save_mjcf(conversion.spec, out)
     print(f"wrote {out}: {len(conversion.coordinates)} coordinates, {len(conversion.couplings)} couplings, "
           f"{len(conversion.tendons)} tendons ({len(fit.muscles)} muscles with choices or fits, "
