@@ -13,8 +13,12 @@ the last exact pose q_e, the path is carried over from it:
 - length by the trapezoid rule along the same segment, ``L = L_e - (Q_e + Q(q)) . (q - q_e) / 2``,
   off by O(|q - q_e|^3).
 
-No carry-over reaches further than :data:`MAX_STEP` (rad or m) in any generalized position: beyond it,
-or without an exact computation to start from, the path is computed exactly. Positions are taken in
+No carry-over reaches further than :data:`MAX_STEP` (rad or m) in any generalized position, and none
+follows a path that was not smooth between its last two exact computations: where the length changed
+otherwise than its generalized force says (:data:`SMOOTH_M`, :data:`SMOOTH_RATIO`) or the generalized
+force itself jumped (:data:`JUMP_M`), as when EDCM's torus wraps it through the ring or lets it go, or a
+conditional point switches. Then, or without an exact computation to start from, the path is computed
+exactly, at every evaluation until it is smooth again. Positions are taken in
 degree-of-freedom order (``dof_qpos``), so this serves models of hinges and slides only.
 """
 
@@ -30,6 +34,15 @@ MAX_STEP = 0.02
 """rad or m: the farthest any generalized position may be from q_e for a carry-over (10 steps of 2 rad/s)"""
 SECANT_MIN = 1e-9
 """rad or m: a shorter last step gives no secant (its difference of Q would be round-off)"""
+SMOOTH_M = 1e-7
+"""m: the length's change over the last step may differ this much from the trapezoid of its generalized
+force (the trapezoid's own error is below 1e-9 m over a 2e-3 rad step)..."""
+SMOOTH_RATIO = 0.2
+"""...plus this share of it: OpenSim applies the tension of an ellipsoid or torus wrap along tangent
+lines that are not the length's gradient, 10% off at most in MoBL-ARMS (FCU)"""
+JUMP_M = 1e-3
+"""m: a generalized force per unit tension (a moment arm) changing more than this over one step jumped
+(smoothly it changes by 0.03 m/rad times the step, 6e-5 m at 2 rad/s)"""
 STATE_COLUMNS = 5
 """per actuator: evaluations so far, L_e [m], 1 if q_e is set, 1 if q_p is set, L_p [m]"""
 (_COUNT, _LENGTH, _HAS_E, _HAS_P, _LENGTH_P) = range(STATE_COLUMNS)
@@ -64,6 +77,7 @@ def carried(state, q, qe, qp, Qe, Qp, qpos, dof_qpos) -> tuple[bool, float]:  # 
     nv = q.shape[0]
     dq_d = 0.0
     d_d = 0.0
+    by_force = 0.0  # the length change over the last step by the trapezoid of Q
     secant = state[_HAS_P] == 1.0
     for dof in range(nv):
         dq = qpos[dof_qpos[dof]] - qe[dof]
@@ -72,8 +86,15 @@ def carried(state, q, qe, qp, Qe, Qp, qpos, dof_qpos) -> tuple[bool, float]:  # 
         d = qe[dof] - qp[dof]
         if abs(d) > MAX_STEP:  # the last two exact poses are not neighbours (a jump, a restart)
             secant = False
+        if secant and abs(Qe[dof] - Qp[dof]) > JUMP_M:
+            return False, 0.0
         dq_d += dq * d
         d_d += d * d
+        by_force -= 0.5 * (Qe[dof] + Qp[dof]) * d
+    if secant:
+        by_length = state[_LENGTH] - state[_LENGTH_P]
+        if abs(by_length - by_force) > SMOOTH_M + SMOOTH_RATIO * abs(by_force):
+            return False, 0.0
     s = dq_d / d_d if secant and d_d > SECANT_MIN * SECANT_MIN else 0.0
     length_m = state[_LENGTH] + s * (state[_LENGTH] - state[_LENGTH_P])
     for dof in range(nv):
