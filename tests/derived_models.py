@@ -11,7 +11,10 @@ made from them stay out of the repository. The edits:
 - :func:`with_control_bounds`: min_control and max_control of some Millard
   muscles changed (see :data:`CONTROLS_30000` and :data:`CONTROLS_40000`);
 - :func:`bimanual`: every body, joint, coordinate, constraint, force and wrap
-  object copied with a suffix, the copy hung from ground beside the original.
+  object copied with a suffix, the copy hung from ground beside the original;
+- :func:`scaled`: the model scaled by OpenSim's own ``Model::scale`` (what the
+  ScaleTool does with measured factors), non-uniformly per body: joint frames,
+  path points, wrap objects, masses and inertias, fibre and tendon lengths.
 
 The ligament numbers below are made up for the test (plausible, not MoBL-ARMS's).
 """
@@ -24,7 +27,8 @@ from pathlib import Path
 
 from lxml import etree
 
-__all__ = ["LIGAMENTS", "CONTROLS_30000", "CONTROLS_40000", "with_ligaments", "with_control_bounds", "bimanual"]
+__all__ = ["LIGAMENTS", "CONTROLS_30000", "CONTROLS_40000", "SCALE_FACTORS", "with_ligaments", "with_control_bounds",
+           "bimanual", "scaled"]
 
 _Element = etree._Element
 
@@ -198,3 +202,37 @@ def bimanual(source: Path, out: Path, suffix: str = "_l", offset: tuple[float, f
         ground_wraps.append(twin)
     model.set("name", model.get("name", "model") + "_bimanual")
     return _write(tree, out)
+
+
+SCALE_FACTORS: dict[str, tuple[float, float, float]] = {
+    "humerus": (1.08, 1.12, 1.05),
+    "ulna": (0.93, 0.9, 0.95),
+    "radius": (0.93, 0.9, 0.95),
+    "thorax": (1.1, 1.05, 1.1),
+    "scapula": (1.05, 1.1, 1.0),
+    "clavicle": (1.05, 1.0, 1.1),
+}
+"""per body (x, y, z): a taller subject's upper arm on a shorter forearm (made up for the test)"""
+
+
+def scaled(source: Path, out: Path, factors: dict[str, tuple[float, float, float]] = SCALE_FACTORS,
+           default: tuple[float, float, float] = (0.97, 0.97, 0.97)) -> Path:
+    """``source`` scaled by OpenSim 4.6's ``Model::scale`` (mass distribution preserved), bodies not in
+    ``factors`` by ``default``, written to ``out``."""
+    import opensim
+
+    model = opensim.Model(str(source))
+    state = model.initSystem()
+    scale_set = opensim.ScaleSet()
+    bodies = model.getBodySet()
+    for i in range(bodies.getSize()):
+        name = bodies.get(i).getName()
+        scale = opensim.Scale()
+        scale.setSegmentName(name)
+        scale.setScaleFactors(opensim.Vec3(*factors.get(name, default)))
+        scale.setApply(True)
+        scale_set.cloneAndAppend(scale)
+    if not model.scale(state, scale_set, True):
+        raise RuntimeError(f"OpenSim could not scale {source}")
+    model.printToXML(str(out))
+    return out

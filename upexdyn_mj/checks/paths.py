@@ -23,6 +23,7 @@ import numpy as np
 from converters.mjcf import Conversion, compile_spec
 from converters.model import Model
 from upexdyn_mj import opensim_engine
+from upexdyn_mj.checks import path_failures
 from upexdyn_mj.config import experiments_dir, read_toml
 from upexdyn_mj.fitting import mujoco_paths
 from upexdyn_mj.fitting import poses as pose_sets
@@ -98,12 +99,14 @@ def path_report(osim_path: Path, model: Model, conversion: Conversion, *, cache_
     arm_error_dl = (mine.moment_arm_m[plan.random] - derivative.moment_arm_m) * _MM
     arm_error_dl[~valid[plan.random]] = np.nan
     caveats = moving_point_caveats(model)
-    engine = _engine_errors(mj_model, info, plan, reference, derivative, valid)
+    kinds = path_failures.classify(reference, mine.straight_m)
+    engine = _engine_errors(mj_model, info, plan, reference, derivative, ~path_failures.failed(kinds))
     muscles = {}
     for k, name in enumerate(reference.muscles):
         entry: dict = {
             "length_rms_mm": _rms(length_error[:, k]), "length_max_mm": _max(length_error[:, k]),
             "invalid_reference_poses": int((~valid[:, k]).sum()), "coordinates": {},
+            "opensim_samples_left_out": path_failures.counts(kinds, k),
             "jumps": _jumps(mine.length_m[:, k], reference.length_m[:, k], valid[:, k], plan),
             "causes": _causes(conversion, name),
             "length_rms_mm_by_opensim_wrap": _by_wrap(length_error[:, k], reference.wrapping, k),
@@ -111,10 +114,7 @@ def path_report(osim_path: Path, model: Model, conversion: Conversion, *, cache_
         }
         entry["causes"] += _located_errors(entry)
         if engine is not None:
-            entry["opensim_paths"] = {"length_rms_mm": _rms(engine[0][:, k]), "length_max_mm": _max(engine[0][:, k]),
-                                      "moment_arm_rms_mm_vs_dLdq": {c: _rms(engine[1][:, k, j])
-                                                                    for j, c in enumerate(reference.coordinates)
-                                                                    if np.isfinite(engine[1][:, k, j]).any()}}
+            entry["opensim_paths"] = _engine_entry(engine, k, reference.coordinates, kinds)
         for j, coordinate in enumerate(reference.coordinates):
             if not np.isfinite(reference.moment_arm_m[:, k, j]).any():
                 continue
@@ -136,30 +136,63 @@ def path_report(osim_path: Path, model: Model, conversion: Conversion, *, cache_
 
 
 def _engine_errors(mj_model, info, plan, reference, derivative, valid):  # type: ignore[no-untyped-def]
-    """(length error (n_pose, n_muscle), moment-arm error against OpenSim's -dL/dq at the random poses) [mm]
-    of the path engine (``--paths opensim``), where the MJCF holds OpenSim's paths; else None."""
+    """The path engine (``--paths opensim``) against OpenSim at its samples other than failures (``valid``)
+    [mm]: length error (n_pose, n_muscle), moment-arm error against OpenSim's -dL/dq at the random poses
+    and against computeMomentArm everywhere (n, n_muscle, n_coordinate), and the largest length
+    difference at each failure (NaN where one side is NaN, 0 where both are); None where the MJCF holds
+    no OpenSim paths."""
     from upexdyn_mj.fitting.engine_paths import sample_engine
     from upexdyn_mj.runtime.opensim_paths.tables import has_opensim_paths
 
     if not has_opensim_paths(mj_model):
         return None
     exact = sample_engine(mj_model, info, plan.poses, reference.muscles, reference.coordinates)
-    length = np.where(valid, exact.length_m - reference.length_m, np.nan) * _MM
-    arm = (exact.moment_arm_m[plan.random] - derivative.moment_arm_m) * _MM
-    arm[~valid[plan.random]] = np.nan
-    return length, arm
+    difference = (exact.length_m - reference.length_m) * _MM
+    length = np.where(valid, difference, np.nan)
+    arm_dl = (exact.moment_arm_m[plan.random] - derivative.moment_arm_m) * _MM
+    arm_dl[~valid[plan.random]] = np.nan
+    arm = np.where(valid[..., None], exact.moment_arm_m - reference.moment_arm_m, np.nan) * _MM
+    both_nan = ~np.isfinite(exact.length_m) & ~np.isfinite(reference.length_m)
+    at_failures = np.where(valid, np.nan, np.where(both_nan, 0.0, np.abs(difference)))
+    return length, arm_dl, arm, at_failures
+
+
+def _engine_entry(engine, k: int, coordinates: list[str], kinds: dict) -> dict:  # type: ignore[no-untyped-def]
+    length, arm_dl, arm, at_failures = engine
+    failures = at_failures[path_failures.failed(kinds)[:, k], k]
+    detours = kinds["detour_over_70_mm"][:, k]
+    return {"length_rms_mm": _rms(length[:, k]), "length_max_mm": _max(length[:, k]),
+            "length_rms_mm_at_detours": _rms(length[detours, k]) if detours.any() else None,
+            "moment_arm_rms_mm_vs_dLdq": {c: _rms(arm_dl[:, k, j]) for j, c in enumerate(coordinates)
+                                          if np.isfinite(arm_dl[:, k, j]).any()},
+            "moment_arm_rms_mm_vs_computeMomentArm": {c: _rms(arm[:, k, j]) for j, c in enumerate(coordinates)
+                                                      if np.isfinite(arm[:, k, j]).any()},
+            "failures": int(len(failures)),
+            "failures_reproduced_to_1e-3_mm": int((np.nan_to_num(failures, nan=np.inf) <= 1e-3).sum())}
 
 
 def _engine_summary(muscles: dict) -> dict:
-    lengths = [m["opensim_paths"]["length_rms_mm"] for m in muscles.values()]
-    maxima = [m["opensim_paths"]["length_max_mm"] for m in muscles.values()]
-    arms = [v for m in muscles.values() for v in m["opensim_paths"]["moment_arm_rms_mm_vs_dLdq"].values()]
+    engine = {n: m["opensim_paths"] for n, m in muscles.items()}
+    lengths = [e["length_rms_mm"] for e in engine.values()]
+    maxima = [e["length_max_mm"] for e in engine.values()]
+    worst_dl = {n: max(e["moment_arm_rms_mm_vs_dLdq"].values(), default=float("nan")) for n, e in engine.items()}
+    worst_arm = {n: max(e["moment_arm_rms_mm_vs_computeMomentArm"].values(), default=float("nan"))
+                 for n, e in engine.items()}
     finite = [v for v in lengths if np.isfinite(v)]
+    left_out: dict[str, int] = {}
+    for m in muscles.values():
+        for kind, n in m["opensim_samples_left_out"].items():
+            left_out[kind] = left_out.get(kind, 0) + n
     return {"length_rms_mm_median": float(np.median(finite)) if finite else float("nan"),
             "length_rms_mm_worst": float(np.nanmax(lengths)), "length_max_mm_worst": float(np.nanmax(maxima)),
-            "moment_arm_rms_mm_vs_dLdq_worst": float(np.nanmax(arms)) if arms else float("nan"),
-            "muscles_over_0.1_mm": sorted(n for n, m in muscles.items()
-                                          if m["opensim_paths"]["length_rms_mm"] > 0.1)}
+            "moment_arm_rms_mm_vs_dLdq_worst": float(np.nanmax(list(worst_dl.values()))),
+            "moment_arm_rms_mm_vs_computeMomentArm_worst": float(np.nanmax(list(worst_arm.values()))),
+            "muscles_over_0.1_mm": sorted(n for n, e in engine.items() if e["length_rms_mm"] > 0.1),
+            "muscles_max_over_0.5_mm": sorted(n for n, e in engine.items() if e["length_max_mm"] > 0.5),
+            "muscles_moment_arm_vs_dLdq_over_0.1_mm": sorted(n for n, v in worst_dl.items() if v > 0.1),
+            "opensim_samples_left_out": left_out,
+            "failures": sum(e["failures"] for e in engine.values()),
+            "failures_reproduced_to_1e-3_mm": sum(e["failures_reproduced_to_1e-3_mm"] for e in engine.values())}
 
 
 def _by_wrap(error_mm: np.ndarray, wrapping: list | None, column: int) -> dict[str, dict]:
@@ -287,7 +320,8 @@ def _markdown(report: dict) -> str:
              f"- moment-arm RMS vs OpenSim's -dL/dq (random poses): median {s['moment_arm_rms_median_mm_vs_dLdq']:.3f}"
              f" mm, {s['pairs_moment_arm_rms_over_1mm_vs_dLdq']} pairs over 1 mm",
              f"- muscles with length jumps OpenSim does not have: {', '.join(s['muscles_with_jumps']) or 'none'}",
-             "", "## Worst ten muscles", "",
+             *_engine_markdown(report),
+             "", "## Worst ten muscles (fitted tendons)", "",
              "| muscle | length RMS / max [mm] | worst moment arm RMS [mm] | invalid OpenSim poses | causes |",
              "|---|---|---|---|---|"]
     ranked = sorted(report["muscles"].items(), key=lambda kv: -_worst(kv[1]))
@@ -300,6 +334,24 @@ def _markdown(report: dict) -> str:
         lines.append(f"| {name} | {m['length_rms_mm']:.2f} / {m['length_max_mm']:.2f} | {arm} | "
                      f"{m['invalid_reference_poses']} | {causes} |")
     return "\n".join(lines) + "\n"
+
+
+def _engine_markdown(report: dict) -> list[str]:
+    if "opensim_paths_summary" not in report:
+        return []
+    e = report["opensim_paths_summary"]
+    left_out = ", ".join(f"{n} {kind.replace('_', ' ')}" for kind, n in e["opensim_samples_left_out"].items())
+    return ["", "## The path engine (`--paths opensim`)", "",
+            "OpenSim's samples other than its failures, its detours (EDCM's torus) included:", "",
+            f"- length RMS: median {e['length_rms_mm_median']:.1e} mm, worst {e['length_rms_mm_worst']:.2e} mm "
+            f"({', '.join(e['muscles_over_0.1_mm']) or 'no muscle'} over 0.1 mm); worst maximum "
+            f"{e['length_max_mm_worst']:.2e} mm ({', '.join(e['muscles_max_over_0.5_mm']) or 'none'} over 0.5 mm)",
+            f"- moment arm vs OpenSim's computeMomentArm (the force OpenSim applies): worst RMS "
+            f"{e['moment_arm_rms_mm_vs_computeMomentArm_worst']:.2e} mm",
+            f"- moment arm vs OpenSim's -dL/dq: worst RMS {e['moment_arm_rms_mm_vs_dLdq_worst']:.3f} mm "
+            f"({', '.join(e['muscles_moment_arm_vs_dLdq_over_0.1_mm']) or 'no muscle'} over 0.1 mm)",
+            f"- OpenSim samples left out of every figure: {left_out or 'none'}; the engine reproduces "
+            f"{e['failures_reproduced_to_1e-3_mm']} of the {e['failures']} failures to 1e-3 mm"]
 
 
 def _worst(m: dict) -> float:
