@@ -18,8 +18,10 @@ follows a path that was not smooth between its last two exact computations: wher
 otherwise than its generalized force says (:data:`SMOOTH_M`, :data:`SMOOTH_RATIO`) or the generalized
 force itself jumped (:data:`JUMP_M`), as when EDCM's torus wraps it through the ring or lets it go, or a
 conditional point switches. Then, or without an exact computation to start from, the path is computed
-exactly, at every evaluation until it is smooth again. Positions are taken in
-degree-of-freedom order (``dof_qpos``), so this serves models of hinges and slides only.
+exactly, at every evaluation for the next :data:`HOLD` evaluations: a torus that lets go and wraps
+again every few steps (EDCM in the schutte2014 wrist, as is) is computed at every stage throughout.
+Positions are taken in degree-of-freedom order (``dof_qpos``), so this serves models of hinges and
+slides only.
 """
 
 from __future__ import annotations
@@ -28,10 +30,12 @@ from numba import njit
 
 from upexdyn_mj.runtime.registry import CACHE
 
-__all__ = ["MAX_STEP", "SECANT_MIN", "carried", "record_exact", "STATE_COLUMNS"]
+__all__ = ["MAX_STEP", "SECANT_MIN", "SMOOTH_M", "SMOOTH_RATIO", "JUMP_M", "HOLD", "STATE_COLUMNS", "due", "carried",
+           "record_exact"]
 
-MAX_STEP = 0.02
-"""rad or m: the farthest any generalized position may be from q_e for a carry-over (10 steps of 2 rad/s)"""
+MAX_STEP = 0.005
+"""rad or m: the farthest any generalized position may be from q_e for a carry-over (a 1 ms step at 5 rad/s;
+faster motion is computed exactly)"""
 SECANT_MIN = 1e-9
 """rad or m: a shorter last step gives no secant (its difference of Q would be round-off)"""
 SMOOTH_M = 1e-7
@@ -43,9 +47,12 @@ lines that are not the length's gradient, 10% off at most in MoBL-ARMS (FCU)"""
 JUMP_M = 1e-3
 """m: a generalized force per unit tension (a moment arm) changing more than this over one step jumped
 (smoothly it changes by 0.03 m/rad times the step, 6e-5 m at 2 rad/s)"""
-STATE_COLUMNS = 5
-"""per actuator: evaluations so far, L_e [m], 1 if q_e is set, 1 if q_p is set, L_p [m]"""
-(_COUNT, _LENGTH, _HAS_E, _HAS_P, _LENGTH_P) = range(STATE_COLUMNS)
+HOLD = 40
+"""evaluations (10 RK4 steps) computed exactly after a path was found not smooth"""
+STATE_COLUMNS = 6
+"""per actuator: evaluations so far, L_e [m], 1 if q_e is set, 1 if q_p is set, L_p [m], the evaluation
+count up to which every evaluation is exact"""
+(_COUNT, _LENGTH, _HAS_E, _HAS_P, _LENGTH_P, _EXACT_UNTIL) = range(STATE_COLUMNS)
 
 
 @njit(cache=CACHE, error_model="numpy")
@@ -53,7 +60,7 @@ def due(state, every: int) -> bool:  # type: ignore[no-untyped-def]
     """Whether this evaluation computes the path exactly (counting it)."""
     count = state[_COUNT]
     state[_COUNT] = count + 1.0
-    return every <= 1 or state[_HAS_E] == 0.0 or int(count) % every == 0
+    return every <= 1 or state[_HAS_E] == 0.0 or int(count) % every == 0 or count < state[_EXACT_UNTIL]
 
 
 @njit(cache=CACHE, error_model="numpy")
@@ -87,6 +94,7 @@ def carried(state, q, qe, qp, Qe, Qp, qpos, dof_qpos) -> tuple[bool, float]:  # 
         if abs(d) > MAX_STEP:  # the last two exact poses are not neighbours (a jump, a restart)
             secant = False
         if secant and abs(Qe[dof] - Qp[dof]) > JUMP_M:
+            state[_EXACT_UNTIL] = state[_COUNT] + HOLD
             return False, 0.0
         dq_d += dq * d
         d_d += d * d
@@ -94,6 +102,7 @@ def carried(state, q, qe, qp, Qe, Qp, qpos, dof_qpos) -> tuple[bool, float]:  # 
     if secant:
         by_length = state[_LENGTH] - state[_LENGTH_P]
         if abs(by_length - by_force) > SMOOTH_M + SMOOTH_RATIO * abs(by_force):
+            state[_EXACT_UNTIL] = state[_COUNT] + HOLD
             return False, 0.0
     s = dq_d / d_d if secant and d_d > SECANT_MIN * SECANT_MIN else 0.0
     length_m = state[_LENGTH] + s * (state[_LENGTH] - state[_LENGTH_P])
