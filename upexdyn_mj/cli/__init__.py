@@ -27,7 +27,7 @@ class OneLineParser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from upexdyn_mj.cli import driven, forward, gravity, models
+    from upexdyn_mj.cli import compare, driven, forward, gravity, models
 
     parser = OneLineParser(prog=PROG, description=__doc__.split("\n")[0],
                            formatter_class=argparse.ArgumentDefaultsHelpFormatter)
@@ -36,6 +36,7 @@ def build_parser() -> argparse.ArgumentParser:
     driven.add_commands(commands)
     forward.add_command(commands)
     models.add_commands(commands)
+    compare.add_command(commands)
     return parser
 
 
