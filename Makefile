@@ -135,6 +135,7 @@ benchmark:
 	$(PYTHON) benchmarks/modules23_speed.py
 	$(PYTHON) benchmarks/driven_speed.py
 	$(PYTHON) benchmarks/path_engine_speed.py
+	$(PYTHON) benchmarks/paths_choice.py
 	$(PYTHON) benchmarks/startup.py
 
 # Results and caches only: never assets/ (assets/osim is source; assets/mjcf holds the committed demo MJCF).

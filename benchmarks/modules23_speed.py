@@ -45,6 +45,7 @@ def main() -> None:
                 values = {c: info.coordinates[c].to_internal(v) for c, v in experiment.pose.items()}
                 step = experiment.timestep_s or MUSCLE_TIMESTEP_S
                 ex = prepare(spec, free=experiment.free, values=values, timestep_s=step)
+                ex.paths = "mujoco"  # the fitted tendons; benchmarks/paths_choice.py measures the path engine
                 activation = experiment.initial_activation
                 simulate(ex, duration_s=0.01, muscles="passive", activation=activation)  # JIT, first-call costs
                 walls = []
@@ -52,8 +53,9 @@ def main() -> None:
                     start = time.perf_counter()
                     run = simulate(ex, duration_s=experiment.duration_s, muscles="passive", activation=activation)
                     walls.append(time.perf_counter() - start)
-                half = simulate(prepare(spec, free=experiment.free, values=values, timestep_s=step / 2),
-                                duration_s=experiment.duration_s, muscles="passive", activation=activation)
+                fine_ex = prepare(spec, free=experiment.free, values=values, timestep_s=step / 2)
+                fine_ex.paths = "mujoco"
+                half = simulate(fine_ex, duration_s=experiment.duration_s, muscles="passive", activation=activation)
                 c = experiment.free[0]
                 fine = np.interp(run.time_s, half.time_s, half.coordinates[c])
                 change = float(np.degrees(np.max(np.abs(run.coordinates[c] - fine))))
