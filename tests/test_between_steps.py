@@ -120,3 +120,28 @@ def test_a_run_with_paths_once_per_step_follows_the_run_computing_them_every_sta
         runs[evaluation] = simulate(elbow_experiment, duration_s=1.0, muscles="passive", activation=0.0)
     gap_deg = np.degrees(np.abs(runs["step"].coordinates["elbow_flexion"] - runs["stage"].coordinates["elbow_flexion"]))
     assert 0.0 < gap_deg.max() < 1e-3
+
+
+def test_a_run_failing_once_per_step_is_run_again_at_every_stage_and_says_so(elbow_experiment, monkeypatch):
+    from upexdyn_mj.harness import mujoco_engine
+    from upexdyn_mj.harness.mujoco_engine import SimulationFailed, simulate
+
+    calls = []
+    once = mujoco_engine.simulate_once
+
+    def failing_per_step(experiment, **kwargs):  # noqa: ANN001, ANN003, ANN202
+        calls.append(experiment.path_evaluation)
+        if experiment.path_evaluation == "step":
+            raise SimulationFailed("MuJoCo found the simulation unstable at t = 0.0100 s")
+        return once(experiment, **kwargs)
+
+    monkeypatch.setattr(mujoco_engine, "simulate_once", failing_per_step)
+    elbow_experiment.path_evaluation = "step"
+    run = simulate(elbow_experiment, duration_s=0.02, muscles="passive", activation=0.0)
+    assert calls == ["step", "stage"]
+    assert run.path_evaluation == "stage" and "0.0100 s" in run.notes[0]
+    elbow_experiment.path_evaluation = "stage"
+    with pytest.raises(SimulationFailed):  # at every stage already: nothing left to try
+        monkeypatch.setattr(mujoco_engine, "simulate_once", lambda e, **k: (_ for _ in ()).throw(
+            SimulationFailed("unstable")))
+        simulate(elbow_experiment, duration_s=0.02, muscles="passive", activation=0.0)

@@ -89,6 +89,8 @@ def execute(request: Request, args: argparse.Namespace, model: Subject | None = 
 def summarise(metrics: dict, directory: Path) -> None:
     print(f"{metrics['experiment']} [{metrics['family']}, {metrics['engine']}]: "
           f"{metrics['sim_time_s']:g} s simulated in {metrics['wall_s']:.3f} s wall -> {directory}")
+    for engine_note in metrics.get("engine_notes", []):
+        print(f"  note: {engine_note}")
     note = metrics.get("opensim_reference", "")
     for name, scores in metrics["scores"].items():
         for key, s in scores.items():

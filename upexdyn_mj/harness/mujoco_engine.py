@@ -35,6 +35,9 @@ class MujocoRun:
     """free coordinate speeds, each (n,) [rad/s or m/s]"""
     muscle_states: dict[str, np.ndarray] = field(default_factory=dict)
     """``<muscle>/activation`` and ``<muscle>/fiber_length`` [m], each (n,), as OpenSim names its states"""
+    path_evaluation: str | None = None
+    """with the path engine, how it ran: ``step`` or ``stage`` (``stage`` too where ``step`` failed)"""
+    notes: tuple[str, ...] = ()
 
 
 @dataclass
@@ -200,6 +203,33 @@ def _muscle_states(model: mujoco.MjModel, act: np.ndarray) -> dict[str, np.ndarr
 
 def simulate(experiment: ExperimentModel, *, duration_s: float, muscles: str = "none",
              activation: float | None = 0.0, start: Start | None = None) -> MujocoRun:
+    """:func:`simulate_once`; with the path engine once per step, a run MuJoCo finds unstable is run again
+    with the engine at every stage, and the run says so (:attr:`MujocoRun.notes`).
+
+    The carry-over between steps (:mod:`upexdyn_mj.runtime.opensim_paths.between_steps`) changes a run by
+    about 1e-4 deg where the motion is well posed; where it is not (the as-is wrist of the schutte2014
+    files: EDCM's torus letting go and wrapping again, a run that 1 ms against 0.5 ms every stage moves
+    by degrees), the two runs part, and once per step can swing the wrist past its range until MuJoCo
+    resets the run.
+    """
+    engine = muscles != "none" and experiment.paths == "opensim"
+    began = time.perf_counter()
+    try:
+        run = simulate_once(experiment, duration_s=duration_s, muscles=muscles, activation=activation, start=start)
+    except SimulationFailed as failure:
+        if not engine or experiment.path_evaluation != "step":
+            raise
+        lost_s = time.perf_counter() - began
+        again = replace(experiment, path_evaluation="stage")
+        run = simulate_once(again, duration_s=duration_s, muscles=muscles, activation=activation, start=start)
+        # the wall time counts the failed attempt too: the user waited for both
+        return replace(run, path_evaluation="stage", wall_s=run.wall_s + lost_s,
+                       notes=(f"with the path engine once per step: {failure}; run again computing every stage",))
+    return replace(run, path_evaluation=experiment.path_evaluation if engine else None)
+
+
+def simulate_once(experiment: ExperimentModel, *, duration_s: float, muscles: str = "none",
+                  activation: float | None = 0.0, start: Start | None = None) -> MujocoRun:
     """Integrate from the initial pose (at rest unless ``start`` gives speeds); records every step.
 
     ``muscles``: ``"none"`` leaves actuators without callbacks (no force);

@@ -175,10 +175,14 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
         time_s, coords, wall = result.time_s, result.coordinates, result.wall_s
         speeds, muscle_states = result.speeds, result.muscle_states
         engine_detail = {"timestep_s": result.timestep_s, "integrator": result.integrator, "paths": paths,
-                         **({"path_evaluation": request.path_evaluation} if paths == "opensim" else {})}
+                         **({"path_evaluation": result.path_evaluation} if result.path_evaluation else {})}
+        if notes := [n for r in (result, *like) for n in r.notes]:
+            engine_detail["engine_notes"] = notes
         if like:
             without_coords = like[0].coordinates
             engine_detail["like_for_like_wall_s"] = like[0].wall_s
+            if like[0].path_evaluation:
+                engine_detail["like_for_like_path_evaluation"] = like[0].path_evaluation
         elif experiment.opensim_without and muscles != "none":
             without_coords = coords  # every muscle left out is idle here
     else:
