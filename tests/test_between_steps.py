@@ -17,6 +17,8 @@ from upexdyn_mj.runtime.opensim_paths.between_steps import (
     record_exact,
 )
 
+H = 1e-3  # s: the step
+
 # L(q) = a + b q + c q^2 in one coordinate, Q = -dL/dq: a moment arm changing 2c = 40 mm per rad
 _A, _B, _C = 0.25, 0.02, 0.02
 
@@ -37,13 +39,17 @@ class _Path:
         self.qe, self.qp, self.Qe, self.Qp = (np.zeros(1) for _ in range(4))
         self.dof_qpos = np.zeros(1, dtype=np.int64)
 
-    def exact(self, q: float) -> None:
-        record_exact(self.state, _length(q), _force(q), self.qe, self.qp, self.Qe, self.Qp, np.array([q]),
-                     self.dof_qpos)
+        self.time_s = 0.0
+
+    def exact(self, q: float, after_s: float = H) -> None:
+        self.time_s += after_s
+        record_exact(self.state, self.time_s, _length(q), _force(q), self.qe, self.qp, self.Qe, self.Qp,
+                     np.array([q]), self.dof_qpos, H)
 
     def carry(self, q: float) -> tuple[bool, float, float]:
         out = np.zeros(1)
-        done, length = carried(self.state, out, self.qe, self.qp, self.Qe, self.Qp, np.array([q]), self.dof_qpos)
+        done, length = carried(self.state, self.time_s + H / 2, H, out, self.qe, self.qp, self.Qe, self.Qp,
+                               np.array([q]), self.dof_qpos)
         return done, length, float(out[0])
 
 
@@ -86,12 +92,23 @@ def test_a_jump_between_the_exact_poses_gives_no_secant():
     assert force == _force(0.3)[0]
 
 
-def test_one_evaluation_in_four_is_due_and_the_first_always():
+def test_exact_poses_not_one_step_apart_give_no_secant():
+    path = _Path()
+    path.exact(0.2999)
+    path.exact(0.3, after_s=0.0)  # computed again at the same time (a reset to the same pose)
+    assert path.carry(0.301)[2] == _force(0.3)[0]
+    path.exact(0.3001, after_s=3 * H)  # after a gap
+    assert path.carry(0.301)[2] == _force(0.3001)[0]
+
+
+def test_rk4s_last_stage_is_due_and_a_step_back_in_time_too():
     state = np.zeros(STATE_COLUMNS)
-    assert due(state, 4)  # nothing computed yet
-    state[2] = 1.0  # q_e set
-    assert [due(state, 4) for _ in range(8)] == [False, False, False, True] * 2
-    assert all(due(state, 1) for _ in range(3))
+    assert due(state, 0.0, H)  # nothing computed yet
+    state[0], state[1] = 0.0, 1.0  # q_e computed at t = 0
+    stages = [0.0, H / 2, H / 2, H]  # the evaluations of RK4's first step
+    assert [due(state, t, H) for t in stages] == [False, False, False, True]
+    assert due(state, -H, H)  # mj_resetData, mj_setState to an earlier time
+    assert due(state, 0.0, 0.0)  # no step: every evaluation exact
 
 
 @pytest.fixture(scope="module")
@@ -145,3 +162,25 @@ def test_a_run_failing_once_per_step_is_run_again_at_every_stage_and_says_so(elb
         monkeypatch.setattr(mujoco_engine, "simulate_once", lambda e, **k: (_ for _ in ()).throw(
             SimulationFailed("unstable")))
         simulate(elbow_experiment, duration_s=0.02, muscles="passive", activation=0.0)
+
+
+def test_extra_forward_calls_between_steps_change_nothing(elbow_experiment):
+    """The schedule follows simulation time, not a count of evaluations: a viewer's or a sensor reader's
+    ``mj_forward`` after each step leaves the run as it was (to round-off)."""
+    import mujoco
+
+    from upexdyn_mj.runtime.install import installed
+
+    model = elbow_experiment.model
+    finals = []
+    for extra in (False, True):
+        data = mujoco.MjData(model)
+        data.qpos[:] = elbow_experiment.initial_qpos
+        with installed(model, data, paths="opensim", path_evaluation="step"):
+            mujoco.mj_forward(model, data)
+            for _ in range(300):
+                mujoco.mj_step(model, data)
+                if extra:
+                    mujoco.mj_forward(model, data)
+        finals.append(data.qpos.copy())
+    assert np.abs(finals[0] - finals[1]).max() < 1e-12

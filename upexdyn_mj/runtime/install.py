@@ -77,7 +77,6 @@ def callbacks_installed(*, muscles: bool = True) -> Iterator[None]:
 
 PATH_EVALUATIONS = ("step", "stage")
 """how often the path engine computes a path exactly: once per time step, or at every evaluation"""
-_RK4_STAGES = 4
 PATHS = schema.PATHS_CHOICES
 """where a muscle's length, speed and moment arms come from: OpenSim's path (the path engine) or MuJoCo's
 spatial tendon (the converter's fitted stand-ins)"""
@@ -147,8 +146,7 @@ def installed(model: mujoco.MjModel, data: mujoco.MjData, *, muscles: bool = Tru
                 from upexdyn_mj.runtime.opensim_paths import forces
 
                 rk4 = model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4
-                every = _RK4_STAGES if rk4 and path_evaluation == "step" else 1
-                stack.enter_context(forces.register(model, data, every=every))
+                stack.enter_context(forces.register(model, data, once_per_step=rk4 and path_evaluation == "step"))
             stack.enter_context(muscle_runtime.register(model, data, relax=relax))
             stack.enter_context(_ours("actuation"))
         yield data

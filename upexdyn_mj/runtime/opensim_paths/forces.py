@@ -17,6 +17,7 @@ import mujoco
 import numpy as np
 from numba import carray, njit
 
+from upexdyn_mj.runtime.data_time import time_offset
 from upexdyn_mj.runtime.opensim_paths.between_steps import STATE_COLUMNS, carried, due, record_exact
 from upexdyn_mj.runtime.opensim_paths.engine import (
     ENTRY_COLUMNS,
@@ -44,9 +45,9 @@ __all__ = ["register", "length_speed", "apply", "path_of", "engine_lengths"]
 # columns of a registry row after the mjData address
 (_QPOS, _QVEL, _XPOS, _XMAT, _XANCHOR, _XAXIS, _QFRC, _NQ, _NV, _NBODY, _NJNT, _PARENT, _JNTADR, _JNTNUM, _JNTTYPE,
  _DOFADR, _PATHS, _NPATHS, _POINTS, _NPOINTS, _FUNCTIONS, _NFUNCTIONS, _COORDS, _NCOORDS, _WRAPS, _NWRAPS, _OBJECTS,
- _NOBJECTS, _PREVIOUS, _WRAPLEN, _ENTRIES, _Q, _ACTPATH, _NU, _CACHE, _NEAR, _EVERY, _STATE, _QE, _QP, _QFE,
- _QFP, _DOFQPOS, _MROWNNZ, _MROWADR, _MCOLIND, _MOMENT, _NJMOM) = range(1, 49)
-_REGISTRY = Registry(49, "opensim_paths")
+ _NOBJECTS, _PREVIOUS, _WRAPLEN, _ENTRIES, _Q, _ACTPATH, _NU, _CACHE, _NEAR, _TIMEADR, _STEP, _STATE, _QE, _QP, _QFE,
+ _QFP, _DOFQPOS, _MROWNNZ, _MROWADR, _MCOLIND, _MOMENT, _NJMOM) = range(1, 50)
+_REGISTRY = Registry(50, "opensim_paths")
 _REGISTRY_ADDRESS, _REGISTRY_COLUMNS = _REGISTRY.compiled_address, _REGISTRY.columns
 
 
@@ -90,7 +91,8 @@ def length_speed(d_address: int, actuator: int) -> tuple[float, float]:
     q = carray(pointer(r[_Q]), (nu, nv), np.float64)[actuator]
     cache = carray(pointer(r[_CACHE]), (max(r[_NWRAPS], 1), 2, 4), np.float64)
     near = carray(pointer(r[_NEAR]), (max(r[_NWRAPS], 1) + 1, NEAR_SLOTS, NEAR_COLUMNS), np.float64)
-    every = r[_EVERY]
+    step_s = carray(pointer(r[_STEP]), (1,), np.float64)[0]
+    time_s = carray(pointer(r[_TIMEADR]), (1,), np.float64)[0]  # mjData.time
     state = carray(pointer(r[_STATE]), (nu, STATE_COLUMNS), np.float64)[actuator]
     qe = carray(pointer(r[_QE]), (nu, nv), np.float64)[actuator]
     qp = carray(pointer(r[_QP]), (nu, nv), np.float64)[actuator]
@@ -98,8 +100,8 @@ def length_speed(d_address: int, actuator: int) -> tuple[float, float]:
     Qp = carray(pointer(r[_QFP]), (nu, nv), np.float64)[actuator]
     dof_qpos = carray(pointer(r[_DOFQPOS]), (nv,), np.int64)
     done, length = False, 0.0
-    if not due(state, every):
-        done, length = carried(state, q, qe, qp, Qe, Qp, qpos, dof_qpos)
+    if not due(state, time_s, step_s):
+        done, length = carried(state, time_s, step_s, q, qe, qp, Qe, Qp, qpos, dof_qpos)
     if not done:
         n, length = compute_path(paths[k], points, functions, coordinates, wraps, objects, qpos, xpos, xmat,
                                  previous, wrap_length, entries, cache, near)
@@ -111,8 +113,8 @@ def length_speed(d_address: int, actuator: int) -> tuple[float, float]:
                           carray(pointer(r[_DOFADR]), (njnt,), np.int32),
                           carray(pointer(r[_XANCHOR]), (njnt, 3), np.float64),
                           carray(pointer(r[_XAXIS]), (njnt, 3), np.float64), cache, q)
-        if every > 1:
-            record_exact(state, length, q, qe, qp, Qe, Qp, qpos, dof_qpos)
+        if step_s > 0.0:
+            record_exact(state, time_s, length, q, qe, qp, Qe, Qp, qpos, dof_qpos, step_s)
     speed = 0.0
     for dof in range(nv):  # the power of a unit tension is -dL/dt
         speed -= q[dof] * qvel[dof]
@@ -138,17 +140,18 @@ def apply(d_address: int, actuator: int, force: float) -> None:
 
 
 def register(model: mujoco.MjModel, data: mujoco.MjData, tables: PathTables | None = None, *,
-             every: int = 1) -> Registration:
+             once_per_step: bool = False) -> Registration:
     """Let the muscle callbacks take the paths of ``data``'s muscles from the path engine.
 
-    Every muscle actuator whose tendon has an ``opensim_path:`` of the same name is served. ``every``:
-    each path is computed exactly at one evaluation in ``every`` (4: once per RK4 step) and carried
-    over from its last two exact computations in between (:mod:`.between_steps`); 1 computes every
-    evaluation. Models with ball or free joints are always computed exactly."""
+    Every muscle actuator whose tendon has an ``opensim_path:`` of the same name is served.
+    ``once_per_step``: each path is computed exactly once per ``model.opt.timestep`` of simulation time
+    and carried over from its last two exact computations in between (:mod:`.between_steps`); else at
+    every evaluation. Models with ball or free joints are always computed at every evaluation."""
     tables = tables or path_tables(model)
     if any(mujoco.mjtJoint(int(t)) not in (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE)
            for t in model.jnt_type):
-        every = 1
+        once_per_step = False
+    step = np.array([model.opt.timestep if once_per_step else 0.0])
     nu, nv = max(model.nu, 1), max(model.nv, 1)
     state = np.zeros((nu, STATE_COLUMNS))
     exact = [np.zeros((nu, nv)) for _ in range(4)]  # q_e, q_p, Q_e, Q_p
@@ -175,12 +178,13 @@ def register(model: mujoco.MjModel, data: mujoco.MjData, tables: PathTables | No
               tables.functions.ctypes.data, len(tables.functions), tables.coordinates.ctypes.data,
               len(tables.coordinates), tables.wraps.ctypes.data, len(tables.wraps), tables.objects.ctypes.data,
               len(tables.objects), previous.ctypes.data, wrap_length.ctypes.data, entries.ctypes.data,
-              q.ctypes.data, actuator_path.ctypes.data, model.nu, cache.ctypes.data, near.ctypes.data, int(every),
+              q.ctypes.data, actuator_path.ctypes.data, model.nu, cache.ctypes.data, near.ctypes.data,
+              data._address + time_offset(data), step.ctypes.data,
               state.ctypes.data, *(a.ctypes.data for a in exact), dof_qpos.ctypes.data,
               data.moment_rownnz.ctypes.data, data.moment_rowadr.ctypes.data, data.moment_colind.ctypes.data,
               data.actuator_moment.ctypes.data, len(data.actuator_moment))
     return _REGISTRY.register(data, values, keep=(tables, arrays, previous, wrap_length, entries, q, actuator_path,
-                                                  model, cache, near, state, exact, dof_qpos))
+                                                  model, cache, near, step, state, exact, dof_qpos))
 
 
 def engine_lengths(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
