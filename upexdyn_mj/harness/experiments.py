@@ -25,9 +25,10 @@ _EXPERIMENT_KEYS: dict[str, tuple[bool, tuple[type, ...]]] = {
     "free": (True, (list,)), "pose": (False, (dict,)), "duration_s": (True, _NUMBER), "muscles": (False, (str,)),
     "published": (False, (str,)), "opensim_reference": (False, (dict,)), "initial_activation": (False, _NUMBER),
     "timestep_s": (False, _NUMBER), "controls": (False, (str,)), "states": (False, (str,)),
-    "start_s": (False, _NUMBER), "tracked": (False, (str,)),
+    "start_s": (False, _NUMBER), "tracked": (False, (str,)), "regression": (False, (dict,)),
 }
 _REFERENCE_KEYS: dict[str, tuple[bool, tuple[type, ...]]] = {"without": (True, (list,)), "why": (True, (str,))}
+_REGRESSION_KEYS: dict[str, tuple[bool, tuple[type, ...]]] = {"rmse_deg": (True, (dict,)), "why": (True, (str,))}
 _FAMILY_KEYS: dict[str, tuple[bool, tuple[type, ...]]] = {
     "root": (True, (str,)), "folder": (True, (str,)), "results": (False, (str,)),
     "coupled_in_degrees": (False, (bool,)), "models": (True, (dict,)), "aliases": (False, (dict,)),
@@ -116,6 +117,10 @@ class Experiment:
     start_s: float = 0.0
     tracked: str = ""
     """the kinematics the controls were made to follow (module 7: CMC's ``ikfiltered.sto``), scored too"""
+    regression_rmse_deg: dict[str, float] = field(default_factory=dict)
+    """per family, the largest RMSE [deg] of a free coordinate against the committed OpenSim 4.6 run (like
+    for like) that CI accepts (:mod:`upexdyn_mj.checks.regression`)"""
+    regression_why: str = ""
 
     def for_family(self, family: Family) -> Experiment:
         """Coordinate names translated to ``family``'s (for the demo arm)."""
@@ -188,11 +193,19 @@ def load_experiment(name: str) -> Experiment:
     reference = raw.get("opensim_reference", {})
     if reference:
         _check_keys(path, "[opensim_reference]", reference, _REFERENCE_KEYS)
+    regression = raw.get("regression", {})
+    if regression:
+        _check_keys(path, "[regression]", regression, _REGRESSION_KEYS)
+        limits = regression["rmse_deg"]
+        if bad := [k for k, v in limits.items() if not isinstance(v, _NUMBER) or isinstance(v, bool) or v <= 0]:
+            raise InputError(f"{path}: [regression] rmse_deg.{bad[0]} must be a positive number of degrees, "
+                             f"got {limits[bad[0]]!r}")
     return Experiment(raw["name"], int(raw["module"]), raw.get("description", ""), raw["model"],
                       tuple(raw["free"]), {k: float(v) for k, v in pose.items()},
                       duration, muscles, raw.get("published", ""), path, tuple(reference.get("without", ())),
                       reference.get("why", ""), raw.get("initial_activation"), timestep, raw.get("controls", ""),
-                      raw.get("states", ""), start, raw.get("tracked", ""))
+                      raw.get("states", ""), start, raw.get("tracked", ""),
+                      {k: float(v) for k, v in regression.get("rmse_deg", {}).items()}, regression.get("why", ""))
 
 
 def stock_experiments() -> list[str]:

@@ -37,8 +37,8 @@ def fitted_spec(model_path: Path, cache: Path | None = None,
                 announce: Callable[[str], None] | None = None) -> mujoco.MjSpec:
     """The model converted with its paths fitted against OpenSim 4.6, cached by the file's sha256.
 
-    Muscle runs need the fitted paths: the writer's own stand-ins can jump in
-    length where OpenSim's paths do not (PECM1 and PECM2 reached 10^5 N at
+    Muscle runs on MuJoCo's tendons (``--paths mujoco``) need the fitted paths: the writer's own
+    stand-ins can jump in length where OpenSim's paths do not (PECM1 and PECM2 reached 10^5 N at
     such a jump), and a stiff tendon turns a jump into a force spike.
     ``announce`` hears one line before a fit that is not cached yet (a minute or two).
     """

@@ -141,9 +141,11 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
     muscles = experiment.muscles
     if model.spec is not None:
         spec = model.spec.copy()  # a converted MJCF runs as it is: its paths were fitted, or not, when converted
-    elif muscles != "none" and request.engine == "mujoco":
+    elif muscles != "none" and request.engine == "mujoco" and request.paths == "mujoco":
         spec = fitted_spec(model_path, request.cache, announce)
-    else:  # OpenSim runs need only the coordinate map, which the writer alone gives
+    else:
+        # OpenSim runs need only the coordinate map, and the path engine OpenSim's own paths: the writer
+        # alone gives both (its tendons, unfitted, are drawn and decide which muscles span a free joint)
         spec = writer_spec(model.osim)
     info = describe(spec)
     free = request.free if request.free is not None else experiment.free
