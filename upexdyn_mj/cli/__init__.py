@@ -31,6 +31,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     parser = OneLineParser(prog=PROG, description=__doc__.split("\n")[0],
                            formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    parser.add_argument("--quiet", action="store_true",
+                        help="no progress bars (they are drawn only when stderr is a terminal anyway)")
     commands = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
     gravity.add_command(commands)
     driven.add_commands(commands)
@@ -41,7 +43,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from upexdyn_mj.progress import set_quiet
+
     args = build_parser().parse_args(argv)
+    set_quiet(args.quiet)
     try:
         return args.handler(args)
     except UpexdynError as exc:

@@ -32,7 +32,6 @@ from pathlib import Path
 
 import mujoco
 import numpy as np
-from tqdm import tqdm
 
 from converters.mjcf import Conversion, compile_spec, write_mjcf
 from converters.mjcf.muscle_paths import PathOptions
@@ -44,6 +43,7 @@ from upexdyn_mj import opensim_engine
 from upexdyn_mj.fitting import mujoco_paths
 from upexdyn_mj.fitting.mujoco_paths import valid_reference
 from upexdyn_mj.fitting.poses import random_poses, sweep_poses
+from upexdyn_mj.progress import bar as progress_bar
 from upexdyn_mj.runtime.model_info import describe
 
 __all__ = ["PathFit", "fit_paths", "fitting_poses", "FIT_SEED"]
@@ -164,7 +164,7 @@ def _fit(model: Model, conversion: Conversion, poses: list[dict[str, float]],
     mj_model = compile_spec(conversion.spec)
     qpos, maps = _targets(conversion, mj_model, poses, reference)
     out = {}
-    for plan in tqdm(conversion.tendons, desc="fitting paths", unit="muscle", disable=not bar, leave=False):
+    for plan in progress_bar(conversion.tendons, desc="fitting paths", unit="muscle", requested=bar):
         if (only is not None and plan.tendon not in only) or plan.tendon not in reference.muscles:
             continue
         path = model.path(plan.tendon)

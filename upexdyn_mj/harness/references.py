@@ -22,6 +22,7 @@ from upexdyn_mj.harness.experiments import load_experiment, load_family, stock_e
 from upexdyn_mj.harness.outcome import Outcome
 from upexdyn_mj.harness.reference_runs import failure_path, write_reference
 from upexdyn_mj.harness.run import Request, run
+from upexdyn_mj.progress import bar
 
 __all__ = ["main"]
 
@@ -37,6 +38,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     families = args.family or ["ms41", "schutte2014", "demo"]
     experiments = args.experiment or stock_experiments()
+    jobs = []
     for family_name in families:
         family = load_family(family_name)
         for name in experiments:
@@ -46,20 +48,22 @@ def main(argv: list[str] | None = None) -> int:
             variants = [] if args.only_as_is else [False]
             if (args.as_is or args.only_as_is) and experiment.opensim_without:
                 variants.append(True)
-            for as_is in variants:
-                request = Request(experiment=experiment, family=family, engine="opensim", as_is=as_is)
-                try:
-                    outcome = run(request)
-                except OpenSimFailed as exc:  # recorded, so that MuJoCo runs say why there is no reference
-                    failed = failure_path(family_name, name, as_is=as_is)
-                    message = " ".join(str(exc).split())  # OpenSim's message spans lines
-                    failed.write_text(f"{datetime.date.today().isoformat()}: {_portable(message)}\n")
-                    print(f"{failed}: {exc}", flush=True)
-                    continue
-                path = write_reference(outcome.time_s, outcome.trajectory_deg, family_name, name,
-                                       overwrite=args.overwrite, as_is=as_is)
-                record_provenance(path, outcome, request.model_path())
-                print(f"{path}: {outcome.metrics['wall_s']:.2f} s wall", flush=True)
+            jobs += [(family_name, family, name, experiment, as_is) for as_is in variants]
+    # OpenSim takes from seconds (module 1) to minutes (modules 4 and 7) per run
+    for family_name, family, name, experiment, as_is in bar(jobs, desc="OpenSim 4.6 references", unit="run"):
+        request = Request(experiment=experiment, family=family, engine="opensim", as_is=as_is)
+        try:
+            outcome = run(request)
+        except OpenSimFailed as exc:  # recorded, so that MuJoCo runs say why there is no reference
+            failed = failure_path(family_name, name, as_is=as_is)
+            message = " ".join(str(exc).split())  # OpenSim's message spans lines
+            failed.write_text(f"{datetime.date.today().isoformat()}: {_portable(message)}\n")
+            print(f"{failed}: {exc}", flush=True)
+            continue
+        path = write_reference(outcome.time_s, outcome.trajectory_deg, family_name, name,
+                               overwrite=args.overwrite, as_is=as_is)
+        record_provenance(path, outcome, request.model_path())
+        print(f"{path}: {outcome.metrics['wall_s']:.2f} s wall", flush=True)
     return 0
 
 

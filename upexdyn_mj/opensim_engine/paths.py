@@ -50,9 +50,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from tqdm import tqdm
 
 from upexdyn_mj.opensim_engine.model import apply_pose, coordinate_names, enforced_couplers, full_pose, load_model
+from upexdyn_mj.progress import bar
 
 __all__ = ["PathSamples", "coordinate_ranges", "crossed_coordinates", "path_points_in_ground", "path_samples"]
 
@@ -278,8 +278,7 @@ def path_samples(
     chord = np.zeros((len(poses), len(names)))
     arms = np.full((len(poses), len(names), len(coords)), np.nan)
     wraps: Wrapping = []
-    for k, pose in enumerate(tqdm(poses, desc="OpenSim 4.6 path samples", unit="pose", disable=not progress,
-                                  leave=False)):
+    for k, pose in enumerate(bar(poses, desc="OpenSim 4.6 path samples", unit="pose", requested=progress)):
         ses.set_pose(pose)
         length[k] = [ses.paths[m].getLength(ses.state) for m in names]
         chord[k] = [_chord(ses, m) for m in names]
