@@ -27,7 +27,7 @@ class OneLineParser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from upexdyn_mj.cli import compare, driven, forward, gravity, models
+    from upexdyn_mj.cli import compare, driven, forward, gravity, models, report
 
     parser = OneLineParser(prog=PROG, description=__doc__.split("\n")[0],
                            formatter_class=argparse.ArgumentDefaultsHelpFormatter)
@@ -39,6 +39,7 @@ def build_parser() -> argparse.ArgumentParser:
     forward.add_command(commands)
     models.add_commands(commands)
     compare.add_command(commands)
+    report.add_command(commands)
     return parser
 
 

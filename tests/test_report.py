@@ -1,0 +1,34 @@
+"""``upexdyn-run report``: the suite run, scored and written as Markdown and an offline HTML page."""
+
+from __future__ import annotations
+
+import re
+
+from upexdyn_mj.cli import main
+from upexdyn_mj.report.tables import paper_figure
+
+
+def test_the_demo_report_has_its_headline_first_and_every_figure_it_references(tmp_path, capsys):
+    out = tmp_path / "report"
+    assert main(["report", "--family", "demo", "--out", str(out)]) == 0
+    page = (out / "index.html").read_text()
+    images = re.findall(r'<img src="([^"]+)"', page)
+    assert len(images) == 3 and all((out / image).is_file() for image in images)
+    # the headline table sits before the first section, as a reviewer opens the page
+    assert page.index("<table>") < page.index("<h2>")
+    markdown = (out / "index.md").read_text()
+    assert "| demo | 1 | 3 |" in markdown
+    row = next(line for line in markdown.splitlines() if line.startswith("| module1_elbow | elbow_flexion"))
+    rmse = float(row.split("|")[3].split()[0])
+    assert 0.0 < rmse < 0.01  # MuJoCo against the committed OpenSim 4.6 run of the demo arm
+    assert "RMSE 0.14" not in row  # the paper's MoBL-ARMS figures are not set beside the demo arm
+    assert main(["report", "--family", "demo", "--out", str(out)]) == 2  # kept unless --overwrite
+    assert "--overwrite" in capsys.readouterr().err
+
+
+def test_the_papers_figures_are_the_quoted_ones():
+    assert paper_figure(1, "elbow_flexion") == "RMSE 0.14"
+    assert paper_figure(2, "elbow_flexion") == "final 11.7 vs 7.5"
+    assert paper_figure(4, "flexion") == "RMSE 15.8, max 27.2"
+    assert paper_figure(7, "elbow_flexion") == "RMSE 36.74"
+    assert paper_figure(3, "elbow_flexion") == "-"

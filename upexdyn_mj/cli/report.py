@@ -1,0 +1,46 @@
+"""``upexdyn-run report``: every experiment of the benchmark in MuJoCo, and a report a reviewer reads."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from upexdyn_mj.cli.options import HELP_FORMAT, writable_folder
+from upexdyn_mj.errors import InputError
+
+__all__ = ["add_command"]
+
+
+def add_command(commands: argparse._SubParsersAction) -> None:
+    from upexdyn_mj.report.suite import SUITE_FAMILIES
+
+    report = commands.add_parser(
+        "report", help="run the whole benchmark in MuJoCo and write the report", formatter_class=HELP_FORMAT,
+        description="Every stock experiment (modules 1-4 and 7) of the families in MuJoCo, scored against the "
+                    "published results and the committed OpenSim 4.6 runs; writes OUT/index.md, OUT/index.html "
+                    "(opens offline) and each run's folder under OUT/runs/.")
+    report.add_argument("--out", default="results/report", metavar="DIR", help="the report's folder")
+    report.add_argument("--family", action="append", choices=SUITE_FAMILIES + ("ms33", "millard41", "demo"),
+                        help=f"repeatable (default: {', '.join(SUITE_FAMILIES)})")
+    report.add_argument("--experiment", action="append", help="repeatable (default: every stock experiment)")
+    report.add_argument("--overwrite", action="store_true", help="replace an existing report")
+    report.set_defaults(handler=run_report)
+
+
+def run_report(args: argparse.Namespace) -> int:
+    from upexdyn_mj.harness.experiments import stock_experiments
+    from upexdyn_mj.harness.outcome import refuse_overwrite
+    from upexdyn_mj.report.suite import SUITE_FAMILIES, run_suite
+    from upexdyn_mj.report.write import write_report
+
+    out = writable_folder("--out", Path(args.out))
+    if unknown := sorted(set(args.experiment or ()) - set(stock_experiments())):
+        raise InputError(f"--experiment {unknown[0]}: not a stock experiment; choose from "
+                         f"{', '.join(stock_experiments())}")
+    refuse_overwrite([out / "index.md", out / "index.html"], args.overwrite)
+    entries = run_suite(out, tuple(args.family or SUITE_FAMILIES), args.experiment, overwrite=args.overwrite)
+    markdown, page = write_report(entries, out)
+    failed = sum(e.outcome is None for e in entries)
+    print(f"wrote {markdown} and {page}: {len(entries)} runs ({failed} without a MuJoCo figure), "
+          f"{sum(e.metrics.get('wall_s', 0.0) for e in entries):.1f} s of simulation")
+    return 0

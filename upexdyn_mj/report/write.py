@@ -1,0 +1,124 @@
+"""The report's pages: ``index.md`` and an ``index.html`` that opens offline, from one list of blocks.
+
+The headline table comes first; then per family the fidelity table and per experiment its figure
+(the run's ``plot.png``: MuJoCo, OpenSim 4.6 like for like and as is, and the published curve, the
+RMSE in the legend); then the timing table and the findings, each with its measured numbers.
+"""
+
+from __future__ import annotations
+
+import html
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+from upexdyn_mj.report.suite import Entry
+from upexdyn_mj.report.tables import Table, fidelity_table, headline_table, timing_table
+
+__all__ = ["write_report", "findings"]
+
+
+@dataclass
+class _Block:
+    kind: str  # "h1", "h2", "h3", "p", "table", "image", "list"
+    content: object
+
+
+def findings(entries: list[Entry]) -> list[str]:
+    """The findings the runs support, each with its numbers (only those the runs measured)."""
+    out = []
+    for entry in entries:
+        scores = entry.metrics.get("scores", {})
+        for coordinate, s in scores.items():
+            like, as_is, own = s.get("opensim"), s.get("opensim_as_is"), entry.metrics.get("opensim_scores", {})
+            mine = own.get(coordinate, {})
+            if entry.experiment.opensim_without and like and as_is and mine.get("opensim_as_is_vs_published"):
+                out.append(
+                    f"{entry.experiment.name} ({entry.family}), {coordinate}: OpenSim 4.6 as is is "
+                    f"{mine['opensim_as_is_vs_published']['rmse_deg']:.3g} deg RMSE off the published run and "
+                    f"{mine['opensim_vs_published']['rmse_deg']:.3g} deg without "
+                    f"{', '.join(entry.experiment.opensim_without)}; MuJoCo follows OpenSim 4.6 both ways "
+                    f"({like['rmse_deg']:.3g} and {as_is['rmse_deg']:.3g} deg). "
+                    f"{entry.experiment.opensim_without_why}")
+    failed = [e for e in entries if e.outcome is None]
+    out += [f"{e.experiment.name} ({e.family}) has no MuJoCo figure: {e.error}" for e in failed]
+    return out
+
+
+def _blocks(entries: list[Entry], out: Path) -> list[_Block]:
+    timing, totals = timing_table(entries)
+    summary = (f"{len(entries)} runs in MuJoCo: {totals['mujoco_s']:.1f} s of simulation, "
+               f"{totals['process_s']:.1f} s in all.")
+    if totals["opensim_runs"]:
+        summary += (f" OpenSim 4.6 took {totals['opensim_s']:.0f} s for the {totals['opensim_runs']:.0f} runs whose "
+                    f"committed reference records its time ({totals['opensim_s'] / totals['mujoco_s']:.0f}x "
+                    "MuJoCo's simulation time for all the runs).")
+    blocks = [
+        _Block("h1", "MuJoCo on the MoBL-ARMS benchmark (Saul et al. 2015)"),
+        _Block("p", summary),
+        _Block("table", headline_table(entries)),
+        _Block("p", "RMSE and, in brackets, the final-posture difference (mean over the last second) in degrees. "
+                    "OpenSim 4.6 like for like leaves out what the experiment file's [opensim_reference] says, in "
+                    "both engines; as is keeps every force."),
+    ]
+    for family in dict.fromkeys(e.family for e in entries):
+        # the paper's figures are MoBL-ARMS's: beside the demo arm they would compare unlike models
+        blocks += [_Block("h2", f"Family {family}"),
+                   _Block("table", fidelity_table(entries, family, paper=family != "demo"))]
+        for entry in (e for e in entries if e.family == family and e.folder is not None):
+            blocks += [_Block("h3", f"{entry.experiment.name} ({family})"),
+                       _Block("image", os.path.relpath(entry.folder / "plot.png", out))]
+    blocks += [_Block("h2", "Timing"), _Block("table", timing), _Block("h2", "Findings"),
+               _Block("list", findings(entries) or ["none measured by these runs"])]
+    return blocks
+
+
+def _markdown(blocks: list[_Block]) -> str:
+    lines = []
+    for b in blocks:
+        if b.kind in ("h1", "h2", "h3"):
+            lines += ["#" * int(b.kind[1]) + f" {b.content}", ""]
+        elif b.kind == "p":
+            lines += [str(b.content), ""]
+        elif b.kind == "table":
+            t: Table = b.content  # type: ignore[assignment]
+            lines += ["| " + " | ".join(t.header) + " |", "|" + "---|" * len(t.header)]
+            lines += ["| " + " | ".join(c.replace("|", "/") for c in row) + " |" for row in t.rows]
+            lines.append("")
+        elif b.kind == "image":
+            lines += [f"![{Path(str(b.content)).parent.name}]({b.content})", ""]
+        elif b.kind == "list":
+            lines += [f"- {item}" for item in b.content] + [""]  # type: ignore[attr-defined]
+    return "\n".join(lines)
+
+
+def _html(blocks: list[_Block]) -> str:
+    body = []
+    for b in blocks:
+        if b.kind in ("h1", "h2", "h3"):
+            body.append(f"<{b.kind}>{html.escape(str(b.content))}</{b.kind}>")
+        elif b.kind == "p":
+            body.append(f"<p>{html.escape(str(b.content))}</p>")
+        elif b.kind == "table":
+            t: Table = b.content  # type: ignore[assignment]
+            head = "".join(f"<th>{html.escape(h)}</th>" for h in t.header)
+            rows = "".join("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in row) + "</tr>" for row in t.rows)
+            body.append(f"<table><thead><tr>{head}</tr></thead><tbody>{rows}</tbody></table>")
+        elif b.kind == "image":
+            body.append(f'<img src="{html.escape(str(b.content))}" alt="{html.escape(str(b.content))}">')
+        elif b.kind == "list":
+            items = "".join(f"<li>{html.escape(i)}</li>" for i in b.content)  # type: ignore[attr-defined]
+            body.append(f"<ul>{items}</ul>")
+    style = ("body{font-family:sans-serif;max-width:70em;margin:2em auto}table{border-collapse:collapse;"
+             "margin:1em 0}td,th{border:1px solid #ccc;padding:2px 6px;font-size:90%}img{max-width:100%}")
+    return (f"<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>upexdyn-mj benchmark report</title>"
+            f"<style>{style}</style></head><body>\n" + "\n".join(body) + "\n</body></html>\n")
+
+
+def write_report(entries: list[Entry], out: Path) -> tuple[Path, Path]:
+    """``out/index.md`` and ``out/index.html`` (figures referenced relative to ``out``)."""
+    out.mkdir(parents=True, exist_ok=True)
+    blocks = _blocks(entries, out)
+    (out / "index.md").write_text(_markdown(blocks))
+    (out / "index.html").write_text(_html(blocks))
+    return out / "index.md", out / "index.html"
