@@ -32,3 +32,26 @@ def test_the_papers_figures_are_the_quoted_ones():
     assert paper_figure(4, "flexion") == "RMSE 15.8, max 27.2"
     assert paper_figure(7, "elbow_flexion") == "RMSE 36.74"
     assert paper_figure(3, "elbow_flexion") == "-"
+
+
+def test_findings_give_the_forces_left_out_once_with_every_run_they_move():
+    from pathlib import Path
+
+    import numpy as np
+
+    from upexdyn_mj.harness.experiments import load_experiment
+    from upexdyn_mj.harness.outcome import Outcome
+    from upexdyn_mj.report.suite import Entry
+    from upexdyn_mj.report.write import findings
+
+    def entry(name: str, as_is_deg: float) -> Entry:
+        score = {"rmse_deg": 0.01, "max_abs_deg": 0.02, "final_mean_deg": 1.0, "reference_final_mean_deg": 1.0}
+        metrics = {"scores": {"elbow_flexion": {"opensim_as_is": score}},
+                   "opensim_scores": {"elbow_flexion": {"opensim_as_is_vs_published": {**score, "rmse_deg": as_is_deg},
+                                                        "opensim_vs_published": {**score, "rmse_deg": 0.05}}}}
+        return Entry("ms41", load_experiment(name), Outcome(metrics, np.zeros(1), {}, {}), Path("."))
+
+    found = findings([entry("module2_elbow", 11.1), entry("module4_elbow", 57.8), entry("module2_shoulder", 0.1)])
+    assert len(found) == 1  # one reason (EDCM), the shoulder unmoved by it
+    assert "module2_elbow (ms41) elbow_flexion: OpenSim 4.6 as is 11.1 deg" in found[0]
+    assert "module4_elbow" in found[0] and "module2_shoulder" not in found[0] and "EDCM" in found[0]

@@ -25,23 +25,28 @@ class _Block:
 
 
 def findings(entries: list[Entry]) -> list[str]:
-    """The findings the runs support, each with its numbers (only those the runs measured)."""
-    out = []
+    """The findings the runs support, each with its numbers (only those the runs measured).
+
+    Forces OpenSim 4.6 is run without (the experiment files' ``[opensim_reference]``): where its run
+    with them (as is) misses the published one by more than 0.5 deg, the figures both ways and the
+    files' reason, once per reason. Then every run without a MuJoCo figure, and why.
+    """
+    by_reason: dict[str, list[str]] = {}
     for entry in entries:
-        scores = entry.metrics.get("scores", {})
-        for coordinate, s in scores.items():
-            like, as_is, own = s.get("opensim"), s.get("opensim_as_is"), entry.metrics.get("opensim_scores", {})
-            mine = own.get(coordinate, {})
-            if entry.experiment.opensim_without and like and as_is and mine.get("opensim_as_is_vs_published"):
-                out.append(
-                    f"{entry.experiment.name} ({entry.family}), {coordinate}: OpenSim 4.6 as is is "
-                    f"{mine['opensim_as_is_vs_published']['rmse_deg']:.3g} deg RMSE off the published run and "
-                    f"{mine['opensim_vs_published']['rmse_deg']:.3g} deg without "
-                    f"{', '.join(entry.experiment.opensim_without)}; MuJoCo follows OpenSim 4.6 both ways "
-                    f"({like['rmse_deg']:.3g} and {as_is['rmse_deg']:.3g} deg). "
-                    f"{entry.experiment.opensim_without_why}")
-    failed = [e for e in entries if e.outcome is None]
-    out += [f"{e.experiment.name} ({e.family}) has no MuJoCo figure: {e.error}" for e in failed]
+        own = entry.metrics.get("opensim_scores", {})
+        for coordinate, scores in entry.metrics.get("scores", {}).items():
+            as_is = own.get(coordinate, {}).get("opensim_as_is_vs_published")
+            without = own.get(coordinate, {}).get("opensim_vs_published")
+            if not (as_is and without and as_is["rmse_deg"] > 0.5):
+                continue
+            mine = scores.get("opensim_as_is")
+            by_reason.setdefault(entry.experiment.opensim_without_why, []).append(
+                f"{entry.experiment.name} ({entry.family}) {coordinate}: OpenSim 4.6 as is "
+                f"{as_is['rmse_deg']:.3g} deg RMSE off the published run, without "
+                f"{', '.join(entry.experiment.opensim_without)} {without['rmse_deg']:.3g} deg"
+                + (f"; MuJoCo against OpenSim 4.6 as is {mine['rmse_deg']:.3g} deg" if mine else ""))
+    out = [f"{why} Measured: {'; '.join(cases)}." for why, cases in by_reason.items()]
+    out += [f"{e.experiment.name} ({e.family}) has no MuJoCo figure: {e.error}" for e in entries if e.outcome is None]
     return out
 
 
