@@ -41,7 +41,7 @@ MODULE6_7_millard41 = $(UPEXDYN_RELEASE)/Benchmarking Simulations/4.1 Model with
 MODULE6_7_schutte2014 = $(UPEXDYN_TUTORIAL33)/ModelFiles/MoBL_ARMS_module6_7_CMC.osim
 MODULE6_7_demo = assets/osim/demo_arm.osim
 
-.PHONY: setup test test-all lint convert paths muscles report gravity-shoulder gravity-elbow gravity-wrist gravity-all demo \
+.PHONY: setup test test-all lint convert paths muscles report readme-results gravity-shoulder gravity-elbow gravity-wrist gravity-all demo \
         emg-shoulder emg-elbow emg-wrist emg-all reach reach-all references benchmark startup clean
 
 setup:
@@ -74,6 +74,10 @@ convert:
 # The whole benchmark in MuJoCo (ms41 and schutte2014) and its report: $(OUT)/report/index.md, index.html, runs/.
 report:
 	"$(UPEXDYN_RUN)" report --out "$(OUT)/report" --overwrite
+
+# The same, and README.md's "Results" table regenerated from it (so it never drifts from the report).
+readme-results:
+	"$(UPEXDYN_RUN)" report --out "$(OUT)/report" --overwrite --readme README.md
 
 # Muscle-path fidelity report of FAMILY's module 6/7 model: $(OUT)/paths/$(FAMILY)/paths.json, paths.md, plots/.
 paths:

@@ -55,3 +55,17 @@ def test_findings_give_the_forces_left_out_once_with_every_run_they_move():
     assert len(found) == 1  # one reason (EDCM), the shoulder unmoved by it
     assert "module2_elbow (ms41) elbow_flexion: OpenSim 4.6 as is 11.1 deg" in found[0]
     assert "module4_elbow" in found[0] and "module2_shoulder" not in found[0] and "EDCM" in found[0]
+
+
+def test_the_readme_table_is_made_from_the_report_and_a_readme_without_markers_is_refused(tmp_path, capsys):
+    from upexdyn_mj.report.write import README_END, README_START
+
+    readme = tmp_path / "README.md"
+    readme.write_text(f"# x\n\n## Results\n\n{README_START}\nold\n{README_END}\n\n## Status\n")
+    out = tmp_path / "report"
+    assert main(["report", "--family", "demo", "--out", str(out), "--readme", str(readme)]) == 0
+    text = readme.read_text()
+    assert "old" not in text and "| demo | 1 | 3 |" in text and text.endswith(f"{README_END}\n\n## Status\n")
+    readme.write_text("# no markers\n")
+    assert main(["report", "--family", "demo", "--out", str(out), "--overwrite", "--readme", str(readme)]) == 2
+    assert "README.md: no '<!-- results" in capsys.readouterr().err

@@ -24,6 +24,8 @@ def add_command(commands: argparse._SubParsersAction) -> None:
                         help=f"repeatable (default: {', '.join(SUITE_FAMILIES)})")
     report.add_argument("--experiment", action="append", help="repeatable (default: every stock experiment)")
     report.add_argument("--overwrite", action="store_true", help="replace an existing report")
+    report.add_argument("--readme", metavar="FILE",
+                        help="also put the headline table into FILE between its results marker lines")
     report.set_defaults(handler=run_report)
 
 
@@ -40,6 +42,13 @@ def run_report(args: argparse.Namespace) -> int:
     refuse_overwrite([out / "index.md", out / "index.html"], args.overwrite)
     entries = run_suite(out, tuple(args.family or SUITE_FAMILIES), args.experiment, overwrite=args.overwrite)
     markdown, page = write_report(entries, out)
+    if args.readme:
+        from upexdyn_mj.report.write import update_readme
+
+        try:
+            update_readme(entries, Path(args.readme), markdown)
+        except (OSError, ValueError) as error:
+            raise InputError(str(error)) from None
     failed = sum(e.outcome is None for e in entries)
     print(f"wrote {markdown} and {page}: {len(entries)} runs ({failed} without a MuJoCo figure), "
           f"{sum(e.metrics.get('wall_s', 0.0) for e in entries):.1f} s of simulation")

@@ -15,7 +15,9 @@ from pathlib import Path
 from upexdyn_mj.report.suite import Entry
 from upexdyn_mj.report.tables import Table, fidelity_table, headline_table, timing_table
 
-__all__ = ["write_report", "findings"]
+__all__ = ["write_report", "findings", "update_readme", "README_START", "README_END"]
+
+README_START, README_END = "<!-- results: made by make readme-results -->", "<!-- results end -->"
 
 
 @dataclass
@@ -127,3 +129,21 @@ def write_report(entries: list[Entry], out: Path) -> tuple[Path, Path]:
     (out / "index.md").write_text(_markdown(blocks))
     (out / "index.html").write_text(_html(blocks))
     return out / "index.md", out / "index.html"
+
+
+def update_readme(entries: list[Entry], readme: Path, report: Path) -> None:
+    """Put the headline table between the README's :data:`README_START` and :data:`README_END` lines.
+
+    Raises:
+        ValueError: the README lacks the two lines, or has them out of order.
+    """
+    text = readme.read_text()
+    start, end = text.find(README_START), text.find(README_END)
+    if start < 0 or end < start:
+        raise ValueError(f"{readme}: no '{README_START}' ... '{README_END}' lines to put the results between")
+    timing, totals = timing_table(entries)
+    section = _markdown([_Block("table", headline_table(entries))]).rstrip()
+    lines = [README_START, "", section, "",
+             f"{len(entries)} runs, {totals['mujoco_s']:.0f} s of MuJoCo simulation ({totals['process_s']:.0f} s in "
+             f"all); RMSE against the committed OpenSim 4.6 runs, like for like. The full report: `{report}`.", ""]
+    readme.write_text(text[:start] + "\n".join(lines) + text[end:])
