@@ -23,6 +23,9 @@ def add_command(commands: argparse._SubParsersAction) -> None:
     report.add_argument("--family", action="append", choices=SUITE_FAMILIES + ("ms33", "millard41", "demo"),
                         help=f"repeatable (default: {', '.join(SUITE_FAMILIES)})")
     report.add_argument("--experiment", action="append", help="repeatable (default: every stock experiment)")
+    report.add_argument("--paths", choices=("opensim", "mujoco"),
+                        help="MuJoCo's muscle paths: opensim (OpenSim's own, the path engine; the default) or mujoco "
+                             "(the fitted tendons, several times faster)")
     report.add_argument("--overwrite", action="store_true", help="replace an existing report")
     report.add_argument("--readme", metavar="FILE",
                         help="also put the headline table into FILE between its results marker lines")
@@ -40,7 +43,8 @@ def run_report(args: argparse.Namespace) -> int:
         raise InputError(f"--experiment {unknown[0]}: not a stock experiment; choose from "
                          f"{', '.join(stock_experiments())}")
     refuse_overwrite([out / "index.md", out / "index.html"], args.overwrite)
-    entries = run_suite(out, tuple(args.family or SUITE_FAMILIES), args.experiment, overwrite=args.overwrite)
+    entries = run_suite(out, tuple(args.family or SUITE_FAMILIES), args.experiment, overwrite=args.overwrite,
+                        paths=args.paths)
     markdown, page = write_report(entries, out)
     if args.readme:
         from upexdyn_mj.report.write import update_readme

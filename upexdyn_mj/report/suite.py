@@ -42,8 +42,9 @@ class Entry:
 
 
 def run_suite(out: Path, families: tuple[str, ...] = SUITE_FAMILIES, experiments: list[str] | None = None,
-              *, overwrite: bool = False) -> list[Entry]:
-    """Every experiment of ``families`` that the family's files serve, results under ``out/runs``."""
+              *, overwrite: bool = False, paths: str | None = None) -> list[Entry]:
+    """Every experiment of ``families`` that the family's files serve, results under ``out/runs``;
+    ``paths``: MuJoCo's muscle paths (None: each model's default, OpenSim's own)."""
     jobs = []
     for family_name in families:
         family = load_family(family_name)
@@ -55,7 +56,7 @@ def run_suite(out: Path, families: tuple[str, ...] = SUITE_FAMILIES, experiments
     for family_name, family, experiment in bar(jobs, desc="benchmark suite", unit="run"):
         began = time.perf_counter()
         try:
-            outcome = run(Request(experiment=experiment, family=family))
+            outcome = run(Request(experiment=experiment, family=family, paths=paths))
         except UpexdynError as error:  # MuJoCo reset the run (SimulationFailed), or its inputs are missing
             entries.append(Entry(family_name, experiment, None, None, str(error), time.perf_counter() - began))
             continue

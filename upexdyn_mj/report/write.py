@@ -54,8 +54,9 @@ def findings(entries: list[Entry]) -> list[str]:
 
 def _blocks(entries: list[Entry], out: Path) -> list[_Block]:
     timing, totals = timing_table(entries)
+    paths = sorted({e.metrics["paths"] for e in entries if e.metrics.get("paths") and e.experiment.muscles != "none"})
     summary = (f"{len(entries)} runs in MuJoCo: {totals['mujoco_s']:.1f} s of simulation, "
-               f"{totals['process_s']:.1f} s in all.")
+               f"{totals['process_s']:.1f} s in all" + (f"; muscle paths: {', '.join(paths)}." if paths else "."))
     if totals["opensim_runs"]:
         summary += (f" OpenSim 4.6 took {totals['opensim_s']:.0f} s for the {totals['opensim_runs']:.0f} runs whose "
                     f"committed reference records its time ({totals['opensim_s'] / totals['mujoco_s']:.0f}x "
