@@ -106,7 +106,8 @@ def timing_table(entries: list[Entry]) -> tuple[Table, dict[str, float]]:
     times = _paper()["run_times"]
     header = ["run", "simulated [s]", "MuJoCo sim [s]", "MuJoCo process [s]", "MuJoCo x real time",
               "OpenSim 4.6 [s]", "paper OpenSim 2.4 [s]", "paper SIMM [s]"]
-    rows, totals = [], {"mujoco_s": 0.0, "process_s": 0.0, "opensim_s": 0.0, "opensim_runs": 0.0}
+    rows = []
+    totals = {"mujoco_s": 0.0, "process_s": 0.0, "opensim_s": 0.0, "opensim_runs": 0.0, "mujoco_s_same_runs": 0.0}
     for entry in entries:
         if entry.outcome is None:
             continue
@@ -119,6 +120,7 @@ def timing_table(entries: list[Entry]) -> tuple[Table, dict[str, float]]:
         if opensim is not None:
             totals["opensim_s"] += opensim
             totals["opensim_runs"] += 1
+            totals["mujoco_s_same_runs"] += m["wall_s"]
         rows.append([f"{e.name} ({entry.family})", f"{m['sim_time_s']:g}", f"{m['wall_s']:.2f}",
                      f"{entry.process_s:.1f}", f"{m['sim_time_s'] / m['wall_s']:.2f}",
                      f"{opensim:.0f}" if opensim is not None else "-",

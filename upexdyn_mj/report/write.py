@@ -59,8 +59,9 @@ def _blocks(entries: list[Entry], out: Path) -> list[_Block]:
                f"{totals['process_s']:.1f} s in all" + (f"; muscle paths: {', '.join(paths)}." if paths else "."))
     if totals["opensim_runs"]:
         summary += (f" OpenSim 4.6 took {totals['opensim_s']:.0f} s for the {totals['opensim_runs']:.0f} runs whose "
-                    f"committed reference records its time ({totals['opensim_s'] / totals['mujoco_s']:.0f}x "
-                    "MuJoCo's simulation time for all the runs).")
+                    f"committed reference records its time, which MuJoCo simulated in "
+                    f"{totals['mujoco_s_same_runs']:.1f} s "
+                    f"({totals['opensim_s'] / totals['mujoco_s_same_runs']:.0f}x).")
     blocks = [
         _Block("h1", "MuJoCo on the MoBL-ARMS benchmark (Saul et al. 2015)"),
         _Block("p", summary),
