@@ -22,11 +22,11 @@ import numpy as np
 
 from upexdyn_mj.errors import InputError
 from upexdyn_mj.harness.scoring import Score, score
+from upexdyn_mj.harness.states import column_kind
 from upexdyn_mj.harness.storage import read_storage
 
 __all__ = ["Trajectory", "read_trajectory", "compare", "Comparison"]
 
-_VALUE_SUFFIX = "/value"
 _CSV_SUFFIX = "_deg"
 
 
@@ -57,16 +57,15 @@ def read_trajectory(path: Path, translational: Collection[str] = ()) -> Trajecto
         table = read_storage(path)
     except ValueError as error:
         raise InputError(str(error)) from None
+    # without a model every short name may be a coordinate, save 3.x speeds (<name>_u) and muscle states
+    # (<muscle>.activation, .excitation, ...) and paths
+    short = {label for label in table.columns if not any(c in label for c in "/.") and not label.endswith("_u")}
     coordinates = {}
     for label, values in table.columns.items():
-        if label.startswith("/"):
-            if not label.endswith(_VALUE_SUFFIX):
-                continue  # speeds, activations, fibre lengths
-            name = label[:-len(_VALUE_SUFFIX)].rsplit("/", 1)[-1]
-        elif "/" in label or label.endswith(("_u", ".activation", ".fiber_length", ".excitation")):
-            continue
-        else:
-            name = label
+        kind = column_kind(label, short)
+        if kind is None or kind[0] != "value":
+            continue  # speeds, activations, fibre lengths, other states
+        name = kind[1]
         in_degrees = bool(table.in_degrees) or name in translational
         coordinates[name] = np.asarray(values, float) if in_degrees else np.degrees(values)
     return Trajectory(path, table.time_s, coordinates)

@@ -27,7 +27,7 @@ import numpy as np
 from upexdyn_mj.errors import InputError
 from upexdyn_mj.harness.storage import read_storage
 
-__all__ = ["InitialStates", "read_states", "describe_states"]
+__all__ = ["InitialStates", "read_states", "describe_states", "column_kind"]
 
 _MUSCLE_STATES = ("activation", "fiber_length")
 
@@ -55,8 +55,10 @@ class InitialStates:
                 "fiber_lengths": sorted(set(muscles) - set(self.fiber_lengths_m))}
 
 
-def _classify(label: str, coordinates: Collection[str]) -> tuple[str, str] | None:
-    """(kind, name) of a column: kind is value, speed, activation or fiber_length; None if neither."""
+def column_kind(label: str, coordinates: Collection[str]) -> tuple[str, str] | None:
+    """(kind, name) of a states column: kind is value, speed, activation or fiber_length; None if neither.
+
+    A short name is a coordinate's only if it is in ``coordinates`` (module docstring)."""
     parts = label.strip("/").split("/")
     if label.startswith("/") and len(parts) == 4 and parts[0] == "jointset" and parts[3] in ("value", "speed"):
         return parts[3], parts[2]
@@ -95,7 +97,7 @@ def read_states(path: str | Path, *, at_s: float | None = None, coordinates: Col
     found: dict[str, dict[str, float]] = {"value": {}, "speed": {}, "activation": {}, "fiber_length": {}}
     ignored = []
     for label, column in table.columns.items():
-        kind = _classify(label, coordinates)
+        kind = column_kind(label, coordinates)
         if kind is None:
             ignored.append(label)
             continue
