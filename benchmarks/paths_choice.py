@@ -21,7 +21,7 @@ import json
 from pathlib import Path
 
 from upexdyn_mj.harness.experiments import load_experiment, load_family, stock_experiments
-from upexdyn_mj.harness.reference_runs import recorded_failure, reference_path
+from upexdyn_mj.harness.reference_runs import recorded_failure, reference_wall_s
 from upexdyn_mj.harness.run import Request, run
 
 MODES = {"mujoco": ("mujoco", "step"), "opensim/step": ("opensim", "step"), "opensim/stage": ("opensim", "stage")}
@@ -31,14 +31,6 @@ SPEED_GOAL_S = {"module2_elbow": 1.0, "module4_shoulder": 2.0, "module4_elbow": 
 def _worst(metrics: dict, reference: str) -> float | None:
     values = [s[reference]["rmse_deg"] for s in metrics["scores"].values() if s.get(reference)]
     return max(values) if values else None
-
-
-def _opensim_wall_s(family: str, name: str) -> float | None:
-    path = reference_path(family, name)
-    book = path.parent / "provenance.json"
-    if not book.exists():
-        return None
-    return json.loads(book.read_text()).get(path.name, {}).get("wall_s")
 
 
 def main() -> None:
@@ -58,7 +50,7 @@ def main() -> None:
             if (failure := recorded_failure(family_name, name)) is not None:
                 print(f"{family_name:12} {name:17} {failure}")
                 continue
-            opensim_s = _opensim_wall_s(family_name, name)
+            opensim_s = reference_wall_s(family_name, name)
             for mode in args.mode or list(MODES):
                 paths, evaluation = MODES[mode]
                 request = Request(experiment=load_experiment(name), family=family, paths=paths,

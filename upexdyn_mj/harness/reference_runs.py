@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import time
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -19,7 +20,8 @@ from upexdyn_mj.runtime.model_info import ModelInfo
 if TYPE_CHECKING:
     from upexdyn_mj.opensim_engine import OpenSimRun
 
-__all__ = ["Trajectories", "reference_path", "failure_path", "recorded_failure", "stored_run", "published_run",
+__all__ = ["Trajectories", "reference_path", "failure_path", "recorded_failure", "reference_wall_s", "stored_run",
+           "published_run",
            "kinematics_run", "opensim_forward",
            "live_opensim_run", "write_reference", "OPENSIM_ACCURACY"]
 
@@ -33,6 +35,16 @@ Trajectories = tuple[np.ndarray, dict[str, np.ndarray]]
 def reference_path(family: str, experiment: str, *, as_is: bool = False) -> Path:
     """The committed OpenSim 4.6 run; ``as_is``: with every force, where the experiment leaves some out."""
     return references_dir() / family / f"{experiment}{'_as_is' if as_is else ''}.sto"
+
+
+def reference_wall_s(family: str, experiment: str) -> float | None:
+    """OpenSim 4.6's wall time [s] for the committed run, as ``provenance.json`` beside it records it
+    (None: no record, as for references made before provenance was kept)."""
+    path = reference_path(family, experiment)
+    book = path.parent / "provenance.json"
+    if not book.exists():
+        return None
+    return json.loads(book.read_text()).get(path.name, {}).get("wall_s")
 
 
 def failure_path(family: str, experiment: str, *, as_is: bool = False) -> Path:

@@ -5,11 +5,11 @@ Each table is a header and rows of strings, written as Markdown and HTML by :mod
 
 from __future__ import annotations
 
-import json
+import functools
 from dataclasses import dataclass
 
 from upexdyn_mj.config import project_root, read_toml
-from upexdyn_mj.harness.reference_runs import reference_path
+from upexdyn_mj.harness.reference_runs import reference_wall_s
 from upexdyn_mj.report.suite import Entry
 
 __all__ = ["Table", "fidelity_table", "headline_table", "timing_table", "paper_figure"]
@@ -23,7 +23,9 @@ class Table:
     rows: list[list[str]]
 
 
+@functools.cache
 def _paper() -> dict:
+    """``reference_results/paper.toml``: committed quotations, read once per process."""
     return read_toml(project_root() / "reference_results" / "paper.toml")
 
 
@@ -93,11 +95,7 @@ def headline_table(entries: list[Entry]) -> Table:
 
 def opensim_wall_s(entry: Entry) -> float | None:
     """OpenSim 4.6's wall time for the same run, from the committed reference's provenance."""
-    path = reference_path(entry.family, entry.experiment.name)
-    book = path.parent / "provenance.json"
-    if not book.exists():
-        return None
-    return json.loads(book.read_text()).get(path.name, {}).get("wall_s")
+    return reference_wall_s(entry.family, entry.experiment.name)
 
 
 def timing_table(entries: list[Entry]) -> tuple[Table, dict[str, float]]:
