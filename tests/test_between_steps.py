@@ -184,3 +184,15 @@ def test_extra_forward_calls_between_steps_change_nothing(elbow_experiment):
                     mujoco.mj_forward(model, data)
         finals.append(data.qpos.copy())
     assert np.abs(finals[0] - finals[1]).max() < 1e-12
+
+
+def test_a_model_running_its_recorded_paths_is_known_to_run_the_engine(elbow_experiment):
+    """``paths`` None means the file's ``paths:default`` (opensim for a conversion by this version), and
+    the run says how the engine ran, as for an explicit ``opensim``."""
+    from dataclasses import replace
+
+    from upexdyn_mj.harness.mujoco_engine import simulate
+
+    run = simulate(replace(elbow_experiment, paths=None, path_evaluation="step"), duration_s=0.01,
+                   muscles="passive", activation=0.0)
+    assert run.path_evaluation == "step"

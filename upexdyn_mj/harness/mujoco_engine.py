@@ -14,7 +14,7 @@ from mujoco import rollout
 from converters.mjcf import compile_spec
 from upexdyn_mj.errors import InputError, SimulationFailed
 from upexdyn_mj.harness.inputs import Start
-from upexdyn_mj.runtime.install import equilibrate, installed, load_callbacks
+from upexdyn_mj.runtime.install import default_paths, equilibrate, installed, load_callbacks
 from upexdyn_mj.runtime.locking import lock_coordinates
 from upexdyn_mj.runtime.model_info import ModelInfo
 from upexdyn_mj.runtime.pruning import drop_muscles
@@ -212,7 +212,8 @@ def simulate(experiment: ExperimentModel, *, duration_s: float, muscles: str = "
     by degrees), the two runs part, and once per step can swing the wrist past its range until MuJoCo
     resets the run.
     """
-    engine = muscles != "none" and experiment.paths == "opensim"
+    # None: the model's recorded paths, as installed() takes them
+    engine = muscles != "none" and (experiment.paths or default_paths(experiment.model)) == "opensim"
     began = time.perf_counter()
     try:
         run = simulate_once(experiment, duration_s=duration_s, muscles=muscles, activation=activation, start=start)
