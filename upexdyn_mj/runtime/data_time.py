@@ -4,8 +4,8 @@ A numba callback gets the ``mjData`` pointer and nothing else; the Python bindin
 a property, not as an array. The byte offset of ``time`` is the same for every ``mjData`` of one
 MuJoCo build, so it is found once per process: two sentinel times are written to a scratch
 ``MjData`` and the struct is searched for them, 8 bytes at a time from its start, no further than
-where they are (the field lies inside the struct, so the search never reads past it). The offset is checked on each data
-it is used for.
+where they are (the field lies inside the struct, so the search never reads past it). The offset is
+checked on each data it is used for.
 """
 
 from __future__ import annotations

@@ -56,10 +56,10 @@ HOLD_STEPS = 10.0
 STEP_SHARE = 0.75
 """a path is computed again once time has moved this share of a step past its last exact computation:
 RK4's last stage (h) does, its middle stages (h/2) and the next step's first (0) do not"""
-STATE_COLUMNS = 7
+STATE_COLUMNS = 6
 """per actuator: t_e [s], 1 if q_e is set, L_e [m], 1 if q_p is set (one step before q_e), L_p [m], the
-time [s] up to which every evaluation is exact, spare"""
-(_TIME, _HAS_E, _LENGTH, _HAS_P, _LENGTH_P, _EXACT_UNTIL, _SPARE) = range(STATE_COLUMNS)
+time [s] up to which every evaluation is exact"""
+(_TIME, _HAS_E, _LENGTH, _HAS_P, _LENGTH_P, _EXACT_UNTIL) = range(STATE_COLUMNS)
 
 
 @njit(cache=CACHE, error_model="numpy")

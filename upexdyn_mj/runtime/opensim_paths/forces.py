@@ -156,7 +156,7 @@ def register(model: mujoco.MjModel, data: mujoco.MjData, tables: PathTables | No
     state = np.zeros((nu, STATE_COLUMNS))
     exact = [np.zeros((nu, nv)) for _ in range(4)]  # q_e, q_p, Q_e, Q_p
     dof_qpos = np.array([model.jnt_qposadr[model.dof_jntid[i]] for i in range(model.nv)] or [0], dtype=np.int64)
-    actuator_path = np.full(max(model.nu, 1), -1, dtype=np.int64)
+    actuator_path = np.full(nu, -1, dtype=np.int64)
     for i in range(model.nu):
         name = model.actuator(i).name
         if name in tables.names:
@@ -168,7 +168,7 @@ def register(model: mujoco.MjModel, data: mujoco.MjData, tables: PathTables | No
     entries = np.zeros((MAX_ENTRIES, ENTRY_COLUMNS))
     cache = np.zeros((max(len(tables.wraps), 1), 2, 4))
     near = np.zeros((max(len(tables.wraps), 1) + 1, NEAR_SLOTS, NEAR_COLUMNS))
-    q = np.zeros((max(model.nu, 1), max(model.nv, 1)))
+    q = np.zeros((nu, nv))
     arrays = (tables.paths, tables.points, tables.functions, tables.coordinates, tables.wraps, tables.objects)
     values = (data.qpos.ctypes.data, data.qvel.ctypes.data, data.xpos.ctypes.data, data.xmat.ctypes.data,
               data.xanchor.ctypes.data, data.xaxis.ctypes.data, data.qfrc_passive.ctypes.data, model.nq, model.nv,
