@@ -34,6 +34,7 @@ __all__ = [
     "WrapObject",
     "PathWrap",
     "GeometryPath",
+    "Mesh",
     "Model",
 ]
 
@@ -272,12 +273,33 @@ class GeometryPath:
 
 
 @dataclass(frozen=True)
+class Mesh:
+    """A bone surface drawn on a body; display only (no mass, no contact).
+
+    ``file`` is the name as the model writes it (``humerus.vtp``, ``femur.asc``);
+    the model's ``mesh_dirs`` say where its format looks for it. ``frame``
+    places the surface on its body and ``scale`` stretches it along the
+    frame's axes before placing.
+    """
+
+    file: str
+    frame: Frame
+    scale: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    source: str = ""
+
+    @property
+    def body(self) -> str:
+        return self.frame.body
+
+
+@dataclass(frozen=True)
 class Model:
     """A musculoskeletal model, independent of file format and engine."""
 
     name: str
     source_file: str
     format_version: int
+    """the file format's version (an .osim Version such as 40000); 0 for formats without one (SIMM)"""
     ground: str
     gravity_m_s2: tuple[float, float, float]
     bodies: tuple[Body, ...]
@@ -291,6 +313,10 @@ class Model:
     """Millard2012EquilibriumMuscle and Schutte1993Muscle_Deprecated parameters, in file order"""
     unconverted: tuple[RawComponent, ...] = ()
     """Components read but not converted yet (other muscle kinds, ligaments, other forces)."""
+    meshes: tuple[Mesh, ...] = ()
+    """Bone surfaces for drawing, in file order."""
+    mesh_dirs: tuple[str, ...] = ()
+    """Folders the source format searches for mesh files, first match wins (absolute paths)."""
 
     def body(self, name: str) -> Body:
         return _find(self.bodies, name, "body")

@@ -7,14 +7,20 @@ from pathlib import Path
 
 import pytest
 
+from upexdyn_mj.pictures.gl import prefer_headless
+
+prefer_headless()  # before any test module imports mujoco (converters does): rendering tests need EGL here
+
 REPO = Path(__file__).resolve().parent.parent
 UPSTREAM = REPO.parent / "shared" / "upstream"
 
 os.environ.setdefault("UPEXDYN_RELEASE", str(UPSTREAM / "MoBL-ARMS Upper Extremity Model"))
 os.environ.setdefault("UPEXDYN_TUTORIAL33", str(UPSTREAM / "MoBL_ARMS_OpenSim_tutorial_33"))
+os.environ.setdefault("UPEXDYN_SIMM", str(UPSTREAM / "simm"))
 
 RELEASE = Path(os.environ["UPEXDYN_RELEASE"])
 TUTORIAL33 = Path(os.environ["UPEXDYN_TUTORIAL33"])
+SIMM = Path(os.environ["UPEXDYN_SIMM"])
 MS41 = RELEASE / "Benchmarking Simulations" / "4.1 Model with Millard-Schutte Matched Curves"
 DEMO_OSIM = REPO / "assets" / "osim" / "demo_arm.osim"
 DEMO_OSIM_30000 = REPO / "assets" / "osim" / "demo_arm_30000.osim"
@@ -61,6 +67,14 @@ def tutorial33_dir() -> Path:
     if not (TUTORIAL33 / "ModelFiles").is_dir():
         pytest.skip(f"MoBL-ARMS 3.3 tutorial not found at {TUTORIAL33} (set UPEXDYN_TUTORIAL33)")
     return TUTORIAL33
+
+
+@pytest.fixture(scope="session")
+def simm_dir() -> Path:
+    """The legacy SIMM models (read in place; tests copy to tmp_path before editing)."""
+    if not (SIMM / "opensim-core_simmToOpenSim_test").is_dir():
+        pytest.skip(f"SIMM models not found at {SIMM} (set UPEXDYN_SIMM)")
+    return SIMM
 
 
 @pytest.fixture(scope="session")

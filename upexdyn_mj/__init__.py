@@ -28,7 +28,11 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-from upexdyn_mj.errors import ConversionError, UpexdynError
+from upexdyn_mj.pictures.gl import prefer_headless
+
+prefer_headless()  # before anything imports mujoco: it picks its OpenGL once
+
+from upexdyn_mj.errors import ConversionError, UpexdynError  # noqa: E402
 
 if TYPE_CHECKING:
     from upexdyn_mj.loading import load, load_spec

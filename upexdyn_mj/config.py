@@ -10,8 +10,13 @@ environment variable, then a default relative to the working directory:
   ``UPEXDYN_RELEASE``, else ``../shared/upstream/MoBL-ARMS Upper Extremity Model``;
 - the folder holding ``ModelFiles/`` of the 3.3 tutorial: ``--tutorial33``,
   ``UPEXDYN_TUTORIAL33``, else ``../shared/upstream/MoBL_ARMS_OpenSim_tutorial_33``;
-- caches (fitted conversions, OpenSim samples): ``--cache``, ``UPEXDYN_CACHE``,
-  else ``$XDG_CACHE_HOME/upexdyn-mj`` or ``~/.cache/upexdyn-mj``.
+- the folder of legacy SIMM models (the SIMM reader's test data): ``UPEXDYN_SIMM``,
+  else ``../shared/upstream/simm``;
+- caches (fitted conversions, OpenSim samples, converted meshes): ``--cache``, ``UPEXDYN_CACHE``,
+  else ``$XDG_CACHE_HOME/upexdyn-mj`` or ``~/.cache/upexdyn-mj``;
+- bone meshes beyond the folders a model's own format searches: ``--geometry``,
+  ``UPEXDYN_GEOMETRY`` (folders separated by ``os.pathsep``), then the release's
+  ``Benchmarking Simulations/Geometry`` if the release is found.
 
 The data defaults are tried relative to the working directory first, then to
 the project folder, so ``upexdyn-run`` finds ``../shared/upstream`` from the
@@ -36,11 +41,13 @@ else:  # pragma: no cover
     import tomli as tomllib
 
 __all__ = ["DataNotFound", "data_root", "project_root", "experiments_dir", "references_dir", "demo_model",
-           "cache_dir", "read_toml", "DOWNLOAD_HELP"]
+           "cache_dir", "geometry_dirs", "read_toml", "DOWNLOAD_HELP"]
 
 _ROOTS = {
     "release": ("UPEXDYN_RELEASE", "--release", "MoBL-ARMS Upper Extremity Model", "Benchmarking Simulations"),
     "tutorial33": ("UPEXDYN_TUTORIAL33", "--tutorial33", "MoBL_ARMS_OpenSim_tutorial_33", "ModelFiles"),
+    # Legacy SIMM models (joint and muscle files) for the SIMM reader's checks; no option takes it yet.
+    "simm": ("UPEXDYN_SIMM", "--simm", "simm", "opensim-core_simmToOpenSim_test"),
 }
 _SHARED = Path("..") / "shared" / "upstream"
 _MARKER = Path("experiments") / "families.toml"
@@ -92,6 +99,21 @@ def cache_dir(override: str | Path | None = None) -> Path:
         return Path(given).expanduser()
     base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
     return Path(base) / "upexdyn-mj"
+
+
+def geometry_dirs(override: str | Path | None = None) -> list[Path]:
+    """Folders to look for bone meshes in after a model's own (:data:`converters.model.Model.mesh_dirs`).
+
+    The release's ``Geometry`` folder comes last: the 2014 tutorial's files name the same 33 bones
+    and ship without them.
+    """
+    folders = [Path(override).expanduser()] if override else []
+    folders += [Path(p).expanduser() for p in os.environ.get("UPEXDYN_GEOMETRY", "").split(os.pathsep) if p]
+    try:
+        folders.append(data_root("release") / "Benchmarking Simulations" / "Geometry")
+    except DataNotFound:
+        pass
+    return folders
 
 
 def data_root(kind: str, override: str | Path | None = None) -> Path:

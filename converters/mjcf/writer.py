@@ -17,14 +17,17 @@ Layout of the result:
   the muscle models the runtime computes, one actuator on it
   (:mod:`converters.mjcf.actuators`); a ligament's path is a tendon without
   actuator, its force listed in ``Conversion.omitted`` as not applied;
-- no joint limits, armature, damping, contacts or geoms that OpenSim lacks
+- bone meshes or capsules to look at (:mod:`converters.mjcf.visuals`: no mass, no contact);
+- no joint limits, armature, damping or contacts that OpenSim lacks
   (wrap geoms collide with nothing; moving-point slides carry a tiny armature).
 """
 
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Mapping
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -49,6 +52,7 @@ from converters.mjcf.muscle_paths import PathNote, PathOptions, add_paths
 from converters.mjcf.opensim_paths import add_opensim_paths
 from converters.mjcf.tendons import MovingAxis, TendonPlan
 from converters.mjcf.transforms import quat_from_matrix
+from converters.mjcf.visuals import add_visuals
 from converters.model import Body, CoordinateLimitForce, Frame, Joint, Model, MotionType, RawComponent
 from converters.rotations import axis_angle
 
@@ -118,11 +122,13 @@ def restraint_si(force: CoordinateLimitForce, motion: MotionType) -> tuple[float
 
 
 def write_mjcf(model: Model, *, timestep_s: float = 0.001, paths: PathOptions | None = None,
-               default_paths: str = "opensim") -> Conversion:
+               default_paths: str = "opensim", mesh_files: Mapping[str, str | Path] | None = None) -> Conversion:
     """Build an MjSpec of ``model``: skeleton, coordinate couplings, restraints and muscle paths.
 
     ``default_paths`` (:data:`schema.PATHS_CHOICES`) is recorded as ``paths:default``: the paths the
     runtime uses unless a run says otherwise (``mujoco`` for a model without muscle paths).
+    ``mesh_files`` gives, by the name a model's mesh has in its file, a file MuJoCo reads
+    (:func:`converters.meshes.mujoco_mesh_file`); bodies without one are drawn as capsules.
     """
     if default_paths not in schema.PATHS_CHOICES:
         raise ValueError(f"default_paths must be one of {schema.PATHS_CHOICES}, got {default_paths!r}")
@@ -143,6 +149,7 @@ def write_mjcf(model: Model, *, timestep_s: float = 0.001, paths: PathOptions | 
     for aj in axis_joints:
         by_joint.setdefault(aj.joint, []).append(aj)
     conversion.body_frames = _add_bodies(model, spec, by_joint, conversion.approximations)
+    conversion.omitted.extend(add_visuals(model, spec, conversion.body_frames, mesh_files))
     _add_couplings(model, spec, conversion)
     _add_coordinate_data(model, spec, coordinates)
     _add_restraints(model, spec)

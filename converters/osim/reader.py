@@ -31,6 +31,7 @@ from converters.model import (
 )
 from converters.osim.forces import read_constraints_and_forces
 from converters.osim.functions import find_function
+from converters.osim.meshes import mesh_dirs, read_meshes
 from converters.osim.paths import read_paths, read_wrap_objects
 from converters.osim.xml import Source, element_path, parse_document, set_objects
 
@@ -84,6 +85,7 @@ def read_osim(path: str | Path) -> Model:
     wrap_objects = read_wrap_objects(src, model_el, body_names, ground)
     paths = read_paths(src, model_el, body_names, ground, {c.name: c.default_value for c in coordinates},
                        [w.name for w in wrap_objects])
+    meshes, display_only = read_meshes(src, model_el, ground, set(body_names))
     gravity = src.floats(model_el, "gravity", 3, default=(0.0, -9.80665, 0.0))
     model = Model(
         name=model_el.get("name", path.stem),
@@ -99,7 +101,9 @@ def read_osim(path: str | Path) -> Model:
         wrap_objects=tuple(wrap_objects),
         paths=tuple(paths),
         muscles=tuple(muscles),
-        unconverted=tuple(unconverted),
+        unconverted=tuple(unconverted) + tuple(display_only),
+        meshes=tuple(meshes),
+        mesh_dirs=mesh_dirs(path),
     )
     _check_references(src, model)
     return model

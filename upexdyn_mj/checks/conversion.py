@@ -92,8 +92,8 @@ def conversion_report(osim_path: Path, mjcf_path: Path, conversion: Conversion, 
         for a in conversion.approximations
     ]
     report["omitted"] = [{"kind": k, "name": n, "source": s} for k, n, s in conversion.omitted]
-    report["not_converted_by_design"] = ["display geometry (mesh files): MuJoCo bodies carry no geoms; "
-                                         "contacts are disabled as in the benchmark"]
+    report["not_converted_by_design"] = ["contacts: disabled, as in the benchmark (bone meshes and capsules are "
+                                         "drawn only: no mass, no contact)"]
     return report
 
 

@@ -27,7 +27,7 @@ class OneLineParser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from upexdyn_mj.cli import compare, driven, forward, gravity, models, report
+    from upexdyn_mj.cli import compare, driven, forward, gravity, models, report, view
 
     parser = OneLineParser(prog=PROG, description=__doc__.split("\n")[0],
                            formatter_class=argparse.ArgumentDefaultsHelpFormatter)
@@ -40,6 +40,7 @@ def build_parser() -> argparse.ArgumentParser:
     models.add_commands(commands)
     compare.add_command(commands)
     report.add_command(commands)
+    view.add_command(commands)
     return parser
 
 

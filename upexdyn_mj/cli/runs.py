@@ -39,6 +39,11 @@ def add_run_options(parser: argparse.ArgumentParser, *, duration: str, free: str
                              "step's other three evaluations (step), or at every evaluation (stage, 3-4 times slower)")
     parser.add_argument("--out", default="results", metavar="DIR", help="results folder")
     parser.add_argument("--overwrite", action="store_true", help="replace the results of an earlier run")
+    parser.add_argument("--video", action="store_true",
+                        help="also write run.mp4: the run in real time, 30 frames per simulated second")
+    parser.add_argument("--geometry", metavar="DIR",
+                        help="a folder of bone meshes (.vtp, .stl, .obj) to look in before the model's own and "
+                             "UPEXDYN_GEOMETRY, for start.png, end.png and the video")
     data_options(parser)
     cache_option(parser, "fitted muscle-path conversions")
 
@@ -67,9 +72,10 @@ def parse_free(items: list[str] | None) -> tuple[str, ...] | None:
 def execute(request: Request, args: argparse.Namespace, model: Subject | None = None) -> int:
     """Check ``request``, run it and write its results to ``OUT/<label>/``; prints a summary."""
     from upexdyn_mj.cli.options import writable_folder
-    from upexdyn_mj.harness.outcome import OUTPUT_FILES, refuse_overwrite
+    from upexdyn_mj.harness.outcome import refuse_overwrite
+    from upexdyn_mj.harness.pictures import Painter
     from upexdyn_mj.harness.plotting import load_matplotlib
-    from upexdyn_mj.harness.results import write_outputs
+    from upexdyn_mj.harness.results import output_files, write_outputs
     from upexdyn_mj.harness.run import check_request, run
     from upexdyn_mj.harness.subject import read_subject
 
@@ -77,11 +83,11 @@ def execute(request: Request, args: argparse.Namespace, model: Subject | None = 
     model = model or read_subject(request.model_path())
     check_request(request, model)
     directory = out / request.label
-    refuse_overwrite([directory / name for name in OUTPUT_FILES], args.overwrite)
+    refuse_overwrite(output_files(directory, pictures=True, video=args.video), args.overwrite)
     # matplotlib (0.25 s) is imported while the simulations run: they let go of the GIL
     outcome = run(request, announce=lambda line: print(line, file=sys.stderr, flush=True), model=model,
                   meanwhile=load_matplotlib)
-    write_outputs(outcome, directory, overwrite=args.overwrite)
+    write_outputs(outcome, directory, overwrite=args.overwrite, painter=Painter(args.geometry), video=args.video)
     summarise(outcome.metrics, directory)
     return 0
 

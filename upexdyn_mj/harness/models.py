@@ -15,10 +15,10 @@ from upexdyn_mj.config import cache_dir
 
 __all__ = ["fitted_spec", "fitted_spec_path", "writer_spec", "CONVERTER_FORMAT"]
 
-CONVERTER_FORMAT = 4
+CONVERTER_FORMAT = 5
 """Part of the cache key: raise it when the writer or the fit changes what a model converts to
 (2: Millard control bounds as OpenSim 4.6 holds them, ligaments' paths fitted; 3: OpenSim's paths stored
-for the path engine)."""
+for the path engine; 4: the paths a run uses by default recorded; 5: capsules drawn for the bones)."""
 
 
 def writer_spec(model: Model) -> mujoco.MjSpec:

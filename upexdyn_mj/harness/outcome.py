@@ -9,9 +9,26 @@ import numpy as np
 
 from upexdyn_mj.errors import OutputExists
 
-__all__ = ["Outcome", "OUTPUT_FILES", "refuse_overwrite"]
+__all__ = ["Outcome", "Motion", "OUTPUT_FILES", "PICTURE_FILES", "VIDEO_FILE", "refuse_overwrite"]
 
 OUTPUT_FILES = ("trajectory.csv", "metrics.json", "plot.png", "states.sto")
+PICTURE_FILES = ("start.png", "end.png")
+VIDEO_FILE = "run.mp4"
+
+
+@dataclass(frozen=True)
+class Motion:
+    """What a picture of the run needs: the pose it started from and how its free coordinates moved."""
+
+    model_path: Path
+    start_values: dict[str, float]
+    """every independent coordinate at the start [rad or m]"""
+    time_s: np.ndarray
+    free_values: dict[str, np.ndarray]
+    """each free coordinate over ``time_s`` [rad or m]"""
+
+    def values_at(self, k: int) -> dict[str, float]:
+        return {**self.start_values, **{c: float(v[k]) for c, v in self.free_values.items()}}
 
 
 @dataclass
@@ -25,6 +42,7 @@ class Outcome:
     """MuJoCo without the experiment's ``opensim_without`` muscles (scored against "opensim"), if run"""
     states_columns: dict[str, np.ndarray] = field(default_factory=dict)
     """the run as OpenSim names its states (rad, m), for ``states.sto``"""
+    motion: Motion | None = None
 
 
 def refuse_overwrite(targets: list[Path], overwrite: bool) -> None:

@@ -4,24 +4,37 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from upexdyn_mj.harness.outcome import OUTPUT_FILES, Outcome, refuse_overwrite
+from upexdyn_mj.harness.outcome import OUTPUT_FILES, PICTURE_FILES, VIDEO_FILE, Outcome, refuse_overwrite
 from upexdyn_mj.harness.plotting import plot_run
 from upexdyn_mj.harness.storage import write_storage
 
-__all__ = ["write_outputs"]
+if TYPE_CHECKING:
+    from upexdyn_mj.harness.pictures import Painter
+
+__all__ = ["write_outputs", "output_files"]
 
 
-def write_outputs(outcome: Outcome, directory: Path, *, overwrite: bool = False) -> Path:
-    """``trajectory.csv``, ``metrics.json``, ``plot.png`` and ``states.sto`` under ``directory``.
+def output_files(directory: Path, *, pictures: bool = False, video: bool = False) -> list[Path]:
+    """Every file :func:`write_outputs` writes into ``directory`` with these options."""
+    names = OUTPUT_FILES + (PICTURE_FILES if pictures else ()) + ((VIDEO_FILE,) if video else ())
+    return [directory / name for name in names]
+
+
+def write_outputs(outcome: Outcome, directory: Path, *, overwrite: bool = False, painter: Painter | None = None,
+                  video: bool = False) -> Path:
+    """``trajectory.csv``, ``metrics.json``, ``plot.png`` and ``states.sto`` under ``directory``; with a
+    ``painter`` also ``start.png`` and ``end.png`` (the model at the run's first and last pose), and with
+    ``video`` ``run.mp4``.
 
     ``states.sto`` holds the free coordinates' values and speeds and every muscle's activation and
     fibre length with OpenSim 4's state names, in rad and m (``inDegrees=no``), so OpenSim reads it
     as states (a ForwardTool ``states_file``, ``TimeSeriesTable``) and our ``--states`` takes a row.
     """
-    targets = [directory / name for name in OUTPUT_FILES]
+    targets = output_files(directory, pictures=painter is not None, video=video)
     refuse_overwrite(targets, overwrite)
     directory.mkdir(parents=True, exist_ok=True)
     without = "_".join(outcome.metrics.get("opensim_without", []))
@@ -33,4 +46,10 @@ def write_outputs(outcome: Outcome, directory: Path, *, overwrite: bool = False)
     plot_run(outcome, targets[2])
     write_storage(targets[3], outcome.time_s, outcome.states_columns, in_degrees=False,
                   name=f"{outcome.metrics['experiment']}_states", overwrite=True)
+    if painter is not None and outcome.motion is not None:
+        painter.stills(outcome.motion, directory)
+    if video and outcome.motion is not None:
+        from upexdyn_mj.harness.pictures import Painter
+
+        (painter or Painter()).video(outcome.motion, directory)
     return directory

@@ -14,7 +14,7 @@ from upexdyn_mj.harness import reference_runs
 from upexdyn_mj.harness.experiments import Experiment, Family
 from upexdyn_mj.harness.inputs import Start, input_file, resolve_start
 from upexdyn_mj.harness.models import fitted_spec, writer_spec
-from upexdyn_mj.harness.outcome import Outcome
+from upexdyn_mj.harness.outcome import Motion, Outcome
 from upexdyn_mj.harness.scoring import score
 from upexdyn_mj.harness.subject import Subject, read_subject
 from upexdyn_mj.runtime.model_info import describe
@@ -231,7 +231,8 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
         metrics["opensim_scores"][c] = _opensim_scores(dict(sources), c)
         references[c] = {k: (r[0], r[1][c]) if r is not None and c in r[1] else None for k, r in sources}
     columns = _states_columns(model, free, coords, speeds, muscle_states)
-    return Outcome(metrics, time_s, trajectory, references, without_deg, columns)
+    motion = Motion(Path(model_path), dict(start.values), np.asarray(time_s), {c: np.asarray(coords[c]) for c in free})
+    return Outcome(metrics, time_s, trajectory, references, without_deg, columns, motion)
 
 
 def _paths(request: Request, spec) -> str:  # type: ignore[no-untyped-def]

@@ -1,0 +1,102 @@
+"""Pictures of runs: the model at a run's first and last pose, and an MP4 of the whole run.
+
+Runs lock coordinates, so each has its own compiled model; pictures use the
+whole model instead, converted once per file with its bone meshes (or
+capsules), and pose it from the run's coordinate values: a picture costs
+milliseconds, not a compile.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import mujoco
+import numpy as np
+from numpy.typing import NDArray
+
+from converters.model import Model
+from upexdyn_mj.config import cache_dir, geometry_dirs
+from upexdyn_mj.harness.outcome import PICTURE_FILES, VIDEO_FILE, Motion
+from upexdyn_mj.harness.subject import read_subject
+from upexdyn_mj.pictures.scene import RenderModel, mesh_files, place_camera, render_model
+from upexdyn_mj.runtime.model_info import ModelInfo, describe
+
+__all__ = ["Painter", "viewable_model", "dressed_spec", "add_found_meshes"]
+
+
+def viewable_model(path: Path, geometry: str | Path | None = None, cache: Path | None = None):  # type: ignore[no-untyped-def]
+    """``path`` compiled to look at (:func:`dressed_spec`)."""
+    from converters.mjcf import compile_spec
+
+    return compile_spec(dressed_spec(path, geometry, cache))
+
+
+def dressed_spec(path: Path, geometry: str | Path | None = None, cache: Path | None = None) -> mujoco.MjSpec:
+    """An MJCF as it was converted; an ``.osim`` through the writer, with the bone meshes that are found
+    (the model's folders, then :func:`upexdyn_mj.config.geometry_dirs`) converted into ``cache``'s ``meshes/``."""
+    from upexdyn_mj.harness.models import writer_spec
+
+    subject = read_subject(path)
+    if subject.spec is not None:
+        return subject.spec
+    spec = writer_spec(subject.osim)
+    add_found_meshes(spec, subject.osim, geometry, cache)
+    return spec
+
+
+def add_found_meshes(spec: mujoco.MjSpec, model: Model, geometry: str | Path | None = None,
+                     cache: Path | None = None) -> tuple[int, list[tuple[str, str, str]]]:
+    """``model``'s bone meshes that are found, converted into ``cache``'s ``meshes/``, added to ``spec`` (a
+    conversion of ``model``); returns how many files were found and the omissions of those that were not."""
+    from converters.mjcf.visuals import add_meshes
+
+    files = mesh_files(model, cache_dir(cache) / "meshes", geometry_dirs(geometry))
+    return len(files), add_meshes(spec, model.meshes, files, model.ground)
+
+
+class Painter:
+    """Draws runs of any number of models, each model made ready once.
+
+    ``geometry``: a folder to look for bone meshes in before the usual ones
+    (:func:`upexdyn_mj.config.geometry_dirs`); ``cache``: where converted
+    meshes are kept (default: the project cache's ``meshes/``).
+    """
+
+    def __init__(self, geometry: str | Path | None = None, cache: Path | None = None) -> None:
+        self._geometry, self._cache = geometry, cache
+        self._models: dict[Path, tuple[RenderModel, ModelInfo]] = {}
+
+    def stills(self, motion: Motion, directory: Path) -> list[Path]:
+        """``start.png`` and ``end.png`` of ``motion`` in ``directory``, framed alike."""
+        from upexdyn_mj.pictures.images import render_poses, save_png
+
+        scene, info = self._scene(motion.model_path)
+        poses = [self._qpos(scene, info, motion.values_at(k)) for k in (0, len(motion.time_s) - 1)]
+        place_camera(scene.model, poses)
+        return [save_png(image, directory / name)
+                for image, name in zip(render_poses(scene, poses), PICTURE_FILES, strict=True)]
+
+    def video(self, motion: Motion, directory: Path, fps: int | None = None) -> Path:
+        """``run.mp4``: ``motion`` in real time, framed to hold every pose it passes."""
+        from upexdyn_mj.pictures.images import frames
+        from upexdyn_mj.pictures.video import FPS, frame_times, write_mp4
+
+        scene, info = self._scene(motion.model_path)
+        poses = np.array([self._qpos(scene, info, motion.values_at(int(k)))
+                          for k in frame_times(motion.time_s, fps or FPS)])
+        place_camera(scene.model, poses[:: max(1, len(poses) // 20)])
+        return write_mp4(frames(scene, poses), directory / VIDEO_FILE, fps or FPS)
+
+    def _scene(self, model_path: Path) -> tuple[RenderModel, ModelInfo]:
+        key = Path(model_path).resolve()
+        if key not in self._models:
+            spec = dressed_spec(key, self._geometry, self._cache)
+            self._models[key] = (render_model(spec), describe(spec))
+        return self._models[key]
+
+    @staticmethod
+    def _qpos(scene: RenderModel, info: ModelInfo, values: dict[str, float]) -> NDArray[np.float64]:
+        qpos = scene.model.qpos0.copy()
+        for joint, value in info.joint_values(values).items():
+            qpos[scene.model.joint(joint).qposadr[0]] = value
+        return qpos
