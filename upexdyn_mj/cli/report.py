@@ -26,6 +26,12 @@ def add_command(commands: argparse._SubParsersAction) -> None:
     report.add_argument("--paths", choices=("opensim", "mujoco"),
                         help="MuJoCo's muscle paths: opensim (OpenSim's own, the path engine; the default) or mujoco "
                              "(the fitted tendons, several times faster)")
+    report.add_argument("--geometry", metavar="DIR",
+                        help="a folder of bone meshes to look in first, for the pictures of each run's start and end")
+    report.add_argument("--jobs", type=int, default=1, metavar="N",
+                        help="run N experiments at once in processes of their own (a run with a like-for-like "
+                             "twin already uses two cores)")
+    report.add_argument("--no-pictures", action="store_true", help="draw no start and end pictures")
     report.add_argument("--overwrite", action="store_true", help="replace an existing report")
     report.add_argument("--readme", metavar="FILE",
                         help="also put the headline table into FILE between its results marker lines")
@@ -42,9 +48,14 @@ def run_report(args: argparse.Namespace) -> int:
     if unknown := sorted(set(args.experiment or ()) - set(stock_experiments())):
         raise InputError(f"--experiment {unknown[0]}: not a stock experiment; choose from "
                          f"{', '.join(stock_experiments())}")
+    if args.jobs < 1:
+        raise InputError(f"--jobs must be at least 1, got {args.jobs}")
     refuse_overwrite([out / "index.md", out / "index.html"], args.overwrite)
+    from upexdyn_mj.harness.pictures import Painter
+
+    painter = None if args.no_pictures else Painter(args.geometry)
     entries = run_suite(out, tuple(args.family or SUITE_FAMILIES), args.experiment, overwrite=args.overwrite,
-                        paths=args.paths)
+                        paths=args.paths, painter=painter, workers=args.jobs)
     markdown, page = write_report(entries, out)
     if args.readme:
         from upexdyn_mj.report.write import update_readme

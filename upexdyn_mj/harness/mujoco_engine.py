@@ -19,6 +19,9 @@ from upexdyn_mj.runtime.locking import lock_coordinates
 from upexdyn_mj.runtime.model_info import ModelInfo
 from upexdyn_mj.runtime.pruning import drop_muscles
 
+CHUNK_S = 0.25
+"""simulated time per rollout call: a failed run is found within this much of its failure"""
+
 __all__ = ["MujocoRun", "ExperimentModel", "prepare", "without_actuators", "simulate", "simulate_all"]
 
 
@@ -261,15 +264,8 @@ def simulate_once(experiment: ExperimentModel, *, duration_s: float, muscles: st
             _set_muscle_start(model, data, start)
         mujoco.mj_getState(model, data, state0, spec)
         begin = time.perf_counter()
-        states, _ = rollout.rollout(model, data, state0, controls[None] if controls is not None else None,
-                                    nstep=nstep)
+        states = _rollout_in_chunks(model, data, state0, controls, nstep)
         wall = time.perf_counter() - begin
-    states = np.vstack([state0, states[0]])
-    if not np.all(np.diff(states[:, 0]) > 0):
-        # MuJoCo resets the data (time back to 0) where it finds a NaN or huge acceleration
-        at = float(states[int(np.argmax(np.diff(states[:, 0]) <= 0)), 0])
-        raise SimulationFailed(f"MuJoCo found the simulation unstable at t = {at:.4f} s and reset it "
-                               f"(step {model.opt.timestep:g} s); try a smaller --timestep")
     # FULLPHYSICS is time, qpos, qvel, act, ... in the order of the mjtState bits
     qpos_at = 1
     qvel_at = qpos_at + model.nq
@@ -278,6 +274,32 @@ def simulate_once(experiment: ExperimentModel, *, duration_s: float, muscles: st
     return MujocoRun(states[:, 0], experiment.coordinate_values(states[:, qpos_at:qvel_at]), wall,
                      model.opt.timestep, integrator, experiment.coordinate_speeds(states[:, qvel_at:act_at]),
                      _muscle_states(model, states[:, act_at:act_at + model.na]))
+
+
+def _rollout_in_chunks(model: mujoco.MjModel, data: mujoco.MjData, state0: np.ndarray,
+                       controls: np.ndarray | None, nstep: int) -> np.ndarray:
+    """``state0`` and the ``nstep`` states after it, rolled out :data:`CHUNK_S` of simulated time at a time,
+    so that a run MuJoCo resets is given up soon after, not at its end.
+
+    Each chunk starts from the last one's state and constraint warm start: the result is the one
+    rollout's to the bit (tested).
+    """
+    per_chunk = max(1, int(round(CHUNK_S / model.opt.timestep)))
+    parts = [state0[None]]
+    start, warmstart = state0, None
+    for first in range(0, nstep, per_chunk):
+        steps = min(per_chunk, nstep - first)
+        chunk_controls = None if controls is None else controls[None, first:first + steps]
+        states, _ = rollout.rollout(model, data, start, chunk_controls, nstep=steps, initial_warmstart=warmstart)
+        parts.append(states[0])
+        times = np.concatenate([[start[0]], states[0, :, 0]])
+        if not np.all(np.diff(times) > 0):
+            # MuJoCo resets the data (time back to 0) where it finds a NaN or huge acceleration
+            at = float(times[int(np.argmax(np.diff(times) <= 0))])
+            raise SimulationFailed(f"MuJoCo found the simulation unstable at t = {at:.4f} s and reset it "
+                                   f"(step {model.opt.timestep:g} s); try a smaller --timestep")
+        start, warmstart = states[0, -1].copy(), data.qacc_warmstart.copy()[None]
+    return np.vstack(parts)
 
 
 def simulate_all(runs: list[ExperimentModel], duration_s: float, muscles: str, activation: float | None,

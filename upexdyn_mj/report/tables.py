@@ -12,7 +12,7 @@ from upexdyn_mj.config import project_root, read_toml
 from upexdyn_mj.harness.reference_runs import reference_wall_s
 from upexdyn_mj.report.suite import Entry
 
-__all__ = ["Table", "fidelity_table", "headline_table", "timing_table", "paper_figure"]
+__all__ = ["Table", "fidelity_table", "headline_table", "timing_table", "approximation_table", "paper_figure"]
 
 _JOINT_OF = {"shoulder_elv": "shoulder", "elbow_flexion": "elbow", "flexion": "wrist", "deviation": "wrist"}
 
@@ -125,3 +125,23 @@ def timing_table(entries: list[Entry]) -> tuple[Table, dict[str, float]]:
                      f"{paper['opensim_s']}" if "opensim_s" in paper else "-",
                      f"{paper['simm_s']}" if "simm_s" in paper else "-"])
     return Table(header, rows), totals
+
+
+def approximation_table(approximated: list) -> Table:  # list[findings.Approximations]; findings imports us
+    """One row per approximation of each model file's conversion, and its muscle check."""
+    rows = []
+    for a in approximated:
+        name = f"{a.model.rsplit('/', 1)[-1]} ({a.family})"
+        rows += [[name, w["what"], f"{w['max_error']:.3g} {w['unit']}"] for w in a.writer]
+        if a.muscles:
+            s = a.muscles["summary"]
+            measured = (f"equilibrium max {s['static_max_pct']:.2g} %, trajectory RMS worst "
+                        f"{s['dynamic_rms_worst_pct']:.2g} %, max {s['dynamic_max_worst_pct']:.2g} %")
+            rows.append([name, f"muscles: {len(a.relaxed)} stiff fibres relaxed at 0.5 ms (backward-Euler point); "
+                               "force against OpenSim 4.6's answers", measured])
+        elif a.relaxed:
+            rows.append([name, f"muscles: {len(a.relaxed)} stiff fibres relaxed at 0.5 ms",
+                         "not measured: no committed OpenSim answers for this file (upexdyn-run muscles)"])
+        rows += [[name, f"not converted: {o['kind']} {o['name']}", "-"] for o in a.omitted]
+        rows.append([name, "muscle paths: OpenSim's own (path engine)", "none (exact)"])
+    return Table(["model", "approximation", "measured error"], rows)

@@ -2,57 +2,37 @@
 
 The headline table comes first; then per family the fidelity table and per experiment its figure
 (the run's ``plot.png``: MuJoCo, OpenSim 4.6 like for like and as is, and the published curve, the
-RMSE in the legend); then the timing table and the findings, each with its measured numbers.
+RMSE in the legend) and the model at its first and last pose; then the timing table and the
+findings, each with its measured numbers.
 """
 
 from __future__ import annotations
 
 import html
+import json
 import os
 from dataclasses import dataclass
 from pathlib import Path
 
+from upexdyn_mj.harness.outcome import PICTURE_FILES
+from upexdyn_mj.report.findings import APPROXIMATIONS_FILE, Approximations, approximations, findings
 from upexdyn_mj.report.suite import Entry
-from upexdyn_mj.report.tables import Table, fidelity_table, headline_table, timing_table
+from upexdyn_mj.report.tables import Table, approximation_table, fidelity_table, headline_table, timing_table
 
-__all__ = ["write_report", "findings", "update_readme", "README_START", "README_END"]
+__all__ = ["write_report", "update_readme", "README_START", "README_END"]
 
+_POSES_CAPTION = ("The MuJoCo model at the run's first and last pose (bone meshes where the files were found, else "
+                  "capsules); muscles are drawn along MuJoCo's tendons, which the path engine's runs do not use.")
 README_START, README_END = "<!-- results: made by make readme-results -->", "<!-- results end -->"
 
 
 @dataclass
 class _Block:
-    kind: str  # "h1", "h2", "h3", "p", "table", "image", "list"
+    kind: str  # "h1", "h2", "h3", "p", "table", "image", "poses" (start and end pictures), "list", "link"
     content: object
 
 
-def findings(entries: list[Entry]) -> list[str]:
-    """The findings the runs support, each with its numbers (only those the runs measured).
-
-    Forces OpenSim 4.6 is run without (the experiment files' ``[opensim_reference]``): where its run
-    with them (as is) misses the published one by more than 0.5 deg, the figures both ways and the
-    files' reason, once per reason. Then every run without a MuJoCo figure, and why.
-    """
-    by_reason: dict[str, list[str]] = {}
-    for entry in entries:
-        own = entry.metrics.get("opensim_scores", {})
-        for coordinate, scores in entry.metrics.get("scores", {}).items():
-            as_is = own.get(coordinate, {}).get("opensim_as_is_vs_published")
-            without = own.get(coordinate, {}).get("opensim_vs_published")
-            if not (as_is and without and as_is["rmse_deg"] > 0.5):
-                continue
-            mine = scores.get("opensim_as_is")
-            by_reason.setdefault(entry.experiment.opensim_without_why, []).append(
-                f"{entry.experiment.name} ({entry.family}) {coordinate}: OpenSim 4.6 as is "
-                f"{as_is['rmse_deg']:.3g} deg RMSE off the published run, without "
-                f"{', '.join(entry.experiment.opensim_without)} {without['rmse_deg']:.3g} deg"
-                + (f"; MuJoCo against OpenSim 4.6 as is {mine['rmse_deg']:.3g} deg" if mine else ""))
-    out = [f"{why} Measured: {'; '.join(cases)}." for why, cases in by_reason.items()]
-    out += [f"{e.experiment.name} ({e.family}) has no MuJoCo figure: {e.error}" for e in entries if e.outcome is None]
-    return out
-
-
-def _blocks(entries: list[Entry], out: Path) -> list[_Block]:
+def _blocks(entries: list[Entry], out: Path, approximated: list[Approximations]) -> list[_Block]:
     timing, totals = timing_table(entries)
     paths = sorted({e.metrics["paths"] for e in entries if e.metrics.get("paths") and e.experiment.muscles != "none"})
     summary = (f"{len(entries)} runs in MuJoCo: {totals['mujoco_s']:.1f} s of simulation, "
@@ -77,8 +57,15 @@ def _blocks(entries: list[Entry], out: Path) -> list[_Block]:
         for entry in (e for e in entries if e.family == family and e.folder is not None):
             blocks += [_Block("h3", f"{entry.experiment.name} ({family})"),
                        _Block("image", os.path.relpath(entry.folder / "plot.png", out))]
+            poses = [entry.folder / name for name in PICTURE_FILES]
+            if all(p.is_file() for p in poses):
+                blocks.append(_Block("poses", [os.path.relpath(p, out) for p in poses]))
     blocks += [_Block("h2", "Timing"), _Block("table", timing), _Block("h2", "Findings"),
-               _Block("list", findings(entries) or ["none measured by these runs"])]
+               _Block("list", findings(entries, approximated) or ["none measured by these runs"])]
+    if approximated:
+        blocks += [_Block("h2", "Approximations of the conversion"), _Block("table", approximation_table(approximated)),
+                   _Block("link", (APPROXIMATIONS_FILE, "every item, with its source element and each muscle's "
+                                                        "figures"))]
     return blocks
 
 
@@ -96,8 +83,14 @@ def _markdown(blocks: list[_Block]) -> str:
             lines.append("")
         elif b.kind == "image":
             lines += [f"![{Path(str(b.content)).parent.name}]({b.content})", ""]
+        elif b.kind == "poses":
+            start, end = b.content  # type: ignore[misc]
+            lines += [f"![start pose]({start}) ![end pose]({end})", "", _POSES_CAPTION, ""]
         elif b.kind == "list":
             lines += [f"- {item}" for item in b.content] + [""]  # type: ignore[attr-defined]
+        elif b.kind == "link":
+            target, text = b.content  # type: ignore[misc]
+            lines += [f"[{target}]({target}): {text}", ""]
     return "\n".join(lines)
 
 
@@ -115,19 +108,30 @@ def _html(blocks: list[_Block]) -> str:
             body.append(f"<table><thead><tr>{head}</tr></thead><tbody>{rows}</tbody></table>")
         elif b.kind == "image":
             body.append(f'<img src="{html.escape(str(b.content))}" alt="{html.escape(str(b.content))}">')
+        elif b.kind == "poses":
+            start, end = (html.escape(str(p)) for p in b.content)  # type: ignore[attr-defined]
+            body.append(f'<div class="poses"><img src="{start}" alt="start pose"><img src="{end}" alt="end pose">'
+                        f"<p>{html.escape(_POSES_CAPTION)}</p></div>")
         elif b.kind == "list":
             items = "".join(f"<li>{html.escape(i)}</li>" for i in b.content)  # type: ignore[attr-defined]
             body.append(f"<ul>{items}</ul>")
+        elif b.kind == "link":
+            target, text = (html.escape(str(x)) for x in b.content)  # type: ignore[attr-defined]
+            body.append(f'<p><a href="{target}">{target}</a>: {text}</p>')
     style = ("body{font-family:sans-serif;max-width:70em;margin:2em auto}table{border-collapse:collapse;"
-             "margin:1em 0}td,th{border:1px solid #ccc;padding:2px 6px;font-size:90%}img{max-width:100%}")
+             "margin:1em 0}td,th{border:1px solid #ccc;padding:2px 6px;font-size:90%}img{max-width:100%}"
+             ".poses img{width:32%;margin-right:1%}")
     return (f"<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>upexdyn-mj benchmark report</title>"
             f"<style>{style}</style></head><body>\n" + "\n".join(body) + "\n</body></html>\n")
 
 
 def write_report(entries: list[Entry], out: Path) -> tuple[Path, Path]:
-    """``out/index.md`` and ``out/index.html`` (figures referenced relative to ``out``)."""
+    """``out/index.md``, ``out/index.html`` (figures referenced relative to ``out``) and
+    ``out/approximations.json``."""
     out.mkdir(parents=True, exist_ok=True)
-    blocks = _blocks(entries, out)
+    approximated = approximations(entries)
+    (out / APPROXIMATIONS_FILE).write_text(json.dumps([a.as_dict() for a in approximated], indent=2) + "\n")
+    blocks = _blocks(entries, out, approximated)
     (out / "index.md").write_text(_markdown(blocks))
     (out / "index.html").write_text(_html(blocks))
     return out / "index.md", out / "index.html"
