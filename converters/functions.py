@@ -22,6 +22,8 @@ __all__ = [
     "PiecewiseLinear",
     "Multiplier",
     "Polynomial",
+    "Step",
+    "QuinticSpline",
     "linear_coefficients",
 ]
 
@@ -162,6 +164,70 @@ class CubicSpline:
         dx = xq - xs[k]
         inside = b[k] + dx * (2.0 * c[k] + 3.0 * dx * d[k])
         return np.where(xq < xs[0], b[0], np.where(xq > xs[-1], b[-1], inside))
+
+
+@dataclass(frozen=True)
+class Step:
+    """SIMM's step function: the ``y`` of the last knot at or below ``x``; ``y[0]`` below the first knot.
+
+    Its derivative is zero everywhere (the jumps are not differentiated).
+    """
+
+    x: tuple[float, ...]
+    y: tuple[float, ...]
+
+    def value(self, x: ArrayLike) -> NDArray[np.float64]:
+        xs, ys = np.asarray(self.x, dtype=float), np.asarray(self.y, dtype=float)
+        k = np.clip(np.searchsorted(xs, np.asarray(x, dtype=float), side="right") - 1, 0, len(xs) - 1)
+        return ys[k]
+
+    def derivative(self, x: ArrayLike) -> NDArray[np.float64]:
+        return np.zeros(np.shape(x))
+
+
+@dataclass(frozen=True)
+class QuinticSpline:
+    """A natural quintic interpolating spline: SIMM's GCV spline (half-order 3) with no smoothing.
+
+    Inside the knots it is the degree-5 interpolant whose 3rd and 4th
+    derivatives vanish at both ends (the natural end conditions of half-order
+    3); outside, it continues as the quadratic of its end value, slope and
+    curvature, as a natural spline of half-order 3 does. SIMM files give a
+    cutoff of 0 (interpolation), the only case this class covers.
+    """
+
+    x: tuple[float, ...]
+    y: tuple[float, ...]
+    _spline: object = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        from scipy.interpolate import make_interp_spline
+
+        if len(self.x) != len(self.y) or len(self.x) < 6:
+            raise ValueError(f"a quintic GCV spline needs at least 6 knots and as many x as y, got {len(self.x)} x "
+                             f"and {len(self.y)} y")
+        if any(b <= a for a, b in zip(self.x, self.x[1:], strict=False)):
+            raise ValueError("the knots of a quintic GCV spline must increase strictly")
+        natural = [(3, 0.0), (4, 0.0)]
+        object.__setattr__(self, "_spline", make_interp_spline(self.x, self.y, k=5, bc_type=(natural, natural)))
+
+    def _taylor(self, xq: NDArray[np.float64], order: int) -> NDArray[np.float64]:
+        spline = self._spline
+        inside = spline(np.clip(xq, self.x[0], self.x[-1]), order)  # type: ignore[operator]
+        out: NDArray[np.float64] = np.array(inside, dtype=np.float64)
+        for end, outside in ((self.x[0], xq < self.x[0]), (self.x[-1], xq > self.x[-1])):
+            if not np.any(outside):
+                continue
+            d = xq[outside] - end
+            v, s, c = (float(spline(end, k)) for k in range(3))  # type: ignore[operator]
+            out[outside] = (v + s * d + 0.5 * c * d * d, s + c * d, np.full_like(d, c))[order]
+        return out
+
+    def value(self, x: ArrayLike) -> NDArray[np.float64]:
+        return self._taylor(np.asarray(x, dtype=float), 0)
+
+    def derivative(self, x: ArrayLike) -> NDArray[np.float64]:
+        return self._taylor(np.asarray(x, dtype=float), 1)
 
 
 def _simm_coefficients(

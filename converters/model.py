@@ -35,6 +35,7 @@ __all__ = [
     "PathWrap",
     "GeometryPath",
     "Mesh",
+    "Approximation",
     "Model",
 ]
 
@@ -293,6 +294,16 @@ class Mesh:
 
 
 @dataclass(frozen=True)
+class Approximation:
+    """Something a reader or the writer does not reproduce exactly, with its measured error."""
+
+    what: str
+    source: str
+    max_error: float
+    unit: str
+
+
+@dataclass(frozen=True)
 class Model:
     """A musculoskeletal model, independent of file format and engine."""
 
@@ -317,6 +328,9 @@ class Model:
     """Bone surfaces for drawing, in file order."""
     mesh_dirs: tuple[str, ...] = ()
     """Folders the source format searches for mesh files, first match wins (absolute paths)."""
+    approximations: tuple[Approximation, ...] = ()
+    """What the reader had to approximate to fit the model into these terms, each measured (a SIMM
+    restraint function as a CoordinateLimitForce)."""
 
     def body(self, name: str) -> Body:
         return _find(self.bodies, name, "body")

@@ -28,6 +28,8 @@ __all__ = [
     "SCHUTTE_DEFAULTS",
     "CURVE_DEFAULTS",
     "schutte_default_curve",
+    "schutte_muscle",
+    "MuscleParameterError",
 ]
 
 
@@ -242,3 +244,67 @@ def schutte_default_curve(name: str) -> Function:
     """OpenSim 4.6's default SimmSpline for the Schutte curve property ``name``."""
     x, y = _SCHUTTE_SPLINES[name]
     return CubicSpline(x, y)
+
+
+class MuscleParameterError(ValueError):
+    """A muscle parameter out of its physical range; ``parameter`` names it for the reader's message."""
+
+    def __init__(self, parameter: str, message: str) -> None:
+        self.parameter = parameter
+        super().__init__(message)
+
+
+def schutte_muscle(name: str, *, max_isometric_force: float, optimal_fiber_length: float,
+                   tendon_slack_length: float, pennation_angle_at_optimal: float,
+                   max_contraction_velocity: float | None = None, time_scale: float | None = None,
+                   activation1: float | None = None, activation2: float | None = None,
+                   damping: float | None = None, tendon_force_length_curve: Function | None = None,
+                   active_force_length_curve: Function | None = None,
+                   passive_force_length_curve: Function | None = None,
+                   force_velocity_curve: Function | None = None, source: str = "") -> Muscle:
+    """A Schutte1993Muscle_Deprecated from its parameters in SI units (pennation in rad).
+
+    A parameter given as None takes OpenSim 4.6's default (:data:`SCHUTTE_DEFAULTS`,
+    :data:`MUSCLE_DEFAULTS`, :func:`schutte_default_curve`) and is listed in
+    ``Muscle.defaulted``; ``force_velocity_curve`` stays None then (OpenSim's is built in).
+
+    Raises:
+        MuscleParameterError: a negative force, velocity or tendon slack length, or a non-positive fiber length.
+    """
+    defaulted: list[str] = []
+
+    def pick(key: str, value: float | None) -> float:
+        if value is None:
+            defaulted.append(key)
+            return float({**MUSCLE_DEFAULTS, **SCHUTTE_DEFAULTS}[key])
+        return float(value)
+
+    def curve(key: str, value: Function | None) -> Function:
+        if value is None:
+            defaulted.append(key)
+            return schutte_default_curve(key)
+        return value
+
+    rules = ((max_isometric_force, "max_isometric_force", lambda v: v >= 0, "must not be negative"),
+             (optimal_fiber_length, "optimal_fiber_length", lambda v: v > 0, "must be positive"),
+             (tendon_slack_length, "tendon_slack_length", lambda v: v >= 0, "must not be negative"),
+             (max_contraction_velocity, "max_contraction_velocity", lambda v: v is None or v >= 0,
+              "must not be negative"))
+    for value, key, ok, words in rules:
+        if not ok(value):
+            raise MuscleParameterError(key, f"{key} of muscle {name!r} {words}, got {value}")
+    curves = SchutteCurves(curve("tendon_force_length_curve", tendon_force_length_curve),
+                           curve("active_force_length_curve", active_force_length_curve),
+                           curve("passive_force_length_curve", passive_force_length_curve),
+                           force_velocity_curve)
+    return Muscle(
+        name=name, kind="Schutte1993Muscle_Deprecated", max_isometric_force=float(max_isometric_force),
+        optimal_fiber_length=float(optimal_fiber_length), tendon_slack_length=float(tendon_slack_length),
+        pennation_angle_at_optimal=float(pennation_angle_at_optimal),
+        max_contraction_velocity=pick("max_contraction_velocity", max_contraction_velocity),
+        ignore_tendon_compliance=False, ignore_activation_dynamics=False, applies_force=True, curves=curves,
+        min_control=float(SCHUTTE_DEFAULTS["min_control"]), max_control=float(MUSCLE_DEFAULTS["max_control"]),
+        time_scale=pick("time_scale", time_scale), activation1=pick("activation1", activation1),
+        activation2=pick("activation2", activation2), damping=pick("damping", damping),
+        defaulted=tuple(defaulted), source=source,
+    )

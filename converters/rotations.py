@@ -7,7 +7,7 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["axis_angle", "rotation_xyz"]
+__all__ = ["axis_angle", "rotation_xyz", "xyz_from_matrix"]
 
 
 def axis_angle(axis: Sequence[float] | NDArray[np.float64], angle_rad: float) -> NDArray[np.float64]:
@@ -30,3 +30,15 @@ def rotation_xyz(angles_rad: Sequence[float]) -> NDArray[np.float64]:
     for axis, angle in zip(np.eye(3), angles_rad, strict=True):
         out = out @ axis_angle(axis, float(angle))
     return out
+
+
+def xyz_from_matrix(rotation: NDArray[np.float64]) -> tuple[float, float, float]:
+    """The body-fixed X-Y-Z angles [rad] of ``rotation`` (3, 3): the inverse of :func:`rotation_xyz`.
+
+    At gimbal lock (Y at +-90 deg) the X angle takes the whole of the X+Z turn.
+    """
+    r = np.asarray(rotation, dtype=float)
+    y = float(np.arcsin(np.clip(r[0, 2], -1.0, 1.0)))
+    if abs(r[0, 2]) < 1.0 - 1e-12:
+        return float(np.arctan2(-r[1, 2], r[2, 2])), y, float(np.arctan2(-r[0, 1], r[0, 0]))
+    return float(np.arctan2(r[2, 1], r[1, 1])), y, 0.0

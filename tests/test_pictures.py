@@ -193,3 +193,20 @@ def test_headless_rendering_is_chosen_before_mujoco_is_imported():
     code = "import upexdyn_mj, os, mujoco; print(os.environ.get('MUJOCO_GL'))"
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True)
     assert result.stdout.strip() == "egl"
+
+
+def test_a_bone_in_a_format_nothing_reads_is_drawn_as_capsules_and_says_why(tmp_path):
+    from dataclasses import replace
+
+    from converters.model import Frame, Mesh
+    from upexdyn_mj.harness.pictures import add_found_meshes
+
+    (tmp_path / "humerus.asc").write_text("NORM_ASCII\n")  # SIMM's own polyhedron format
+    model = replace(read_osim(DEMO_OSIM), meshes=(Mesh("humerus.asc", Frame("upper_arm")),),
+                    mesh_dirs=(str(tmp_path),))
+    spec = write_mjcf(model).spec
+    found, missing = add_found_meshes(spec, model, cache=tmp_path / "cache")
+    assert found == 0 and len(missing) == 1
+    kind, name, _ = missing[0]
+    assert name == "humerus.asc" and "'.asc' is neither VTK PolyData" in kind and "capsules" in kind
+    assert compile_spec(spec).nmesh == 0

@@ -79,7 +79,8 @@ def test_the_report_links_its_approximations_and_runs_in_processes_as_alone(tmp_
     assert main(["report", "--family", "demo", "--out", str(serial), "--no-pictures"]) == 0
     assert main(["report", "--family", "demo", "--out", str(parallel), "--no-pictures", "--jobs", "2"]) == 0
     for name in ("module1_elbow_demo", "module1_wrist_demo"):
-        scores = [json.loads((out / "runs" / name / "metrics.json").read_text())["scores"] for out in (serial, parallel)]
+        scores = [json.loads((out / "runs" / name / "metrics.json").read_text())["scores"]
+                  for out in (serial, parallel)]
         assert scores[0] == scores[1]  # each run is its own process's, to the bit
     page = (serial / "index.html").read_text()
     assert '<a href="approximations.json">' in page

@@ -53,7 +53,7 @@ from converters.mjcf.opensim_paths import add_opensim_paths
 from converters.mjcf.tendons import MovingAxis, TendonPlan
 from converters.mjcf.transforms import quat_from_matrix
 from converters.mjcf.visuals import add_visuals
-from converters.model import Body, CoordinateLimitForce, Frame, Joint, Model, MotionType, RawComponent
+from converters.model import Approximation, Body, CoordinateLimitForce, Frame, Joint, Model, MotionType, RawComponent
 from converters.rotations import axis_angle
 
 __all__ = [
@@ -75,16 +75,6 @@ _LOST = {
 }
 _MIN_MASS_KG = 1e-12
 _MIN_INERTIA = 1e-14
-
-
-@dataclass(frozen=True)
-class Approximation:
-    """Something the MJCF does not reproduce exactly, with its measured error."""
-
-    what: str
-    source: str
-    max_error: float
-    unit: str
 
 
 @dataclass
@@ -144,7 +134,7 @@ def write_mjcf(model: Model, *, timestep_s: float = 0.001, paths: PathOptions | 
     spec.option.timestep = timestep_s
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_RK4
     spec.option.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
-    conversion = Conversion(spec, coordinates, couplings)
+    conversion = Conversion(spec, coordinates, couplings, approximations=list(model.approximations))
     by_joint: dict[str, list[AxisJoint]] = {}
     for aj in axis_joints:
         by_joint.setdefault(aj.joint, []).append(aj)

@@ -58,7 +58,10 @@ def _angle_deg(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 def conversion_report(osim_path: Path, mjcf_path: Path, conversion: Conversion, *, poses: int = 500,
                       seed: int = 0) -> dict:
-    """Kinematics at ``poses`` random poses, mass properties, approximations and omissions."""
+    """Kinematics at ``poses`` random poses, mass properties, approximations and omissions.
+
+    A SIMM model has no OpenSim counterpart: :func:`upexdyn_mj.checks.simm_conversion.simm_conversion_report`.
+    """
     model = read_osim(osim_path)
     spec = mujoco.MjSpec.from_file(str(mjcf_path))  # the file as written, not the in-memory spec
     mj_model = compile_spec(spec)

@@ -38,8 +38,8 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
 def _common(parser: argparse.ArgumentParser, *, duration: str) -> None:
     parser.add_argument("--family", default="ms41", choices=FAMILIES, help="model family (BENCHMARK.md)")
     parser.add_argument("--model", metavar="FILE",
-                        help="run this .osim file or converted MJCF instead of the family's, with the family's "
-                             "inputs; results go to OUT/<experiment>_<file name>/")
+                        help="run this .osim file, SIMM joint file (.jnt, see --msl) or converted MJCF instead of "
+                             "the family's, with the family's inputs; results go to OUT/<experiment>_<file name>/")
     add_run_options(parser, duration=duration,
                     free="unlocked coordinate, repeatable or comma-separated (default: the experiment's)")
 

@@ -21,7 +21,8 @@ def add_command(commands: argparse._SubParsersAction) -> None:
                     "file stay locked unless --free names them. Writes trajectory.csv, metrics.json, plot.png and "
                     "states.sto (OpenSim state names) to OUT/forward_<model file name>/; --engine opensim runs "
                     "the same inputs in OpenSim 4.6, --compare scores a MuJoCo run against it.")
-    forward.add_argument("--model", required=True, metavar="FILE", help="an .osim file or a converted MJCF")
+    forward.add_argument("--model", required=True, metavar="FILE",
+                         help="an .osim file, a SIMM joint file (.jnt; see --msl) or a converted MJCF")
     forward.add_argument("--controls", required=True, metavar="FILE",
                          help="controls: a storage file (.sto/.mot) or a ControlSet XML")
     forward.add_argument("--states", metavar="FILE",
@@ -50,7 +51,10 @@ def run_forward(args: argparse.Namespace) -> int:
     for option, path in (("--model", model_file), ("--controls", controls_file), ("--states", states_file)):
         if path is not None and not path.is_file():
             raise InputError(f"{option} {path}: no such file")
-    model = read_subject(model_file)
+    muscle_file = Path(args.msl) if args.msl else None
+    if muscle_file is not None and not muscle_file.is_file():
+        raise InputError(f"--msl {muscle_file}: no such file")
+    model = read_subject(model_file, msl=muscle_file)
     start = args.start
     if start is None:
         start = float(read_storage(states_file).time_s[0]) if states_file else 0.0
@@ -72,5 +76,5 @@ def run_forward(args: argparse.Namespace) -> int:
                       model_file=model_file, release=args.release, tutorial33=args.tutorial33,
                       timestep_s=args.timestep, cache=Path(args.cache) if args.cache else None,
                       controls_file=controls_file, states_file=states_file, start_s=start, compare=args.compare,
-                      paths=args.paths, path_evaluation=args.path_evaluation)
+                      paths=args.paths, path_evaluation=args.path_evaluation, muscle_file=muscle_file)
     return execute(request, args, model)

@@ -33,7 +33,8 @@ def add_command(commands: argparse._SubParsersAction) -> None:
                               "identical: module 3 (the 47 muscles SIMM and OpenSim share)")
     gravity.add_argument("--model", metavar="demo|FILE",
                          help="run this model instead of the family's: 'demo' for the committed demo arm, an "
-                              ".osim file or a converted MJCF; results go to OUT/<experiment>_<file name>/")
+                              ".osim file, a SIMM joint file (.jnt, see --msl) or a converted MJCF; results go to "
+                              "OUT/<experiment>_<file name>/")
     add_run_options(gravity, duration="simulated time [s] (default: the experiment's, 5)",
                     free="unlocked coordinate, repeatable or comma-separated (default: the experiment's)")
     gravity.set_defaults(handler=run_gravity)
@@ -65,5 +66,5 @@ def request_of(args: argparse.Namespace, experiment, family, model_file: Path | 
         experiment=experiment, family=family, engine=args.engine, set_values=parse_set(args.set),
         free=parse_free(args.free), duration_s=args.duration, model_file=model_file, release=args.release,
         tutorial33=args.tutorial33, timestep_s=args.timestep, cache=Path(args.cache) if args.cache else None,
-        paths=args.paths, path_evaluation=args.path_evaluation,
+        paths=args.paths, path_evaluation=args.path_evaluation, muscle_file=Path(args.msl) if args.msl else None,
     )

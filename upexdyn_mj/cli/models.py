@@ -16,10 +16,15 @@ __all__ = ["add_commands"]
 
 def add_commands(commands: argparse._SubParsersAction) -> None:
     convert = commands.add_parser(
-        "convert", help="convert an .osim model to MJCF", formatter_class=HELP_FORMAT,
+        "convert", help="convert an .osim (or SIMM .jnt) model to MJCF", formatter_class=HELP_FORMAT,
         description="Convert an OpenSim .osim model to MJCF. Muscle paths are chosen and fitted against OpenSim "
                     "4.6 unless --no-fit; --report writes what was converted and how, measured against OpenSim.")
-    convert.add_argument("model", help="the .osim file")
+    convert.add_argument("model", help="the .osim file, or a SIMM joint file (.jnt)")
+    convert.add_argument("--msl", metavar="FILE.msl",
+                         help="the muscle file of a SIMM joint file (default: the .msl of the same stem beside it, "
+                              "else the file its muscle_file line names); a SIMM model's paths are not fitted (it "
+                              "has no OpenSim counterpart) and its --report measures the MJCF against SIMM's own "
+                              "joint transform")
     convert.add_argument("-o", "--output", required=True, metavar="FILE.xml", help="the MJCF to write")
     convert.add_argument("--report", metavar="FILE.json",
                          help="also write a conversion report (JSON): kinematics, mass, approximations with their "
@@ -27,6 +32,10 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
     convert.add_argument("--poses", type=int, default=500, help="random poses of the report's kinematics check")
     convert.add_argument("--seed", type=int, default=0, help="seed of those poses")
     convert.add_argument("--overwrite", action="store_true", help="replace existing output files")
+    convert.add_argument("--geometry", metavar="DIR",
+                         help="a folder of bone meshes (.vtp, .stl, .obj) to look in after the model's own folder, "
+                              "its Geometry/ and ../Geometry, and before UPEXDYN_GEOMETRY; .vtp files are converted "
+                              "to STL into the cache's meshes/ and the MJCF names them there")
     convert.add_argument("--paths", choices=("opensim", "mujoco"), default="opensim",
                          help="the muscle paths the MJCF runs by default (recorded as its paths:default text): "
                               "opensim (OpenSim's own paths, computed by the runtime's path engine) or mujoco (the "
@@ -77,15 +86,34 @@ def _model_file(args: argparse.Namespace) -> Path:
 
 
 def _conversion(args: argparse.Namespace):  # noqa: ANN202 (Conversion, PathFit)
+    from converters.readers import is_simm
     from upexdyn_mj.fitting.fit import fit_paths
 
     cache = Path(args.cache) if args.cache else None
-    if not args.no_fit:
+    msl = Path(args.msl) if getattr(args, "msl", None) else None
+    if msl is not None and not msl.is_file():
+        raise InputError(f"--msl {msl}: no such muscle file")
+    if not args.no_fit and not is_simm(args.model):
         print("fitting muscle paths against OpenSim 4.6 (about a minute per 50 muscles) ...", file=sys.stderr,
               flush=True)
     return fit_paths(_model_file(args), cache_dir=cache, fit=not args.no_fit,
                                   progress=(lambda line: print(f"  {line}")) if args.verbose else None,
-                                  show_progress=not args.no_fit)
+                                  show_progress=not args.no_fit and not is_simm(args.model), msl=msl)
+
+
+def _add_bone_meshes(conversion, args: argparse.Namespace) -> None:  # type: ignore[no-untyped-def]
+    """The model's bone meshes into the MJCF (converted into the cache), in place of the writer's capsules."""
+    from upexdyn_mj.config import cache_dir
+    from upexdyn_mj.harness.pictures import add_found_meshes
+    from upexdyn_mj.harness.subject import read_subject
+
+    model = read_subject(_model_file(args), msl=getattr(args, "msl", None)).osim
+    found, missing = add_found_meshes(conversion.spec, model, args.geometry, Path(args.cache) if args.cache else None)
+    conversion.omitted.extend(missing)
+    if model.meshes:
+        print(f"bone meshes: {found} of {len({m.file for m in model.meshes})} files found"
+              + (f", converted into {cache_dir(args.cache) / 'meshes'}" if found else
+                 "; the bodies are drawn as capsules (give --geometry DIR)"))
 
 
 def run_convert(args: argparse.Namespace) -> int:
@@ -100,6 +128,7 @@ def run_convert(args: argparse.Namespace) -> int:
     refuse_overwrite([out] + ([Path(args.report)] if args.report else []), args.overwrite)
     conversion, fit = _conversion(args)
     record_default_paths(conversion.spec, args.paths)
+    _add_bone_meshes(conversion, args)
     save_mjcf(conversion.spec, out)
     print(f"wrote {out}: {len(conversion.coordinates)} coordinates, {len(conversion.couplings)} couplings, "
           f"{len(conversion.tendons)} tendons ({len(fit.muscles)} muscles with choices or fits, "
@@ -109,10 +138,19 @@ def run_convert(args: argparse.Namespace) -> int:
         from upexdyn_mj.harness.run import MUSCLE_TIMESTEP_S
 
         model_path, cache = Path(args.model), Path(args.cache) if args.cache else None
-        report = conversion_report(model_path, out, conversion, poses=args.poses, seed=args.seed)
+        simm = model_path.suffix.lower() == ".jnt"
+        if simm:  # no OpenSim counterpart: measured against SIMM's own joint transform
+            from upexdyn_mj.checks.simm_conversion import simm_conversion_report
+
+            report = simm_conversion_report(model_path, out, conversion, poses=args.poses, seed=args.seed,
+                                            msl=Path(args.msl) if getattr(args, "msl", None) else None)
+        else:
+            report = conversion_report(model_path, out, conversion, poses=args.poses, seed=args.seed)
         report["path_fit"] = {"poses": fit.poses, "opensim_s": fit.opensim_s, "fit_s": fit.fit_s,
                               "muscles": fit.muscles}
-        if conversion.tendons:
+        if simm:  # its "paths" section compares with SIMM's own paths, not OpenSim's
+            report["path_fit"]["note"] = "not fitted: a SIMM model has no OpenSim counterpart to fit against"
+        elif conversion.tendons:
             report["paths"] = path_approximations(model_path, conversion, cache)
         if muscles := muscle_approximations(out, model_path, cache, MUSCLE_TIMESTEP_S):
             report["muscles"] = muscles
@@ -126,10 +164,18 @@ def run_convert(args: argparse.Namespace) -> int:
     return 0
 
 
+def _refuse_simm(args: argparse.Namespace, command: str) -> None:
+    if Path(args.model).suffix.lower() == ".jnt":
+        raise InputError(f"{args.model}: 'upexdyn-run {command}' compares with OpenSim 4.6, which cannot read a SIMM "
+                         "model; 'upexdyn-run convert MODEL.jnt --report FILE.json' measures it against SIMM's own "
+                         "joint transform")
+
+
 def run_paths(args: argparse.Namespace) -> int:
     from converters.osim import read_osim
     from upexdyn_mj.checks.paths import path_report, write_path_report
 
+    _refuse_simm(args, "paths")
     out = writable_folder("--out", Path(args.out))
     refuse_overwrite([out / "paths.json", out / "paths.md"], args.overwrite)
     conversion, _ = _conversion(args)
@@ -156,6 +202,7 @@ def run_muscles(args: argparse.Namespace) -> int:
         write_muscle_check,
     )
 
+    _refuse_simm(args, "muscles")
     out, model_path = writable_folder("--out", Path(args.out)), _model_file(args)
     refuse_overwrite([out / "muscles.json", out / "muscles.md"], args.overwrite)
     model = read_osim(model_path)

@@ -39,6 +39,9 @@ def add_run_options(parser: argparse.ArgumentParser, *, duration: str, free: str
                              "step's other three evaluations (step), or at every evaluation (stage, 3-4 times slower)")
     parser.add_argument("--out", default="results", metavar="DIR", help="results folder")
     parser.add_argument("--overwrite", action="store_true", help="replace the results of an earlier run")
+    parser.add_argument("--msl", metavar="FILE.msl",
+                        help="with a SIMM joint file as --model: its muscle file (default: the .msl of the same "
+                             "stem beside it, else the one its muscle_file line names)")
     parser.add_argument("--video", action="store_true",
                         help="also write run.mp4: the run in real time, 30 frames per simulated second")
     parser.add_argument("--geometry", metavar="DIR",
@@ -80,7 +83,7 @@ def execute(request: Request, args: argparse.Namespace, model: Subject | None = 
     from upexdyn_mj.harness.subject import read_subject
 
     out = writable_folder("--out", Path(args.out))
-    model = model or read_subject(request.model_path())
+    model = model or read_subject(request.model_path(), msl=request.muscle_file)
     check_request(request, model)
     directory = out / request.label
     refuse_overwrite(output_files(directory, pictures=True, video=args.video), args.overwrite)

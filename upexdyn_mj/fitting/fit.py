@@ -38,7 +38,7 @@ from converters.mjcf.muscle_paths import PathOptions
 from converters.mjcf.path_fit import FitTarget, tendon_lengths_and_arms
 from converters.mjcf.stand_ins import fit_stand_ins
 from converters.model import GeometryPath, Model
-from converters.osim import read_osim
+from converters.readers import is_simm, read_model
 from upexdyn_mj import opensim_engine
 from upexdyn_mj.fitting import mujoco_paths
 from upexdyn_mj.fitting.mujoco_paths import valid_reference
@@ -291,14 +291,17 @@ def _mask_invalid(conversion: Conversion, poses: list[dict[str, float]], referen
 
 def fit_paths(osim_path: Path, *, cache_dir: Path | None = None, fit: bool = True,
                            progress: Callable[[str], None] | None = None,
-                           show_progress: bool = False) -> tuple[Conversion, PathFit]:
+                           show_progress: bool = False, msl: Path | None = None) -> tuple[Conversion, PathFit]:
     """Read ``osim_path`` and write its MJCF, paths chosen and fitted against OpenSim 4.6.
 
     ``progress`` hears a line per fitted muscle; ``show_progress`` draws progress bars (tqdm, on
     stderr) over the OpenSim samples and the fits, the two slow stages (about 15 s and 60 s for 50 muscles).
     """
-    model = read_osim(osim_path)
+    model = read_model(osim_path, msl=msl)
     report = PathFit()
+    if is_simm(osim_path):
+        # A SIMM model has no OpenSim counterpart to fit against: its tendons are as the writer places them.
+        fit = False
     if not model.paths or not fit:
         return write_mjcf(model), report
     start = time.perf_counter()

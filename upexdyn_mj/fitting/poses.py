@@ -25,9 +25,9 @@ def coordinate_ranges(model: Model | str | os.PathLike[str], *, include_locked: 
     """Independent coordinate -> (min, max), rad or m, clipped to +-pi; the coordinates the file locks
     (MoBL-ARMS: r_z) are left out unless asked for. Order: the file's coordinate order."""
     if not isinstance(model, Model):
-        from converters.osim import read_osim
+        from converters.readers import read_model
 
-        model = read_osim(model)
+        model = read_model(model)
     independent = set(model.independent_coordinates)
     return {c.name: (max(c.range[0], -np.pi), min(c.range[1], np.pi)) for c in model.coordinates
             if c.name in independent and (include_locked or not c.locked)}

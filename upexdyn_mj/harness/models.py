@@ -26,15 +26,21 @@ def writer_spec(model: Model) -> mujoco.MjSpec:
     return write_mjcf(model).spec
 
 
-def fitted_spec_path(model_path: Path, cache: Path | None = None) -> Path:
+def fitted_spec_path(model_path: Path, cache: Path | None = None, msl: Path | None = None) -> Path:
     """Where :func:`fitted_spec` keeps the conversion of ``model_path``: keyed by the file's sha256 and
     :data:`CONVERTER_FORMAT`."""
-    digest = hashlib.sha256(Path(model_path).read_bytes()).hexdigest()[:32]
+    hashed = hashlib.sha256(Path(model_path).read_bytes())
+    if Path(model_path).suffix.lower() == ".jnt":  # a SIMM model is its joint file and its muscle file
+        from converters.simm import default_muscle_file
+
+        if (msl := msl or default_muscle_file(model_path)) is not None:
+            hashed.update(msl.read_bytes())
+    digest = hashed.hexdigest()[:32]
     return cache_dir(cache) / "mjcf" / f"{Path(model_path).stem}_{digest}_v{CONVERTER_FORMAT}.xml"
 
 
 def fitted_spec(model_path: Path, cache: Path | None = None,
-                announce: Callable[[str], None] | None = None) -> mujoco.MjSpec:
+                announce: Callable[[str], None] | None = None, msl: Path | None = None) -> mujoco.MjSpec:
     """The model converted with its paths fitted against OpenSim 4.6, cached by the file's sha256.
 
     Muscle runs on MuJoCo's tendons (``--paths mujoco``) need the fitted paths: the writer's own
@@ -42,14 +48,16 @@ def fitted_spec(model_path: Path, cache: Path | None = None,
     such a jump), and a stiff tendon turns a jump into a force spike.
     ``announce`` hears one line before a fit that is not cached yet (a minute or two).
     """
-    path = fitted_spec_path(model_path, cache)
+    path = fitted_spec_path(model_path, cache, msl)
     if not path.exists():
         from upexdyn_mj.fitting.fit import fit_paths  # the fitting code and OpenSim only when not cached
 
-        if announce:
+        if announce and Path(model_path).suffix.lower() == ".jnt":
+            announce(f"converting {model_path} (a SIMM model: no OpenSim to fit its paths against); cached as {path}")
+        elif announce:
             announce(f"fitting the muscle paths of {model_path} against OpenSim 4.6 once (1-3 min); "
                      f"cached as {path}")
         conversion, _ = fit_paths(Path(model_path), cache_dir=cache_dir(cache) / "opensim_paths",
-                                               show_progress=announce is not None)
+                                  show_progress=announce is not None, msl=msl)
         save_mjcf(conversion.spec, path)
     return mujoco.MjSpec.from_file(str(path))

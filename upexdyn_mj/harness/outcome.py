@@ -26,6 +26,8 @@ class Motion:
     time_s: np.ndarray
     free_values: dict[str, np.ndarray]
     """each free coordinate over ``time_s`` [rad or m]"""
+    muscle_file: Path | None = None
+    """a SIMM model's muscle file, where the run was given one"""
 
     def values_at(self, k: int) -> dict[str, float]:
         return {**self.start_values, **{c: float(v[k]) for c, v in self.free_values.items()}}

@@ -31,12 +31,13 @@ def viewable_model(path: Path, geometry: str | Path | None = None, cache: Path |
     return compile_spec(dressed_spec(path, geometry, cache))
 
 
-def dressed_spec(path: Path, geometry: str | Path | None = None, cache: Path | None = None) -> mujoco.MjSpec:
+def dressed_spec(path: Path, geometry: str | Path | None = None, cache: Path | None = None,
+                 msl: Path | None = None) -> mujoco.MjSpec:
     """An MJCF as it was converted; an ``.osim`` through the writer, with the bone meshes that are found
     (the model's folders, then :func:`upexdyn_mj.config.geometry_dirs`) converted into ``cache``'s ``meshes/``."""
     from upexdyn_mj.harness.models import writer_spec
 
-    subject = read_subject(path)
+    subject = read_subject(path, msl=msl)
     if subject.spec is not None:
         return subject.spec
     spec = writer_spec(subject.osim)
@@ -50,8 +51,13 @@ def add_found_meshes(spec: mujoco.MjSpec, model: Model, geometry: str | Path | N
     conversion of ``model``); returns how many files were found and the omissions of those that were not."""
     from converters.mjcf.visuals import add_meshes
 
-    files = mesh_files(model, cache_dir(cache) / "meshes", geometry_dirs(geometry))
-    return len(files), add_meshes(spec, model.meshes, files, model.ground)
+    unreadable: dict[str, str] = {}
+    files = mesh_files(model, cache_dir(cache) / "meshes", geometry_dirs(geometry), unreadable)
+    missing = add_meshes(spec, model.meshes, files, model.ground)
+    # a file found but not readable is not missing: say why it is drawn as capsules
+    missing = [(f"bone mesh ({unreadable[name]}; the body is drawn as capsules)", name, source)
+               if name in unreadable else (kind, name, source) for kind, name, source in missing]
+    return len(files), missing
 
 
 class Painter:
@@ -70,7 +76,7 @@ class Painter:
         """``start.png`` and ``end.png`` of ``motion`` in ``directory``, framed alike."""
         from upexdyn_mj.pictures.images import render_poses, save_png
 
-        scene, info = self._scene(motion.model_path)
+        scene, info = self._scene(motion.model_path, motion.muscle_file)
         poses = [self._qpos(scene, info, motion.values_at(k)) for k in (0, len(motion.time_s) - 1)]
         place_camera(scene.model, poses)
         return [save_png(image, directory / name)
@@ -81,16 +87,16 @@ class Painter:
         from upexdyn_mj.pictures.images import frames
         from upexdyn_mj.pictures.video import FPS, frame_times, write_mp4
 
-        scene, info = self._scene(motion.model_path)
+        scene, info = self._scene(motion.model_path, motion.muscle_file)
         poses = np.array([self._qpos(scene, info, motion.values_at(int(k)))
                           for k in frame_times(motion.time_s, fps or FPS)])
         place_camera(scene.model, poses[:: max(1, len(poses) // 20)])
         return write_mp4(frames(scene, poses), directory / VIDEO_FILE, fps or FPS)
 
-    def _scene(self, model_path: Path) -> tuple[RenderModel, ModelInfo]:
+    def _scene(self, model_path: Path, motion_msl: Path | None = None) -> tuple[RenderModel, ModelInfo]:
         key = Path(model_path).resolve()
         if key not in self._models:
-            spec = dressed_spec(key, self._geometry, self._cache)
+            spec = dressed_spec(key, self._geometry, self._cache, msl=motion_msl)
             self._models[key] = (render_model(spec), describe(spec))
         return self._models[key]
 

@@ -57,11 +57,14 @@ class Request:
     the model's recorded choice (:func:`upexdyn_mj.runtime.install.default_paths`)"""
     path_evaluation: str = "step"
     """with ``opensim`` paths: exact once per RK4 step, carried over between (``step``), or every stage"""
+    muscle_file: Path | None = None
+    """a SIMM model's muscle file (``--msl``; None: the ``.msl`` beside its ``.jnt``, else its ``muscle_file``)"""
 
     @property
     def stock(self) -> bool:
         return (not self.set_values and self.free is None and self.duration_s is None and self.model_file is None
-                and self.controls_file is None and self.states_file is None and self.start_s is None)
+                and self.controls_file is None and self.states_file is None and self.start_s is None
+                and self.muscle_file is None)
 
     @property
     def label(self) -> str:
@@ -99,12 +102,21 @@ def check_request(request: Request, model: Subject) -> None:
     rotational coordinates).
     """
     _positive("--duration", request.duration_s)
-    for option, path in (("--controls", request.controls_file), ("--states", request.states_file)):
+    for option, path in (("--controls", request.controls_file), ("--states", request.states_file),
+                         ("--msl", request.muscle_file)):
         if path is not None and not Path(path).is_file():
             raise InputError(f"{option} {path}: no such file")
+    if request.muscle_file is not None and model.path.suffix.lower() != ".jnt":
+        raise InputError(f"--msl {request.muscle_file}: a muscle file goes with a SIMM joint file (.jnt), not "
+                         f"{model.path.name}")
     _positive("--timestep", request.timestep_s)
     if request.engine not in ("mujoco", "opensim"):
         raise InputError(f"unknown engine {request.engine!r}; choose mujoco or opensim")
+    if model.osim is not None and model.osim.total_mass_kg == 0.0:
+        raise InputError(f"{model.path.name}: every body has mass 0 (a kinematic model, for motion capture or "
+                         "scaling): it has no forward dynamics to simulate")
+    if request.engine == "opensim" and model.path.suffix.lower() == ".jnt":
+        raise InputError(f"--engine opensim cannot run a SIMM model ({model.path.name}): OpenSim reads no .jnt")
     if request.engine == "opensim" and model.is_mjcf:
         raise InputError(f"--engine opensim runs the .osim file, not an MJCF ({model.path.name}); "
                          "give the .osim it was converted from")
@@ -135,14 +147,14 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
     ``meanwhile``: work to do while MuJoCo's simulations run in their threads (e.g. an import).
     """
     model_path = request.model_path()
-    model = model or read_subject(model_path)
+    model = model or read_subject(model_path, msl=request.muscle_file)
     check_request(request, model)
     experiment = request.experiment
     muscles = experiment.muscles
     if model.spec is not None:
         spec = model.spec.copy()  # a converted MJCF runs as it is: its paths were fitted, or not, when converted
     elif muscles != "none" and request.engine == "mujoco" and request.paths == "mujoco":
-        spec = fitted_spec(model_path, request.cache, announce)
+        spec = fitted_spec(model_path, request.cache, announce, msl=request.muscle_file)
     else:
         # OpenSim runs need only the coordinate map, and the path engine OpenSim's own paths: the writer
         # alone gives both (its tendons, unfitted, are drawn and decide which muscles span a free joint)
@@ -231,7 +243,8 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
         metrics["opensim_scores"][c] = _opensim_scores(dict(sources), c)
         references[c] = {k: (r[0], r[1][c]) if r is not None and c in r[1] else None for k, r in sources}
     columns = _states_columns(model, free, coords, speeds, muscle_states)
-    motion = Motion(Path(model_path), dict(start.values), np.asarray(time_s), {c: np.asarray(coords[c]) for c in free})
+    motion = Motion(Path(model_path), dict(start.values), np.asarray(time_s), {c: np.asarray(coords[c]) for c in free},
+                    request.muscle_file)
     return Outcome(metrics, time_s, trajectory, references, without_deg, columns, motion)
 
 
@@ -300,6 +313,8 @@ def _references(request: Request, info, model_path: Path, free: Sequence[str],  
         opensim_ref, note = None, f"not run: {failure}"
     elif request.engine == "opensim":
         opensim_ref, note = None, "engine is opensim"
+    elif Path(model_path).suffix.lower() == ".jnt":
+        opensim_ref, note = None, "not run: a SIMM model has no OpenSim counterpart (OpenSim reads no .jnt)"
     elif not request.compare:
         opensim_ref, note = None, "not run: add --compare to run the same in OpenSim 4.6 and score against it"
     else:

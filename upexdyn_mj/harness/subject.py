@@ -19,7 +19,7 @@ import mujoco
 
 from converters.mjcf import schema
 from converters.model import Model
-from converters.osim import read_osim
+from converters.readers import MODEL_SUFFIXES, read_model
 from upexdyn_mj.errors import InputError
 from upexdyn_mj.runtime.model_info import describe
 
@@ -72,13 +72,14 @@ def subject_of(model: Model, path: Path) -> Subject:
     return Subject(Path(path), coordinates, tuple(m.name for m in model.muscles), osim=model)
 
 
-def read_subject(path: str | Path) -> Subject:
-    """An ``.osim`` file or a converted MJCF (``.xml``); :class:`InputError` for anything else."""
+def read_subject(path: str | Path, *, msl: str | Path | None = None) -> Subject:
+    """An ``.osim`` file, a SIMM joint file (``.jnt``, muscle file ``msl`` or the ``.msl`` beside it) or a
+    converted MJCF (``.xml``); :class:`InputError` for anything else."""
     path = Path(path)
     if not path.is_file():
         raise InputError(f"{path}: no such model file")
-    if path.suffix.lower() == ".osim":
-        return subject_of(read_osim(path), path)
+    if path.suffix.lower() in MODEL_SUFFIXES:
+        return subject_of(read_model(path, msl=msl), path)
     try:
         spec = mujoco.MjSpec.from_file(str(path))
     except Exception as exc:  # MuJoCo's parser raises ValueError with its own message

@@ -10,6 +10,7 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
+from converters.errors import ParseError
 from converters.meshes import find_mesh, mujoco_mesh_file
 from converters.mjcf import compile_spec
 from converters.model import Model
@@ -53,14 +54,24 @@ class RenderModel:
         return self._renderers[key]
 
 
-def mesh_files(model: Model, cache: Path, extra_dirs: Iterable[str | Path] = ()) -> dict[str, Path]:
-    """The model's meshes that can be found (its format's folders, then ``extra_dirs``), as MuJoCo files."""
+def mesh_files(model: Model, cache: Path, extra_dirs: Iterable[str | Path] = (),
+               unreadable: dict[str, str] | None = None) -> dict[str, Path]:
+    """The model's meshes that can be found (its format's folders, then ``extra_dirs``), as MuJoCo files.
+
+    A file found in a format neither MuJoCo nor :mod:`converters.meshes` reads (SIMM's ``.asc``) is left
+    out, its reason put in ``unreadable`` if given.
+    """
     folders = [*model.mesh_dirs, *extra_dirs]
     found = {}
     for mesh in model.meshes:
         source = find_mesh(mesh.file, folders)
-        if source is not None and mesh.file not in found:
+        if source is None or mesh.file in found:
+            continue
+        try:
             found[mesh.file] = mujoco_mesh_file(source, cache)
+        except ParseError as error:
+            if unreadable is not None:
+                unreadable[mesh.file] = str(error)
     return found
 
 
