@@ -111,5 +111,6 @@ def test_wrist_findings_name_the_coupled_coordinates_and_each_runs_figure(releas
     found = wrist_findings(entries)
     assert len(found) == 1
     assert "flexion are coupled coordinates" in found[0] and "wrist_hand_r3 = f(flexion)" in found[0]
+    assert "reproduce exactly" in found[0]
     assert "module2_wrist: flexion 0.0123 deg RMSE vs OpenSim 4.6 [with the path engine" in found[0]
     assert "module4_wrist: no MuJoCo run (OpenSim 4.6 stops)" in found[0]

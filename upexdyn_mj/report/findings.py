@@ -77,7 +77,9 @@ def wrist_findings(entries: list[Entry]) -> list[str]:
 
 
 def _wrist_coupling(runs: list[Entry]) -> str:
-    """What the family's model file says of its wrist: coupled coordinates and what follows them."""
+    """What the family's model file says of its wrist: coupled coordinates, what follows them and how exactly
+    MuJoCo's joint equalities reproduce that (the writer's own fit, measured over the coordinate's range)."""
+    from converters.mjcf.coupling import plan_joints
     from converters.osim import read_osim
 
     model = read_osim(runs[0].metrics["model"])
@@ -90,8 +92,12 @@ def _wrist_coupling(runs: list[Entry]) -> str:
     text = (f"{' and '.join(coupled)} are coupled coordinates (values in rad, as its published files give them)"
             if coupled else f"{' and '.join(names)}")
     if followers:
-        text += f"; the hand follows through CoordinateCouplerConstraints {', '.join(followers)}, which MuJoCo " \
-                "writes as polynomial joint equalities (their fitted error: the approximations below)"
+        _, _, couplings = plan_joints(model)
+        worst = max((c.max_error for c in couplings if c.root_coordinate in names), default=0.0)
+        fit = "exactly (the coupler functions are polynomials of degree 4 or less)" if worst == 0.0 else \
+            f"within {worst:.2g} rad (a quartic fit)"
+        text += f"; the hand follows through CoordinateCouplerConstraints {', '.join(followers)}, which MuJoCo's " \
+                f"polynomial joint equalities reproduce {fit}"
     return text + "."
 
 
@@ -120,7 +126,9 @@ class Approximations:
         elif self.relaxed:
             text += f"; {len(self.relaxed)} stiff fibres relaxed, not measured (no committed OpenSim answers)"
         text += (f"; {len(self.omitted)} components not converted" if self.omitted else "")
-        return text + f"; muscle paths: OpenSim's own (the path engine). Every item: {APPROXIMATIONS_FILE}."
+        if self.muscles or self.relaxed:
+            text += "; muscle paths: OpenSim's own (the path engine)"
+        return text + f". Every item: {APPROXIMATIONS_FILE}."
 
     def as_dict(self) -> dict:
         return {"model": self.model, "family": self.family, "writer": self.writer, "omitted": self.omitted,

@@ -143,5 +143,6 @@ def approximation_table(approximated: list) -> Table:  # list[findings.Approxima
             rows.append([name, f"muscles: {len(a.relaxed)} stiff fibres relaxed at 0.5 ms",
                          "not measured: no committed OpenSim answers for this file (upexdyn-run muscles)"])
         rows += [[name, f"not converted: {o['kind']} {o['name']}", "-"] for o in a.omitted]
-        rows.append([name, "muscle paths: OpenSim's own (path engine)", "none (exact)"])
+        if a.muscles or a.relaxed:
+            rows.append([name, "muscle paths: OpenSim's own (path engine)", "none (exact)"])
     return Table(["model", "approximation", "measured error"], rows)
