@@ -92,6 +92,23 @@ def test_convert_demo_writes_mjcf_that_mujoco_loads_with_all_coordinates(tmp_pat
     assert "wrote" in capsys.readouterr().out
 
 
+def test_convert_of_a_model_without_muscles_records_mujoco_paths_and_refuses_opensim(tmp_path, demo_osim, capsys):
+    # A fixture made from the demo arm: its ForceSet (muscles and restraints) removed.
+    import re
+
+    from upexdyn_mj.runtime.install import default_paths
+
+    bare = tmp_path / "bare.osim"
+    bare.write_text(re.sub(r"<ForceSet.*?</ForceSet>", "", demo_osim.read_text(), flags=re.S))
+    target = tmp_path / "bare.xml"
+    assert main(["convert", str(bare), "-o", str(target)]) == 0
+    assert default_paths(mujoco.MjSpec.from_file(str(target))) == "mujoco"
+    capsys.readouterr()
+    assert main(["convert", str(bare), "-o", str(target), "--overwrite", "--paths", "opensim"]) == 2
+    err = capsys.readouterr().err
+    assert "--paths opensim" in err and "no muscle paths for the path engine" in err
+
+
 def test_convert_refuses_to_overwrite_an_existing_file(tmp_path, demo_osim, capsys):
     target = tmp_path / "demo.xml"
     target.write_text("keep")
@@ -106,3 +123,11 @@ def test_convert_broken_model_returns_2_naming_the_file(tmp_path, capsys):
     assert main(["convert", str(BROKEN / "unknown_joint.osim"), "-o", str(tmp_path / "x.xml")]) == 2
     err = capsys.readouterr().err
     assert "unknown_joint.osim" in err and "FooJoint" in err
+
+
+def test_a_run_of_a_converted_mjcf_says_opensim_reads_only_the_osim(tmp_path, capsys):
+    mjcf = REPO / "assets" / "mjcf" / "demo_arm.xml"
+    assert main(["gravity", "--joint", "elbow", "--model", str(mjcf), "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "elbow_flexion vs opensim: not run: OpenSim reads the .osim, not this MJCF" in out
+    assert (tmp_path / "module1_elbow_demo_arm" / "end.png").is_file()

@@ -36,11 +36,12 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
                          help="a folder of bone meshes (.vtp, .stl, .obj) to look in after the model's own folder, "
                               "its Geometry/ and ../Geometry, and before UPEXDYN_GEOMETRY; .vtp files are converted "
                               "to STL into the cache's meshes/ and the MJCF names them there")
-    convert.add_argument("--paths", choices=("opensim", "mujoco"), default="opensim",
+    convert.add_argument("--paths", choices=("opensim", "mujoco"),
                          help="the muscle paths the MJCF runs by default (recorded as its paths:default text): "
                               "opensim (OpenSim's own paths, computed by the runtime's path engine) or mujoco (the "
-                              "fitted spatial tendons: plain MuJoCo, e.g. for MJX); the tendons are in the file "
-                              "either way, and a run's --paths overrides")
+                              "fitted spatial tendons: plain MuJoCo, e.g. for MJX); default: opensim where the model "
+                              "has muscle paths, else mujoco; the tendons are in the file either way, and a run's "
+                              "--paths overrides")
     _conversion_options(convert)
     convert.set_defaults(handler=run_convert)
 
@@ -127,7 +128,11 @@ def run_convert(args: argparse.Namespace) -> int:
         writable_folder("--report", Path(args.report).parent)
     refuse_overwrite([out] + ([Path(args.report)] if args.report else []), args.overwrite)
     conversion, fit = _conversion(args)
-    record_default_paths(conversion.spec, args.paths)
+    if args.paths is not None:  # else the writer's: opensim where the model has muscle paths, mujoco otherwise
+        try:
+            record_default_paths(conversion.spec, args.paths)
+        except ValueError as error:
+            raise InputError(f"--paths {args.paths}: {args.model}: {error}") from None
     _add_bone_meshes(conversion, args)
     save_mjcf(conversion.spec, out)
     print(f"wrote {out}: {len(conversion.coordinates)} coordinates, {len(conversion.couplings)} couplings, "

@@ -315,6 +315,9 @@ def _references(request: Request, info, model_path: Path, free: Sequence[str],  
         opensim_ref, note = None, "engine is opensim"
     elif Path(model_path).suffix.lower() == ".jnt":
         opensim_ref, note = None, "not run: a SIMM model has no OpenSim counterpart (OpenSim reads no .jnt)"
+    elif Path(model_path).suffix.lower() != ".osim":
+        opensim_ref, note = None, ("not run: OpenSim reads the .osim, not this MJCF; run the .osim it was converted "
+                                   "from with --engine opensim and compare the two with upexdyn-run compare")
     elif not request.compare:
         opensim_ref, note = None, "not run: add --compare to run the same in OpenSim 4.6 and score against it"
     else:
