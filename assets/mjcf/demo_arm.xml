@@ -18,7 +18,7 @@
         <inertial pos="-0.032 -0.021 -0.018" mass="0.52" fullinertia="0.00061 0.00052 0.00043 4.5e-05 -3.8e-05 2.9e-05"/>
         <joint name="girdle_r1" axis="0.10992856988873677 0.9593766090289753 -0.25983115973701415" limited="false"/>
         <joint name="girdle_r2" axis="-0.9022584746700504 0.35087829181613067 -0.25062735129723623" limited="false"/>
-        <geom name="visual:shoulder_link:capsule:0" size="0.004 0.0195" pos="-0.006 -0.018 0.0045" quat="0.620174 -0.744208 0.248069 0" type="capsule" contype="0" conaffinity="0" group="2" rgba="0.75 0.72 0.66 1"/>
+        <geom name="visual:shoulder_link:capsule:0" size="0.004 0.024399" pos="-0.006 -0.0232476 0.00434252" quat="0.641101 -0.743106 0.191789 0" type="capsule" contype="0" conaffinity="0" group="2" rgba="0.75 0.72 0.66 1"/>
         <site name="shoulder_link" pos="0.0 0.0 0.0" quat="1.0 0.0 0.0 0.0"/>
         <site name="DEM_BIC/DEM_BIC-P1" pos="0.015 -0.025 0.005" group="4" quat="1.0 0.0 0.0 0.0"/>
         <site name="DEM_DELT/DEM_DELT-P1" pos="-0.005 -0.01 0.022" group="4" quat="1.0 0.0 0.0 0.0"/>

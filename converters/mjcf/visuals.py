@@ -16,7 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from converters.mjcf.transforms import quat_from_matrix
-from converters.model import Frame, Mesh, Model
+from converters.model import Frame, Joint, Mesh, Model
 
 __all__ = ["add_visuals", "add_meshes", "MESH_GROUP", "CAPSULE_GROUP", "BONE_RGBA"]
 
@@ -85,7 +85,7 @@ def add_meshes(spec: mujoco.MjSpec, meshes: Iterable[Mesh], mesh_files: Mapping[
 
 def _add_capsules(model: Model, name: str, mj_body: mujoco.MjsBody, body_frame: NDArray[np.float64]) -> None:
     """Capsules from the body's origin to each child joint, or to twice its mass centre at the end of a chain."""
-    ends = [j.parent.translation_m for j in model.joints if j.parent.body == name]
+    ends = [_child_origin(model, j) for j in model.joints if j.parent.body == name]
     if not ends:
         ends = [tuple(2.0 * np.asarray(model.body(name).mass_center_m))]
     for k, end in enumerate(ends):
@@ -98,6 +98,18 @@ def _add_capsules(model: Model, name: str, mj_body: mujoco.MjsBody, body_frame: 
         geom = mj_body.add_geom(name=f"visual:{name}:capsule:{k}", type=mujoco.mjtGeom.mjGEOM_CAPSULE,
                                 fromto=np.concatenate([start_mj, end_mj]), size=[radius, 0, 0])
         _display_only(geom, CAPSULE_GROUP, _CAPSULE_RGBA)
+
+
+def _child_origin(model: Model, joint: Joint) -> NDArray[np.float64]:
+    """Where ``joint``'s child sits in its parent body at the default pose: the parent-side frame moved by
+    the joint's translations (SIMM joints and OpenSim's knees put the whole offset there)."""
+    shift = np.zeros(3)
+    for axis in joint.axes:
+        if axis.kind == "translation":
+            value = 0.0 if axis.coordinate is None else model.coordinate(axis.coordinate).default_value
+            direction = np.asarray(axis.axis, dtype=float)
+            shift += direction / np.linalg.norm(direction) * float(axis.function.value(value))
+    return np.asarray(joint.parent.translation_m) + joint.parent.rotation @ shift
 
 
 def _display_only(geom: mujoco.MjsGeom, group: int, rgba: tuple[float, ...]) -> None:

@@ -17,7 +17,8 @@ def add_command(commands: argparse._SubParsersAction) -> None:
         description="Open an .osim file (converted on the fly, bone meshes where found) or a converted MJCF in "
                     "MuJoCo's viewer, its restraints and muscles running (excitations from the viewer's control "
                     "panel). Needs a display; without one, a run's --video or the report's pictures show the model.")
-    view.add_argument("model", help="an .osim file, a converted MJCF, or 'demo'")
+    view.add_argument("model", help="an .osim file, a SIMM joint file (.jnt), a converted MJCF, or 'demo'")
+    view.add_argument("--msl", metavar="FILE.msl", help="a SIMM joint file's muscle file (default: the one beside it)")
     view.add_argument("--geometry", metavar="DIR", help="a folder of bone meshes to look in first")
     view.add_argument("--paths", choices=("opensim", "mujoco"),
                       help="muscle paths (default: the model's recorded choice)")
@@ -38,7 +39,7 @@ def run_view(args: argparse.Namespace) -> int:
     from upexdyn_mj.runtime.install import equilibrate, installed
 
     path = demo_model() if args.model == "demo" else Path(args.model)
-    model = viewable_model(path, args.geometry)
+    model = viewable_model(path, args.geometry, msl=Path(args.msl) if args.msl else None)
     data = mujoco.MjData(model)
     with installed(model, data, paths=args.paths):
         equilibrate(model, data)

@@ -24,11 +24,12 @@ from upexdyn_mj.runtime.model_info import ModelInfo, describe
 __all__ = ["Painter", "viewable_model", "dressed_spec", "add_found_meshes"]
 
 
-def viewable_model(path: Path, geometry: str | Path | None = None, cache: Path | None = None):  # type: ignore[no-untyped-def]
+def viewable_model(path: Path, geometry: str | Path | None = None, cache: Path | None = None,  # type: ignore[no-untyped-def]
+                   msl: Path | None = None):
     """``path`` compiled to look at (:func:`dressed_spec`)."""
     from converters.mjcf import compile_spec
 
-    return compile_spec(dressed_spec(path, geometry, cache))
+    return compile_spec(dressed_spec(path, geometry, cache, msl))
 
 
 def dressed_spec(path: Path, geometry: str | Path | None = None, cache: Path | None = None,
