@@ -49,7 +49,9 @@ def find_mesh(name: str, folders: Iterable[str | Path]) -> Path | None:
 
 
 def mujoco_mesh_file(source: Path, cache: Path) -> Path:
-    """``source`` itself if MuJoCo reads its format, else its STL conversion in ``cache`` (made once)."""
+    """``source`` itself if MuJoCo reads its format, else its STL conversion in ``cache`` (made once); an
+    absolute path either way, since MuJoCo resolves a relative one against the MJCF's own folder."""
+    source = Path(source).resolve()
     suffix = source.suffix.lower()
     if suffix in MUJOCO_MESH_SUFFIXES:
         return source
@@ -57,7 +59,7 @@ def mujoco_mesh_file(source: Path, cache: Path) -> Path:
         raise ParseError(source, "/", f"mesh format {suffix!r} is neither VTK PolyData (.vtp) nor one MuJoCo reads "
                                       f"({', '.join(MUJOCO_MESH_SUFFIXES)})")
     digest = hashlib.sha256(source.read_bytes()).hexdigest()[:16]
-    target = Path(cache) / f"{source.stem}_{digest}.stl"
+    target = Path(cache).resolve() / f"{source.stem}_{digest}.stl"
     if not target.is_file():
         target.parent.mkdir(parents=True, exist_ok=True)
         partial = target.with_suffix(".stl.partial")

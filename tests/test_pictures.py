@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -210,3 +211,21 @@ def test_a_bone_in_a_format_nothing_reads_is_drawn_as_capsules_and_says_why(tmp_
     kind, name, _ = missing[0]
     assert name == "humerus.asc" and "'.asc' is neither VTK PolyData" in kind and "capsules" in kind
     assert compile_spec(spec).nmesh == 0
+
+
+def test_a_conversion_with_a_relative_cache_loads_from_another_folder(tmp_path, monkeypatch):
+    """Mesh files are named by absolute paths: MuJoCo resolves relative ones against the MJCF's folder."""
+    from converters.meshes import mujoco_mesh_file
+    from converters.mjcf.save import save_mjcf
+
+    _write_vtp(tmp_path)
+    monkeypatch.chdir(tmp_path)
+    stl = mujoco_mesh_file(Path("bone.vtp"), Path("cache"))
+    assert stl.is_absolute()
+    text = DEMO_OSIM.read_text().replace(
+        '<Body name="upper_arm">\n\t\t\t\t\t<attached_geometry />', f'<Body name="upper_arm">{_MESH_4X}', 1)
+    (tmp_path / "arm.osim").write_text(text)
+    spec = write_mjcf(read_osim(tmp_path / "arm.osim"), mesh_files={"bone.vtp": stl}).spec
+    (tmp_path / "elsewhere").mkdir()
+    saved = save_mjcf(spec, tmp_path / "elsewhere" / "arm.xml")
+    assert mujoco.MjModel.from_xml_path(str(saved)).nmesh == 2  # the scaled bone and the offset one
