@@ -65,6 +65,14 @@ class Frame:
         """Orientation in ``body``'s frame, shape (3, 3)."""
         return rotation_xyz(self.orientation_xyz_rad)
 
+    @property
+    def matrix(self) -> NDArray[np.float64]:
+        """Pose in ``body``'s frame as a homogeneous transform, shape (4, 4)."""
+        out = np.eye(4)
+        out[:3, :3] = self.rotation
+        out[:3, 3] = self.translation_m
+        return out
+
 
 @dataclass(frozen=True)
 class Body:

@@ -75,10 +75,7 @@ class TendonPlan:
 
 def frame_in_body(body_frames: dict[str, NDArray[np.float64]], frame: Frame) -> NDArray[np.float64]:
     """4x4 pose of ``frame`` in the MuJoCo body of ``frame.body``."""
-    offset = np.eye(4)
-    offset[:3, :3] = frame.rotation
-    offset[:3, 3] = frame.translation_m
-    return body_frames[frame.body] @ offset
+    return body_frames[frame.body] @ frame.matrix
 
 
 def _is_constant(model: Model, coordinate: str, function: Function) -> bool:

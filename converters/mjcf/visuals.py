@@ -15,8 +15,8 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from converters.mjcf.transforms import quat_from_matrix
-from converters.model import Frame, Joint, Mesh, Model
+from converters.mjcf.transforms import matrix_from_quat, quat_from_matrix
+from converters.model import Joint, Mesh, Model
 
 __all__ = ["add_visuals", "add_meshes", "MESH_GROUP", "CAPSULE_GROUP", "BONE_RGBA"]
 
@@ -71,11 +71,12 @@ def add_meshes(spec: mujoco.MjSpec, meshes: Iterable[Mesh], mesh_files: Mapping[
             holder, frame = spec.worldbody, np.eye(4)
         else:
             site = spec.site(mesh.body)
-            holder, frame = site.parent, _pose(site.pos, site.quat)
+            holder, frame = site.parent, np.eye(4)
+            frame[:3, :3], frame[:3, 3] = matrix_from_quat(site.quat), site.pos
         for geom in list(holder.geoms):
             if geom.name.startswith(f"visual:{mesh.body}:capsule:"):
                 spec.delete(geom)
-        pose = frame @ _frame_matrix(mesh.frame)
+        pose = frame @ mesh.frame.matrix
         geom = holder.add_geom(name=f"visual:{mesh.body}:{k}", type=mujoco.mjtGeom.mjGEOM_MESH,
                                meshname=assets[key], pos=pose[:3, 3], quat=quat_from_matrix(pose[:3, :3]))
         _display_only(geom, MESH_GROUP, BONE_RGBA)
@@ -117,19 +118,3 @@ def _display_only(geom: mujoco.MjsGeom, group: int, rgba: tuple[float, ...]) -> 
     geom.conaffinity = 0
     geom.group = group
     geom.rgba = np.array(rgba)
-
-
-def _pose(pos: NDArray[np.float64], quat: NDArray[np.float64]) -> NDArray[np.float64]:
-    out = np.eye(4)
-    rotation = np.zeros(9)
-    mujoco.mju_quat2Mat(rotation, np.asarray(quat, dtype=float))
-    out[:3, :3] = rotation.reshape(3, 3)
-    out[:3, 3] = pos
-    return out
-
-
-def _frame_matrix(frame: Frame) -> NDArray[np.float64]:
-    out = np.eye(4)
-    out[:3, :3] = frame.rotation
-    out[:3, 3] = frame.translation_m
-    return out

@@ -53,7 +53,7 @@ from converters.mjcf.opensim_paths import add_opensim_paths
 from converters.mjcf.tendons import MovingAxis, TendonPlan
 from converters.mjcf.transforms import quat_from_matrix
 from converters.mjcf.visuals import add_visuals
-from converters.model import Approximation, Body, CoordinateLimitForce, Frame, Joint, Model, MotionType, RawComponent
+from converters.model import Approximation, Body, CoordinateLimitForce, Joint, Model, MotionType, RawComponent
 from converters.rotations import axis_angle
 
 __all__ = [
@@ -185,13 +185,6 @@ def _omission(model: Model, component: RawComponent) -> tuple[str, str, str]:
     return kind, component.name, component.source
 
 
-def _frame_matrix(frame: Frame) -> NDArray[np.float64]:
-    out = np.eye(4)
-    out[:3, :3] = frame.rotation
-    out[:3, 3] = frame.translation_m
-    return out
-
-
 def _add_bodies(
     model: Model, spec: mujoco.MjSpec, by_joint: dict[str, list[AxisJoint]], approximations: list[Approximation]
 ) -> dict[str, NDArray[np.float64]]:
@@ -205,8 +198,8 @@ def _add_bodies(
     while queue:
         parent = queue.popleft()
         for joint in children.get(parent, []):
-            parent_frame = body_in_mj[parent] @ _frame_matrix(joint.parent)
-            child_joint_frame = _frame_matrix(joint.child)
+            parent_frame = body_in_mj[parent] @ joint.parent.matrix
+            child_joint_frame = joint.child.matrix
             body = model.body(joint.child.body)
             mj_body = mj_bodies[parent].add_body(name=body.name)
             mj_body.info = joint.source

@@ -14,7 +14,8 @@ from upexdyn_mj import opensim_engine
 from upexdyn_mj.errors import OpenSimUnavailable
 from upexdyn_mj.runtime.model_info import describe
 
-__all__ = ["conversion_report", "sample_poses", "mujoco_body_frames", "path_approximations", "muscle_approximations"]
+__all__ = ["conversion_report", "sample_poses", "mujoco_body_frames", "path_approximations", "muscle_approximations",
+           "measure_muscles"]
 
 
 def sample_poses(model: Model, n: int, seed: int) -> list[dict[str, float]]:
@@ -146,30 +147,43 @@ def path_approximations(model_path: Path, conversion: Conversion, cache: Path | 
             "summary": report["summary"], "muscles": muscles}
 
 
-def muscle_approximations(mjcf: Path, model_path: Path, cache: Path | None, timestep_s: float) -> dict | None:
-    """The muscles the runtime relaxes at ``timestep_s``, with their measured force errors when
-    OpenSim's muscle-check answers for ``model_path`` are at hand (``cache`` or the committed ones)."""
+def measure_muscles(compiled: mujoco.MjModel, model_path: Path, model: Model | None, cache: Path | None,
+                    timestep_s: float) -> tuple[list[str], dict | None] | None:
+    """(the muscles the runtime relaxes at ``timestep_s``, the muscle check of ``model_path`` against OpenSim's
+    stored answers (``cache``'s, else the committed ones; None where none were made from the file)); None for
+    a model without muscles. ``model``: the file as read already (None: read here)."""
     from upexdyn_mj.checks.muscles import cached_answers_path, load_answers, muscle_check
     from upexdyn_mj.config import references_dir
     from upexdyn_mj.runtime.muscles import muscle_table, relaxation_steps
 
-    model = mujoco.MjModel.from_xml_path(str(mjcf))
-    table = muscle_table(model)
+    table = muscle_table(compiled)
     if not np.any(table.rows[:, 0]):
         return None
     steps = relaxation_steps(table, timestep_s)
-    relaxed = [model.actuator(i).name for i in range(model.nu) if steps[i] > 0]
-    section = {"timestep_s": timestep_s, "integrator": "RK4", "relaxed_fibers": relaxed,
-               "approximation": "stiff fibres are taken at their backward-Euler point "
-                                "(upexdyn_mj.runtime.muscles, relaxed fibres)",
-               "check": "upexdyn-run muscles MODEL --out DIR measures every muscle's force error against OpenSim 4.6"}
+    relaxed = [compiled.actuator(i).name for i in range(compiled.nu) if steps[i] > 0]
     stored = [cached_answers_path(cache, model_path)] if cache else []
     stored += sorted(references_dir().glob("*/muscle_check.json"))
     answers = next((a for a in (load_answers(p, model_path) for p in stored) if a is not None), None)
     if answers is None:
+        return relaxed, None
+    report, _ = muscle_check(model if model is not None else read_osim(model_path), answers)
+    return relaxed, report
+
+
+def muscle_approximations(mjcf: Path, model_path: Path, cache: Path | None, timestep_s: float) -> dict | None:
+    """The muscles the runtime relaxes at ``timestep_s``, with their measured force errors when
+    OpenSim's muscle-check answers for ``model_path`` are at hand (``cache`` or the committed ones)."""
+    measured = measure_muscles(mujoco.MjModel.from_xml_path(str(mjcf)), model_path, None, cache, timestep_s)
+    if measured is None:
+        return None
+    relaxed, report = measured
+    section = {"timestep_s": timestep_s, "integrator": "RK4", "relaxed_fibers": relaxed,
+               "approximation": "stiff fibres are taken at their backward-Euler point "
+                                "(upexdyn_mj.runtime.muscles, relaxed fibres)",
+               "check": "upexdyn-run muscles MODEL --out DIR measures every muscle's force error against OpenSim 4.6"}
+    if report is None:
         section["measured"] = "not measured: no OpenSim answers for this file (upexdyn-run muscles ... --cache DIR)"
         return section
-    report, _ = muscle_check(read_osim(model_path), answers)
     section["measured"] = {"summary": report["summary"],
                            "relaxed_muscles": {n: {k: report["muscles"][n][k] for k in
                                                    ("static_max_pct", "dynamic_rms_pct", "dynamic_max_pct")}

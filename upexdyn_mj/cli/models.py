@@ -120,6 +120,7 @@ def _add_bone_meshes(conversion, args: argparse.Namespace) -> None:  # type: ign
 def run_convert(args: argparse.Namespace) -> int:
     from converters.mjcf import record_default_paths
     from converters.mjcf.save import save_mjcf
+    from converters.readers import is_simm
 
     out = Path(args.output)
     _model_file(args)
@@ -143,7 +144,7 @@ def run_convert(args: argparse.Namespace) -> int:
         from upexdyn_mj.harness.run import MUSCLE_TIMESTEP_S
 
         model_path, cache = Path(args.model), Path(args.cache) if args.cache else None
-        simm = model_path.suffix.lower() == ".jnt"
+        simm = is_simm(model_path)
         if simm:  # no OpenSim counterpart: measured against SIMM's own joint transform
             from upexdyn_mj.checks.simm_conversion import simm_conversion_report
 
@@ -170,7 +171,9 @@ def run_convert(args: argparse.Namespace) -> int:
 
 
 def _refuse_simm(args: argparse.Namespace, command: str) -> None:
-    if Path(args.model).suffix.lower() == ".jnt":
+    from converters.readers import is_simm
+
+    if is_simm(args.model):
         raise InputError(f"{args.model}: 'upexdyn-run {command}' compares with OpenSim 4.6, which cannot read a SIMM "
                          "model; 'upexdyn-run convert MODEL.jnt --report FILE.json' measures it against SIMM's own "
                          "joint transform")

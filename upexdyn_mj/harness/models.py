@@ -11,6 +11,7 @@ import mujoco
 from converters.mjcf import write_mjcf
 from converters.mjcf.save import save_mjcf
 from converters.model import Model
+from converters.readers import is_simm
 from upexdyn_mj.config import cache_dir
 
 __all__ = ["fitted_spec", "fitted_spec_path", "writer_spec", "CONVERTER_FORMAT"]
@@ -30,7 +31,7 @@ def fitted_spec_path(model_path: Path, cache: Path | None = None, msl: Path | No
     """Where :func:`fitted_spec` keeps the conversion of ``model_path``: keyed by the file's sha256 and
     :data:`CONVERTER_FORMAT`."""
     hashed = hashlib.sha256(Path(model_path).read_bytes())
-    if Path(model_path).suffix.lower() == ".jnt":  # a SIMM model is its joint file and its muscle file
+    if is_simm(model_path):  # a SIMM model is its joint file and its muscle file
         from converters.simm import default_muscle_file
 
         if (msl := msl or default_muscle_file(model_path)) is not None:
@@ -52,7 +53,7 @@ def fitted_spec(model_path: Path, cache: Path | None = None,
     if not path.exists():
         from upexdyn_mj.fitting.fit import fit_paths  # the fitting code and OpenSim only when not cached
 
-        if announce and Path(model_path).suffix.lower() == ".jnt":
+        if announce and is_simm(model_path):
             announce(f"converting {model_path} (a SIMM model: no OpenSim to fit its paths against); cached as {path}")
         elif announce:
             announce(f"fitting the muscle paths of {model_path} against OpenSim 4.6 once (1-3 min); "

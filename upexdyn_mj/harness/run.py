@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from converters.readers import is_simm
 from upexdyn_mj.errors import InputError
 from upexdyn_mj.harness import reference_runs
 from upexdyn_mj.harness.experiments import Experiment, Family
@@ -106,7 +107,7 @@ def check_request(request: Request, model: Subject) -> None:
                          ("--msl", request.muscle_file)):
         if path is not None and not Path(path).is_file():
             raise InputError(f"{option} {path}: no such file")
-    if request.muscle_file is not None and model.path.suffix.lower() != ".jnt":
+    if request.muscle_file is not None and not is_simm(model.path):
         raise InputError(f"--msl {request.muscle_file}: a muscle file goes with a SIMM joint file (.jnt), not "
                          f"{model.path.name}")
     _positive("--timestep", request.timestep_s)
@@ -115,7 +116,7 @@ def check_request(request: Request, model: Subject) -> None:
     if model.osim is not None and model.osim.total_mass_kg == 0.0:
         raise InputError(f"{model.path.name}: every body has mass 0 (a kinematic model, for motion capture or "
                          "scaling): it has no forward dynamics to simulate")
-    if request.engine == "opensim" and model.path.suffix.lower() == ".jnt":
+    if request.engine == "opensim" and is_simm(model.path):
         raise InputError(f"--engine opensim cannot run a SIMM model ({model.path.name}): OpenSim reads no .jnt")
     if request.engine == "opensim" and model.is_mjcf:
         raise InputError(f"--engine opensim runs the .osim file, not an MJCF ({model.path.name}); "
@@ -313,7 +314,7 @@ def _references(request: Request, info, model_path: Path, free: Sequence[str],  
         opensim_ref, note = None, f"not run: {failure}"
     elif request.engine == "opensim":
         opensim_ref, note = None, "engine is opensim"
-    elif Path(model_path).suffix.lower() == ".jnt":
+    elif is_simm(model_path):
         opensim_ref, note = None, "not run: a SIMM model has no OpenSim counterpart (OpenSim reads no .jnt)"
     elif Path(model_path).suffix.lower() != ".osim":
         opensim_ref, note = None, ("not run: OpenSim reads the .osim, not this MJCF; run the .osim it was converted "

@@ -142,14 +142,11 @@ def approximations(entries: list[Entry]) -> list[Approximations]:
     OpenSim 4.6 answers, reference_results/opensim46/*/muscle_check.json, where one was made from the file)."""
     from converters.mjcf import compile_spec, write_mjcf
     from converters.osim import read_osim
-    from upexdyn_mj.checks.muscles import load_answers, muscle_check
-    from upexdyn_mj.config import references_dir
+    from upexdyn_mj.checks.conversion import measure_muscles
     from upexdyn_mj.harness.run import MUSCLE_TIMESTEP_S
-    from upexdyn_mj.runtime.muscles import muscle_table, relaxation_steps
 
     out = []
     files = dict.fromkeys((e.metrics["model"], e.family) for e in entries if e.outcome is not None)
-    stored = sorted(references_dir().glob("*/muscle_check.json"))
     for model_path, family in files:
         model = read_osim(model_path)
         conversion = write_mjcf(model)
@@ -157,13 +154,11 @@ def approximations(entries: list[Entry]) -> list[Approximations]:
                   for a in conversion.approximations if math.isfinite(a.max_error)]
         omitted = [{"kind": k, "name": n, "source": s} for k, n, s in conversion.omitted]
         relaxed, muscles = [], None
-        if model.muscles:
-            compiled = compile_spec(conversion.spec)
-            steps = relaxation_steps(muscle_table(compiled), MUSCLE_TIMESTEP_S)
-            relaxed = [compiled.actuator(i).name for i in range(compiled.nu) if steps[i] > 0]
-            answers = next((a for a in (load_answers(p, Path(model_path)) for p in stored) if a is not None), None)
-            if answers is not None:
-                report, _ = muscle_check(model, answers)
+        measured = (measure_muscles(compile_spec(conversion.spec), Path(model_path), model, None, MUSCLE_TIMESTEP_S)
+                    if model.muscles else None)
+        if measured is not None:
+            relaxed, report = measured
+            if report is not None:
                 muscles = {"summary": report["summary"],
                            "per_muscle": {n: {k: m[k] for k in ("static_max_pct", "dynamic_rms_pct",
                                                                   "dynamic_max_pct")}

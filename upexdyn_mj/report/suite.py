@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from upexdyn_mj.errors import UpexdynError
-from upexdyn_mj.harness.experiments import Experiment, load_experiment, load_family, stock_experiments
+from upexdyn_mj.harness.experiments import Experiment, Family, load_experiment, load_family, stock_experiments
 from upexdyn_mj.harness.outcome import Outcome
 from upexdyn_mj.harness.pictures import Painter
 from upexdyn_mj.harness.results import write_outputs
@@ -62,17 +62,17 @@ def run_suite(out: Path, families: tuple[str, ...] = SUITE_FAMILIES, experiments
         for name in experiments or stock_experiments():
             experiment = load_experiment(name).for_family(family)
             if experiment.model in family.models:
-                jobs.append((family_name, name, experiment))
+                jobs.append((family_name, family, experiment))
     workers = max(1, min(workers, len(jobs)))
     results: dict[int, tuple[Outcome | None, str, float]] = {}
     order = sorted(range(len(jobs)), key=lambda k: -_expected_cost(jobs[k][2]))
     if workers == 1:
         for k in bar(order, desc="benchmark suite", unit="run"):
-            results[k] = _run_one(jobs[k][0], jobs[k][1], paths)
+            results[k] = _run_one(jobs[k][1], jobs[k][2], paths)
     else:
         context = multiprocessing.get_context("spawn")  # fork would copy MuJoCo's and numba's threads' state
         with ProcessPoolExecutor(workers, mp_context=context) as pool:
-            futures = {pool.submit(_run_one, jobs[k][0], jobs[k][1], paths): k for k in order}
+            futures = {pool.submit(_run_one, jobs[k][1], jobs[k][2], paths): k for k in order}
             for future in bar(as_completed(futures), total=len(futures), desc="benchmark suite", unit="run"):
                 results[futures[future]] = future.result()
     entries = []
@@ -86,11 +86,10 @@ def run_suite(out: Path, families: tuple[str, ...] = SUITE_FAMILIES, experiments
     return entries
 
 
-def _run_one(family_name: str, experiment_name: str, paths: str | None) -> tuple[Outcome | None, str, float]:
-    """One stock run, in whichever process: its outcome or why it has none, and its wall time [s]."""
+def _run_one(family: Family, experiment: Experiment, paths: str | None) -> tuple[Outcome | None, str, float]:
+    """One stock run, in whichever process (both are plain data and pickle): its outcome or why it has none,
+    and its wall time [s]."""
     began = time.perf_counter()
-    family = load_family(family_name)
-    experiment = load_experiment(experiment_name).for_family(family)
     try:
         outcome = run(Request(experiment=experiment, family=family, paths=paths))
     except UpexdynError as error:  # MuJoCo reset the run (SimulationFailed), or its inputs are missing
