@@ -229,3 +229,13 @@ def test_a_conversion_with_a_relative_cache_loads_from_another_folder(tmp_path, 
     (tmp_path / "elsewhere").mkdir()
     saved = save_mjcf(spec, tmp_path / "elsewhere" / "arm.xml")
     assert mujoco.MjModel.from_xml_path(str(saved)).nmesh == 2  # the scaled bone and the offset one
+
+
+def test_a_geometry_folder_that_does_not_exist_is_refused_before_any_work(tmp_path, capsys, demo_osim):
+    from upexdyn_mj.cli import main
+
+    for args in (["gravity", "--joint", "elbow", "--model", "demo", "--out", str(tmp_path / "runs")],
+                 ["convert", str(demo_osim), "-o", str(tmp_path / "demo.xml"), "--no-fit"]):
+        assert main(args + ["--geometry", str(tmp_path / "bones")]) == 2
+        assert f"--geometry {tmp_path / 'bones'}: no such folder" in capsys.readouterr().err
+    assert not (tmp_path / "runs").exists() and not (tmp_path / "demo.xml").exists()

@@ -105,8 +105,10 @@ def geometry_dirs(override: str | Path | None = None) -> list[Path]:
     """Folders to look for bone meshes in after a model's own (:data:`converters.model.Model.mesh_dirs`).
 
     The release's ``Geometry`` folder comes last: the 2014 tutorial's files name the same 33 bones
-    and ship without them.
+    and ship without them. A folder given as ``override`` (``--geometry``) must exist.
     """
+    if override and not Path(override).expanduser().is_dir():
+        raise InputError(f"--geometry {override}: no such folder")
     folders = [Path(override).expanduser()] if override else []
     folders += [Path(p).expanduser() for p in os.environ.get("UPEXDYN_GEOMETRY", "").split(os.pathsep) if p]
     try:

@@ -128,6 +128,9 @@ def run_convert(args: argparse.Namespace) -> int:
     if args.report:
         writable_folder("--report", Path(args.report).parent)
     refuse_overwrite([out] + ([Path(args.report)] if args.report else []), args.overwrite)
+    from upexdyn_mj.config import geometry_dirs
+
+    geometry_dirs(args.geometry)  # a bad --geometry is refused before the conversion, not after it
     conversion, fit = _conversion(args)
     if args.paths is not None:  # else the writer's: opensim where the model has muscle paths, mujoco otherwise
         try:

@@ -87,10 +87,11 @@ def execute(request: Request, args: argparse.Namespace, model: Subject | None = 
     check_request(request, model)
     directory = out / request.label
     refuse_overwrite(output_files(directory, pictures=True, video=args.video), args.overwrite)
+    painter = Painter(args.geometry)
     # matplotlib (0.25 s) is imported while the simulations run: they let go of the GIL
     outcome = run(request, announce=lambda line: print(line, file=sys.stderr, flush=True), model=model,
                   meanwhile=load_matplotlib)
-    write_outputs(outcome, directory, overwrite=args.overwrite, painter=Painter(args.geometry), video=args.video)
+    write_outputs(outcome, directory, overwrite=args.overwrite, painter=painter, video=args.video)
     summarise(outcome.metrics, directory)
     return 0
 

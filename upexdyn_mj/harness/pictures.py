@@ -70,6 +70,7 @@ class Painter:
     """
 
     def __init__(self, geometry: str | Path | None = None, cache: Path | None = None) -> None:
+        geometry_dirs(geometry)  # a bad --geometry is refused now, not after the runs
         self._geometry, self._cache = geometry, cache
         self._models: dict[Path, tuple[RenderModel, ModelInfo]] = {}
 
