@@ -21,6 +21,7 @@ from lxml import etree
 from numpy.typing import NDArray
 
 from converters.errors import ParseError
+from converters.stamps import code_stamp
 
 __all__ = ["Surface", "read_vtp", "write_stl", "find_mesh", "mujoco_mesh_file", "MUJOCO_MESH_SUFFIXES"]
 
@@ -58,7 +59,8 @@ def mujoco_mesh_file(source: Path, cache: Path) -> Path:
     if suffix != ".vtp":
         raise ParseError(source, "/", f"mesh format {suffix!r} is neither VTK PolyData (.vtp) nor one MuJoCo reads "
                                       f"({', '.join(MUJOCO_MESH_SUFFIXES)})")
-    digest = hashlib.sha256(source.read_bytes()).hexdigest()[:16]
+    # keyed by this module's code too: a fix to the reader or the STL writer converts every bone again
+    digest = hashlib.sha256(source.read_bytes() + code_stamp(Path(__file__).resolve()).encode()).hexdigest()[:16]
     target = Path(cache).resolve() / f"{source.stem}_{digest}.stl"
     if not target.is_file():
         target.parent.mkdir(parents=True, exist_ok=True)

@@ -62,7 +62,10 @@ def precise_xml(spec: mujoco.MjSpec) -> str:
 
 
 def save_mjcf(spec: mujoco.MjSpec, path: str | Path) -> Path:
+    """``spec`` written to ``path`` whole or not at all: a reader (a cache look-up) never sees half a file."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(precise_xml(spec))
+    partial = path.with_name(f".{path.name}.partial")
+    partial.write_text(precise_xml(spec))
+    partial.replace(path)
     return path

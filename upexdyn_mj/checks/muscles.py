@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from converters.model import Model
+from converters.stamps import code_stamp, library_stamp
 from upexdyn_mj.checks import muscle_bench
 from upexdyn_mj.checks.muscle_bench import BENCH, Bench
 
@@ -63,8 +64,11 @@ def opensim_answers(osim_path: Path, model: Model, bench: Bench = BENCH) -> Open
 
 
 def cached_answers_path(cache_dir: Path, osim_path: Path) -> Path:
-    """Where ``upexdyn-run muscles --cache`` keeps OpenSim's answers for this model file."""
-    return Path(cache_dir) / "muscle_check" / f"{_sha256(osim_path)}.json"
+    """Where ``upexdyn-run muscles --cache`` keeps OpenSim's answers for this model file: keyed by the file,
+    the code that runs OpenSim and OpenSim's version too (the stored answer itself names the file and bench)."""
+    engine = Path(__file__).resolve().parent.parent / "opensim_engine" / "muscle_bench.py"
+    stamp = hashlib.sha256((code_stamp(engine) + library_stamp("opensim")).encode()).hexdigest()[:16]
+    return Path(cache_dir) / "muscle_check" / f"{_sha256(osim_path)}_{stamp}.json"
 
 
 def save_answers(answers: OpenSimAnswers, path: Path, overwrite: bool = False) -> None:

@@ -12,14 +12,16 @@ from converters.mjcf import write_mjcf
 from converters.mjcf.save import save_mjcf
 from converters.model import Model
 from converters.readers import is_simm
+from converters.stamps import CONVERTERS, code_stamp, library_stamp
 from upexdyn_mj.config import cache_dir
 
-__all__ = ["fitted_spec", "fitted_spec_path", "writer_spec", "CONVERTER_FORMAT"]
+__all__ = ["fitted_spec", "fitted_spec_path", "writer_spec", "conversion_stamp"]
 
-CONVERTER_FORMAT = 5
-"""Part of the cache key: raise it when the writer or the fit changes what a model converts to
-(2: Millard control bounds as OpenSim 4.6 holds them, ligaments' paths fitted; 3: OpenSim's paths stored
-for the path engine; 4: the paths a run uses by default recorded; 5: capsules drawn for the bones)."""
+_PACKAGE = Path(__file__).resolve().parent.parent
+FITTING_CODE = (CONVERTERS, _PACKAGE / "fitting", _PACKAGE / "opensim_engine", _PACKAGE / "runtime" / "model_info.py")
+"""what a fitted conversion is made by: the readers and the writer, the fit, OpenSim's samples, the coordinate map"""
+FITTING_LIBRARIES = ("mujoco", "opensim", "numpy", "scipy")
+"""MuJoCo writes the MJCF, OpenSim samples the paths, numpy and scipy fit them"""
 
 
 def writer_spec(model: Model) -> mujoco.MjSpec:
@@ -27,22 +29,30 @@ def writer_spec(model: Model) -> mujoco.MjSpec:
     return write_mjcf(model).spec
 
 
+def conversion_stamp() -> str:
+    """Everything besides the model file that decides what :func:`fitted_spec` caches (:data:`FITTING_CODE`,
+    :data:`FITTING_LIBRARIES`)."""
+    return code_stamp(*FITTING_CODE) + library_stamp(*FITTING_LIBRARIES)
+
+
 def fitted_spec_path(model_path: Path, cache: Path | None = None, msl: Path | None = None) -> Path:
-    """Where :func:`fitted_spec` keeps the conversion of ``model_path``: keyed by the file's sha256 and
-    :data:`CONVERTER_FORMAT`."""
-    hashed = hashlib.sha256(Path(model_path).read_bytes())
+    """Where :func:`fitted_spec` keeps the conversion of ``model_path``: keyed by the sha256 of the file (and a
+    SIMM model's muscle file) and of :func:`conversion_stamp`, so that an edit of the code or a new library
+    version converts again."""
+    hashed = hashlib.sha256(conversion_stamp().encode())
+    hashed.update(Path(model_path).read_bytes())
     if is_simm(model_path):  # a SIMM model is its joint file and its muscle file
         from converters.simm import default_muscle_file
 
         if (msl := msl or default_muscle_file(model_path)) is not None:
             hashed.update(msl.read_bytes())
     digest = hashed.hexdigest()[:32]
-    return cache_dir(cache) / "mjcf" / f"{Path(model_path).stem}_{digest}_v{CONVERTER_FORMAT}.xml"
+    return cache_dir(cache) / "mjcf" / f"{Path(model_path).stem}_{digest}.xml"
 
 
 def fitted_spec(model_path: Path, cache: Path | None = None,
                 announce: Callable[[str], None] | None = None, msl: Path | None = None) -> mujoco.MjSpec:
-    """The model converted with its paths fitted against OpenSim 4.6, cached by the file's sha256.
+    """The model converted with its paths fitted against OpenSim 4.6, cached (:func:`fitted_spec_path`).
 
     Muscle runs on MuJoCo's tendons (``--paths mujoco``) need the fitted paths: the writer's own
     stand-ins can jump in length where OpenSim's paths do not (PECM1 and PECM2 reached 10^5 N at

@@ -51,6 +51,7 @@ from typing import Any
 
 import numpy as np
 
+from converters.stamps import code_stamp, library_stamp
 from upexdyn_mj.opensim_engine.model import apply_pose, coordinate_names, enforced_couplers, full_pose, load_model
 from upexdyn_mj.progress import bar
 
@@ -61,7 +62,7 @@ SUSPECT_ARM_M = 0.1  # m: no upper-limb moment arm is this long
 CHORD_TOLERANCE_M = 1e-4  # m: OpenSim refines wrap tangents to 0.1 deg, far below this
 SUSPECT_LENGTH = 2.0  # longest plausible path / (optimal fiber length + tendon slack length)
 _FD_TOL = 1e-4  # m: allowed difference between one-sided slopes
-_CACHE_FORMAT = 4  # 4: ligaments' paths are sampled too
+_SAMPLED_BY = (Path(__file__).resolve(), Path(__file__).resolve().with_name("model.py"))
 Wrapping = list[list[list[tuple[str, int]]]]
 
 
@@ -252,7 +253,7 @@ def path_samples(
         method: ``"computeMomentArm"`` or ``"finite_difference"`` (module docstring).
         fd_step: finite-difference step, rad or m.
         cache_dir: if given, results are kept there as .npz, keyed by the
-            sha256 of the model file, the poses and the options.
+            sha256 of the model file, the poses, the options, this code and OpenSim's version.
         progress: draw a progress bar over the poses (tqdm, on stderr).
     """
     if method not in METHODS:
@@ -260,7 +261,7 @@ def path_samples(
     poses = [{k: float(v) for k, v in p.items()} for p in poses]
     spec = moment_arms if isinstance(moment_arms, bool) else {m: list(c) for m, c in moment_arms.items()}
     key = {"poses": poses, "muscles": None if muscles is None else list(muscles), "moment_arms": spec,
-           "wrapping": wrapping, "method": method, "fd_step": fd_step, "format": _CACHE_FORMAT}
+           "wrapping": wrapping, "method": method, "fd_step": fd_step}
     if cache_dir is not None and (file := _cache_file(cache_dir, model_path, key)).is_file():
         return _load_cache(file)
     start = time.perf_counter()
@@ -317,7 +318,9 @@ def _chord(ses: _Session, muscle: str) -> float:
 
 
 def _cache_file(cache_dir: str | os.PathLike[str], model_path: str | os.PathLike[str], key: Mapping) -> Path:
-    digest = hashlib.sha256(Path(model_path).read_bytes() + json.dumps(key, sort_keys=True).encode())
+    """Keyed by the model file, the request, this code and OpenSim's version: any of them changes the samples."""
+    stamp = code_stamp(*_SAMPLED_BY) + library_stamp("opensim", "numpy")
+    digest = hashlib.sha256(Path(model_path).read_bytes() + json.dumps(key, sort_keys=True).encode() + stamp.encode())
     return Path(cache_dir) / f"opensim_paths_{digest.hexdigest()[:40]}.npz"
 
 
