@@ -1,0 +1,32 @@
+"""Generated blocks of the README: a figure there is pasted by the make target that measured it, never typed.
+
+A block lies between ``<!-- NAME: made by make TARGET -->`` and ``<!-- NAME end -->``; everything between is
+replaced, so the README never drifts from what was last measured, and the block says when and where that was.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+__all__ = ["block_markers", "replace_block"]
+
+
+def block_markers(name: str, target: str) -> tuple[str, str]:
+    """The first and last line of block ``name``, which ``make target`` writes."""
+    return f"<!-- {name}: made by make {target} -->", f"<!-- {name} end -->"
+
+
+def replace_block(readme: Path, name: str, target: str, body: str) -> None:
+    """Put ``body`` (markdown) between the two marker lines of block ``name`` in ``readme``.
+
+    Raises:
+        ValueError: ``readme`` lacks the two lines, or has them out of order (nothing is written).
+    """
+    start_line, end_line = block_markers(name, target)
+    text = readme.read_text()
+    start, end = text.find(start_line), text.find(end_line)
+    if start < 0 or end < start:
+        raise ValueError(f"{readme}: no '{start_line}' ... '{end_line}' lines to put the {name} between")
+    partial = readme.with_name(f".{readme.name}.partial")
+    partial.write_text(text[:start] + "\n".join([start_line, "", body.strip(), ""]) + "\n" + text[end:])
+    partial.replace(readme)  # an interrupted write leaves the old README, never half a new one
