@@ -35,6 +35,8 @@ from numba import carray, njit, types
 from numba.core import caching, cgutils
 from numba.extending import intrinsic
 
+from converters.stamps import library_stamp
+
 if TYPE_CHECKING:
     import mujoco
 
@@ -52,15 +54,19 @@ _COMPILED = tuple(_HERE / f"{name}.py" for name in
                    "wraps/ellipsoid_math", "wraps/ellipsoid_surface", "wraps/ellipsoid_tangent",
                    "wraps/sphere_cylinder", "wraps/wrap_math", "wraps/torus", "wraps/torus_math"))
 """the modules whose functions numba caches"""
-_SOURCES = (*_COMPILED, _HERE.parents[1] / "converters" / "mjcf" / "schema.py", _HERE / "opensim_paths" / "tables.py",
-            _HERE / "wraps" / "common.py")
-"""what their compiled code depends on: each other (calls, intrinsics, constants) and the schema's kind codes"""
+_SOURCES = (*sorted(_HERE.rglob("*.py")), _HERE.parents[1] / "converters" / "mjcf" / "schema.py")
+"""what their compiled code depends on: each other (calls, intrinsics, constants), the rest of the runtime (a
+module they come to import is covered before anyone lists it) and the schema's kind codes"""
+_LIBRARIES = ("mujoco", "numpy")
+"""struct layouts and enum values (mujoco) and array semantics (numpy) the compiled code is built against; numba's
+own version is in its index already"""
 
 
 @functools.cache
 def _sources_digest() -> str:
-    """One hash of every file in :data:`_SOURCES`, taken at the process's first cache look-up."""
-    digest = hashlib.sha256()
+    """One hash of every file in :data:`_SOURCES` and of :data:`_LIBRARIES`' versions, taken at the process's first
+    cache look-up."""
+    digest = hashlib.sha256(library_stamp(*_LIBRARIES).encode())
     for path in _SOURCES:
         digest.update(path.name.encode())
         digest.update(path.read_bytes() if path.exists() else b"missing")
