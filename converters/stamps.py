@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import functools
 import hashlib
+import sys
 from importlib import metadata
 from pathlib import Path
 
@@ -34,10 +35,17 @@ def code_stamp(*roots: Path) -> str:
 @functools.cache
 def library_stamp(*distributions: str) -> str:
     """The installed versions of ``distributions`` (``name==version``, or ``name absent``), one per line."""
-    lines = []
-    for name in distributions:
-        try:
-            lines.append(f"{name}=={metadata.version(name)}")
-        except metadata.PackageNotFoundError:
-            lines.append(f"{name} absent")
-    return "\n".join(lines)
+    return "\n".join(f"{name}=={version}" if (version := _version(name)) else f"{name} absent"
+                     for name in distributions)
+
+
+def _version(distribution: str) -> str | None:
+    """An imported module's ``__version__`` (the same string as its package's metadata for the libraries stamped
+    here, and free: reading MuJoCo's metadata costs 30 ms of a user's first command), else the metadata's."""
+    version = getattr(sys.modules.get(distribution), "__version__", None)
+    if isinstance(version, str):
+        return version
+    try:
+        return metadata.version(distribution)
+    except metadata.PackageNotFoundError:
+        return None
