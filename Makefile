@@ -41,7 +41,7 @@ MODULE6_7_millard41 = $(UPEXDYN_RELEASE)/Benchmarking Simulations/4.1 Model with
 MODULE6_7_schutte2014 = $(UPEXDYN_TUTORIAL33)/ModelFiles/MoBL_ARMS_module6_7_CMC.osim
 MODULE6_7_demo = assets/osim/demo_arm.osim
 
-.PHONY: setup test test-all lint convert paths muscles report readme-results gravity-shoulder gravity-elbow gravity-wrist gravity-all demo \
+.PHONY: setup test test-all lint convert paths muscles report readme-results readme-suite gravity-shoulder gravity-elbow gravity-wrist gravity-all demo \
         emg-shoulder emg-elbow emg-wrist emg-all reach reach-all references benchmark startup clean
 
 setup:
@@ -58,9 +58,13 @@ test-all:
 lint:
 	$(PYTHON) -m ruff check .
 
-# Start-up time of the CLI in fresh processes (module 1 and module 2 runs).
+# Start-up time of the CLI in fresh processes (module 1 and module 2 runs), pasted into README.md's startup block.
 startup:
-	$(PYTHON) benchmarks/startup.py
+	$(PYTHON) benchmarks/startup.py --readme README.md
+
+# The default suite's counts and time as CI runs it (a fresh cache, then warm), pasted into README.md's suite block.
+readme-suite:
+	$(PYTHON) benchmarks/suite_time.py --warm-too --readme README.md
 
 # Muscle paths are fitted against OpenSim 4.6 (segments, conditional points, stand-ins; never --no-fit).
 convert:
@@ -137,14 +141,15 @@ references:
 	$(PYTHON) -m upexdyn_mj.harness.references --family ms41 --family schutte2014 --family demo --overwrite \
 		$(foreach e,$(EXPERIMENTS),--experiment $(e))
 
+# Speed and fidelity measurements; paths_choice and startup paste theirs into README.md's status and startup blocks.
 benchmark:
 	$(PYTHON) benchmarks/module1_speed.py
 	$(PYTHON) benchmarks/paths_speed.py
 	$(PYTHON) benchmarks/modules23_speed.py
 	$(PYTHON) benchmarks/driven_speed.py
 	$(PYTHON) benchmarks/path_engine_speed.py
-	$(PYTHON) benchmarks/paths_choice.py
-	$(PYTHON) benchmarks/startup.py
+	$(PYTHON) benchmarks/paths_choice.py --readme README.md
+	$(PYTHON) benchmarks/startup.py --readme README.md
 
 # Results and caches only: never assets/ (assets/osim is source; assets/mjcf holds the committed demo MJCF).
 clean:

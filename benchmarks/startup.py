@@ -8,6 +8,8 @@ warm-up run:
 - **cold** (``--cold``): every run with an empty ``NUMBA_CACHE_DIR`` of its own, so
   every compiled callback is compiled again (the first run after an install or an edit).
 
+``--readme README.md`` pastes the warm medians into the README's ``startup`` block, with the date and machine.
+
 ``--breakdown`` times the parts of one warm run inside a fresh process, each
 imported on its own before the command runs: the interpreter, numpy and mujoco,
 numba and its CPU target, the restraint and muscle callbacks (compiled, or loaded
@@ -29,6 +31,9 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+from upexdyn_mj.harness.machine_load import MachineLoad, sample
+from upexdyn_mj.report.readme import measured_on, replace_block
 
 COMMANDS = {
     "module 1": ["gravity", "--joint", "elbow"],
@@ -124,23 +129,38 @@ def main() -> None:
     parser.add_argument("--cold", action="store_true", help="also time runs with an empty numba cache")
     parser.add_argument("--breakdown", action="store_true", help="also time the parts of one warm run")
     parser.add_argument("--only", choices=tuple(COMMANDS), help="one command only")
+    parser.add_argument("--readme", type=Path, help="paste the warm medians into this README's startup block")
     args = parser.parse_args()
     names = [args.only] if args.only else list(COMMANDS)
     print(f"upexdyn-run start-up, median of {args.runs} fresh processes after one warm-up "
           f"(UPEXDYN_CACHE={os.environ.get('UPEXDYN_CACHE', '(default)')}, "
           f"NUMBA_CACHE_DIR={os.environ.get('NUMBA_CACHE_DIR', '(default: the cache folder)')})")
+    warm: dict[str, float] = {}
+    start = sample()
     with tempfile.TemporaryDirectory(prefix="startup-") as tmp:
         for name in names:
             out = Path(tmp) / name.replace(" ", "")
             kinds = ["warm"] + (["cold"] if args.cold else [])
             for kind in kinds:
                 walls = measure(name, out, args.runs, cold=kind == "cold")
+                if kind == "warm":
+                    warm[name] = statistics.median(walls)
                 target = f" (target {TARGETS_S[name]:.1f} s)" if kind == "warm" else ""
                 print(f"{name} {kind:4}: median {statistics.median(walls):6.2f} s{target}; runs "
                       + " ".join(f"{w:.2f}" for w in walls), flush=True)
             if args.breakdown:
                 for part, seconds in breakdown(name, out).items():
                     print(f"    {part:24} {seconds:6.3f} s", flush=True)
+    if args.readme:
+        load = MachineLoad.between(start, sample())  # the children's CPU is ours: they were waited for
+        replace_block(args.readme, "startup", "startup", readme_block(warm, args.runs, load))
+
+
+def readme_block(warm: dict[str, float], runs: int, load: MachineLoad) -> str:
+    """The warm medians as the README's startup block."""
+    rows = ["| command | wall time, whole process, warm caches [s] |", "|---|---|"]
+    rows += [f"| `upexdyn-run {' '.join(COMMANDS[name])}` ({name}) | {seconds:.2f} |" for name, seconds in warm.items()]
+    return "\n".join(rows) + f"\n\nMedian of {runs} fresh processes after one warm-up. " + measured_on(load)
 
 
 if __name__ == "__main__":

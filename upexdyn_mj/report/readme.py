@@ -8,7 +8,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["block_markers", "replace_block"]
+from upexdyn_mj.harness.machine_load import MachineLoad
+from upexdyn_mj.harness.provenance import UNKNOWN, provenance
+
+__all__ = ["block_markers", "replace_block", "measured_on"]
 
 
 def block_markers(name: str, target: str) -> tuple[str, str]:
@@ -30,3 +33,12 @@ def replace_block(readme: Path, name: str, target: str, body: str) -> None:
     partial = readme.with_name(f".{readme.name}.partial")
     partial.write_text(text[:start] + "\n".join([start_line, "", body.strip(), ""]) + "\n" + text[end:])
     partial.replace(readme)  # an interrupted write leaves the old README, never half a new one
+
+
+def measured_on(load: MachineLoad | None) -> str:
+    """The sentence a block ends with: when, on what and from which commit it was measured, and how busy the
+    machine was meanwhile."""
+    made = provenance()
+    commit = "an unknown commit" if made.commit == UNKNOWN else f"commit {made.commit[:12]} ({made.tree} tree)"
+    busy = load.describe() if load is not None else "machine load not measured"
+    return f"Measured {made.date_utc[:10]} on {made.cpu_model} ({made.cores} cores), {commit}; {busy}."
