@@ -13,7 +13,9 @@ from mujoco import rollout
 
 from converters.mjcf import compile_spec
 from upexdyn_mj.errors import InputError, SimulationFailed
+from upexdyn_mj.harness import machine_load
 from upexdyn_mj.harness.inputs import Start
+from upexdyn_mj.harness.machine_load import MachineLoad
 from upexdyn_mj.runtime.install import default_paths, equilibrate, installed, load_callbacks
 from upexdyn_mj.runtime.locking import lock_coordinates
 from upexdyn_mj.runtime.model_info import ModelInfo
@@ -41,6 +43,8 @@ class MujocoRun:
     path_evaluation: str | None = None
     """with the path engine, how it ran: ``step`` or ``stage`` (``stage`` too where ``step`` failed)"""
     notes: tuple[str, ...] = ()
+    load: MachineLoad | None = None
+    """how much CPU other processes took while ``wall_s`` was timed"""
 
 
 @dataclass
@@ -263,9 +267,11 @@ def simulate_once(experiment: ExperimentModel, *, duration_s: float, muscles: st
         if muscles != "none":
             _set_muscle_start(model, data, start)
         mujoco.mj_getState(model, data, state0, spec)
+        began = machine_load.sample()
         begin = time.perf_counter()
         states = _rollout_in_chunks(model, data, state0, controls, nstep)
         wall = time.perf_counter() - begin
+        load = MachineLoad.between(began, machine_load.sample())
     # FULLPHYSICS is time, qpos, qvel, act, ... in the order of the mjtState bits
     qpos_at = 1
     qvel_at = qpos_at + model.nq
@@ -273,7 +279,7 @@ def simulate_once(experiment: ExperimentModel, *, duration_s: float, muscles: st
     integrator = mujoco.mjtIntegrator(model.opt.integrator).name.removeprefix("mjINT_")
     return MujocoRun(states[:, 0], experiment.coordinate_values(states[:, qpos_at:qvel_at]), wall,
                      model.opt.timestep, integrator, experiment.coordinate_speeds(states[:, qvel_at:act_at]),
-                     _muscle_states(model, states[:, act_at:act_at + model.na]))
+                     _muscle_states(model, states[:, act_at:act_at + model.na]), load=load)
 
 
 def _rollout_in_chunks(model: mujoco.MjModel, data: mujoco.MjData, state0: np.ndarray,

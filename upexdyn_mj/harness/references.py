@@ -91,6 +91,9 @@ def record_provenance(path: Path, outcome: Outcome, model_path: Path) -> None:
         "start_s": metrics["start_s"],
         "sim_time_s": metrics["sim_time_s"],
         "inputs": {k: _portable(str(v)) for k, v in metrics["inputs"].items()},
+        # the machine and its load while OpenSim was timed: the report marks a time taken under load
+        "provenance": metrics["provenance"],
+        "machine_load": metrics["machine_load"],
     }
     book.write_text(json.dumps(dict(sorted(entries.items())), indent=2) + "\n")
 

@@ -11,11 +11,12 @@ import numpy as np
 
 from converters.readers import is_simm
 from upexdyn_mj.errors import InputError
-from upexdyn_mj.harness import reference_runs
+from upexdyn_mj.harness import machine_load, reference_runs
 from upexdyn_mj.harness.experiments import Experiment, Family
 from upexdyn_mj.harness.inputs import Start, input_file, resolve_start
 from upexdyn_mj.harness.models import fitted_spec, writer_spec
 from upexdyn_mj.harness.outcome import Motion, Outcome
+from upexdyn_mj.harness.provenance import provenance
 from upexdyn_mj.harness.scoring import score
 from upexdyn_mj.harness.subject import Subject, read_subject
 from upexdyn_mj.runtime.model_info import describe
@@ -150,6 +151,7 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
     model_path = request.model_path()
     model = model or read_subject(model_path, msl=request.muscle_file)
     check_request(request, model)
+    made = provenance()  # now: its date is the run's
     experiment = request.experiment
     muscles = experiment.muscles
     if model.spec is not None:
@@ -187,6 +189,7 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
             # they are idle, spanning no free coordinate, the run is the same and is not made twice)
             runs.append(without_actuators(experiment_model, experiment.opensim_without))
         result, *like = simulate_all(runs, duration, muscles, start.activation, meanwhile, start)
+        load = result.load
         time_s, coords, wall = result.time_s, result.coordinates, result.wall_s
         speeds, muscle_states = result.speeds, result.muscle_states
         engine_detail = {"timestep_s": result.timestep_s, "integrator": result.integrator, "paths": paths,
@@ -202,8 +205,10 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
             without_coords = coords  # every muscle left out is idle here
     else:
         without = () if request.as_is else experiment.opensim_without
+        began = machine_load.sample()  # OpenSim times its integration alone: the interval holds it
         os_run = reference_runs.opensim_forward(model_path, experiment, free, start, duration,
                                                 disable_forces=without, what=experiment.name)
+        load = machine_load.MachineLoad.between(began, machine_load.sample())
         time_s, coords, wall = os_run.time_s, {c: os_run.coordinates[c] for c in free}, os_run.wall_s
         speeds, muscle_states = {c: os_run.speeds[c] for c in free}, os_run.muscle_states
         engine_detail = {"opensim_version": os_run.opensim_version, "integrator": "RungeKuttaMerson",
@@ -221,6 +226,7 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
         "start_s": start.time_s,
         "sim_time_s": duration,
         "wall_s": wall,
+        "machine_load": load.as_dict() if load else None,
         **engine_detail,
         "muscles": muscles,
         "inputs": start.notes,
@@ -228,6 +234,7 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
         "opensim_without": list(experiment.opensim_without),
         "scores": {},
         "opensim_scores": {},
+        "provenance": made.as_dict(),
     }
     without_deg = ({c: info.coordinates[c].to_degrees(without_coords[c]) for c in free}
                    if without_coords else {})

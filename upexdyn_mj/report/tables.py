@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 from upexdyn_mj.config import project_root, read_toml
 from upexdyn_mj.harness.reference_runs import reference_wall_s
+from upexdyn_mj.report.conditions import mark_loaded, reference_loaded, run_load, run_loaded
 from upexdyn_mj.report.suite import Entry
 
 __all__ = ["Table", "fidelity_table", "headline_table", "timing_table", "approximation_table", "paper_figure"]
@@ -87,9 +88,12 @@ def headline_table(entries: list[Entry]) -> Table:
                     if s.get("opensim")]
             opensim = [t for e in mine if (t := opensim_wall_s(e)) is not None]
             failed = sum(e.outcome is None for e in mine)
+            wall = mark_loaded(f"{sum(e.metrics.get('wall_s', 0.0) for e in mine):.1f}",
+                               any(run_loaded(e) for e in mine))
+            opensim_s = mark_loaded(f"{sum(opensim):.0f}", any(reference_loaded(e) for e in mine))
             rows.append([family, str(module), f"{len(mine)}" + (f" ({failed} failed)" if failed else ""),
-                         f"{max(rmse):.3g}" if rmse else "-", f"{sum(e.metrics.get('wall_s', 0.0) for e in mine):.1f}",
-                         f"{sum(opensim):.0f}" if opensim and len(opensim) == len(mine) else "-"])
+                         f"{max(rmse):.3g}" if rmse else "-", wall,
+                         opensim_s if opensim and len(opensim) == len(mine) else "-"])
     return Table(header, rows)
 
 
@@ -103,7 +107,7 @@ def timing_table(entries: list[Entry]) -> tuple[Table, dict[str, float]]:
     them; and the totals."""
     times = _paper()["run_times"]
     header = ["run", "simulated [s]", "MuJoCo sim [s]", "MuJoCo process [s]", "MuJoCo x real time",
-              "OpenSim 4.6 [s]", "paper OpenSim 2.4 [s]", "paper SIMM [s]"]
+              "other processes [cores]", "OpenSim 4.6 [s]", "paper OpenSim 2.4 [s]", "paper SIMM [s]"]
     rows = []
     totals = {"mujoco_s": 0.0, "process_s": 0.0, "opensim_s": 0.0, "opensim_runs": 0.0, "mujoco_s_same_runs": 0.0}
     for entry in entries:
@@ -119,9 +123,11 @@ def timing_table(entries: list[Entry]) -> tuple[Table, dict[str, float]]:
             totals["opensim_s"] += opensim
             totals["opensim_runs"] += 1
             totals["mujoco_s_same_runs"] += m["wall_s"]
-        rows.append([f"{e.name} ({entry.family})", f"{m['sim_time_s']:g}", f"{m['wall_s']:.2f}",
-                     f"{entry.process_s:.1f}", f"{m['sim_time_s'] / m['wall_s']:.2f}",
-                     f"{opensim:.0f}" if opensim is not None else "-",
+        loaded, load = run_loaded(entry), run_load(entry)
+        others = f"{load.others_cores:.2f} of {load.cores}" if load and load.others_cores is not None else "-"
+        mujoco = [f"{m['wall_s']:.2f}", f"{entry.process_s:.1f}", f"{m['sim_time_s'] / m['wall_s']:.2f}", others]
+        rows.append([f"{e.name} ({entry.family})", f"{m['sim_time_s']:g}", *(mark_loaded(c, loaded) for c in mujoco),
+                     mark_loaded(f"{opensim:.0f}", reference_loaded(entry)) if opensim is not None else "-",
                      f"{paper['opensim_s']}" if "opensim_s" in paper else "-",
                      f"{paper['simm_s']}" if "simm_s" in paper else "-"])
     return Table(header, rows), totals

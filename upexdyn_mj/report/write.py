@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from upexdyn_mj.harness.outcome import PICTURE_FILES
+from upexdyn_mj.report.conditions import mark_loaded, provenance_lines, ratio_loaded
 from upexdyn_mj.report.findings import APPROXIMATIONS_FILE, Approximations, approximations, findings
 from upexdyn_mj.report.suite import Entry
 from upexdyn_mj.report.tables import Table, approximation_table, fidelity_table, headline_table, timing_table
@@ -38,10 +39,11 @@ def _blocks(entries: list[Entry], out: Path, approximated: list[Approximations])
     summary = (f"{len(entries)} runs in MuJoCo: {totals['mujoco_s']:.1f} s of simulation, "
                f"{totals['process_s']:.1f} s in all" + (f"; muscle paths: {', '.join(paths)}." if paths else "."))
     if totals["opensim_runs"]:
+        ratio = totals["opensim_s"] / totals["mujoco_s_same_runs"]
         summary += (f" OpenSim 4.6 took {totals['opensim_s']:.0f} s for the {totals['opensim_runs']:.0f} runs whose "
                     f"committed reference records its time, which MuJoCo simulated in "
                     f"{totals['mujoco_s_same_runs']:.1f} s "
-                    f"({totals['opensim_s'] / totals['mujoco_s_same_runs']:.0f}x).")
+                    f"({mark_loaded(f'{ratio:.0f}x', ratio_loaded(entries))}).")
     blocks = [
         _Block("h1", "MuJoCo on the MoBL-ARMS benchmark (Saul et al. 2015)"),
         _Block("p", summary),
@@ -49,6 +51,8 @@ def _blocks(entries: list[Entry], out: Path, approximated: list[Approximations])
         _Block("p", "RMSE and, in brackets, the final-posture difference (mean over the last second) in degrees. "
                     "OpenSim 4.6 like for like leaves out what the experiment file's [opensim_reference] says, in "
                     "both engines; as is keeps every force."),
+        _Block("h2", "Provenance"),
+        _Block("list", provenance_lines(entries)),
     ]
     for family in dict.fromkeys(e.family for e in entries):
         # the paper's figures are MoBL-ARMS's: beside the demo arm they would compare unlike models
