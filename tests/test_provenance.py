@@ -32,7 +32,7 @@ def _git(*args: str, cwd: Path) -> str:
     return subprocess.run(["git", *args], cwd=cwd, capture_output=True, text=True, check=True).stdout
 
 
-def test_a_demo_runs_metrics_hold_its_commit_versions_date_machine_and_load(tmp_path):
+def test_a_demo_runs_metrics_hold_its_commit_versions_date_machine_and_load(tmp_path, capsys):
     import mujoco
     import numpy
 
@@ -68,6 +68,8 @@ def test_a_demo_runs_metrics_hold_its_commit_versions_date_machine_and_load(tmp_
     assert min(load["load_average_start"] + load["load_average_end"]) >= 0.0
     assert load["loaded"] == (load["others_cores"] - load["resolution_cores"] > LOADED_OTHERS_CORES)
     assert load["loaded_above_cores"] == LOADED_OTHERS_CORES
+    # and the summary says so where it was
+    assert ("timed on a loaded machine: other processes used" in capsys.readouterr().out) == load["loaded"]
 
 
 def test_a_busy_process_beside_a_timed_interval_makes_it_loaded():

@@ -99,6 +99,9 @@ def execute(request: Request, args: argparse.Namespace, model: Subject | None = 
 def summarise(metrics: dict, directory: Path) -> None:
     print(f"{metrics['experiment']} [{metrics['family']}, {metrics['engine']}]: "
           f"{metrics['sim_time_s']:g} s simulated in {metrics['wall_s']:.3f} s wall -> {directory}")
+    if (load := metrics.get("machine_load")) and load["loaded"]:
+        print(f"  timed on a loaded machine: other processes used {load['others_cores']:.2f} of {load['cores']} "
+              "cores on average")
     for engine_note in metrics.get("engine_notes", []):
         print(f"  note: {engine_note}")
     note = metrics.get("opensim_reference", "")
