@@ -69,7 +69,10 @@ def provenance_lines(entries: list[Entry]) -> list[str]:
         lines.append(f"Runs made at other commits: {', '.join(sorted(c[:12] for c in commits - {made.commit}))}")
     loads = [(e, load) for e in entries if (load := run_load(e)) is not None]
     loaded = [(e, load) for e, load in loads if load.loaded]
-    measured = " and ".join(sorted({load.source for _, load in loads})) or "nothing"
+    if not loads:
+        return lines + ["Machine load while MuJoCo was timed: not recorded by these runs",
+                        _reference_times(entries, machine)]
+    measured = " and ".join(sorted({load.source for _, load in loads}))
     share = LOADED_OTHERS_CORES / made.cores
     line = (f"Machine load while MuJoCo was timed (from {measured}): {len(loaded)} of {len(loads)} timings were "
             f"taken on a loaded machine and are marked{LOADED_MARK}: other processes used more than "
