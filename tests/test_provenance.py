@@ -192,3 +192,22 @@ def test_the_report_shows_its_provenance_and_marks_each_timing_taken_under_load(
     assert headline.count("(loaded)") == 2  # MuJoCo's and OpenSim's sums each hold a loaded time
     assert "x (loaded))." in text.splitlines()[2]  # the ratio of the two
     assert "<h2>Provenance</h2>" in page.read_text() and "(loaded)" in page.read_text()
+
+
+def test_an_opensim_run_records_its_load_and_a_reference_made_from_it_keeps_both(tmp_path, osim):
+    from upexdyn_mj.harness.experiments import load_experiment, load_family
+    from upexdyn_mj.harness.references import record_provenance
+    from upexdyn_mj.harness.run import Request, run
+
+    family = load_family("demo")
+    request = Request(experiment=load_experiment("module1_elbow").for_family(family), family=family, engine="opensim")
+    outcome = run(request)
+    load = MachineLoad.from_dict(outcome.metrics["machine_load"])
+    # the interval holds OpenSim's model building too, and its integration, which alone is wall_s
+    assert load.interval_s > outcome.metrics["wall_s"] and load.source == "/proc/stat"
+    assert outcome.metrics["provenance"]["opensim"] == metadata.version("opensim")
+    reference = tmp_path / "module1_elbow.sto"
+    record_provenance(reference, outcome, request.model_path())
+    book = json.loads((tmp_path / "provenance.json").read_text())["module1_elbow.sto"]
+    assert book["machine_load"] == outcome.metrics["machine_load"]
+    assert book["provenance"] == outcome.metrics["provenance"]

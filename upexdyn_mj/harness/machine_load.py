@@ -8,7 +8,8 @@ keeps both cores of a 2-core machine busy itself, which is no load. Where ``/pro
 (macOS, BSD), the 1-minute load average less our own use stands in: coarse, as it lags a minute.
 
 Take a :func:`sample` at the start and the end of the timed interval; :meth:`MachineLoad.between`
-gives the figure. A sample costs some tens of microseconds (one line of ``/proc/stat``, two calls).
+gives the figure. A sample costs about 0.1 ms (one line of ``/proc/stat`` and two system calls;
+``benchmarks/provenance_cost.py``).
 """
 
 from __future__ import annotations
@@ -22,11 +23,12 @@ __all__ = ["LoadSample", "MachineLoad", "sample", "LOADED_OTHERS_CORES", "PROC_S
 LOADED_OTHERS_CORES = 0.25
 """Other processes using more than this many cores on average [cores] make a timing "loaded".
 
-Why a quarter of a core: our timed runs use every core of the 2-core machines they are measured on
-(a run and its like-for-like twin in threads), so a quarter core that others take is an eighth of
-the machine: such a run is slowed by about 12 % or more (shared caches, preemption), where below
-it the slowdown is lost in a few per cent. On the project's 2-core machine a loaded run gave
-MuJoCo 3x OpenSim's speed, the same run quiet 7x (issue 19)."""
+Why a quarter of a core: a timed run and its like-for-like twin (in threads) use both cores of the
+project's 2-core machines, so a quarter core that others take is an eighth of the machine, and the
+run waits about an eighth longer, or more (shared caches, preemption): as large as the differences
+its timings are read for. On the project's 2-core machine a loaded run gave MuJoCo 3x OpenSim's
+speed, the same run quiet 7x (issue 19). With more cores than a run uses the threshold is cautious:
+others there need not take ours."""
 
 PROC_STAT = "/proc/stat"
 _BUSY_FIELDS = (0, 1, 2, 5, 6, 7)
@@ -81,7 +83,9 @@ class MachineLoad:
         return f"other processes used {self.others_cores:.2f} of {self.cores} cores on average ({state}{how})"
 
     def as_dict(self) -> dict:
-        return {**asdict(self), "loaded": self.loaded, "loaded_above_cores": LOADED_OTHERS_CORES}
+        """As ``metrics.json`` holds it (load averages as lists), with the verdict and its threshold."""
+        values = {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(self).items()}
+        return {**values, "loaded": self.loaded, "loaded_above_cores": LOADED_OTHERS_CORES}
 
     @classmethod
     def from_dict(cls, values: dict) -> MachineLoad:
