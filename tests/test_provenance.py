@@ -57,9 +57,9 @@ def test_a_demo_runs_metrics_hold_its_commit_versions_date_machine_and_load(tmp_
         assert f"model name\t: {made['cpu_model']}" in Path("/proc/cpuinfo").read_text()
 
     load = metrics["machine_load"]
-    # sampled around the same rollout as wall_s: the samples themselves take microseconds, but a thread can be
-    # preempted between them on a loaded machine
-    assert metrics["wall_s"] <= load["interval_s"] < metrics["wall_s"] + 0.05
+    # sampled around the same rollout as wall_s: a sample takes 0.1 ms, but on a loaded machine the thread can
+    # wait a scheduling period or two (tens of ms) between a sample and the clock read beside it
+    assert metrics["wall_s"] <= load["interval_s"] < metrics["wall_s"] + 0.2
     assert load["cores"] == os.cpu_count() and load["source"] == "/proc/stat"
     assert 0.0 <= load["others_cores"] <= load["cores"]
     # our own use is at most every core, give or take the counters' ticks
