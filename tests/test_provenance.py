@@ -102,11 +102,12 @@ def test_our_own_cpu_is_no_load_however_busy_we_are(monkeypatch):
 
     monkeypatch.setattr(machine_load, "read_proc_stat", only_us)
     began = sample()
-    until = time.perf_counter() + 0.3
-    while time.perf_counter() < until:  # busy ourselves, as a run with its twin is
+    # busy ourselves, as a run with its twin is, for 0.2 s of CPU however long the real machine's load makes it
+    until = time.perf_counter() + 10.0
+    while began.own_cpu_s + 0.2 > sum(os.times()[:4]) and time.perf_counter() < until:
         pass
     load = MachineLoad.between(began, sample())
-    assert load.own_cores > 0.1  # we ran (at least a share of a core, however loaded the real machine is)
+    assert load.own_cores * load.interval_s > 0.2 - 1e-6  # the 0.2 s spun, to rounding
     assert load.others_cores is not None and load.others_cores <= load.resolution_cores
     assert load.loaded is False and "(quiet)" in load.describe()
 
