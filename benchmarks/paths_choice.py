@@ -54,7 +54,7 @@ def main() -> None:
     if args.json:
         args.json.write_text(json.dumps(rows, indent=1))
     if args.readme:
-        replace_block(args.readme, "status", "benchmark", status_table(rows) + "\n\n" + measured_on(load))
+        replace_block(args.readme, "status", "benchmark", status_table(rows) + "\n\n" + measured_on(load.describe()))
 
 
 def _measure(args: argparse.Namespace, names: list[str], rows: list[dict]) -> None:

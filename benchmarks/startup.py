@@ -160,7 +160,7 @@ def readme_block(warm: dict[str, float], runs: int, load: MachineLoad) -> str:
     """The warm medians as the README's startup block."""
     rows = ["| command | wall time, whole process, warm caches [s] |", "|---|---|"]
     rows += [f"| `upexdyn-run {' '.join(COMMANDS[name])}` ({name}) | {seconds:.2f} |" for name, seconds in warm.items()]
-    return "\n".join(rows) + f"\n\nMedian of {runs} fresh processes after one warm-up. " + measured_on(load)
+    return "\n".join(rows) + f"\n\nMedian of {runs} fresh processes after one warm-up. " + measured_on(load.describe())
 
 
 if __name__ == "__main__":

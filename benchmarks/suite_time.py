@@ -74,7 +74,7 @@ def readme_block(fresh: SuiteRun, warm: SuiteRun | None) -> str:
         lines.append(f"Again on the cache that run filled: {warm.wall_s / 60:.1f} min, so CI's fresh cache costs "
                      f"{(fresh.wall_s - warm.wall_s) / 60:.1f} min.")
     busiest = max((r for r in (fresh, warm) if r is not None), key=lambda r: r.load.others_cores or 0.0)
-    lines.append(measured_on(busiest.load))
+    lines.append(measured_on(busiest.load.describe()))
     return " ".join(lines)
 
 

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from upexdyn_mj.harness.machine_load import MachineLoad
 from upexdyn_mj.harness.provenance import UNKNOWN, provenance
 
 __all__ = ["block_markers", "replace_block", "measured_on"]
@@ -35,10 +34,9 @@ def replace_block(readme: Path, name: str, target: str, body: str) -> None:
     partial.replace(readme)  # an interrupted write leaves the old README, never half a new one
 
 
-def measured_on(load: MachineLoad | None) -> str:
-    """The sentence a block ends with: when, on what and from which commit it was measured, and how busy the
-    machine was meanwhile."""
+def measured_on(busy: str) -> str:
+    """The sentence a block ends with: when, on what and from which commit it was measured, and ``busy``, how busy
+    the machine was meanwhile (:meth:`~upexdyn_mj.harness.machine_load.MachineLoad.describe`)."""
     made = provenance()
     commit = "an unknown commit" if made.commit == UNKNOWN else f"commit {made.commit[:12]} ({made.tree} tree)"
-    busy = load.describe() if load is not None else "machine load not measured"
     return f"Measured {made.date_utc[:10]} on {made.cpu_model} ({made.cores} cores), {commit}; {busy}."

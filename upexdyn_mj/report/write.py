@@ -15,8 +15,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from upexdyn_mj.harness.outcome import PICTURE_FILES
-from upexdyn_mj.report.conditions import mark_loaded, provenance_lines, ratio_loaded
+from upexdyn_mj.report.conditions import mark_loaded, provenance_lines, ratio_loaded, run_loaded
 from upexdyn_mj.report.findings import APPROXIMATIONS_FILE, Approximations, approximations, findings
+from upexdyn_mj.report.readme import block_markers, measured_on, replace_block
 from upexdyn_mj.report.suite import Entry
 from upexdyn_mj.report.tables import Table, approximation_table, fidelity_table, headline_table, timing_table
 
@@ -24,7 +25,8 @@ __all__ = ["write_report", "update_readme", "README_START", "README_END"]
 
 _POSES_CAPTION = ("The MuJoCo model at the run's first and last pose (bone meshes where the files were found, else "
                   "capsules); muscles are drawn along MuJoCo's tendons, which the path engine's runs do not use.")
-README_START, README_END = "<!-- results: made by make readme-results -->", "<!-- results end -->"
+README_BLOCK = "results"
+README_START, README_END = block_markers(README_BLOCK, "readme-results")
 
 
 @dataclass
@@ -142,18 +144,16 @@ def write_report(entries: list[Entry], out: Path) -> tuple[Path, Path]:
 
 
 def update_readme(entries: list[Entry], readme: Path, report: Path) -> None:
-    """Put the headline table between the README's :data:`README_START` and :data:`README_END` lines.
+    """Put the headline table into the README's results block (:func:`~upexdyn_mj.report.readme.replace_block`).
 
     Raises:
-        ValueError: the README lacks the two lines, or has them out of order.
+        ValueError: the README lacks the block's two lines, or has them out of order.
     """
-    text = readme.read_text()
-    start, end = text.find(README_START), text.find(README_END)
-    if start < 0 or end < start:
-        raise ValueError(f"{readme}: no '{README_START}' ... '{README_END}' lines to put the results between")
-    timing, totals = timing_table(entries)
+    _, totals = timing_table(entries)
     section = _markdown([_Block("table", headline_table(entries))]).rstrip()
-    lines = [README_START, "", section, "",
-             f"{len(entries)} runs, {totals['mujoco_s']:.0f} s of MuJoCo simulation ({totals['process_s']:.0f} s in "
-             f"all); RMSE against the committed OpenSim 4.6 runs, like for like. The full report: `{report}`.", ""]
-    readme.write_text(text[:start] + "\n".join(lines) + text[end:])
+    loaded = sum(run_loaded(e) for e in entries)
+    busy = f"{loaded or 'no'} of {len(entries)} runs timed on a loaded machine"
+    summary = (f"{len(entries)} runs, {totals['mujoco_s']:.0f} s of MuJoCo simulation ({totals['process_s']:.0f} s in "
+               f"all); RMSE against the committed OpenSim 4.6 runs, like for like. The full report: `{report}`. "
+               + measured_on(busy))
+    replace_block(readme, README_BLOCK, "readme-results", section + "\n\n" + summary)
