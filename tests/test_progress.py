@@ -49,3 +49,32 @@ def test_quiet_is_a_global_option(demo_osim, tmp_path, monkeypatch):
     _terminal(monkeypatch)
     assert main(["--quiet", "convert", str(demo_osim), "-o", str(tmp_path / "demo.xml"), "--no-fit"]) == 0
     assert not progress.shown()
+
+
+def test_a_run_estimated_over_a_minute_shows_its_progress_and_time_left(monkeypatch):
+    from upexdyn_mj.harness import run_progress
+
+    terminal = _terminal(monkeypatch)
+    clock = iter([0.0, 5.0, 20.0, 40.0])  # wall [s] at the start and after each of three chunks
+    monkeypatch.setattr(run_progress.time, "perf_counter", lambda: next(clock))
+    ticker = run_progress.RunProgress(10.0, "module1_elbow")
+    ticker(1.0)  # 5 s wall for 1 s of 10: estimated 50 s, under a minute: no bar
+    assert terminal.getvalue() == ""
+    ticker(2.0)  # 20 s for 2 s: estimated 100 s: a bar from here on, with the time left
+    ticker(3.0)
+    ticker.close()
+    shown = terminal.getvalue()
+    assert "module1_elbow" in shown and "s simulated" in shown and "left]" in shown and "3.00/10.00" in shown
+
+
+def test_a_short_run_shows_no_progress(monkeypatch):
+    from upexdyn_mj.harness import run_progress
+
+    terminal = _terminal(monkeypatch)
+    clock = iter([0.0, 1.0, 2.0])
+    monkeypatch.setattr(run_progress.time, "perf_counter", lambda: next(clock))
+    ticker = run_progress.RunProgress(5.0)
+    ticker(2.5)
+    ticker(5.0)
+    ticker.close()
+    assert terminal.getvalue() == ""

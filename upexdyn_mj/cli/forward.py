@@ -76,5 +76,6 @@ def run_forward(args: argparse.Namespace) -> int:
                       model_file=model_file, release=args.release, tutorial33=args.tutorial33,
                       timestep_s=args.timestep, cache=Path(args.cache) if args.cache else None,
                       controls_file=controls_file, states_file=states_file, start_s=start, compare=args.compare,
-                      paths=args.paths, path_evaluation=args.path_evaluation, muscle_file=muscle_file)
+                      paths=args.paths, path_evaluation=args.path_evaluation, muscle_file=muscle_file,
+                      duration_s=args.duration, long=args.long)
     return execute(request, args, model)

@@ -67,4 +67,5 @@ def request_of(args: argparse.Namespace, experiment, family, model_file: Path | 
         free=parse_free(args.free), duration_s=args.duration, model_file=model_file, release=args.release,
         tutorial33=args.tutorial33, timestep_s=args.timestep, cache=Path(args.cache) if args.cache else None,
         paths=args.paths, path_evaluation=args.path_evaluation, muscle_file=Path(args.msl) if args.msl else None,
+        long=args.long,
     )

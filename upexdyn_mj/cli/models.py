@@ -79,10 +79,13 @@ def _conversion_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--verbose", action="store_true", help="print each muscle's fit")
 
 
-def _model_file(args: argparse.Namespace) -> Path:
+def _model_file(args: argparse.Namespace, suffixes: tuple[str, ...] = (".osim", ".jnt")) -> Path:
+    """``args.model`` if it is a file of one of ``suffixes``; each command checks it first, before any work."""
     path = Path(args.model)
     if not path.is_file():
         raise InputError(f"{path}: no such model file")
+    if path.suffix.lower() not in suffixes:
+        raise InputError(f"{path}: unknown model file type {path.suffix!r} (valid: {', '.join(suffixes)})")
     return path
 
 
@@ -91,15 +94,24 @@ def _conversion(args: argparse.Namespace):  # noqa: ANN202 (Conversion, PathFit)
     from upexdyn_mj.fitting.fit import fit_paths
 
     cache = Path(args.cache) if args.cache else None
-    msl = Path(args.msl) if getattr(args, "msl", None) else None
-    if msl is not None and not msl.is_file():
-        raise InputError(f"--msl {msl}: no such muscle file")
+    msl = _muscle_file(args)
     if not args.no_fit and not is_simm(args.model):
         print("fitting muscle paths against OpenSim 4.6 (about a minute per 50 muscles) ...", file=sys.stderr,
               flush=True)
     return fit_paths(_model_file(args), cache_dir=cache, fit=not args.no_fit,
                                   progress=(lambda line: print(f"  {line}")) if args.verbose else None,
                                   show_progress=not args.no_fit and not is_simm(args.model), msl=msl)
+
+
+def _muscle_file(args: argparse.Namespace) -> Path | None:
+    from converters.readers import is_simm
+
+    msl = Path(args.msl) if getattr(args, "msl", None) else None
+    if msl is not None and not msl.is_file():
+        raise InputError(f"--msl {msl}: no such muscle file")
+    if msl is not None and not is_simm(args.model):
+        raise InputError(f"--msl {msl}: a muscle file goes with a SIMM joint file (.jnt), not {Path(args.model).name}")
+    return msl
 
 
 def _add_bone_meshes(conversion, args: argparse.Namespace) -> None:  # type: ignore[no-untyped-def]
@@ -124,6 +136,7 @@ def run_convert(args: argparse.Namespace) -> int:
 
     out = Path(args.output)
     _model_file(args)
+    _muscle_file(args)
     writable_folder("-o", out.parent)
     if args.report:
         writable_folder("--report", Path(args.report).parent)
@@ -176,6 +189,7 @@ def run_convert(args: argparse.Namespace) -> int:
 def _refuse_simm(args: argparse.Namespace, command: str) -> None:
     from converters.readers import is_simm
 
+    _model_file(args)
     if is_simm(args.model):
         raise InputError(f"{args.model}: 'upexdyn-run {command}' compares with OpenSim 4.6, which cannot read a SIMM "
                          "model; 'upexdyn-run convert MODEL.jnt --report FILE.json' measures it against SIMM's own "

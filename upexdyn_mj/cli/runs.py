@@ -18,7 +18,7 @@ __all__ = ["add_run_options", "parse_set", "parse_free", "execute"]
 
 
 def add_run_options(parser: argparse.ArgumentParser, *, duration: str, free: str) -> None:
-    """--engine, --set, --free, --duration, --timestep, --out, --overwrite, the data folders and --cache."""
+    """--engine, --set, --free, --duration, --long, --timestep, --out, --overwrite, the data folders and --cache."""
     parser.add_argument("--engine", default="mujoco", choices=("mujoco", "opensim"),
                         help="mujoco, or the same run in OpenSim 4.6 (slow)")
     parser.add_argument("--set", action="append", default=[], metavar="COORD=VALUE",
@@ -27,6 +27,9 @@ def add_run_options(parser: argparse.ArgumentParser, *, duration: str, free: str
                              "coordinate's range")
     parser.add_argument("--free", action="append", metavar="COORD", help=free)
     parser.add_argument("--duration", type=float, metavar="S", help=duration)
+    parser.add_argument("--long", action="store_true",
+                        help="allow a run without controls longer than 60 s simulated (a driven run never goes "
+                             "past its controls)")
     parser.add_argument("--timestep", type=float, metavar="S",
                         help="MuJoCo RK4 step [s] (default: the experiment's; 1 ms without muscles, 0.5 ms for "
                              "muscle runs that state none)")
@@ -66,10 +69,17 @@ def parse_set(items: list[str]) -> dict[str, float]:
 
 
 def parse_free(items: list[str] | None) -> tuple[str, ...] | None:
-    """``--free a --free b`` and ``--free a,b`` alike; None when not given."""
+    """``--free a --free b`` and ``--free a,b`` alike; None when not given.
+
+    An empty name (``a,,b``, a trailing comma, ``--free ''``) is refused: it is a slip, not a coordinate.
+    """
     if items is None:
         return None
-    return tuple(name for item in items for name in item.split(",") if name)
+    names = tuple(name.strip() for item in items for name in item.split(","))
+    if "" in names:
+        given = " ".join(f"--free {item!r}" for item in items)
+        raise InputError(f"{given}: an empty coordinate name; give names separated by single commas")
+    return names
 
 
 def execute(request: Request, args: argparse.Namespace, model: Subject | None = None) -> int:

@@ -25,9 +25,32 @@ def add_command(commands: argparse._SubParsersAction) -> None:
     view.set_defaults(handler=run_view)
 
 
+_VIEWABLE = (".osim", ".jnt", ".xml")
+
+
+def check_view_inputs(args: argparse.Namespace) -> None:
+    """The model, --msl and --geometry of ``view``, checked before the display is looked for."""
+    from upexdyn_mj.config import geometry_dirs
+
+    if args.model != "demo":
+        path = Path(args.model)
+        if not path.is_file():
+            raise InputError(f"{path}: no such model file")
+        if path.suffix.lower() not in _VIEWABLE:
+            raise InputError(f"{path}: unknown model file type {path.suffix!r} (valid: {', '.join(_VIEWABLE)}, "
+                             "or 'demo')")
+    if args.msl:
+        if not Path(args.msl).is_file():
+            raise InputError(f"--msl {args.msl}: no such muscle file")
+        if not str(args.model).lower().endswith(".jnt"):
+            raise InputError(f"--msl {args.msl}: a muscle file goes with a SIMM joint file (.jnt), not {args.model}")
+    geometry_dirs(args.geometry)
+
+
 def run_view(args: argparse.Namespace) -> int:
     from upexdyn_mj.pictures.gl import has_display
 
+    check_view_inputs(args)
     if not has_display():
         raise InputError("no display to open the viewer on (DISPLAY and WAYLAND_DISPLAY are unset); on this "
                          "machine use a run's --video, or the start and end pictures of a run or the report")

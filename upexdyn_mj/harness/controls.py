@@ -23,6 +23,7 @@ neither ``ControlSet(Storage)`` nor the PrescribedController converts them
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -31,7 +32,7 @@ import numpy as np
 from lxml import etree
 
 from upexdyn_mj.errors import InputError
-from upexdyn_mj.harness.storage import read_storage
+from upexdyn_mj.harness.storage import read_storage, refuse_non_finite
 
 __all__ = ["ControlCurve", "Controls", "read_controls", "EXCITATION_SUFFIX"]
 
@@ -113,11 +114,24 @@ class Controls:
                              f"({start_s:g}-{end_s:g} s)")
 
 
+_READ: dict[tuple[Path, int, int], Controls] = {}
+"""controls read already, by (path, mtime [ns], size): a run checks its controls before any work and reads
+them again to run (0.3 s for module 7's CMC controls)"""
+
+
 def read_controls(path: str | Path) -> Controls:
     """Controls from a ControlSet XML or a controls storage (``.sto``/``.mot``); errors name the file."""
     path = Path(path)
     if not path.is_file():
         raise InputError(f"{path}: no such controls file")
+    stat = path.stat()
+    key = (path, stat.st_mtime_ns, stat.st_size)
+    if key not in _READ:
+        _READ[key] = _read_controls(path)
+    return _READ[key]
+
+
+def _read_controls(path: Path) -> Controls:
     head = path.read_bytes()[:512].lstrip()
     curves = _from_xml(path) if head.startswith(b"<") else _from_storage(path)
     if not curves:
@@ -152,6 +166,8 @@ def _from_storage(path: Path) -> dict[str, ControlCurve]:
         except ValueError as exc:
             raise InputError(f"{path}: header nRows={table.header['nRows']!r} is not a whole number") from exc
     time_s = table.time_s[:rows]
+    # OpenSim interpolates between every node, so a NaN anywhere in the rows it reads reaches the run
+    refuse_non_finite(path, time_s, {"time": time_s, **{k: v[:rows] for k, v in table.columns.items()}})
     _increasing(path, "time column", time_s)
     # ControlSet(Storage): linear, extrapolated; inDegrees does not apply to controls
     return {_actuator(label): ControlCurve(label, time_s, values[:rows]) for label, values in table.columns.items()}
@@ -169,9 +185,13 @@ def _number(path: Path, element: etree._Element, tag: str, default: float) -> fl
     if found is None or found.text is None:
         return default
     try:
-        return float(found.text)
+        value = float(found.text)
     except ValueError as exc:
         raise InputError(f"{path}: {element.getroottree().getpath(found)}: not a number: {found.text!r}") from exc
+    if not math.isfinite(value):
+        raise InputError(f"{path}: {element.getroottree().getpath(found)}: {found.text.strip()!r} is not a finite "
+                         "number")
+    return value
 
 
 def _nodes(path: Path, control: etree._Element, tag: str, where: str) -> tuple[np.ndarray, np.ndarray]:

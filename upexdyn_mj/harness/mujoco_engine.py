@@ -14,6 +14,7 @@ from mujoco import rollout
 from converters.mjcf import compile_spec
 from upexdyn_mj.errors import InputError, SimulationFailed
 from upexdyn_mj.harness.inputs import Start
+from upexdyn_mj.harness.run_progress import RunProgress
 from upexdyn_mj.runtime.install import default_paths, equilibrate, installed, load_callbacks
 from upexdyn_mj.runtime.locking import lock_coordinates
 from upexdyn_mj.runtime.model_info import ModelInfo
@@ -205,7 +206,8 @@ def _muscle_states(model: mujoco.MjModel, act: np.ndarray) -> dict[str, np.ndarr
 
 
 def simulate(experiment: ExperimentModel, *, duration_s: float, muscles: str = "none",
-             activation: float | None = 0.0, start: Start | None = None) -> MujocoRun:
+             activation: float | None = 0.0, start: Start | None = None,
+             progress: Callable[[float], None] | None = None) -> MujocoRun:
     """:func:`simulate_once`; with the path engine once per step, a run MuJoCo finds unstable is run again
     with the engine at every stage, and the run says so (:attr:`MujocoRun.notes`).
 
@@ -219,13 +221,15 @@ def simulate(experiment: ExperimentModel, *, duration_s: float, muscles: str = "
     engine = muscles != "none" and (experiment.paths or default_paths(experiment.model)) == "opensim"
     began = time.perf_counter()
     try:
-        run = simulate_once(experiment, duration_s=duration_s, muscles=muscles, activation=activation, start=start)
+        run = simulate_once(experiment, duration_s=duration_s, muscles=muscles, activation=activation, start=start,
+                            progress=progress)
     except SimulationFailed as failure:
         if not engine or experiment.path_evaluation != "step":
             raise
         lost_s = time.perf_counter() - began
         again = replace(experiment, path_evaluation="stage")
-        run = simulate_once(again, duration_s=duration_s, muscles=muscles, activation=activation, start=start)
+        run = simulate_once(again, duration_s=duration_s, muscles=muscles, activation=activation, start=start,
+                            progress=progress)
         # the wall time counts the failed attempt too: the user waited for both
         return replace(run, path_evaluation="stage", wall_s=run.wall_s + lost_s,
                        notes=(f"with the path engine once per step: {failure}; run again computing every stage",))
@@ -233,7 +237,8 @@ def simulate(experiment: ExperimentModel, *, duration_s: float, muscles: str = "
 
 
 def simulate_once(experiment: ExperimentModel, *, duration_s: float, muscles: str = "none",
-                  activation: float | None = 0.0, start: Start | None = None) -> MujocoRun:
+                  activation: float | None = 0.0, start: Start | None = None,
+                  progress: Callable[[float], None] | None = None) -> MujocoRun:
     """Integrate from the initial pose (at rest unless ``start`` gives speeds); records every step.
 
     ``muscles``: ``"none"`` leaves actuators without callbacks (no force);
@@ -241,6 +246,7 @@ def simulate_once(experiment: ExperimentModel, *, duration_s: float, muscles: st
     ``activation`` (None: each muscle's default_activation) and its isometric fibre length
     (OpenSim's equilibrateMuscles); ``"driven"`` takes the excitations from ``start.controls``.
     ``start`` (which then gives the activations too): the start time, speeds, muscle states and controls.
+    ``progress`` hears the simulated time done [s] after each chunk.
     """
     if muscles not in ("none", "passive", "driven"):
         raise ValueError(f"muscles must be 'none', 'passive' or 'driven', got {muscles!r}")
@@ -264,7 +270,7 @@ def simulate_once(experiment: ExperimentModel, *, duration_s: float, muscles: st
             _set_muscle_start(model, data, start)
         mujoco.mj_getState(model, data, state0, spec)
         begin = time.perf_counter()
-        states = _rollout_in_chunks(model, data, state0, controls, nstep)
+        states = _rollout_in_chunks(model, data, state0, controls, nstep, progress)
         wall = time.perf_counter() - begin
     # FULLPHYSICS is time, qpos, qvel, act, ... in the order of the mjtState bits
     qpos_at = 1
@@ -277,7 +283,8 @@ def simulate_once(experiment: ExperimentModel, *, duration_s: float, muscles: st
 
 
 def _rollout_in_chunks(model: mujoco.MjModel, data: mujoco.MjData, state0: np.ndarray,
-                       controls: np.ndarray | None, nstep: int) -> np.ndarray:
+                       controls: np.ndarray | None, nstep: int,
+                       progress: Callable[[float], None] | None = None) -> np.ndarray:
     """``state0`` and the ``nstep`` states after it, rolled out :data:`CHUNK_S` of simulated time at a time,
     so that a run MuJoCo resets is given up soon after, not at its end.
 
@@ -299,6 +306,8 @@ def _rollout_in_chunks(model: mujoco.MjModel, data: mujoco.MjData, state0: np.nd
             raise SimulationFailed(f"MuJoCo found the simulation unstable at t = {at:.4f} s and reset it "
                                    f"(step {model.opt.timestep:g} s); try a smaller --timestep")
         start, warmstart = states[0, -1].copy(), data.qacc_warmstart.copy()[None]
+        if progress is not None:
+            progress((first + steps) * model.opt.timestep)
     return np.vstack(parts)
 
 
@@ -308,11 +317,16 @@ def simulate_all(runs: list[ExperimentModel], duration_s: float, muscles: str, a
     and the runtime serves several MjData at once), so the like-for-like run costs little wall time;
     ``after_start`` runs in this thread meanwhile."""
     load_callbacks(muscles != "none")  # before the threads: both would wait on the one import
-    if len(runs) == 1 and after_start is None:
-        return [simulate(runs[0], duration_s=duration_s, muscles=muscles, activation=activation, start=start)]
-    with ThreadPoolExecutor(max_workers=len(runs)) as pool:
-        futures = [pool.submit(simulate, r, duration_s=duration_s, muscles=muscles, activation=activation,
-                               start=start) for r in runs]
-        if after_start is not None:
-            after_start()
-        return [f.result() for f in futures]
+    progress = RunProgress(duration_s)  # the first run's: its twin goes at the same pace
+    try:
+        if len(runs) == 1 and after_start is None:
+            return [simulate(runs[0], duration_s=duration_s, muscles=muscles, activation=activation, start=start,
+                             progress=progress)]
+        with ThreadPoolExecutor(max_workers=len(runs)) as pool:
+            futures = [pool.submit(simulate, r, duration_s=duration_s, muscles=muscles, activation=activation,
+                                   start=start, progress=progress if k == 0 else None) for k, r in enumerate(runs)]
+            if after_start is not None:
+                after_start()
+            return [f.result() for f in futures]
+    finally:
+        progress.close()

@@ -12,11 +12,13 @@ import numpy as np
 from converters.readers import is_simm
 from upexdyn_mj.errors import InputError
 from upexdyn_mj.harness import reference_runs
+from upexdyn_mj.harness.duration import check_duration, run_span_s
 from upexdyn_mj.harness.experiments import Experiment, Family
 from upexdyn_mj.harness.inputs import Start, input_file, resolve_start
 from upexdyn_mj.harness.models import fitted_spec, writer_spec
 from upexdyn_mj.harness.outcome import Motion, Outcome
 from upexdyn_mj.harness.scoring import score
+from upexdyn_mj.harness.states import read_states
 from upexdyn_mj.harness.subject import Subject, read_subject
 from upexdyn_mj.runtime.model_info import describe
 
@@ -60,6 +62,8 @@ class Request:
     """with ``opensim`` paths: exact once per RK4 step, carried over between (``step``), or every stage"""
     muscle_file: Path | None = None
     """a SIMM model's muscle file (``--msl``; None: the ``.msl`` beside its ``.jnt``, else its ``muscle_file``)"""
+    long: bool = False
+    """``--long``: a run without controls may be longer than :data:`upexdyn_mj.harness.duration.MAX_SIMULATED_S`"""
 
     @property
     def stock(self) -> bool:
@@ -111,6 +115,9 @@ def check_request(request: Request, model: Subject) -> None:
         raise InputError(f"--msl {request.muscle_file}: a muscle file goes with a SIMM joint file (.jnt), not "
                          f"{model.path.name}")
     _positive("--timestep", request.timestep_s)
+    check_duration(request)
+    if request.states_file is not None:  # its row read now, so that a NaN in it is refused before any work
+        read_states(request.states_file, at_s=run_span_s(request)[0], coordinates=list(model.coordinates))
     if request.engine not in ("mujoco", "opensim"):
         raise InputError(f"unknown engine {request.engine!r}; choose mujoco or opensim")
     if model.osim is not None and model.osim.total_mass_kg == 0.0:

@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from upexdyn_mj.errors import InputError
-from upexdyn_mj.harness.storage import read_storage
+from upexdyn_mj.harness.storage import read_storage, refuse_non_finite
 
 __all__ = ["InitialStates", "read_states", "describe_states", "column_kind"]
 
@@ -89,6 +89,7 @@ def read_states(path: str | Path, *, at_s: float | None = None, coordinates: Col
     table = read_storage(path)
     if len(table.time_s) == 0:
         raise InputError(f"{path}: no rows")
+    refuse_non_finite(path, table.time_s, {"time": table.time_s})
     row = 0 if at_s is None else int(np.argmin(np.abs(table.time_s - at_s)))
     if at_s is not None and not math.isclose(table.time_s[row], at_s, abs_tol=1e-9):
         raise InputError(f"{path}: no row at {at_s:g} s (rows {table.time_s[0]:g}-{table.time_s[-1]:g} s); "
@@ -103,6 +104,9 @@ def read_states(path: str | Path, *, at_s: float | None = None, coordinates: Col
             continue
         state, name = kind
         value = float(column[row])
+        if not math.isfinite(value):
+            raise InputError(f"{path}: column {label!r}, data row {row + 1} (t = {table.time_s[row]:g} s): "
+                             f"{value} is not a finite number")
         found[state][name] = math.radians(value) if state in ("value", "speed") and name in degrees else value
     return InitialStates(path, float(table.time_s[row]), found["value"], found["speed"], found["activation"],
                          found["fiber_length"], tuple(ignored))

@@ -42,7 +42,7 @@ import numpy as np
 
 from upexdyn_mj.errors import InputError
 
-__all__ = ["Table", "read_storage", "write_storage"]
+__all__ = ["Table", "read_storage", "write_storage", "refuse_non_finite"]
 
 PathLike = str | os.PathLike[str]
 
@@ -199,6 +199,19 @@ def read_storage(path: PathLike) -> Table:
         in_degrees=_parse_in_degrees(header),
         header=header,
     )
+
+
+def refuse_non_finite(path: PathLike, time_s: np.ndarray, columns: Mapping[str, np.ndarray]) -> None:
+    """:class:`InputError` naming the file, column, data row and time of the first NaN or infinity in
+    ``columns`` (each shaped like ``time_s``, the file's rows in order): an input a run would carry into
+    MuJoCo, where it ends as an unstable run far from its cause."""
+    for label, values in columns.items():
+        bad = ~np.isfinite(np.asarray(values, dtype=float))
+        if bad.any():
+            row = int(np.argmax(bad))
+            at = f" (t = {time_s[row]:g} s)" if label != "time" and np.isfinite(time_s[row]) else ""
+            raise InputError(f"{os.fspath(path)}: column {label!r}, data row {row + 1}{at}: {values[row]} is not a "
+                             "finite number")
 
 
 def _check_write_args(

@@ -1,0 +1,60 @@
+"""How long a run may be: what its inputs cover, or a stated maximum where nothing limits it.
+
+A driven run (its controls from a file: module 4's EMG, module 7's CMC controls, ``forward --controls``)
+cannot run past the controls' last node: OpenSim would extrapolate them without end and MuJoCo follow.
+It may go :data:`BEYOND_CONTROLS_S` past them, as the release's module 4 does (6.52 s on controls that
+end at 6.505 s). A run that nothing limits (gravity, passive muscles) may simulate at most
+:data:`MAX_SIMULATED_S` unless ``--long`` is given: a slip such as ``--duration 1e9`` would otherwise
+run silently for months of wall time.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from upexdyn_mj.errors import InputError
+from upexdyn_mj.harness.controls import read_controls
+from upexdyn_mj.harness.storage import read_storage
+
+if TYPE_CHECKING:
+    from upexdyn_mj.harness.run import Request
+
+__all__ = ["MAX_SIMULATED_S", "BEYOND_CONTROLS_S", "check_duration", "run_span_s"]
+
+MAX_SIMULATED_S = 60.0
+"""the longest run [s simulated] without time-limited inputs unless ``--long``: 12 times the benchmark's
+5 s gravity runs, long enough for any of them to settle, short enough that a slip ends in minutes"""
+BEYOND_CONTROLS_S = 0.02
+"""[s] a run may end this far past its controls' last node (:meth:`Controls.check`)"""
+
+
+def run_span_s(request: Request) -> tuple[float, float]:
+    """(start, duration) of ``request`` [s]: the start as :func:`upexdyn_mj.harness.run.run` takes it (the
+    given one, else a given states file's first row, else the experiment's), the given or the experiment's
+    duration."""
+    experiment = request.experiment
+    duration = request.duration_s if request.duration_s is not None else experiment.duration_s
+    if request.start_s is not None:
+        return float(request.start_s), float(duration)
+    if request.states_file is not None:
+        rows = read_storage(request.states_file).time_s
+        return (float(rows[0]) if len(rows) else experiment.start_s), float(duration)
+    return float(experiment.start_s), float(duration)
+
+
+def check_duration(request: Request) -> None:
+    """:class:`InputError` for a run longer than its controls cover, or, without controls, longer than
+    :data:`MAX_SIMULATED_S` unless ``request.long``; the message names the option or file it comes from."""
+    start, duration = run_span_s(request)
+    given = f"--duration {duration:g}" if request.duration_s is not None else \
+        f"{request.experiment.source}: duration_s = {duration:g}"
+    controls_path = request.input_path("controls")
+    if controls_path is not None:
+        last = read_controls(controls_path).span_s[1]
+        if start + duration > last + BEYOND_CONTROLS_S:
+            raise InputError(f"{given}: the run would end at {start + duration:g} s, past the end of its controls "
+                             f"{controls_path} at {last:g} s; at most {last + BEYOND_CONTROLS_S - start:.6g} s from "
+                             f"the start at {start:g} s")
+    elif duration > MAX_SIMULATED_S and not request.long:
+        raise InputError(f"{given}: longer than {MAX_SIMULATED_S:g} s of simulated time, the most a run without "
+                         "time-limited inputs takes unless --long is given")
