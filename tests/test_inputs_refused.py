@@ -185,3 +185,30 @@ def test_view_checks_its_geometry_folder_before_the_display(tmp_path, capsys, mo
     monkeypatch.setattr(gl, "has_display", lambda: False)
     line = _refused(["view", "demo", "--geometry", str(tmp_path / "nowhere")], capsys)
     assert line.endswith(f"--geometry {tmp_path / 'nowhere'}: no such folder"), line
+
+
+# --- 3. a time step above the largest stable one for the model
+
+def test_a_step_above_the_models_stable_step_is_refused_with_its_source(tmp_path, capsys, no_simulation):
+    line = _refused([*GRAVITY, "--timestep", "1", "--out", str(tmp_path / "out")], capsys)
+    assert re.search(r"--timestep 1: above the largest stable RK4 step of this model, 0\.0\d+ s, set by the restraint "
+                     r".+ on elbow_flexion \(stiffness .* N m/rad at .* rad, its stiffest within the range, damping "
+                     r".*, effective inertia .* kg m\^2 at the start pose\): RK4 is stable while", line), line
+    assert not (tmp_path / "out").exists()
+
+
+def test_the_step_check_names_an_experiments_own_step(tmp_path, capsys, no_simulation, monkeypatch):
+    from dataclasses import replace
+
+    from upexdyn_mj.harness import experiments
+
+    load = experiments.load_experiment
+    monkeypatch.setattr(experiments, "load_experiment", lambda name: replace(load(name), timestep_s=1.0))
+    line = _refused([*GRAVITY, "--out", str(tmp_path / "out")], capsys)
+    assert re.search(r"module1_elbow\.toml: timestep_s = 1: above the largest stable RK4 step", line), line
+
+
+def test_opensim_takes_no_timestep(tmp_path, capsys, no_simulation):
+    line = _refused([*GRAVITY, "--engine", "opensim", "--timestep", "0.001", "--out", str(tmp_path)], capsys)
+    assert line.endswith("--timestep 0.001: sets MuJoCo's RK4 step; --engine opensim integrates with OpenSim's own "
+                         "error-controlled RungeKuttaMerson (accuracy 1e-05), which takes no fixed step"), line

@@ -123,6 +123,10 @@ def check_request(request: Request, model: Subject) -> None:
     if model.osim is not None and model.osim.total_mass_kg == 0.0:
         raise InputError(f"{model.path.name}: every body has mass 0 (a kinematic model, for motion capture or "
                          "scaling): it has no forward dynamics to simulate")
+    if request.engine == "opensim" and request.timestep_s is not None:
+        raise InputError(f"--timestep {request.timestep_s:g}: sets MuJoCo's RK4 step; --engine opensim integrates "
+                         f"with OpenSim's own error-controlled RungeKuttaMerson (accuracy "
+                         f"{reference_runs.OPENSIM_ACCURACY:g}), which takes no fixed step")
     if request.engine == "opensim" and is_simm(model.path):
         raise InputError(f"--engine opensim cannot run a SIMM model ({model.path.name}): OpenSim reads no .jnt")
     if request.engine == "opensim" and model.is_mjcf:
@@ -183,8 +187,10 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
         timestep = request.timestep_s or experiment.timestep_s or (MUSCLE_TIMESTEP_S if muscles != "none" else None)
         # imported here, not at the top: an input error found above should not wait for MuJoCo's engine
         from upexdyn_mj.harness.mujoco_engine import prepare, simulate_all, without_actuators
+        from upexdyn_mj.harness.step_limit import check_step
 
         experiment_model = prepare(spec, free=free, values=start.values, timestep_s=timestep)
+        check_step(experiment_model, muscles=muscles != "none", given=_step_given(request, experiment_model))
         experiment_model.paths = paths = _paths(request, spec)
         experiment_model.path_evaluation = request.path_evaluation
         runs = [experiment_model]
@@ -254,6 +260,15 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
     motion = Motion(Path(model_path), dict(start.values), np.asarray(time_s), {c: np.asarray(coords[c]) for c in free},
                     request.muscle_file)
     return Outcome(metrics, time_s, trajectory, references, without_deg, columns, motion)
+
+
+def _step_given(request: Request, experiment_model) -> str:  # type: ignore[no-untyped-def]
+    """Where a run's step came from, for a message: the option, the experiment's file or the default."""
+    if request.timestep_s is not None:
+        return f"--timestep {request.timestep_s:g}"
+    if request.experiment.timestep_s is not None:
+        return f"{request.experiment.source}: timestep_s = {request.experiment.timestep_s:g}"
+    return f"the default step, {experiment_model.model.opt.timestep:g} s"
 
 
 def _paths(request: Request, spec) -> str:  # type: ignore[no-untyped-def]
