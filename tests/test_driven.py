@@ -144,7 +144,8 @@ def test_a_forward_run_continues_from_its_own_states_file(module2_4_mjcf, tmp_pa
 
 @pytest.mark.parametrize(("change", "pattern"), [
     ("unknown", r"control 'NOPE' names no actuator of the model"),
-    ("short", r"the controls span 0-0.1 s, shorter than the run \(0-1 s\)"),
+    ("short", r"--duration 1: the run would end at 1 s, past the end of its controls .*controls.sto at 0.1 s; at most "
+              r"0.12 s from the start at 0 s"),
 ])
 def test_bad_controls_are_refused_with_one_line(module2_4_mjcf, tmp_path, capsys, change, pattern):
     controls = tmp_path / "controls.sto"

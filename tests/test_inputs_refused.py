@@ -212,3 +212,53 @@ def test_opensim_takes_no_timestep(tmp_path, capsys, no_simulation):
     line = _refused([*GRAVITY, "--engine", "opensim", "--timestep", "0.001", "--out", str(tmp_path)], capsys)
     assert line.endswith("--timestep 0.001: sets MuJoCo's RK4 step; --engine opensim integrates with OpenSim's own "
                          "error-controlled RungeKuttaMerson (accuracy 1e-05), which takes no fixed step"), line
+
+
+# --- siblings: the same holes in the other options and commands
+
+def test_a_step_count_past_the_most_a_run_keeps_is_refused_without_long(tmp_path, capsys, no_simulation):
+    line = _refused([*GRAVITY, "--timestep", "1e-6", "--out", str(tmp_path / "out")], capsys)
+    # module 1's 5 s at 1 us: 5 million steps, each step's state kept in memory
+    assert line.endswith("module1_elbow.toml: duration_s = 5 at a step of 1e-06 s: 5,000,000 steps, more than the "
+                         "1,000,000 a run takes unless --long is given (each step's state is kept in memory)"), line
+
+
+@pytest.mark.parametrize("start", ["nan", "-1"])
+def test_a_start_time_that_is_no_time_is_refused(start, tmp_path, capsys, no_simulation):
+    controls = _storage(tmp_path / "c.sto", ["time", "DEM_BIC"], [[0, 0.1], [1, 0.2]])
+    line = _refused(["forward", "--model", str(DEMO_OSIM), "--controls", str(controls), "--start", start,
+                     "--out", str(tmp_path / "out")], capsys)
+    assert line.endswith(f"--start must be a time >= 0 s, got {float(start)}"), line
+
+
+def test_a_states_file_without_rows_is_refused(tmp_path, capsys, no_simulation):
+    controls = _storage(tmp_path / "c.sto", ["time", "DEM_BIC"], [[0, 0.1], [1, 0.2]])
+    states = _storage(tmp_path / "s.sto", ["time", "elbow_flexion"], [])
+    line = _refused(["forward", "--model", str(DEMO_OSIM), "--controls", str(controls), "--states", str(states),
+                     "--out", str(tmp_path / "out")], capsys)
+    assert line.endswith(f"--states {states}: no rows"), line
+
+
+@pytest.mark.parametrize(("rows", "what"), [
+    ([[0.0, 1.0], [0.5, "nan"]], "column 'elbow_flexion', data row 2 (t = 0.5 s): nan is not a finite number"),
+    ([], "no rows"),
+])
+def test_compare_refuses_a_file_it_could_score_only_as_nan(rows, what, tmp_path, capsys):
+    good = _storage(tmp_path / "good.sto", ["time", "elbow_flexion"], [[0.0, 1.0], [0.5, 1.0], [1.0, 1.0]])
+    bad = _storage(tmp_path / "bad.sto", ["time", "elbow_flexion"], rows)
+    assert _refused(["compare", str(bad), str(good)], capsys).endswith(f"{bad}: {what}")
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["convert", str(DEMO_OSIM), "-o", "{tmp}/d.xml", "--no-fit", "--report", "{tmp}/r.json", "--poses", "-3"],
+     "--poses must be at least 0, got -3"),
+    (["convert", str(DEMO_OSIM), "-o", "{tmp}/d.xml", "--no-fit", "--seed", "-1"], "--seed must be at least 0, got -1"),
+    (["paths", str(DEMO_OSIM), "--out", "{tmp}/p", "--no-fit", "--sweep-points", "0"],
+     "--sweep-points must be at least 2, got 0"),
+    (["paths", str(DEMO_OSIM), "--out", "{tmp}/p", "--no-fit", "--random-poses", "-1"],
+     "--random-poses must be at least 1, got -1"),
+])
+def test_a_count_that_is_no_count_is_refused_before_the_conversion(argv, message, tmp_path, capsys):
+    line = _refused([a.replace("{tmp}", str(tmp_path)) for a in argv], capsys)
+    assert line.endswith(message), line
+    assert not any(tmp_path.iterdir())

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 
 from upexdyn_mj.cli.options import HELP_FORMAT
@@ -56,8 +57,15 @@ def run_forward(args: argparse.Namespace) -> int:
         raise InputError(f"--msl {muscle_file}: no such file")
     model = read_subject(model_file, msl=muscle_file)
     start = args.start
+    if start is not None and not (math.isfinite(start) and start >= 0):
+        raise InputError(f"--start must be a time >= 0 s, got {start}")
+    if start is None and states_file is not None:
+        rows = read_storage(states_file).time_s
+        if not len(rows):
+            raise InputError(f"--states {states_file}: no rows")
+        start = float(rows[0])
     if start is None:
-        start = float(read_storage(states_file).time_s[0]) if states_file else 0.0
+        start = 0.0
     duration = args.duration
     if duration is None:
         duration = read_controls(controls_file).span_s[1] - start

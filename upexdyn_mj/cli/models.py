@@ -103,6 +103,11 @@ def _conversion(args: argparse.Namespace):  # noqa: ANN202 (Conversion, PathFit)
                                   show_progress=not args.no_fit and not is_simm(args.model), msl=msl)
 
 
+def _at_least(option: str, value: int, least: int) -> None:
+    if value < least:
+        raise InputError(f"{option} must be at least {least}, got {value}")
+
+
 def _muscle_file(args: argparse.Namespace) -> Path | None:
     from converters.readers import is_simm
 
@@ -137,6 +142,8 @@ def run_convert(args: argparse.Namespace) -> int:
     out = Path(args.output)
     _model_file(args)
     _muscle_file(args)
+    _at_least("--poses", args.poses, 0)
+    _at_least("--seed", args.seed, 0)  # numpy's generators take no negative seed
     writable_folder("-o", out.parent)
     if args.report:
         writable_folder("--report", Path(args.report).parent)
@@ -201,6 +208,10 @@ def run_paths(args: argparse.Namespace) -> int:
     from upexdyn_mj.checks.paths import path_report, write_path_report
 
     _refuse_simm(args, "paths")
+    if args.sweep_points is not None:
+        _at_least("--sweep-points", args.sweep_points, 2)  # a sweep's ends
+    if args.random_poses is not None:
+        _at_least("--random-poses", args.random_poses, 1)  # the report's random-pose figures need one
     out = writable_folder("--out", Path(args.out))
     refuse_overwrite([out / "paths.json", out / "paths.md"], args.overwrite)
     conversion, _ = _conversion(args)

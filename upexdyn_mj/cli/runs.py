@@ -28,8 +28,8 @@ def add_run_options(parser: argparse.ArgumentParser, *, duration: str, free: str
     parser.add_argument("--free", action="append", metavar="COORD", help=free)
     parser.add_argument("--duration", type=float, metavar="S", help=duration)
     parser.add_argument("--long", action="store_true",
-                        help="allow a run without controls longer than 60 s simulated (a driven run never goes "
-                             "past its controls)")
+                        help="allow a run without controls longer than 60 s simulated, and any run of more than "
+                             "a million steps (a driven run never goes past its controls)")
     parser.add_argument("--timestep", type=float, metavar="S",
                         help="MuJoCo RK4 step [s] (default: the experiment's; 1 ms without muscles, 0.5 ms for "
                              "muscle runs that state none)")

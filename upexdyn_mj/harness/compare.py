@@ -23,7 +23,7 @@ import numpy as np
 from upexdyn_mj.errors import InputError
 from upexdyn_mj.harness.scoring import Score, score
 from upexdyn_mj.harness.states import column_kind
-from upexdyn_mj.harness.storage import read_storage
+from upexdyn_mj.harness.storage import read_storage, refuse_non_finite
 
 __all__ = ["Trajectory", "read_trajectory", "compare", "Comparison"]
 
@@ -47,8 +47,16 @@ class Comparison:
 
 
 def read_trajectory(path: Path, translational: Collection[str] = ()) -> Trajectory:
-    """The coordinates of a storage file or a run's ``trajectory.csv`` (module docstring)."""
-    path = Path(path)
+    """The coordinates of a storage file or a run's ``trajectory.csv`` (module docstring); :class:`InputError`
+    for a file without rows or with a NaN or infinity in its time or a coordinate (a score would be NaN)."""
+    trajectory = _read_trajectory(Path(path), translational)
+    if not len(trajectory.time_s):
+        raise InputError(f"{path}: no rows")
+    refuse_non_finite(path, trajectory.time_s, {"time": trajectory.time_s, **trajectory.coordinates})
+    return trajectory
+
+
+def _read_trajectory(path: Path, translational: Collection[str]) -> Trajectory:
     if not path.is_file():
         raise InputError(f"{path}: no such file")
     if path.suffix.lower() == ".csv":

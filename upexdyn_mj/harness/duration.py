@@ -19,11 +19,18 @@ from upexdyn_mj.harness.storage import read_storage
 if TYPE_CHECKING:
     from upexdyn_mj.harness.run import Request
 
-__all__ = ["MAX_SIMULATED_S", "BEYOND_CONTROLS_S", "check_duration", "run_span_s"]
+__all__ = ["MAX_SIMULATED_S", "MAX_STEPS", "BEYOND_CONTROLS_S", "check_duration", "run_span_s"]
 
 MAX_SIMULATED_S = 60.0
 """the longest run [s simulated] without time-limited inputs unless ``--long``: 12 times the benchmark's
 5 s gravity runs, long enough for any of them to settle, short enough that a slip ends in minutes"""
+MAX_STEPS = 1_000_000
+"""the most MuJoCo steps a run takes unless ``--long``: every step's state is kept (about 1 kB for a
+50-muscle model, so 1 GB here), and a slip such as ``--timestep 1e-9`` would otherwise run for days; at the
+default 0.5 ms it is 500 s simulated"""
+SMALLEST_DEFAULT_STEP_S = 5e-4
+"""[s] the step a run without ``--timestep`` or an experiment's ``timestep_s`` takes at least (muscle runs;
+1 ms without muscles): the step count is taken at it"""
 BEYOND_CONTROLS_S = 0.02
 """[s] a run may end this far past its controls' last node (:meth:`Controls.check`)"""
 
@@ -44,7 +51,8 @@ def run_span_s(request: Request) -> tuple[float, float]:
 
 def check_duration(request: Request) -> None:
     """:class:`InputError` for a run longer than its controls cover, or, without controls, longer than
-    :data:`MAX_SIMULATED_S` unless ``request.long``; the message names the option or file it comes from."""
+    :data:`MAX_SIMULATED_S`, or of more than :data:`MAX_STEPS` steps, unless ``request.long``; the message names
+    the option or file it comes from."""
     start, duration = run_span_s(request)
     given = f"--duration {duration:g}" if request.duration_s is not None else \
         f"{request.experiment.source}: duration_s = {duration:g}"
@@ -58,3 +66,7 @@ def check_duration(request: Request) -> None:
     elif duration > MAX_SIMULATED_S and not request.long:
         raise InputError(f"{given}: longer than {MAX_SIMULATED_S:g} s of simulated time, the most a run without "
                          "time-limited inputs takes unless --long is given")
+    step = request.timestep_s or request.experiment.timestep_s or SMALLEST_DEFAULT_STEP_S
+    if request.engine == "mujoco" and duration / step > MAX_STEPS and not request.long:
+        raise InputError(f"{given} at a step of {step:g} s: {duration / step:,.0f} steps, more than the "
+                         f"{MAX_STEPS:,} a run takes unless --long is given (each step's state is kept in memory)")

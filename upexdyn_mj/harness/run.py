@@ -115,9 +115,11 @@ def check_request(request: Request, model: Subject) -> None:
         raise InputError(f"--msl {request.muscle_file}: a muscle file goes with a SIMM joint file (.jnt), not "
                          f"{model.path.name}")
     _positive("--timestep", request.timestep_s)
-    check_duration(request)
     if request.states_file is not None:  # its row read now, so that a NaN in it is refused before any work
         read_states(request.states_file, at_s=run_span_s(request)[0], coordinates=list(model.coordinates))
+    if request.start_s is not None and not (math.isfinite(request.start_s) and request.start_s >= 0):
+        raise InputError(f"--start must be a time >= 0 s, got {request.start_s}")
+    check_duration(request)
     if request.engine not in ("mujoco", "opensim"):
         raise InputError(f"unknown engine {request.engine!r}; choose mujoco or opensim")
     if model.osim is not None and model.osim.total_mass_kg == 0.0:
