@@ -10,16 +10,12 @@ run silently for months of wall time.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from pathlib import Path
 
 from upexdyn_mj.errors import InputError
 from upexdyn_mj.harness.controls import read_controls
-from upexdyn_mj.harness.storage import read_storage
 
-if TYPE_CHECKING:
-    from upexdyn_mj.harness.run import Request
-
-__all__ = ["MAX_SIMULATED_S", "MAX_STEPS", "BEYOND_CONTROLS_S", "check_duration", "run_span_s"]
+__all__ = ["MAX_SIMULATED_S", "MAX_STEPS", "BEYOND_CONTROLS_S", "check_duration"]
 
 MAX_SIMULATED_S = 60.0
 """the longest run [s simulated] without time-limited inputs unless ``--long``: 12 times the benchmark's
@@ -35,38 +31,22 @@ BEYOND_CONTROLS_S = 0.02
 """[s] a run may end this far past its controls' last node (:meth:`Controls.check`)"""
 
 
-def run_span_s(request: Request) -> tuple[float, float]:
-    """(start, duration) of ``request`` [s]: the start as :func:`upexdyn_mj.harness.run.run` takes it (the
-    given one, else a given states file's first row, else the experiment's), the given or the experiment's
-    duration."""
-    experiment = request.experiment
-    duration = request.duration_s if request.duration_s is not None else experiment.duration_s
-    if request.start_s is not None:
-        return float(request.start_s), float(duration)
-    if request.states_file is not None:
-        rows = read_storage(request.states_file).time_s
-        return (float(rows[0]) if len(rows) else experiment.start_s), float(duration)
-    return float(experiment.start_s), float(duration)
-
-
-def check_duration(request: Request) -> None:
-    """:class:`InputError` for a run longer than its controls cover, or, without controls, longer than
-    :data:`MAX_SIMULATED_S`, or of more than :data:`MAX_STEPS` steps, unless ``request.long``; the message names
-    the option or file it comes from."""
-    start, duration = run_span_s(request)
-    given = f"--duration {duration:g}" if request.duration_s is not None else \
-        f"{request.experiment.source}: duration_s = {duration:g}"
-    controls_path = request.input_path("controls")
-    if controls_path is not None:
-        last = read_controls(controls_path).span_s[1]
-        if start + duration > last + BEYOND_CONTROLS_S:
-            raise InputError(f"{given}: the run would end at {start + duration:g} s, past the end of its controls "
-                             f"{controls_path} at {last:g} s; at most {last + BEYOND_CONTROLS_S - start:.6g} s from "
-                             f"the start at {start:g} s")
-    elif duration > MAX_SIMULATED_S and not request.long:
+def check_duration(start_s: float, duration_s: float, *, given: str, controls: Path | None, step_s: float | None,
+                   mujoco: bool, long: bool) -> None:
+    """:class:`InputError` for a run of ``duration_s`` from ``start_s`` [s] longer than its ``controls`` cover,
+    or, without controls, longer than :data:`MAX_SIMULATED_S`, or (in MuJoCo, at ``step_s``, None: the
+    default) of more than :data:`MAX_STEPS` steps, unless ``long``; ``given`` names the option or file the
+    duration comes from."""
+    if controls is not None:
+        last = read_controls(controls).span_s[1]
+        if start_s + duration_s > last + BEYOND_CONTROLS_S:
+            raise InputError(f"{given}: the run would end at {start_s + duration_s:g} s, past the end of its "
+                             f"controls {controls} at {last:g} s; at most {last + BEYOND_CONTROLS_S - start_s:.6g} s "
+                             f"from the start at {start_s:g} s")
+    elif duration_s > MAX_SIMULATED_S and not long:
         raise InputError(f"{given}: longer than {MAX_SIMULATED_S:g} s of simulated time, the most a run without "
                          "time-limited inputs takes unless --long is given")
-    step = request.timestep_s or request.experiment.timestep_s or SMALLEST_DEFAULT_STEP_S
-    if request.engine == "mujoco" and duration / step > MAX_STEPS and not request.long:
-        raise InputError(f"{given} at a step of {step:g} s: {duration / step:,.0f} steps, more than the "
+    step = step_s or SMALLEST_DEFAULT_STEP_S
+    if mujoco and duration_s / step > MAX_STEPS and not long:
+        raise InputError(f"{given} at a step of {step:g} s: {duration_s / step:,.0f} steps, more than the "
                          f"{MAX_STEPS:,} a run takes unless --long is given (each step's state is kept in memory)")

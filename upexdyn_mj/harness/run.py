@@ -12,13 +12,14 @@ import numpy as np
 from converters.readers import is_simm
 from upexdyn_mj.errors import InputError
 from upexdyn_mj.harness import reference_runs
-from upexdyn_mj.harness.duration import check_duration, run_span_s
+from upexdyn_mj.harness.duration import check_duration
 from upexdyn_mj.harness.experiments import Experiment, Family
 from upexdyn_mj.harness.inputs import Start, input_file, resolve_start
 from upexdyn_mj.harness.models import fitted_spec, writer_spec
 from upexdyn_mj.harness.outcome import Motion, Outcome
 from upexdyn_mj.harness.scoring import score
 from upexdyn_mj.harness.states import read_states
+from upexdyn_mj.harness.storage import read_storage
 from upexdyn_mj.harness.subject import Subject, read_subject
 from upexdyn_mj.runtime.model_info import describe
 
@@ -99,6 +100,33 @@ def _positive(name: str, value: float | None) -> None:
         raise InputError(f"{name} must be a positive number of seconds, got {value}")
 
 
+def _span_s(request: Request) -> tuple[float, float]:
+    """(start, duration) of ``request`` [s]: the start as :func:`run` takes it (the given one, else a given
+    states file's first row, else the experiment's), the given or the experiment's duration."""
+    experiment = request.experiment
+    duration = request.duration_s if request.duration_s is not None else experiment.duration_s
+    if request.start_s is not None:
+        return float(request.start_s), float(duration)
+    if request.states_file is not None:
+        rows = read_storage(request.states_file).time_s
+        return (float(rows[0]) if len(rows) else experiment.start_s), float(duration)
+    return float(experiment.start_s), float(duration)
+
+
+def _check_span(request: Request, model: Subject) -> None:
+    """The start, the states row there and the duration (:func:`upexdyn_mj.harness.duration.check_duration`)."""
+    start_s, duration_s = _span_s(request)
+    if request.states_file is not None:  # its row read now, so that a NaN in it is refused before any work
+        read_states(request.states_file, at_s=start_s, coordinates=list(model.coordinates))
+    if request.start_s is not None and not (math.isfinite(request.start_s) and request.start_s >= 0):
+        raise InputError(f"--start must be a time >= 0 s, got {request.start_s}")
+    given = f"--duration {duration_s:g}" if request.duration_s is not None else \
+        f"{request.experiment.source}: duration_s = {duration_s:g}"
+    check_duration(start_s, duration_s, given=given, controls=request.input_path("controls"),
+                   step_s=request.timestep_s or request.experiment.timestep_s, mujoco=request.engine == "mujoco",
+                   long=request.long)
+
+
 def check_request(request: Request, model: Subject) -> None:
     """Every option of ``request`` valid for ``model``, before any work; :class:`InputError` names the first bad one.
 
@@ -115,11 +143,7 @@ def check_request(request: Request, model: Subject) -> None:
         raise InputError(f"--msl {request.muscle_file}: a muscle file goes with a SIMM joint file (.jnt), not "
                          f"{model.path.name}")
     _positive("--timestep", request.timestep_s)
-    if request.states_file is not None:  # its row read now, so that a NaN in it is refused before any work
-        read_states(request.states_file, at_s=run_span_s(request)[0], coordinates=list(model.coordinates))
-    if request.start_s is not None and not (math.isfinite(request.start_s) and request.start_s >= 0):
-        raise InputError(f"--start must be a time >= 0 s, got {request.start_s}")
-    check_duration(request)
+    _check_span(request, model)
     if request.engine not in ("mujoco", "opensim"):
         raise InputError(f"unknown engine {request.engine!r}; choose mujoco or opensim")
     if model.osim is not None and model.osim.total_mass_kg == 0.0:

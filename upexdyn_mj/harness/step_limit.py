@@ -6,12 +6,17 @@ negative real axis, ``2.828`` on the imaginary one). The modes bounded here, eac
 numbers, are:
 
 - a restraint (OpenSim's CoordinateLimitForce) on a free coordinate: ``I s^2 + c s + k = 0`` with ``k`` the
-  restraint's largest stiffness times :data:`TRANSITION_SLOPE` (its quintic onset is steeper than the
-  stiffness it ramps to), ``c`` its damping and ``I`` the coordinate's effective inertia at the start
-  pose, the other free coordinates free too (``1 / (J^T M J)^-1_cc``, ``J`` the joint speeds of a unit
-  coordinate speed, couplings included);
+  restraints' stiffness ``-dF/dq`` at its largest within the coordinate's range (their quintic onset is
+  steeper than the stiffness it ramps to, 16/9 of it at two thirds of the transition), ``c`` their damping
+  there and ``I`` the coordinate's effective inertia at the start pose, the other free coordinates free
+  too (``1 / (J^T M J)^-1_cc``, ``J`` the joint speeds of a unit coordinate speed, couplings included).
+  Measured (``tests/test_step_limit.py``): the ms41 wrist started against its flexion ligament bounces off
+  it alike at 1 ms and at 0.8 times its bound (5.0 ms), and gains energy at each contact at 1.2 times it;
 - a muscle's activation at equilibrium (excitation held): Millard2012 at its fastest,
-  ``1 / (tau_a (0.5 + 1.5 a_min))``; Schutte1993, ``(activation1 + activation2) / time_scale``.
+  ``1 / (tau_a (0.5 + 1.5 a_min))``; Schutte1993, ``(activation1 + activation2) / time_scale``. Activation
+  is clamped to [a_min, 1], so past the bound the mode alternates from step to step rather than diverge:
+  measured on module 4's ms41 elbow (2 s of EMG, bound 13.9 ms), the activations are 0.006 off the 1 ms
+  run at 10 ms, 0.029 at 20 ms and 0.044 at 40 ms, where they alternate from step to step.
 
 Fibre states are not bounded here: the runtime relaxes a stiff fibre for the run's own step so that RK4
 sees at most ``2 / h`` (:data:`upexdyn_mj.runtime.muscles.RELAXED_RATE`). Neither are gravity's modes
