@@ -112,3 +112,21 @@ def test_past_the_wrist_bound_rk4_gains_energy(release_dir):
     below, _ = lowest_deg(0.8 * bound)
     above, _ = lowest_deg(1.2 * bound)
     assert abs(below - reference) < 1.0 and reference - above > 5.0, (reference, below, above)
+
+
+def test_a_restraints_stiffness_is_the_slope_of_opensims_limit_force():
+    """``-dF/dq`` of :func:`upexdyn_mj.runtime.restraints.limit_force` (CoordinateLimitForce, checked against
+    OpenSim elsewhere) by central differences, and its largest value, 16/9 k two thirds into the onset."""
+    from upexdyn_mj.harness.step_limit import _restraint_at
+    from upexdyn_mj.runtime.restraints import limit_force
+
+    q_up, q_low, k_up, k_low, damping, width = 0.5, -0.4, 100.0, 60.0, 0.3, 0.2
+    row = np.array([0, 0, 1.0, 0.0, q_up, q_low, k_up, k_low, damping, width])
+    q = np.linspace(-0.8, 0.9, 341)
+    stiffness, _ = _restraint_at(row[None], q)
+    e = 1e-6  # central differences of a quintic: O(e^2) error, far below the 1e-6 relative asked
+    slope = np.array([-(limit_force(x + e, 0.0, q_up, q_low, k_up, k_low, damping, width)
+                        - limit_force(x - e, 0.0, q_up, q_low, k_up, k_low, damping, width)) / (2 * e) for x in q])
+    assert stiffness == pytest.approx(slope, rel=1e-6, abs=1e-6)
+    peak, _ = _restraint_at(row[None], np.array([q_up + 2 / 3 * width]))
+    assert peak[0] == pytest.approx(16 / 9 * k_up, rel=1e-12)

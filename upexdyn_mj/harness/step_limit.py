@@ -22,7 +22,8 @@ Fibre states are not bounded here: the runtime relaxes a stiff fibre for the run
 sees at most ``2 / h`` (:data:`upexdyn_mj.runtime.muscles.RELAXED_RATE`). Neither are gravity's modes
 (slow: ``sqrt(g / l)``, a few rad/s) nor a muscle's stiffness through its moment arms, which depends on
 its state along the run. The bound is for the linearised dynamics: a run below it can still fail where
-the motion itself is singular, one above it fails for certain.
+the motion itself is singular; one above it is unstable wherever the bounding mode is excited (a coordinate
+against its restraint, an activation settling), and only a run that never excites it ends, inaccurately.
 """
 
 from __future__ import annotations
@@ -45,8 +46,8 @@ if TYPE_CHECKING:
 __all__ = ["FreeCoordinate", "StepLimit", "largest_stable_step", "experiment_step_limit", "check_step", "rk4_limit_s"]
 
 _RANGE_SAMPLES = 401
-"""coordinate values at which a restraint's stiffness is taken, over the coordinate's range (its onset, 1
-degree or 90 in MoBL-ARMS, spans 4 or more of them)"""
+"""coordinate values at which a restraint's stiffness is taken, evenly over the coordinate's range; each
+restraint's stiffest points (two thirds into its onset, and its end) are taken too"""
 _MILLARD = schema.MUSCLE_KINDS["Millard2012EquilibriumMuscle"]
 _SCHUTTE = schema.MUSCLE_KINDS["Schutte1993Muscle_Deprecated"]
 
@@ -137,7 +138,10 @@ def _restraint_limits(model: mujoco.MjModel, free: Sequence[FreeCoordinate], ine
         if not mine:
             continue
         # restraints on one coordinate add up (MoBL-ARMS: a ligament and a damper); stiffest within the range
-        q = np.linspace(*coordinate.range, _RANGE_SAMPLES)
+        lo, hi = coordinate.range
+        stiffest = [row[4] + f * row[9] for row in table[mine] for f in (2 / 3, 1)]  # above the upper limit
+        stiffest += [row[5] - f * row[9] for row in table[mine] for f in (2 / 3, 1)]  # below the lower one
+        q = np.concatenate([np.linspace(lo, hi, _RANGE_SAMPLES), [x for x in stiffest if lo <= x <= hi]])
         stiffness, damping = _restraint_at(table[mine], q)
         worst = int(np.argmax(stiffness))
         roots = np.roots([inertias[k], damping[worst], stiffness[worst]])
