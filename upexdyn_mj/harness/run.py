@@ -12,12 +12,15 @@ import numpy as np
 from converters.readers import is_simm
 from upexdyn_mj.errors import InputError
 from upexdyn_mj.harness import machine_load, reference_runs
+from upexdyn_mj.harness.duration import check_duration
 from upexdyn_mj.harness.experiments import Experiment, Family
 from upexdyn_mj.harness.inputs import Start, input_file, resolve_start
 from upexdyn_mj.harness.models import fitted_spec, writer_spec
 from upexdyn_mj.harness.outcome import Motion, Outcome
 from upexdyn_mj.harness.provenance import provenance
 from upexdyn_mj.harness.scoring import score
+from upexdyn_mj.harness.states import read_states
+from upexdyn_mj.harness.storage import read_storage
 from upexdyn_mj.harness.subject import Subject, read_subject
 from upexdyn_mj.runtime.model_info import describe
 
@@ -61,6 +64,8 @@ class Request:
     """with ``opensim`` paths: exact once per RK4 step, carried over between (``step``), or every stage"""
     muscle_file: Path | None = None
     """a SIMM model's muscle file (``--msl``; None: the ``.msl`` beside its ``.jnt``, else its ``muscle_file``)"""
+    long: bool = False
+    """``--long``: a run without controls may be longer than :data:`upexdyn_mj.harness.duration.MAX_SIMULATED_S`"""
 
     @property
     def stock(self) -> bool:
@@ -96,6 +101,33 @@ def _positive(name: str, value: float | None) -> None:
         raise InputError(f"{name} must be a positive number of seconds, got {value}")
 
 
+def _span_s(request: Request) -> tuple[float, float]:
+    """(start, duration) of ``request`` [s]: the start as :func:`run` takes it (the given one, else a given
+    states file's first row, else the experiment's), the given or the experiment's duration."""
+    experiment = request.experiment
+    duration = request.duration_s if request.duration_s is not None else experiment.duration_s
+    if request.start_s is not None:
+        return float(request.start_s), float(duration)
+    if request.states_file is not None:
+        rows = read_storage(request.states_file).time_s
+        return (float(rows[0]) if len(rows) else experiment.start_s), float(duration)
+    return float(experiment.start_s), float(duration)
+
+
+def _check_span(request: Request, model: Subject) -> None:
+    """The start, the states row there and the duration (:func:`upexdyn_mj.harness.duration.check_duration`)."""
+    start_s, duration_s = _span_s(request)
+    if request.states_file is not None:  # its row read now, so that a NaN in it is refused before any work
+        read_states(request.states_file, at_s=start_s, coordinates=list(model.coordinates))
+    if request.start_s is not None and not (math.isfinite(request.start_s) and request.start_s >= 0):
+        raise InputError(f"--start must be a time >= 0 s, got {request.start_s}")
+    given = f"--duration {duration_s:g}" if request.duration_s is not None else \
+        f"{request.experiment.source}: duration_s = {duration_s:g}"
+    check_duration(start_s, duration_s, given=given, controls=request.input_path("controls"),
+                   step_s=request.timestep_s or request.experiment.timestep_s, mujoco=request.engine == "mujoco",
+                   long=request.long)
+
+
 def check_request(request: Request, model: Subject) -> None:
     """Every option of ``request`` valid for ``model``, before any work; :class:`InputError` names the first bad one.
 
@@ -112,11 +144,16 @@ def check_request(request: Request, model: Subject) -> None:
         raise InputError(f"--msl {request.muscle_file}: a muscle file goes with a SIMM joint file (.jnt), not "
                          f"{model.path.name}")
     _positive("--timestep", request.timestep_s)
+    _check_span(request, model)
     if request.engine not in ("mujoco", "opensim"):
         raise InputError(f"unknown engine {request.engine!r}; choose mujoco or opensim")
     if model.osim is not None and model.osim.total_mass_kg == 0.0:
         raise InputError(f"{model.path.name}: every body has mass 0 (a kinematic model, for motion capture or "
                          "scaling): it has no forward dynamics to simulate")
+    if request.engine == "opensim" and request.timestep_s is not None:
+        raise InputError(f"--timestep {request.timestep_s:g}: sets MuJoCo's RK4 step; --engine opensim integrates "
+                         f"with OpenSim's own error-controlled RungeKuttaMerson (accuracy "
+                         f"{reference_runs.OPENSIM_ACCURACY:g}), which takes no fixed step")
     if request.engine == "opensim" and is_simm(model.path):
         raise InputError(f"--engine opensim cannot run a SIMM model ({model.path.name}): OpenSim reads no .jnt")
     if request.engine == "opensim" and model.is_mjcf:
@@ -178,8 +215,10 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
         timestep = request.timestep_s or experiment.timestep_s or (MUSCLE_TIMESTEP_S if muscles != "none" else None)
         # imported here, not at the top: an input error found above should not wait for MuJoCo's engine
         from upexdyn_mj.harness.mujoco_engine import prepare, simulate_all, without_actuators
+        from upexdyn_mj.harness.step_limit import check_step
 
         experiment_model = prepare(spec, free=free, values=start.values, timestep_s=timestep)
+        check_step(experiment_model, muscles=muscles != "none", given=_step_given(request, experiment_model))
         experiment_model.paths = paths = _paths(request, spec)
         experiment_model.path_evaluation = request.path_evaluation
         runs = [experiment_model]
@@ -254,6 +293,15 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
     motion = Motion(Path(model_path), dict(start.values), np.asarray(time_s), {c: np.asarray(coords[c]) for c in free},
                     request.muscle_file)
     return Outcome(metrics, time_s, trajectory, references, without_deg, columns, motion)
+
+
+def _step_given(request: Request, experiment_model) -> str:  # type: ignore[no-untyped-def]
+    """Where a run's step came from, for a message: the option, the experiment's file or the default."""
+    if request.timestep_s is not None:
+        return f"--timestep {request.timestep_s:g}"
+    if request.experiment.timestep_s is not None:
+        return f"{request.experiment.source}: timestep_s = {request.experiment.timestep_s:g}"
+    return f"the default step, {experiment_model.model.opt.timestep:g} s"
 
 
 def _paths(request: Request, spec) -> str:  # type: ignore[no-untyped-def]
