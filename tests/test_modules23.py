@@ -13,6 +13,7 @@ import pytest
 
 from upexdyn_mj.harness.experiments import load_experiment, load_family
 from upexdyn_mj.harness.run import Request, run
+from upexdyn_mj.harness.scoring import score
 
 # slow; and OpenSim (osim fixture) fits the muscle paths the first time a model runs
 pytestmark = pytest.mark.slow
@@ -35,11 +36,21 @@ def test_follows_opensim_without_edcm(tutorial33_dir, release_dir, osim, family,
     assert abs(scores["opensim"]["final_mean_deg"] - scores["opensim"]["reference_final_mean_deg"]) < 0.5
 
 
-@pytest.mark.parametrize("experiment, limit", [("module2_elbow", 0.6), ("module3_elbow", 0.4)])
-def test_ms41_elbow_follows_the_published_result_not_opensim_as_is(release_dir, osim, experiment, limit):
-    scores = _scores(experiment, "ms41")
-    assert scores["published"]["rmse_deg"] < limit
-    assert scores["opensim_as_is"]["rmse_deg"] > 5.0  # EDCM's detour in OpenSim 4.6
+@pytest.mark.parametrize("experiment", ["module2_elbow", "module3_elbow"])
+def test_ms41_elbow_misses_the_published_result_by_edcms_detour_alone(release_dir, osim, experiment):
+    """With OpenSim's own paths (the path engine, the default since issue 11) MuJoCo keeps EDCM's torus detour
+    as OpenSim 4.6 has it: the run with every force follows OpenSim 4.6 as is and misses the published run by
+    degrees, and the same run without EDCM follows the published run. Measured: 0.043 and 0.038 deg without
+    EDCM against published, 0.0032 and 0.0039 deg against OpenSim as is; the limits leave 2-5x over them.
+    (Written at issue 4 for the fitted tendons, which cannot follow the detour, this test asserted the
+    opposite and failed since the engine became the default.)"""
+    outcome = run(Request(experiment=load_experiment(experiment), family=load_family("ms41")))
+    coordinate, scores = next(iter(outcome.metrics["scores"].items()))
+    published_time_s, published_deg = outcome.references[coordinate]["published"]
+    without_edcm = score(outcome.time_s, outcome.without_deg[coordinate], published_time_s, published_deg)
+    assert without_edcm.rmse_deg < 0.1
+    assert scores["opensim_as_is"]["rmse_deg"] < 0.02
+    assert scores["published"]["rmse_deg"] > 5.0  # EDCM's detour, in OpenSim 4.6 and in MuJoCo alike
 
 
 @pytest.mark.parametrize("experiment", ["module2_wrist", "module3_wrist"])
