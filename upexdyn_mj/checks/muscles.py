@@ -22,9 +22,10 @@ import numpy as np
 from converters.model import Model
 from upexdyn_mj.checks import muscle_bench
 from upexdyn_mj.checks.muscle_bench import BENCH, Bench
+from upexdyn_mj.staging import write_text_whole
 
 __all__ = ["OpenSimAnswers", "opensim_answers", "load_answers", "save_answers", "cached_answers_path", "muscle_check",
-           "write_muscle_check", "STATIC_GOAL_PCT", "DYNAMIC_RMS_GOAL_PCT"]
+           "write_muscle_check", "MUSCLE_CHECK_FILES", "STATIC_GOAL_PCT", "DYNAMIC_RMS_GOAL_PCT"]
 
 STATIC_GOAL_PCT = 0.5
 DYNAMIC_RMS_GOAL_PCT = 1.0
@@ -76,7 +77,7 @@ def save_answers(answers: OpenSimAnswers, path: Path, overwrite: bool = False) -
                "wall_s": round(answers.wall_s, 2),
                "equilibrium_N": np.round(answers.equilibrium_N, 9).tolist(),
                "trajectory_N": np.round(answers.trajectory_N, 9).tolist()}
-    path.write_text(json.dumps(payload, separators=(",", ":")) + "\n")
+    write_text_whole(path, json.dumps(payload, separators=(",", ":")) + "\n")  # a cache: never half a file
 
 
 def load_answers(path: Path, osim_path: Path, bench: Bench = BENCH) -> OpenSimAnswers | None:
@@ -160,6 +161,10 @@ def _markdown(report: dict) -> str:
                      f"| {'yes' if r['relaxed_fiber'] else 'no'} | {r['static_max_pct']:.4f} | "
                      f"{r['dynamic_rms_pct']:.4f} | {r['dynamic_max_pct']:.3f} ({r['dynamic_worst_at_s']:.3f}) |")
     return "\n".join(lines) + "\n"
+
+
+MUSCLE_CHECK_FILES = ("muscles.json", "muscles.md", "muscles_worst.png")
+"""what :func:`write_muscle_check` writes"""
 
 
 def write_muscle_check(report: dict, arrays: dict, out: Path, *, plots: bool = True,

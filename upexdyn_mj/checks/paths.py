@@ -29,7 +29,10 @@ from upexdyn_mj.fitting import mujoco_paths
 from upexdyn_mj.fitting import poses as pose_sets
 from upexdyn_mj.runtime.model_info import describe
 
-__all__ = ["PathPoses", "load_poses", "path_report", "write_path_report", "moving_point_caveats"]
+__all__ = ["PathPoses", "load_poses", "path_report", "write_path_report", "moving_point_caveats", "PATH_REPORT_FILES"]
+
+PATH_REPORT_FILES = ("paths.json", "paths.md", "plots")
+"""what :func:`write_path_report` writes (``plots/``: one figure per muscle)"""
 
 _MM = 1e3
 _JUMP_MM = 1.0

@@ -14,7 +14,7 @@ from typing import NoReturn
 
 from upexdyn_mj.errors import UpexdynError
 
-__all__ = ["main", "console", "build_parser"]
+__all__ = ["main", "console", "build_parser", "interrupted_line"]
 
 PROG = "upexdyn-run"
 
@@ -56,13 +56,25 @@ def main(argv: list[str] | None = None) -> int:
         return 2
 
 
+def interrupted_line(reached_s: float | None) -> str:
+    """What ``upexdyn-run`` says when SIGINT or SIGTERM ends it; ``reached_s``: the simulated time a run reached."""
+    where = "" if reached_s is None else f" at t = {reached_s:.3f} s"
+    return f"{PROG}: interrupted{where}; nothing written"
+
+
 def console() -> NoReturn:
     """The ``upexdyn-run`` command: :func:`main`, then the process ends without Python's teardown.
+
+    SIGINT and SIGTERM end it at once with :func:`interrupted_line` and exit code 130, its partial
+    outputs removed (:mod:`upexdyn_mj.interrupts`).
 
     After a muscle run, tearing the interpreter down frees numba's compiled code and MuJoCo's
     models one object at a time, 0.25-0.45 s of what the operating system frees at once. Every
     file ``main`` writes is closed when it returns; standard output and error are flushed here.
     """
+    from upexdyn_mj import interrupts
+
+    interrupts.install(lambda reached_s: print(interrupted_line(reached_s), file=sys.stderr))
     code = main()
     sys.stdout.flush()
     sys.stderr.flush()

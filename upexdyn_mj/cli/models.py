@@ -120,7 +120,7 @@ def _add_bone_meshes(conversion, args: argparse.Namespace) -> None:  # type: ign
 def run_convert(args: argparse.Namespace) -> int:
     from converters.mjcf import record_default_paths
     from converters.mjcf.save import save_mjcf
-    from converters.readers import is_simm
+    from upexdyn_mj.staging import staged_files
 
     out = Path(args.output)
     _model_file(args)
@@ -138,39 +138,51 @@ def run_convert(args: argparse.Namespace) -> int:
         except ValueError as error:
             raise InputError(f"--paths {args.paths}: {args.model}: {error}") from None
     _add_bone_meshes(conversion, args)
-    save_mjcf(conversion.spec, out)
+    report_path = Path(args.report) if args.report else None
+    # both files written aside, renamed into place together once both are complete
+    with staged_files([out] + ([report_path] if report_path else []), overwrite=args.overwrite) as partial:
+        save_mjcf(conversion.spec, partial[0])
+        if report_path is not None:
+            report = _conversion_check(args, partial[0], conversion, fit)
+            report["mjcf"] = str(out)
+            partial[1].write_text(json.dumps(report, indent=2) + "\n")
     print(f"wrote {out}: {len(conversion.coordinates)} coordinates, {len(conversion.couplings)} couplings, "
           f"{len(conversion.tendons)} tendons ({len(fit.muscles)} muscles with choices or fits, "
           f"OpenSim {fit.opensim_s:.0f} s, fitting {fit.fit_s:.0f} s)")
-    if args.report:
-        from upexdyn_mj.checks.conversion import conversion_report, muscle_approximations, path_approximations
-        from upexdyn_mj.harness.run import MUSCLE_TIMESTEP_S
-
-        model_path, cache = Path(args.model), Path(args.cache) if args.cache else None
-        simm = is_simm(model_path)
-        if simm:  # no OpenSim counterpart: measured against SIMM's own joint transform
-            from upexdyn_mj.checks.simm_conversion import simm_conversion_report
-
-            report = simm_conversion_report(model_path, out, conversion, poses=args.poses, seed=args.seed,
-                                            msl=Path(args.msl) if getattr(args, "msl", None) else None)
-        else:
-            report = conversion_report(model_path, out, conversion, poses=args.poses, seed=args.seed)
-        report["path_fit"] = {"poses": fit.poses, "opensim_s": fit.opensim_s, "fit_s": fit.fit_s,
-                              "muscles": fit.muscles}
-        if simm:  # its "paths" section compares with SIMM's own paths, not OpenSim's
-            report["path_fit"]["note"] = "not fitted: a SIMM model has no OpenSim counterpart to fit against"
-        elif conversion.tendons:
-            report["paths"] = path_approximations(model_path, conversion, cache)
-        if muscles := muscle_approximations(out, model_path, cache, MUSCLE_TIMESTEP_S):
-            report["muscles"] = muscles
-        Path(args.report).write_text(json.dumps(report, indent=2) + "\n")
+    if report_path is not None:
         k = report["kinematics"]
         if k["poses"]:
-            print(f"wrote {args.report}: {k['poses']} poses, max position error {k['max_position_error_mm']:.2e} mm, "
+            print(f"wrote {report_path}: {k['poses']} poses, max position error {k['max_position_error_mm']:.2e} mm, "
                   f"max orientation error {k['max_orientation_error_deg']:.2e} deg")
         else:
-            print(f"wrote {args.report}: kinematics {k['note']}")
+            print(f"wrote {report_path}: kinematics {k['note']}")
     return 0
+
+
+def _conversion_check(args: argparse.Namespace, mjcf: Path, conversion, fit) -> dict:  # type: ignore[no-untyped-def]
+    """The ``--report`` of ``convert``: the MJCF file ``mjcf`` measured against OpenSim 4.6 (or SIMM)."""
+    from converters.readers import is_simm
+    from upexdyn_mj.checks.conversion import conversion_report, muscle_approximations, path_approximations
+    from upexdyn_mj.harness.run import MUSCLE_TIMESTEP_S
+
+    model_path, cache = Path(args.model), Path(args.cache) if args.cache else None
+    simm = is_simm(model_path)
+    if simm:  # no OpenSim counterpart: measured against SIMM's own joint transform
+        from upexdyn_mj.checks.simm_conversion import simm_conversion_report
+
+        report = simm_conversion_report(model_path, mjcf, conversion, poses=args.poses, seed=args.seed,
+                                        msl=Path(args.msl) if getattr(args, "msl", None) else None)
+    else:
+        report = conversion_report(model_path, mjcf, conversion, poses=args.poses, seed=args.seed)
+    report["path_fit"] = {"poses": fit.poses, "opensim_s": fit.opensim_s, "fit_s": fit.fit_s,
+                          "muscles": fit.muscles}
+    if simm:  # its "paths" section compares with SIMM's own paths, not OpenSim's
+        report["path_fit"]["note"] = "not fitted: a SIMM model has no OpenSim counterpart to fit against"
+    elif conversion.tendons:
+        report["paths"] = path_approximations(model_path, conversion, cache)
+    if muscles := muscle_approximations(mjcf, model_path, cache, MUSCLE_TIMESTEP_S):
+        report["muscles"] = muscles
+    return report
 
 
 def _refuse_simm(args: argparse.Namespace, command: str) -> None:
@@ -184,16 +196,18 @@ def _refuse_simm(args: argparse.Namespace, command: str) -> None:
 
 def run_paths(args: argparse.Namespace) -> int:
     from converters.osim import read_osim
-    from upexdyn_mj.checks.paths import path_report, write_path_report
+    from upexdyn_mj.checks.paths import PATH_REPORT_FILES, path_report, write_path_report
+    from upexdyn_mj.staging import staged_folder
 
     _refuse_simm(args, "paths")
     out = writable_folder("--out", Path(args.out))
-    refuse_overwrite([out / "paths.json", out / "paths.md"], args.overwrite)
-    conversion, _ = _conversion(args)
-    report, arrays = path_report(Path(args.model), read_osim(args.model), conversion,
-                                 cache_dir=Path(args.cache) if args.cache else None,
-                                 sweep_points=args.sweep_points, random_poses=args.random_poses)
-    write_path_report(report, arrays, out, plots=not args.no_plots, overwrite=args.overwrite)
+    refuse_overwrite([out / name for name in PATH_REPORT_FILES], args.overwrite)
+    with staged_folder(out, PATH_REPORT_FILES, overwrite=args.overwrite) as work:  # into place when complete
+        conversion, _ = _conversion(args)
+        report, arrays = path_report(Path(args.model), read_osim(args.model), conversion,
+                                     cache_dir=Path(args.cache) if args.cache else None,
+                                     sweep_points=args.sweep_points, random_poses=args.random_poses)
+        write_path_report(report, arrays, work, plots=not args.no_plots)
     s = report["summary"]
     print(f"wrote {out}/paths.json, paths.md: length RMS median {s['length_rms_median_mm']:.3f} mm "
           f"(worst {s['length_rms_worst_mm']:.2f}), moment arm RMS median {s['moment_arm_rms_median_mm']:.3f} mm "
@@ -205,6 +219,7 @@ def run_paths(args: argparse.Namespace) -> int:
 def run_muscles(args: argparse.Namespace) -> int:
     from converters.osim import read_osim
     from upexdyn_mj.checks.muscles import (
+        MUSCLE_CHECK_FILES,
         cached_answers_path,
         load_answers,
         muscle_check,
@@ -212,10 +227,11 @@ def run_muscles(args: argparse.Namespace) -> int:
         save_answers,
         write_muscle_check,
     )
+    from upexdyn_mj.staging import staged_folder
 
     _refuse_simm(args, "muscles")
     out, model_path = writable_folder("--out", Path(args.out)), _model_file(args)
-    refuse_overwrite([out / "muscles.json", out / "muscles.md"], args.overwrite)
+    refuse_overwrite([out / name for name in MUSCLE_CHECK_FILES], args.overwrite)
     model = read_osim(model_path)
     stored = Path(args.answers) if args.answers else None
     if stored is None and args.cache:
@@ -227,7 +243,8 @@ def run_muscles(args: argparse.Namespace) -> int:
         if stored:
             save_answers(answers, stored, overwrite=True)
     report, arrays = muscle_check(model, answers)
-    write_muscle_check(report, arrays, out, plots=not args.no_plots, overwrite=args.overwrite)
+    with staged_folder(out, MUSCLE_CHECK_FILES, overwrite=args.overwrite) as work:  # into place when complete
+        write_muscle_check(report, arrays, work, plots=not args.no_plots)
     s = report["summary"]
     print(f"wrote {out}/muscles.json, muscles.md: static worst {s['static_max_pct']:.4f} % of max isometric "
           f"force (goal {s['goals']['static_max_pct']}), dynamic RMS worst {s['dynamic_rms_worst_pct']:.3f} % "

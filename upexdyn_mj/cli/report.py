@@ -50,20 +50,26 @@ def run_report(args: argparse.Namespace) -> int:
                          f"{', '.join(stock_experiments())}")
     if args.jobs < 1:
         raise InputError(f"--jobs must be at least 1, got {args.jobs}")
-    refuse_overwrite([out / "index.md", out / "index.html"], args.overwrite)
+    from upexdyn_mj.report.write import REPORT_FILES
+    from upexdyn_mj.staging import staged_folder
+
+    refuse_overwrite([out / name for name in REPORT_FILES], args.overwrite)
     from upexdyn_mj.harness.pictures import Painter
 
     painter = None if args.no_pictures else Painter(args.geometry)
-    entries = run_suite(out, tuple(args.family or SUITE_FAMILIES), args.experiment, overwrite=args.overwrite,
-                        paths=args.paths, painter=painter, workers=args.jobs)
-    markdown, page = write_report(entries, out)
-    if args.readme:
-        from upexdyn_mj.report.write import update_readme
+    # written aside and moved into place whole: an interrupted or failed report leaves the earlier one as it was
+    with staged_folder(out, REPORT_FILES, overwrite=args.overwrite) as work:
+        entries = run_suite(work, tuple(args.family or SUITE_FAMILIES), args.experiment, paths=args.paths,
+                            painter=painter, workers=args.jobs)
+        write_report(entries, work)
+        markdown, page = out / "index.md", out / "index.html"
+        if args.readme:
+            from upexdyn_mj.report.write import update_readme
 
-        try:
-            update_readme(entries, Path(args.readme), markdown)
-        except (OSError, ValueError) as error:
-            raise InputError(str(error)) from None
+            try:
+                update_readme(entries, Path(args.readme), markdown)
+            except (OSError, ValueError) as error:
+                raise InputError(str(error)) from None
     failed = sum(e.outcome is None for e in entries)
     print(f"wrote {markdown} and {page}: {len(entries)} runs ({failed} without a MuJoCo figure), "
           f"{sum(e.metrics.get('wall_s', 0.0) for e in entries):.1f} s of simulation")

@@ -78,7 +78,7 @@ def execute(request: Request, args: argparse.Namespace, model: Subject | None = 
     from upexdyn_mj.harness.outcome import refuse_overwrite
     from upexdyn_mj.harness.pictures import Painter
     from upexdyn_mj.harness.plotting import load_matplotlib
-    from upexdyn_mj.harness.results import output_files, write_outputs
+    from upexdyn_mj.harness.results import RUN_FILES, write_outputs
     from upexdyn_mj.harness.run import check_request, run
     from upexdyn_mj.harness.subject import read_subject
 
@@ -86,7 +86,7 @@ def execute(request: Request, args: argparse.Namespace, model: Subject | None = 
     model = model or read_subject(request.model_path(), msl=request.muscle_file)
     check_request(request, model)
     directory = out / request.label
-    refuse_overwrite(output_files(directory, pictures=True, video=args.video), args.overwrite)
+    refuse_overwrite([directory / name for name in RUN_FILES], args.overwrite)
     painter = Painter(args.geometry)
     # matplotlib (0.25 s) is imported while the simulations run: they let go of the GIL
     outcome = run(request, announce=lambda line: print(line, file=sys.stderr, flush=True), model=model,

@@ -12,6 +12,7 @@ import numpy as np
 from mujoco import rollout
 
 from converters.mjcf import compile_spec
+from upexdyn_mj import interrupts
 from upexdyn_mj.errors import InputError, SimulationFailed
 from upexdyn_mj.harness.inputs import Start
 from upexdyn_mj.runtime.install import default_paths, equilibrate, installed, load_callbacks
@@ -287,6 +288,7 @@ def _rollout_in_chunks(model: mujoco.MjModel, data: mujoco.MjData, state0: np.nd
     per_chunk = max(1, int(round(CHUNK_S / model.opt.timestep)))
     parts = [state0[None]]
     start, warmstart = state0, None
+    interrupts.reached(state0[0])  # where an interrupted run says it stopped
     for first in range(0, nstep, per_chunk):
         steps = min(per_chunk, nstep - first)
         chunk_controls = None if controls is None else controls[None, first:first + steps]
@@ -299,6 +301,8 @@ def _rollout_in_chunks(model: mujoco.MjModel, data: mujoco.MjData, state0: np.nd
             raise SimulationFailed(f"MuJoCo found the simulation unstable at t = {at:.4f} s and reset it "
                                    f"(step {model.opt.timestep:g} s); try a smaller --timestep")
         start, warmstart = states[0, -1].copy(), data.qacc_warmstart.copy()[None]
+        interrupts.reached(start[0])
+    interrupts.reached(None)
     return np.vstack(parts)
 
 

@@ -95,12 +95,14 @@ def opensim_forward(model_path: Path, experiment: Experiment, free: Sequence[str
                     duration_s: float, *, disable_forces: Sequence[str], what: str) -> OpenSimRun:
     """``experiment`` in OpenSim 4.6 from ``start``; an OpenSim exception becomes
     :class:`OpenSimFailed` naming ``what`` ran, so it reaches the user as one line."""
-    from upexdyn_mj import opensim_engine
+    from upexdyn_mj import interrupts, opensim_engine
 
     try:
-        return opensim_engine.run_forward(
-            model_path, free=free, pose=start.values, duration_s=duration_s, muscles=experiment.muscles,
-            disable_forces=disable_forces, initial_activation=start.activation, accuracy=OPENSIM_ACCURACY,
+        # OpenSim keeps the GIL through the whole integration: in a child process a signal still ends it
+        return interrupts.in_child(
+            opensim_engine.run_forward, model_path, free=free, pose=start.values, duration_s=duration_s,
+            muscles=experiment.muscles, disable_forces=disable_forces, initial_activation=start.activation,
+            accuracy=OPENSIM_ACCURACY,
             controls=start.controls.curves if start.controls is not None else None, start_s=start.time_s,
             speeds=start.speeds, activations=start.activations, fiber_lengths_m=start.fiber_lengths_m,
             equilibrate=start.equilibrate)

@@ -8,14 +8,19 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from upexdyn_mj.harness.outcome import OUTPUT_FILES, PICTURE_FILES, VIDEO_FILE, Outcome, refuse_overwrite
+from upexdyn_mj.harness.outcome import OUTPUT_FILES, PICTURE_FILES, VIDEO_FILE, Outcome
 from upexdyn_mj.harness.plotting import plot_run
 from upexdyn_mj.harness.storage import write_storage
+from upexdyn_mj.staging import staged_folder
 
 if TYPE_CHECKING:
     from upexdyn_mj.harness.pictures import Painter
 
-__all__ = ["write_outputs", "output_files"]
+__all__ = ["write_outputs", "output_files", "RUN_FILES"]
+
+RUN_FILES = OUTPUT_FILES + PICTURE_FILES + (VIDEO_FILE,)
+"""every file a results folder can hold: an ``overwrite`` replaces each of them, so none of an earlier
+set stays beside the new one"""
 
 
 def output_files(directory: Path, *, pictures: bool = False, video: bool = False) -> list[Path]:
@@ -33,10 +38,17 @@ def write_outputs(outcome: Outcome, directory: Path, *, overwrite: bool = False,
     ``states.sto`` holds the free coordinates' values and speeds and every muscle's activation and
     fibre length with OpenSim 4's state names, in rad and m (``inDegrees=no``), so OpenSim reads it
     as states (a ForwardTool ``states_file``, ``TimeSeriesTable``) and our ``--states`` takes a row.
+
+    The set is written beside ``directory`` and moved into place complete (:mod:`upexdyn_mj.staging`);
+    ``overwrite`` replaces every file of an earlier set (:data:`RUN_FILES`), also those this one lacks.
     """
-    targets = output_files(directory, pictures=painter is not None, video=video)
-    refuse_overwrite(targets, overwrite)
-    directory.mkdir(parents=True, exist_ok=True)
+    with staged_folder(directory, RUN_FILES, overwrite=overwrite) as work:
+        _write(outcome, work, painter, video)
+    return directory
+
+
+def _write(outcome: Outcome, directory: Path, painter: Painter | None, video: bool) -> None:
+    targets = output_files(directory)
     without = "_".join(outcome.metrics.get("opensim_without", []))
     header = "time_s," + ",".join(f"{c}_deg" for c in outcome.trajectory_deg)
     header += "".join(f",{c}_deg_without_{without}" for c in outcome.without_deg)
@@ -52,4 +64,3 @@ def write_outputs(outcome: Outcome, directory: Path, *, overwrite: bool = False,
         from upexdyn_mj.harness.pictures import Painter
 
         (painter or Painter()).video(outcome.motion, directory)
-    return directory

@@ -14,6 +14,7 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 
+from upexdyn_mj import interrupts
 from upexdyn_mj.errors import UpexdynError
 from upexdyn_mj.harness.experiments import Experiment, Family, load_experiment, load_family, stock_experiments
 from upexdyn_mj.harness.outcome import Outcome
@@ -71,7 +72,9 @@ def run_suite(out: Path, families: tuple[str, ...] = SUITE_FAMILIES, experiments
             results[k] = _run_one(jobs[k][1], jobs[k][2], paths)
     else:
         context = multiprocessing.get_context("spawn")  # fork would copy MuJoCo's and numba's threads' state
-        with ProcessPoolExecutor(workers, mp_context=context) as pool:
+        # a Ctrl-C reaches the whole process group: the workers leave it to this process, which ends them
+        interrupts.before_workers()
+        with ProcessPoolExecutor(workers, mp_context=context, initializer=interrupts.leave_to_parent) as pool:
             futures = {pool.submit(_run_one, jobs[k][1], jobs[k][2], paths): k for k in order}
             for future in bar(as_completed(futures), total=len(futures), desc="benchmark suite", unit="run"):
                 results[futures[future]] = future.result()

@@ -18,8 +18,12 @@ from upexdyn_mj.harness.outcome import PICTURE_FILES
 from upexdyn_mj.report.findings import APPROXIMATIONS_FILE, Approximations, approximations, findings
 from upexdyn_mj.report.suite import Entry
 from upexdyn_mj.report.tables import Table, approximation_table, fidelity_table, headline_table, timing_table
+from upexdyn_mj.staging import write_text_whole
 
-__all__ = ["write_report", "update_readme", "README_START", "README_END"]
+__all__ = ["write_report", "update_readme", "README_START", "README_END", "REPORT_FILES"]
+
+REPORT_FILES = ("index.md", "index.html", APPROXIMATIONS_FILE, "runs")
+"""what a report folder holds: ``upexdyn-run report --overwrite`` replaces all of it"""
 
 _POSES_CAPTION = ("The MuJoCo model at the run's first and last pose (bone meshes where the files were found, else "
                   "capsules); muscles are drawn along MuJoCo's tendons, which the path engine's runs do not use.")
@@ -152,4 +156,4 @@ def update_readme(entries: list[Entry], readme: Path, report: Path) -> None:
     lines = [README_START, "", section, "",
              f"{len(entries)} runs, {totals['mujoco_s']:.0f} s of MuJoCo simulation ({totals['process_s']:.0f} s in "
              f"all); RMSE against the committed OpenSim 4.6 runs, like for like. The full report: `{report}`.", ""]
-    readme.write_text(text[:start] + "\n".join(lines) + text[end:])
+    write_text_whole(readme, text[:start] + "\n".join(lines) + text[end:])
