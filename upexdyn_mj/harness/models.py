@@ -13,6 +13,7 @@ from converters.mjcf.save import save_mjcf
 from converters.model import Model
 from converters.readers import is_simm
 from upexdyn_mj.config import cache_dir
+from upexdyn_mj.staging import staged_files
 
 __all__ = ["fitted_spec", "fitted_spec_path", "writer_spec", "CONVERTER_FORMAT"]
 
@@ -60,5 +61,6 @@ def fitted_spec(model_path: Path, cache: Path | None = None,
                      f"cached as {path}")
         conversion, _ = fit_paths(Path(model_path), cache_dir=cache_dir(cache) / "opensim_paths",
                                   show_progress=announce is not None, msl=msl)
-        save_mjcf(conversion.spec, path)
+        with staged_files([path], overwrite=True) as (partial,):  # never half a cached model for the next run
+            save_mjcf(conversion.spec, partial)
     return mujoco.MjSpec.from_file(str(path))
