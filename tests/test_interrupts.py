@@ -214,3 +214,63 @@ def test_an_opensim_run_is_interrupted_though_opensim_keeps_the_gil(release_dir,
     assert code == 130 and elapsed < EXIT_BOUND_S
     _assert_one_line(err, interrupted_line(None))
     assert not any(tmp_path.glob("module2_elbow*"))
+
+
+CHILD = """
+import os
+from converters.errors import ConversionError
+from upexdyn_mj import interrupts
+from upexdyn_mj.errors import UpexdynError
+
+def fails(kind):
+    raise ConversionError("m.osim", "/OpenSimDocument", "broken") if kind == "conversion" else ValueError("bad value")
+
+interrupts.install(lambda reached_s, written: None)
+assert interrupts.in_child(os.getpid) != os.getpid()  # it ran in a process of its own
+try:
+    interrupts.in_child(fails, "value")
+except ValueError as error:
+    print(error)
+try:  # ConversionError does not unpickle (its class takes three arguments): it comes back a user error still
+    interrupts.in_child(fails, "conversion")
+except UpexdynError as error:
+    print(error)
+"""
+
+
+def test_work_in_a_child_process_gives_back_its_result_and_its_exceptions(tmp_path):
+    done = subprocess.run([sys.executable, "-c", CHILD], cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.splitlines() == ["bad value", "m.osim: /OpenSimDocument: broken"]
+
+
+def test_a_staged_set_replaces_every_member_of_the_earlier_one_and_leaves_other_files(tmp_path):
+    from upexdyn_mj.checks.paths import PATH_REPORT_FILES
+    from upexdyn_mj.errors import OutputExists
+    from upexdyn_mj.staging import staged_folder
+
+    out = tmp_path / "results"  # a folder the user keeps other things in too
+    (out / "plots").mkdir(parents=True)
+    (out / "plots" / "EDCM.png").write_bytes(b"an earlier report's plot")
+    (out / "paths.json").write_text("earlier")
+    (out / "notes.txt").write_text("the user's")
+    with pytest.raises(OutputExists, match="paths.json exists"), staged_folder(out, PATH_REPORT_FILES):
+        pass
+    with staged_folder(out, PATH_REPORT_FILES, overwrite=True) as work:
+        (work / "paths.json").write_text("new")
+        (work / "paths.md").write_text("new")
+        assert (out / "paths.json").read_text() == "earlier"  # nothing moves before the set is complete
+    assert sorted(p.name for p in out.iterdir()) == ["notes.txt", "paths.json", "paths.md"]  # no plots/ of before
+    assert (out / "paths.json").read_text() == "new" and not _hidden(tmp_path)
+
+
+def test_a_set_whose_writing_fails_leaves_the_destination_as_it_was(tmp_path):
+    from upexdyn_mj.staging import staged_files
+
+    mjcf, report = tmp_path / "arm.xml", tmp_path / "arm.json"
+    mjcf.write_text("earlier")
+    with pytest.raises(RuntimeError, match="the report failed"), staged_files([mjcf, report], overwrite=True) as (
+            new_mjcf, new_report):
+        new_mjcf.write_text("new")
+        raise RuntimeError("the report failed")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["arm.xml"] and mjcf.read_text() == "earlier"

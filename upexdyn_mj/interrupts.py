@@ -16,6 +16,7 @@ a signal during it is acted on as soon as it ends. The simulated time a run has 
 from __future__ import annotations
 
 import os
+import pickle
 import shutil
 import signal
 import sys
@@ -27,7 +28,7 @@ from types import FrameType
 from typing import Any, TypeVar
 
 __all__ = ["EXIT_CODE", "SIGNALS", "install", "register", "unregister", "deferred", "reached", "reached_s",
-           "before_workers", "leave_to_parent", "in_child"]
+           "written", "before_workers", "leave_to_parent", "in_child"]
 
 EXIT_CODE = 130
 """128 + SIGINT: what a shell reports for a command ended by Ctrl-C"""
@@ -35,15 +36,17 @@ SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
 _T = TypeVar("_T")
 _partials: list[Path] = []
+_written: list[Path] = []
 _reached: dict[int, float] = {}
 _deferring = 0
 _pending = False
-_report: Callable[[float | None], None] | None = None
+_report: Callable[[float | None, list[Path]], None] | None = None
 
 
-def install(report: Callable[[float | None], None]) -> None:
+def install(report: Callable[[float | None, list[Path]], None]) -> None:
     """From now on SIGINT and SIGTERM end the process with :data:`EXIT_CODE`, after the partial outputs
-    are removed and ``report`` was called with the simulated time reached [s] (None where none is known).
+    are removed and ``report`` was called with the simulated time reached [s] (None where none is known)
+    and the results moved into place complete before the signal (:func:`written`).
 
     Only the main thread may install it (Python's rule for signal handlers).
     """
@@ -108,9 +111,14 @@ def _serve(send: Any, function: Callable[..., Any], args: tuple, kwargs: dict) -
     except BaseException as error:  # noqa: BLE001 (handed to the parent, which raises it)
         answer = ("error", error)
     try:
+        if answer[0] == "error":  # an exception whose class takes other arguments than it keeps does not unpickle
+            pickle.loads(pickle.dumps(answer[1]))
         send.send(answer)
     except Exception as error:  # noqa: BLE001 (an answer that does not pickle)
-        send.send(("error", RuntimeError(f"{function.__name__}: {answer[1]!r} ({error})")))
+        from upexdyn_mj.errors import UpexdynError
+
+        kind = UpexdynError if isinstance(answer[1], UpexdynError) else RuntimeError  # still one line to the user
+        send.send(("error", kind(str(answer[1]) if kind is UpexdynError else f"{function.__name__}: {error}")))
 
 
 def leave_to_parent() -> None:
@@ -127,6 +135,11 @@ def register(path: Path) -> None:
 def unregister(path: Path) -> None:
     if Path(path) in _partials:
         _partials.remove(Path(path))
+
+
+def written(path: Path) -> None:
+    """``path``, a result, is in place and complete: an interrupt after this does not make it "nothing written"."""
+    _written.append(Path(path))
 
 
 @contextmanager
@@ -177,7 +190,8 @@ def _end() -> None:
             child.terminate()
     try:
         if _report is not None:
-            _report(reached_s())
+            # a set written inside a partial folder (the report's runs) went with it
+            _report(reached_s(), [path for path in _written if path.exists()])
     finally:
         for stream in (sys.stdout, sys.stderr):
             try:

@@ -23,12 +23,14 @@ __all__ = ["staged_folder", "staged_files", "write_text_whole"]
 
 
 @contextmanager
-def staged_folder(destination: Path, members: Iterable[str], *, overwrite: bool = False) -> Iterator[Path]:
+def staged_folder(destination: Path, members: Iterable[str], *, overwrite: bool = False,
+                  result: bool = True) -> Iterator[Path]:
     """A new folder to write the set of ``destination`` into; it becomes ``destination`` when the block ends.
 
     ``members``: every name the set can hold. With ``overwrite`` each of them that ``destination``
     holds is replaced or removed, so no file of an earlier set stays beside the new ones; without,
-    any of them there raises :class:`OutputExists`. Other entries of ``destination`` stay.
+    any of them there raises :class:`OutputExists`. Other entries of ``destination`` stay. ``result``:
+    the set is a result (not a cache), which an interrupted process names as written.
     """
     destination, members = Path(destination), tuple(members)
     existing = [destination / m for m in members if _exists(destination / m)]
@@ -42,16 +44,18 @@ def staged_folder(destination: Path, members: Iterable[str], *, overwrite: bool 
         yield work
         with interrupts.deferred():
             _move_in(work, destination, members)
+            if result:
+                interrupts.written(destination)
     finally:
         shutil.rmtree(work, ignore_errors=True)
         interrupts.unregister(work)
 
 
 @contextmanager
-def staged_files(targets: Sequence[Path], *, overwrite: bool = False) -> Iterator[list[Path]]:
+def staged_files(targets: Sequence[Path], *, overwrite: bool = False, result: bool = True) -> Iterator[list[Path]]:
     """Partial paths beside each of ``targets`` to write; all of them are renamed to ``targets`` when the
     block ends without error (its suffix kept: ``.demo.partial-<pid>.xml``, so readers that go by it
-    read it), none when it raises."""
+    read it), none when it raises. ``result``: as for :func:`staged_folder`."""
     targets = [Path(t) for t in targets]
     if not overwrite and (existing := [t for t in targets if _exists(t)]):
         raise OutputExists(f"{existing[0]} exists; pass --overwrite to replace it")
@@ -64,15 +68,17 @@ def staged_files(targets: Sequence[Path], *, overwrite: bool = False) -> Iterato
         with interrupts.deferred():
             for work, target in zip(works, targets, strict=True):
                 os.replace(work, target)
+                if result:
+                    interrupts.written(target)
     finally:
         for work in works:
             work.unlink(missing_ok=True)
             interrupts.unregister(work)
 
 
-def write_text_whole(path: Path, text: str) -> None:
+def write_text_whole(path: Path, text: str, *, result: bool = True) -> None:
     """``path`` holds ``text`` or what it held before, never a part of it."""
-    with staged_files([path], overwrite=True) as (work,):
+    with staged_files([path], overwrite=True, result=result) as (work,):
         work.write_text(text)
 
 

@@ -77,7 +77,7 @@ def save_answers(answers: OpenSimAnswers, path: Path, overwrite: bool = False) -
                "wall_s": round(answers.wall_s, 2),
                "equilibrium_N": np.round(answers.equilibrium_N, 9).tolist(),
                "trajectory_N": np.round(answers.trajectory_N, 9).tolist()}
-    write_text_whole(path, json.dumps(payload, separators=(",", ":")) + "\n")  # a cache: never half a file
+    write_text_whole(path, json.dumps(payload, separators=(",", ":")) + "\n", result=False)  # never half a file
 
 
 def load_answers(path: Path, osim_path: Path, bench: Bench = BENCH) -> OpenSimAnswers | None:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from pathlib import Path
 from typing import NoReturn
 
 from upexdyn_mj.errors import UpexdynError
@@ -56,10 +57,12 @@ def main(argv: list[str] | None = None) -> int:
         return 2
 
 
-def interrupted_line(reached_s: float | None) -> str:
-    """What ``upexdyn-run`` says when SIGINT or SIGTERM ends it; ``reached_s``: the simulated time a run reached."""
+def interrupted_line(reached_s: float | None, written: list[Path] | None = None) -> str:
+    """What ``upexdyn-run`` says when SIGINT or SIGTERM ends it; ``reached_s``: the simulated time a run
+    reached; ``written``: the results that were in place, complete, before the signal."""
     where = "" if reached_s is None else f" at t = {reached_s:.3f} s"
-    return f"{PROG}: interrupted{where}; nothing written"
+    done = f"written before it, complete: {', '.join(map(str, written))}" if written else "nothing written"
+    return f"{PROG}: interrupted{where}; {done}"
 
 
 def console() -> NoReturn:
@@ -74,7 +77,7 @@ def console() -> NoReturn:
     """
     from upexdyn_mj import interrupts
 
-    interrupts.install(lambda reached_s: print(interrupted_line(reached_s), file=sys.stderr))
+    interrupts.install(lambda reached_s, written: print(interrupted_line(reached_s, written), file=sys.stderr))
     code = main()
     sys.stdout.flush()
     sys.stderr.flush()

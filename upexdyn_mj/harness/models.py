@@ -61,6 +61,6 @@ def fitted_spec(model_path: Path, cache: Path | None = None,
                      f"cached as {path}")
         conversion, _ = fit_paths(Path(model_path), cache_dir=cache_dir(cache) / "opensim_paths",
                                   show_progress=announce is not None, msl=msl)
-        with staged_files([path], overwrite=True) as (partial,):  # never half a cached model for the next run
+        with staged_files([path], overwrite=True, result=False) as (partial,):  # never half a model for a run
             save_mjcf(conversion.spec, partial)
     return mujoco.MjSpec.from_file(str(path))
