@@ -310,10 +310,9 @@ def simulate_all(runs: list[ExperimentModel], duration_s: float, muscles: str, a
                  after_start: Callable[[], None] | None = None, start: Start | None = None) -> list[MujocoRun]:
     """Each experiment model run from rest, in threads of their own (``mujoco.rollout`` lets go of the GIL,
     and the runtime serves several MjData at once), so the like-for-like run costs little wall time;
-    ``after_start`` runs in this thread meanwhile."""
+    ``after_start`` runs in this thread meanwhile. A single run has its thread too: this one waits on it,
+    which a signal interrupts, where a ``rollout`` call here would hold off the handler for its chunk."""
     load_callbacks(muscles != "none")  # before the threads: both would wait on the one import
-    if len(runs) == 1 and after_start is None:
-        return [simulate(runs[0], duration_s=duration_s, muscles=muscles, activation=activation, start=start)]
     with ThreadPoolExecutor(max_workers=len(runs)) as pool:
         futures = [pool.submit(simulate, r, duration_s=duration_s, muscles=muscles, activation=activation,
                                start=start) for r in runs]
