@@ -174,6 +174,8 @@ def reached_s() -> float | None:
 
 def _on_signal(number: int, frame: FrameType | None) -> None:
     global _pending
+    if _pending and not _deferring:  # a second Ctrl-C while the first one's handler runs: it is ending already
+        return
     _pending = True
     if not _deferring:
         _end()

@@ -32,7 +32,7 @@ def staged_folder(destination: Path, members: Iterable[str], *, overwrite: bool 
     any of them there raises :class:`OutputExists`. Other entries of ``destination`` stay. ``result``:
     the set is a result (not a cache), which an interrupted process names as written.
     """
-    destination, members = Path(destination), tuple(members)
+    destination, members = _through_link(Path(destination)), tuple(members)
     existing = [destination / m for m in members if _exists(destination / m)]
     if existing and not overwrite:
         raise OutputExists(f"{existing[0]} exists; pass --overwrite to replace it")
@@ -56,7 +56,7 @@ def staged_files(targets: Sequence[Path], *, overwrite: bool = False, result: bo
     """Partial paths beside each of ``targets`` to write; all of them are renamed to ``targets`` when the
     block ends without error (its suffix kept: ``.demo.partial-<pid>.xml``, so readers that go by it
     read it), none when it raises. ``result``: as for :func:`staged_folder`."""
-    targets = [Path(t) for t in targets]
+    targets = [_through_link(Path(t)) for t in targets]
     if not overwrite and (existing := [t for t in targets if _exists(t)]):
         raise OutputExists(f"{existing[0]} exists; pass --overwrite to replace it")
     works = [t.parent / f".{t.stem}.partial-{os.getpid()}{t.suffix}" for t in targets]
@@ -80,6 +80,11 @@ def write_text_whole(path: Path, text: str, *, result: bool = True) -> None:
     """``path`` holds ``text`` or what it held before, never a part of it."""
     with staged_files([path], overwrite=True, result=result) as (work,):
         work.write_text(text)
+
+
+def _through_link(path: Path) -> Path:
+    """What a symbolic link names: the set is written there, on its file system (a rename does not cross one)."""
+    return path.resolve() if path.is_symlink() else path
 
 
 def _exists(path: Path) -> bool:
