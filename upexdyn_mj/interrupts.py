@@ -6,7 +6,9 @@ thread to finish its whole run (a Ctrl-C 10 s into the ms41 module 2 elbow run t
 end, with a traceback). The handler :func:`install` puts in its place ends the process from where it
 is instead: it removes the partial outputs registered with :func:`register`, ends the child processes
 (the report's workers), lets the caller say what happened, and calls ``os._exit`` with
-:data:`EXIT_CODE`. Threads in C are not waited for: nothing they hold is kept.
+:data:`EXIT_CODE`. Threads in C are not waited for: nothing they hold is kept. Work that keeps the GIL
+for long (OpenSim's forward integration) runs in a child process (:func:`in_child`), so that the
+handler can run at all.
 
 What must not be cut in two (moving a complete set of files into place) runs under :func:`deferred`:
 a signal during it is acted on as soon as it ends. The simulated time a run has reached
