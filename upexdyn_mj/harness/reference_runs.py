@@ -134,8 +134,11 @@ def live_opensim_run(model_path: Path, experiment: Experiment, info: ModelInfo, 
 
 def write_reference(time_s: np.ndarray, trajectory_deg: Mapping[str, np.ndarray], family: str, experiment: str, *,
                     overwrite: bool, as_is: bool = False) -> Path:
+    from upexdyn_mj.staging import staged_files
+
     path = reference_path(family, experiment, as_is=as_is)
     path.parent.mkdir(parents=True, exist_ok=True)
-    write_storage(path, time_s, dict(trajectory_deg), in_degrees=True, name=f"{experiment}_{family}",
-                  overwrite=overwrite)
+    with staged_files([path], overwrite=overwrite) as (partial,):  # a committed reference is never half a run
+        write_storage(partial, time_s, dict(trajectory_deg), in_degrees=True, name=f"{experiment}_{family}",
+                      overwrite=True)
     return path

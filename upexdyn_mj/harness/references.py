@@ -23,6 +23,7 @@ from upexdyn_mj.harness.outcome import Outcome
 from upexdyn_mj.harness.reference_runs import failure_path, write_reference
 from upexdyn_mj.harness.run import Request, run
 from upexdyn_mj.progress import bar
+from upexdyn_mj.staging import write_text_whole
 
 __all__ = ["main"]
 
@@ -57,7 +58,7 @@ def main(argv: list[str] | None = None) -> int:
         except OpenSimFailed as exc:  # recorded, so that MuJoCo runs say why there is no reference
             failed = failure_path(family_name, name, as_is=as_is)
             message = " ".join(str(exc).split())  # OpenSim's message spans lines
-            failed.write_text(f"{datetime.date.today().isoformat()}: {_portable(message)}\n")
+            write_text_whole(failed, f"{datetime.date.today().isoformat()}: {_portable(message)}\n")
             print(f"{failed}: {exc}", flush=True)
             continue
         path = write_reference(outcome.time_s, outcome.trajectory_deg, family_name, name,
@@ -92,7 +93,7 @@ def record_provenance(path: Path, outcome: Outcome, model_path: Path) -> None:
         "sim_time_s": metrics["sim_time_s"],
         "inputs": {k: _portable(str(v)) for k, v in metrics["inputs"].items()},
     }
-    book.write_text(json.dumps(dict(sorted(entries.items())), indent=2) + "\n")
+    write_text_whole(book, json.dumps(dict(sorted(entries.items())), indent=2) + "\n")
 
 
 if __name__ == "__main__":
