@@ -14,6 +14,7 @@ from converters.model import Model
 from converters.readers import is_simm
 from converters.stamps import CONVERTERS, code_stamp, library_stamp
 from upexdyn_mj.config import cache_dir
+from upexdyn_mj.staging import staged_files
 
 __all__ = ["fitted_spec", "fitted_spec_path", "writer_spec", "conversion_stamp"]
 
@@ -70,5 +71,6 @@ def fitted_spec(model_path: Path, cache: Path | None = None,
                      f"cached as {path}")
         conversion, _ = fit_paths(Path(model_path), cache_dir=cache_dir(cache) / "opensim_paths",
                                   show_progress=announce is not None, msl=msl)
-        save_mjcf(conversion.spec, path)
+        with staged_files([path], overwrite=True, result=False) as (partial,):  # never half a model for a run
+            save_mjcf(conversion.spec, partial)
     return mujoco.MjSpec.from_file(str(path))

@@ -12,6 +12,7 @@ import numpy as np
 from mujoco import rollout
 
 from converters.mjcf import compile_spec
+from upexdyn_mj import interrupts
 from upexdyn_mj.errors import InputError, SimulationFailed
 from upexdyn_mj.harness import machine_load
 from upexdyn_mj.harness.inputs import Start
@@ -300,6 +301,7 @@ def _rollout_in_chunks(model: mujoco.MjModel, data: mujoco.MjData, state0: np.nd
     per_chunk = max(1, int(round(CHUNK_S / model.opt.timestep)))
     parts = [state0[None]]
     start, warmstart = state0, None
+    interrupts.reached(state0[0])  # where an interrupted run says it stopped
     for first in range(0, nstep, per_chunk):
         steps = min(per_chunk, nstep - first)
         chunk_controls = None if controls is None else controls[None, first:first + steps]
@@ -314,6 +316,8 @@ def _rollout_in_chunks(model: mujoco.MjModel, data: mujoco.MjData, state0: np.nd
         start, warmstart = states[0, -1].copy(), data.qacc_warmstart.copy()[None]
         if progress is not None:
             progress((first + steps) * model.opt.timestep)
+        interrupts.reached(start[0])
+    interrupts.reached(None)
     return np.vstack(parts)
 
 
@@ -321,13 +325,11 @@ def simulate_all(runs: list[ExperimentModel], duration_s: float, muscles: str, a
                  after_start: Callable[[], None] | None = None, start: Start | None = None) -> list[MujocoRun]:
     """Each experiment model run from rest, in threads of their own (``mujoco.rollout`` lets go of the GIL,
     and the runtime serves several MjData at once), so the like-for-like run costs little wall time;
-    ``after_start`` runs in this thread meanwhile."""
+    ``after_start`` runs in this thread meanwhile. A single run has its thread too: this one waits on it,
+    which a signal interrupts, where a ``rollout`` call here would hold off the handler for its chunk."""
     load_callbacks(muscles != "none")  # before the threads: both would wait on the one import
     progress = RunProgress(duration_s)  # the first run's: its twin goes at the same pace
     try:
-        if len(runs) == 1 and after_start is None:
-            return [simulate(runs[0], duration_s=duration_s, muscles=muscles, activation=activation, start=start,
-                             progress=progress)]
         with ThreadPoolExecutor(max_workers=len(runs)) as pool:
             futures = [pool.submit(simulate, r, duration_s=duration_s, muscles=muscles, activation=activation,
                                    start=start, progress=progress if k == 0 else None) for k, r in enumerate(runs)]

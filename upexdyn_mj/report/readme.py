@@ -9,6 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from upexdyn_mj.harness.provenance import UNKNOWN, provenance
+from upexdyn_mj.staging import write_text_whole
 
 __all__ = ["block_markers", "replace_block", "measured_on"]
 
@@ -29,9 +30,8 @@ def replace_block(readme: Path, name: str, target: str, body: str) -> None:
     start, end = text.find(start_line), text.find(end_line)
     if start < 0 or end < start:
         raise ValueError(f"{readme}: no '{start_line}' ... '{end_line}' lines to put the {name} between")
-    partial = readme.with_name(f".{readme.name}.partial")
-    partial.write_text(text[:start] + "\n".join([start_line, "", body.strip(), ""]) + "\n" + text[end:])
-    partial.replace(readme)  # an interrupted write leaves the old README, never half a new one
+    # an interrupted write leaves the old README, never half a new one
+    write_text_whole(readme, text[:start] + "\n".join([start_line, "", body.strip(), ""]) + "\n" + text[end:])
 
 
 def measured_on(busy: str) -> str:

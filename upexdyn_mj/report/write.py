@@ -21,7 +21,10 @@ from upexdyn_mj.report.readme import block_markers, measured_on, replace_block
 from upexdyn_mj.report.suite import Entry
 from upexdyn_mj.report.tables import Table, approximation_table, fidelity_table, headline_table, timing_table
 
-__all__ = ["write_report", "update_readme", "README_START", "README_END"]
+__all__ = ["write_report", "update_readme", "README_START", "README_END", "REPORT_FILES"]
+
+REPORT_FILES = ("index.md", "index.html", APPROXIMATIONS_FILE, "runs")
+"""what a report folder holds: ``upexdyn-run report --overwrite`` replaces all of it"""
 
 _POSES_CAPTION = ("The MuJoCo model at the run's first and last pose (bone meshes where the files were found, else "
                   "capsules); muscles are drawn along MuJoCo's tendons, which the path engine's runs do not use.")
