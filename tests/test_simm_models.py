@@ -121,16 +121,49 @@ def test_a_zero_excitation_second_stays_finite(converted, tmp_path, capsys):
         assert main(args + (["--msl", str(msl)] if msl else [])) == 2
         assert "every body has mass 0" in capsys.readouterr().err
         return
-    path = save_mjcf(conversion.spec, tmp_path / f"{key}.xml")
-    compiled = upexdyn_mj.load(path)
-    data = mujoco.MjData(compiled)
-    mujoco.mj_resetDataKeyframe(compiled, data, compiled.key("default").id)
-    with upexdyn_mj.installed(compiled, data):
-        data.ctrl[:] = 0.0
-        for _ in range(round(1.0 / compiled.opt.timestep)):
-            mujoco.mj_step(compiled, data)
+    compiled = upexdyn_mj.load(save_mjcf(conversion.spec, tmp_path / f"{key}.xml"))
+    data, _ = _zero_excitation_second(compiled)
     assert data.time == pytest.approx(1.0)
     assert np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all() and np.isfinite(data.act).all()
+
+
+def test_a_zero_excitation_second_is_not_moved_by_a_roundoff_sized_change(converted, tmp_path):
+    """The same second from a pose 1e-12 rad away ends within 1e-8 of the first, joints below 10 rad/s.
+
+    A body falling with idle muscles moves its joints at a few rad/s (peaks measured: dynamic 1.0,
+    gait2d 2.3) and carries the 1e-12 over 1 s to 9e-11 and 6e-11. From fibres of length 0 (MuJoCo's
+    keyframe act, no equilibrate) all 88 tendons of dynamic held 1 to 23 times their maximum isometric force: toes
+    spun at 500-1100 rad/s, the same 1e-12 moved the end by 2-7 rad or moved the blow-up from 0.167 s to
+    0.712 s, and the test passed or failed by the BLAS kernel's rounding in the conversion (issue 19).
+    """
+    key, _, _, model, conversion = converted
+    if key in MASSLESS:
+        pytest.skip("a kinematic model (every mass 0) has no forward dynamics: see the test above")
+    compiled = upexdyn_mj.load(save_mjcf(conversion.spec, tmp_path / f"{key}.xml"))
+    first, peak = _zero_excitation_second(compiled)
+    second, _ = _zero_excitation_second(compiled, perturbation_rad=1e-12)
+    assert second.time == pytest.approx(1.0) and peak < 10.0, f"{key}: joints reached {peak:.3g} rad/s"
+    np.testing.assert_allclose(second.qpos, first.qpos, rtol=0.0, atol=1e-8)
+
+
+def _zero_excitation_second(compiled: mujoco.MjModel, perturbation_rad: float = 0.0) -> tuple[mujoco.MjData, float]:
+    """1 s without excitation from the default pose (every hinge and slide but the root body's moved by
+    ``perturbation_rad``), fibres at equilibrium as every run starts; the data and the largest speed
+    of those joints [rad/s or m/s]."""
+    data = mujoco.MjData(compiled)
+    mujoco.mj_resetDataKeyframe(compiled, data, compiled.key("default").id)
+    joints = [j for j in range(compiled.njnt) if compiled.jnt_bodyid[j] != 1  # body 1: the root, world's child
+              and mujoco.mjtJoint(compiled.jnt_type[j]) in (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE)]
+    data.qpos[compiled.jnt_qposadr[joints]] += perturbation_rad
+    dofs = compiled.jnt_dofadr[joints]
+    peak = 0.0
+    with upexdyn_mj.installed(compiled, data):
+        data.ctrl[:] = 0.0
+        upexdyn_mj.equilibrate(compiled, data)  # the keyframe's act is 0: every fibre of length 0
+        for _ in range(round(1.0 / compiled.opt.timestep)):
+            mujoco.mj_step(compiled, data)
+            peak = max(peak, float(np.abs(data.qvel[dofs]).max()))
+    return data, peak
 
 
 def test_convert_command_takes_a_joint_file_and_its_muscle_file(simm_dir, tmp_path, capsys):

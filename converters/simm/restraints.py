@@ -8,24 +8,36 @@ gencoord's pair of functions becomes one such force: limits at the range ends, n
 none), and the two stiffnesses and the one transition fitted to the functions by least squares over
 their own x span. Outside that span both are straight lines; the fit's error is measured on the span.
 
+The fit is separable (:func:`fit_limit_force`): for a given transition each stiffness is a one-parameter
+linear least-squares problem with a closed form, so only the transition is searched, on a log grid and
+then by Brent's method. Every sum is :func:`math.fsum` and nothing goes through BLAS, so a conversion
+writes the same bits on any machine (scipy's ``least_squares`` stopped at its tolerances wherever the
+BLAS kernel's rounding led it: two mirror-image functions got stiffnesses 1.7e-10 apart, and other
+kernels (``OPENBLAS_CORETYPE=Prescott``) wrote other bits, enough to flip a chaotic test run).
+
 A whole-range ``restraint fN`` (a torque for every q, not only past the range) has no such form, nor has a
 restraint on one side only (a CoordinateLimitForce needs both stiffnesses): those stay unconverted.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import least_squares
+from scipy.optimize import minimize_scalar
 
+from converters.errors import ModelError
 from converters.model import Approximation, Coordinate, CoordinateLimitForce, MotionType
 from converters.simm.functions import SimmFunction, resolve, to_model_function
 from converters.simm.records import SimmGencoord, Skipped
 
-__all__ = ["RestraintFit", "convert_restraints"]
+__all__ = ["RestraintFit", "convert_restraints", "fit_limit_force"]
 
 _SAMPLES = 200
+_GRID_RATIO = 0.875  # transitions tried: span * 0.875**j (exact in binary) down to 1e-6 span, 104 of them
+_SMALLEST_TRANSITION = 1e-6  # of the span (the former least-squares bound)
+_SMALLEST_STIFFNESS = 1e-9  # [N m/deg or N/m]: a CoordinateLimitForce needs both stiffnesses positive
 _WHOLE_RANGE = "a torque f(q) over the whole range has no CoordinateLimitForce form; not applied"
 _REPARAMETRIZED = "its coordinate is carried by one of its DOFs' angles, which its range does not bound; not applied"
 _ONE_SIDED = ("a restraint on one side only: a CoordinateLimitForce needs a stiffness on both sides "
@@ -77,16 +89,10 @@ def _fit(gc: SimmGencoord, coordinate: Coordinate, functions: dict[int, SimmFunc
     x_low, f_low = _samples(low)
     x_high, f_high = _samples(high)
     span = max(x_low[-1], x_high[-1])
-
-    def residuals(p: np.ndarray) -> np.ndarray:
-        k_low, k_high, transition = p
-        return np.concatenate([_limit_force(x_low, k_low, transition) - f_low,
-                               _limit_force(x_high, k_high, transition) - f_high])
-
-    start = np.array([_end_slope(low), _end_slope(high), 0.1 * span])
-    fit = least_squares(residuals, start, bounds=([1e-9, 1e-9, 1e-6 * span], [np.inf, np.inf, span]))
-    k_low, k_high, transition = (float(v) for v in fit.x)
-    error = float(np.abs(residuals(fit.x)).max())
+    if span <= 0.0:
+        raise ModelError(gc.origin.file, gc.origin.element, f"gencoord {gc.name}: its restraint functions "
+                         f"f{low.number} and f{high.number} end at x <= 0, so they give no torque past its range")
+    k_low, k_high, transition, error = fit_limit_force(x_low, f_low, x_high, f_high)
     lo, hi = gc.range
     source = f"{gc.origin.file}: {gc.origin.element} (gencoord {gc.name}: f{low.number}, f{high.number})"
     force = CoordinateLimitForce(f"{gc.name}_restraint", gc.name, upper_stiffness=k_high, upper_limit=hi,
@@ -98,6 +104,51 @@ def _fit(gc: SimmGencoord, coordinate: Coordinate, functions: dict[int, SimmFunc
     return RestraintFit(force, Approximation(what, source, error, unit))
 
 
+def fit_limit_force(x_low: np.ndarray, f_low: np.ndarray, x_high: np.ndarray,
+                    f_high: np.ndarray) -> tuple[float, float, float, float]:
+    """``(k_low, k_high, transition, max error)`` of the CoordinateLimitForce closest to the torques
+    ``f_low`` [N m or N] at excursions ``x_low`` [deg or m] past the lower limit, and ``f_high`` at
+    ``x_high`` past the upper, in the least-squares sense.
+
+    Stiffnesses in torque per excursion unit, transition and error in the excursion's and torque's units.
+    The same inputs give the same bits on any IEEE machine; equal sides give equal stiffnesses.
+    """
+    span = max(float(x_low[-1]), float(x_high[-1]))
+    if span <= 0.0:
+        raise ValueError("restraint functions need samples past the range end (x > 0)")
+
+    def cost(transition: float) -> float:
+        return _side(x_low, f_low, transition)[1] + _side(x_high, f_high, transition)[1]
+
+    # a geometric grid by exact products (no exp or log: libm may round them differently per CPU)
+    grid = [span]
+    while grid[-1] * _GRID_RATIO >= _SMALLEST_TRANSITION * span:
+        grid.append(grid[-1] * _GRID_RATIO)
+    costs = [cost(w) for w in grid]
+    best = int(np.argmin(costs))  # the first of equal costs: the largest, smoothest transition
+    bracket = (grid[min(best + 1, len(grid) - 1)], grid[max(best - 1, 0)])
+    # Brent's method (pure arithmetic); it stops at about sqrt(machine eps) relative to the transition
+    found = minimize_scalar(cost, bounds=bracket, method="bounded", options={"xatol": 1e-12 * grid[best]})
+    # Brent's point only where it is better: transitions below the samples' spacing all cost the same
+    transition = float(found.x) if found.fun < costs[best] else grid[best]
+    k_low = _side(x_low, f_low, transition)[0]
+    k_high = _side(x_high, f_high, transition)[0]
+    error = max(float(np.abs(_limit_force(x, k, transition) - f).max())
+                for x, f, k in ((x_low, f_low, k_low), (x_high, f_high, k_high)))
+    return k_low, k_high, transition, error
+
+
+def _side(excursion: np.ndarray, torque: np.ndarray, transition: float) -> tuple[float, float]:
+    """``(stiffness, squared error)``: the closed-form least-squares stiffness of one side at ``transition``
+    (the force is linear in its stiffness) and its sum of squared residuals, exactly rounded sums."""
+    shape = _limit_force(excursion, 1.0, transition)
+    norm = math.fsum(shape * shape)
+    stiffness = math.fsum(shape * torque) / norm if norm > 0.0 else 0.0
+    stiffness = max(stiffness, _SMALLEST_STIFFNESS)
+    residual = _limit_force(excursion, stiffness, transition) - torque
+    return stiffness, math.fsum(residual * residual)
+
+
 def _samples(function: SimmFunction) -> tuple[np.ndarray, np.ndarray]:
     """The function on its own span from 0 (the range end): excursion past the range and torque."""
     model_function = to_model_function(function)
@@ -105,12 +156,8 @@ def _samples(function: SimmFunction) -> tuple[np.ndarray, np.ndarray]:
     return x, np.array([model_function.value(v) for v in x])
 
 
-def _end_slope(function: SimmFunction) -> float:
-    dx = function.x[-1] - function.x[0]
-    return max((function.y[-1] - function.y[0]) / dx, 1e-6) if dx > 0 else 1.0
-
-
 def _limit_force(excursion: np.ndarray, stiffness: float, transition: float) -> np.ndarray:
     """CoordinateLimitForce's restoring force magnitude ``excursion`` past a limit (OpenSim 4.6, quintic step)."""
     t = np.clip(excursion / transition, 0.0, 1.0)
-    return stiffness * t ** 3 * (10.0 + t * (6.0 * t - 15.0)) * excursion
+    # t * t * t, not t ** 3: products are exactly rounded everywhere, a vectorised pow need not be
+    return stiffness * (t * t * t) * (10.0 + t * (6.0 * t - 15.0)) * excursion

@@ -16,10 +16,12 @@ from upexdyn_mj.config import cache_dir
 
 __all__ = ["fitted_spec", "fitted_spec_path", "writer_spec", "CONVERTER_FORMAT"]
 
-CONVERTER_FORMAT = 5
+CONVERTER_FORMAT = 6
 """Part of the cache key: raise it when the writer or the fit changes what a model converts to
 (2: Millard control bounds as OpenSim 4.6 holds them, ligaments' paths fitted; 3: OpenSim's paths stored
-for the path engine; 4: the paths a run uses by default recorded; 5: capsules drawn for the bones)."""
+for the path engine; 4: the paths a run uses by default recorded; 5: capsules drawn for the bones;
+6: SIMM restraints fitted by a separable fit that gives the same bits on any machine, and equal
+stiffnesses for equal functions (gait2d's transition 0.305 -> 0.479 deg, its samples cannot tell them apart))."""
 
 
 def writer_spec(model: Model) -> mujoco.MjSpec:
