@@ -9,11 +9,11 @@ none), and the two stiffnesses and the one transition fitted to the functions by
 their own x span. Outside that span both are straight lines; the fit's error is measured on the span.
 
 The fit is separable (:func:`fit_limit_force`): for a given transition each stiffness is a one-parameter
-linear least-squares problem with a closed form, so only the transition is searched, on a log grid and
-then by Brent's method. Every sum is :func:`math.fsum` and nothing goes through BLAS, so a conversion
-writes the same bits on any machine (scipy's ``least_squares`` stopped at its tolerances wherever the
-BLAS kernel's rounding led it: two mirror-image functions got stiffnesses 1.7e-10 apart, and other
-kernels (``OPENBLAS_CORETYPE=Prescott``) wrote other bits, enough to flip a chaotic test run).
+linear least-squares problem with a closed form, so only the transition is searched, on a geometric grid
+and then by Brent's method. Every sum is :func:`math.fsum` and nothing goes through BLAS, so the fit
+gives the same bits on any machine (scipy's ``least_squares`` stopped at its tolerances wherever the
+BLAS kernel's rounding led it: one function on both sides got stiffnesses 1.7e-10 apart, and other
+kernels (``OPENBLAS_CORETYPE=Prescott``) wrote other bits, enough to flip a run on the edge of stability).
 
 A whole-range ``restraint fN`` (a torque for every q, not only past the range) has no such form, nor has a
 restraint on one side only (a CoordinateLimitForce needs both stiffnesses): those stay unconverted.
