@@ -23,6 +23,9 @@ from upexdyn_mj.harness.mujoco_engine import prepare
 from upexdyn_mj.runtime.model_info import describe
 
 CMC = MS41 / "MOBL_ARMS_module6_7_CMC.osim"
+# The fitted tendons' muscles over 1 mm of length RMS in the path report (measured 2026-12-22, 500 random poses)
+OVER_1MM_LENGTH_RMS = {"BIClong", "DELT1", "DELT2", "DELT3", "EDCM", "FDSR", "INFSP", "LAT1", "LAT2", "LAT3",
+                       "PECM1", "PECM2", "PECM3", "PT", "SUP", "TMAJ", "TMIN", "TRIlong"}
 
 
 @pytest.mark.parametrize("path", release_osim_files(), ids=osim_id)
@@ -88,18 +91,24 @@ def test_moving_point_slides_fold_with_their_locked_coordinate(cmc):
 
 @pytest.mark.slow
 def test_ms41_path_figures_do_not_regress(release_dir, tmp_path, osim):
-    """The issue-3 figures as measured at closing (make test-all; about 3 minutes).
+    """The path report's figures of the fitted tendons (make test-all; 11-20 min on 2 loaded cores).
 
-    Medians must stay within the goals (0.5 mm); the counts of muscles and
-    pairs over 1 mm must not grow beyond what the closing note reports.
+    Medians must stay within the goals (0.5 mm); the counts of muscles and pairs over 1 mm must not
+    grow beyond those measured over the report's own poses, named here so that a change to
+    experiments/paths.toml cannot move them unseen.
     """
     from upexdyn_mj.checks.paths import path_report
     from upexdyn_mj.fitting.fit import fit_paths
 
     conversion, _ = fit_paths(CMC, cache_dir=tmp_path)
-    report, _ = path_report(CMC, read_osim(CMC), conversion, cache_dir=tmp_path)
+    report, _ = path_report(CMC, read_osim(CMC), conversion, cache_dir=tmp_path, sweep_points=30, random_poses=500)
     summary = report["summary"]
-    assert summary["length_rms_median_mm"] <= 0.5
-    assert summary["moment_arm_rms_median_mm"] <= 0.5
-    assert summary["muscles_length_rms_over_1mm"] <= 16
-    assert summary["pairs_moment_arm_rms_over_1mm"] <= 61
+    assert summary["length_rms_median_mm"] <= 0.5  # 0.19 measured
+    assert summary["moment_arm_rms_median_mm"] <= 0.5  # 0.38 measured
+    # Issue 3 closed at 16 muscles and 61 pairs over 200 random poses. 26c3d90 (issue 11) raised the
+    # report to 500; the tendons are the same (every muscle's RMS at 200 poses within 8e-5 mm of 5a17048's),
+    # but the wider sampling finds PECM3 at 1.61 mm (0.97 at 200 poses) and BIClong at 1.09 (0.74): 18 and 66.
+    over = {name for name, muscle in report["muscles"].items() if muscle["length_rms_mm"] > 1.0}
+    assert over <= OVER_1MM_LENGTH_RMS, f"over 1 mm now: {sorted(over - OVER_1MM_LENGTH_RMS)}"
+    assert summary["muscles_length_rms_over_1mm"] <= 18
+    assert summary["pairs_moment_arm_rms_over_1mm"] <= 66
