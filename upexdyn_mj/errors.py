@@ -29,4 +29,9 @@ class OpenSimFailed(UpexdynError, RuntimeError):
 
 
 class SimulationFailed(UpexdynError):
-    """MuJoCo found the simulation unstable (a huge or NaN acceleration) and reset it."""
+    """MuJoCo found the simulation unstable (a huge or NaN state or acceleration) and reset it; the message
+    says what went bad, when and the likely cause, ``summary`` the same in a line (the report's tables)."""
+
+    def __init__(self, message: str, summary: str = "") -> None:
+        super().__init__(message)
+        self.summary = summary or message

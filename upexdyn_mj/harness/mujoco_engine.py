@@ -14,9 +14,11 @@ from mujoco import rollout
 from converters.mjcf import compile_spec
 from upexdyn_mj.errors import InputError, SimulationFailed
 from upexdyn_mj.harness.inputs import Start
+from upexdyn_mj.harness.instability import RESETS, diagnose
 from upexdyn_mj.runtime.install import default_paths, equilibrate, installed, load_callbacks
 from upexdyn_mj.runtime.locking import lock_coordinates
 from upexdyn_mj.runtime.model_info import ModelInfo
+from upexdyn_mj.runtime.mujoco_warnings import quiet, warning_counts
 from upexdyn_mj.runtime.pruning import drop_muscles
 
 CHUNK_S = 0.25
@@ -257,8 +259,9 @@ def simulate_once(experiment: ExperimentModel, *, duration_s: float, muscles: st
     controls = _control_table(experiment, start, nstep)
     spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
     state0 = np.empty(mujoco.mj_stateSize(model, spec))
-    with installed(model, data, muscles=muscles != "none", paths=experiment.paths,
-                   path_evaluation=experiment.path_evaluation):
+    # MuJoCo's warnings off the console and out of MUJOCO_LOG.TXT: a failure is diagnosed from the run
+    with quiet(), installed(model, data, muscles=muscles != "none", paths=experiment.paths,
+                            path_evaluation=experiment.path_evaluation):
         data.ctrl[:] = 0.0 if controls is None else controls[0]
         if muscles != "none":
             _set_muscle_start(model, data, start)
@@ -293,11 +296,14 @@ def _rollout_in_chunks(model: mujoco.MjModel, data: mujoco.MjData, state0: np.nd
         states, _ = rollout.rollout(model, data, start, chunk_controls, nstep=steps, initial_warmstart=warmstart)
         parts.append(states[0])
         times = np.concatenate([[start[0]], states[0, :, 0]])
-        if not np.all(np.diff(times) > 0):
-            # MuJoCo resets the data (time back to 0) where it finds a NaN or huge acceleration
-            at = float(times[int(np.argmax(np.diff(times) <= 0))])
-            raise SimulationFailed(f"MuJoCo found the simulation unstable at t = {at:.4f} s and reset it "
-                                   f"(step {model.opt.timestep:g} s); try a smaller --timestep")
+        if not np.all(np.diff(times) > 0) or set(warning_counts(data)) & set(RESETS):
+            # MuJoCo resets the data (time back to 0) where it finds a NaN or huge state or acceleration,
+            # and rollout stops at the first warning (repeating the state after it)
+            ran = np.vstack(parts)
+            reset_row = len(ran) - steps + int(np.argmax(np.diff(times) <= 0)) if not np.all(np.diff(times) > 0) \
+                else len(ran)
+            instability = diagnose(model, data, ran, controls, reset_row)
+            raise SimulationFailed(instability.message(), instability.summary())
         start, warmstart = states[0, -1].copy(), data.qacc_warmstart.copy()[None]
     return np.vstack(parts)
 

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from converters.readers import is_simm
-from upexdyn_mj.errors import InputError
+from upexdyn_mj.errors import InputError, SimulationFailed
 from upexdyn_mj.harness import reference_runs
 from upexdyn_mj.harness.experiments import Experiment, Family
 from upexdyn_mj.harness.inputs import Start, input_file, resolve_start
@@ -186,7 +186,10 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
             # like for like with the OpenSim comparison run: the same muscles left out of MuJoCo too (where
             # they are idle, spanning no free coordinate, the run is the same and is not made twice)
             runs.append(without_actuators(experiment_model, experiment.opensim_without))
-        result, *like = simulate_all(runs, duration, muscles, start.activation, meanwhile, start)
+        try:
+            result, *like = simulate_all(runs, duration, muscles, start.activation, meanwhile, start)
+        except SimulationFailed as failure:
+            raise _with_opensim_record(failure, request) from None
         time_s, coords, wall = result.time_s, result.coordinates, result.wall_s
         speeds, muscle_states = result.speeds, result.muscle_states
         engine_detail = {"timestep_s": result.timestep_s, "integrator": result.integrator, "paths": paths,
@@ -247,6 +250,17 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
     motion = Motion(Path(model_path), dict(start.values), np.asarray(time_s), {c: np.asarray(coords[c]) for c in free},
                     request.muscle_file)
     return Outcome(metrics, time_s, trajectory, references, without_deg, columns, motion)
+
+
+def _with_opensim_record(failure: SimulationFailed, request: Request) -> SimulationFailed:
+    """A stock run MuJoCo reset, with what ``make references`` recorded of OpenSim 4.6 on the same
+    experiment where it failed too (the module 4 wrist: PL's fibre velocity at 1.50 s), so that the
+    message, and the report's row built from it, say what is known."""
+    path = reference_runs.failure_path(request.family.name, request.experiment.name)
+    if not request.stock or not path.exists():
+        return failure
+    known = f"OpenSim 4.6 fails on it too, as recorded in {path}: {path.read_text().strip()}"
+    return SimulationFailed(f"{failure}. {known}", f"{failure.summary}. {known}")
 
 
 def _paths(request: Request, spec) -> str:  # type: ignore[no-untyped-def]

@@ -58,7 +58,7 @@ def wrist_findings(entries: list[Entry]) -> list[str]:
         cases = []
         for e in runs:
             if e.outcome is None:
-                cases.append(f"{e.experiment.name}: no MuJoCo run ({e.error})")
+                cases.append(f"{e.experiment.name}: no MuJoCo run ({e.summary or e.error})")
                 continue
             figures = []
             for coordinate, scores in e.metrics.get("scores", {}).items():

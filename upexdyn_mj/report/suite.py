@@ -38,6 +38,8 @@ class Entry:
     error: str = ""
     process_s: float = 0.0
     """wall time of the whole run: conversion, simulation, scoring and files [s]"""
+    summary: str = ""
+    """``error`` in a line, for a table (a reset run's diagnosis without its measurements); "": ``error``"""
 
     @property
     def metrics(self) -> dict:
@@ -64,7 +66,7 @@ def run_suite(out: Path, families: tuple[str, ...] = SUITE_FAMILIES, experiments
             if experiment.model in family.models:
                 jobs.append((family_name, family, experiment))
     workers = max(1, min(workers, len(jobs)))
-    results: dict[int, tuple[Outcome | None, str, float]] = {}
+    results: dict[int, tuple[Outcome | None, tuple[str, str], float]] = {}
     order = sorted(range(len(jobs)), key=lambda k: -_expected_cost(jobs[k][2]))
     if workers == 1:
         for k in bar(order, desc="benchmark suite", unit="run"):
@@ -77,24 +79,25 @@ def run_suite(out: Path, families: tuple[str, ...] = SUITE_FAMILIES, experiments
                 results[futures[future]] = future.result()
     entries = []
     for k, (family_name, _, experiment) in enumerate(jobs):
-        outcome, error, process_s = results[k]
+        outcome, (error, summary), process_s = results[k]
         folder = None
         if outcome is not None:
             folder = write_outputs(outcome, out / "runs" / f"{experiment.name}_{family_name}", overwrite=overwrite,
                                    painter=painter)
-        entries.append(Entry(family_name, experiment, outcome, folder, error, process_s))
+        entries.append(Entry(family_name, experiment, outcome, folder, error, process_s, summary))
     return entries
 
 
-def _run_one(family: Family, experiment: Experiment, paths: str | None) -> tuple[Outcome | None, str, float]:
-    """One stock run, in whichever process (both are plain data and pickle): its outcome or why it has none,
-    and its wall time [s]."""
+def _run_one(family: Family, experiment: Experiment, paths: str | None
+             ) -> tuple[Outcome | None, tuple[str, str], float]:
+    """One stock run, in whichever process (both are plain data and pickle): its outcome or why it has none
+    (in full and in a line), and its wall time [s]."""
     began = time.perf_counter()
     try:
         outcome = run(Request(experiment=experiment, family=family, paths=paths))
     except UpexdynError as error:  # MuJoCo reset the run (SimulationFailed), or its inputs are missing
-        return None, str(error), time.perf_counter() - began
-    return outcome, "", time.perf_counter() - began
+        return None, (str(error), getattr(error, "summary", str(error))), time.perf_counter() - began
+    return outcome, ("", ""), time.perf_counter() - began
 
 
 def _expected_cost(experiment: Experiment) -> float:

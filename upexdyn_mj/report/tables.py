@@ -64,7 +64,7 @@ def fidelity_table(entries: list[Entry], family: str, *, paper: bool = True) -> 
     rows = []
     for entry in (e for e in entries if e.family == family):
         if entry.outcome is None:
-            rows.append([entry.experiment.name, "-", f"failed: {entry.error}", "", "", "", ""])
+            rows.append([entry.experiment.name, "-", f"failed: {entry.summary or entry.error}", "", "", "", ""])
             continue
         metrics = entry.metrics
         for coordinate, scores in metrics["scores"].items():
