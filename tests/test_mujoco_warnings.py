@@ -3,6 +3,8 @@ leaves no MUJOCO_LOG.TXT, its error says what went wrong instead, and MuJoCo's h
 
 from __future__ import annotations
 
+from collections import deque
+
 import mujoco
 import numpy as np
 import pytest
@@ -118,3 +120,26 @@ def test_the_module4_wrist_meets_a_singularity_not_the_time_step(ms41_dir, tmp_p
     assert "PL Fiber velocity Newton method did not converge" in summary
     out, err = capfd.readouterr()
     assert "WARNING" not in out + err and not (tmp_path / "MUJOCO_LOG.TXT").exists()
+
+
+def test_warnings_from_rollouts_own_threads_are_recorded_not_printed(tmp_path, monkeypatch, capfd):
+    """``mujoco.rollout`` with several MjData steps in threads of its own (no Python thread state): the
+    handler still hears each warning there. A spring too stiff for RK4 at 10 ms (tests/test_instability.py)."""
+    from mujoco import rollout
+
+    monkeypatch.chdir(tmp_path)
+    model = mujoco.MjModel.from_xml_string("""
+      <mujoco><option timestep="0.01" gravity="0 0 0" integrator="RK4"/>
+        <worldbody><body><joint type="slide" stiffness="1e6"/><geom size="0.1" mass="1"/></body></worldbody>
+      </mujoco>""")
+    data = mujoco.MjData(model)
+    data.qpos[0] = 0.01
+    state0 = np.empty(mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_FULLPHYSICS))
+    mujoco.mj_getState(model, data, state0, mujoco.mjtState.mjSTATE_FULLPHYSICS)
+    monkeypatch.setattr(mujoco_warnings, "_RECENT", deque(maxlen=mujoco_warnings.KEPT))  # this test's alone
+    with quiet():
+        rollout.rollout(model, [mujoco.MjData(model) for _ in range(2)], np.tile(state0, (6, 1)), nstep=50)
+    out, err = capfd.readouterr()
+    assert "WARNING" not in out + err and not (tmp_path / "MUJOCO_LOG.TXT").exists()
+    assert len(recent_warnings()) == 6, "one reset per rollout"
+    assert all("The simulation is unstable" in text for text in recent_warnings())

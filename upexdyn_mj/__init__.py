@@ -14,7 +14,10 @@ Step a converted model in your own MuJoCo code::
 
 ``mujoco.rollout`` and ``mujoco.viewer`` work inside the block too. MuJoCo's
 callbacks are process-wide: see :func:`installed` for what that means for code
-with callbacks of its own.
+with callbacks of its own. MuJoCo's warnings are left to MuJoCo here (importing
+this package installs nothing); the harness's runs record them instead of
+printing them (:mod:`upexdyn_mj.runtime.mujoco_warnings`, which also gives
+MuJoCo's handler back on request).
 
 Subpackages: :mod:`upexdyn_mj.runtime` (what the step loop calls, no file I/O,
 no OpenSim), :mod:`upexdyn_mj.opensim_engine` (the OpenSim 4.6 reference),

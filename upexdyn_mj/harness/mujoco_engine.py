@@ -230,7 +230,8 @@ def simulate(experiment: ExperimentModel, *, duration_s: float, muscles: str = "
         run = simulate_once(again, duration_s=duration_s, muscles=muscles, activation=activation, start=start)
         # the wall time counts the failed attempt too: the user waited for both
         return replace(run, path_evaluation="stage", wall_s=run.wall_s + lost_s,
-                       notes=(f"with the path engine once per step: {failure}; run again computing every stage",))
+                       notes=(f"with the path engine once per step: {failure.summary}; run again computing every "
+                              "stage",))
     return replace(run, path_evaluation=experiment.path_evaluation if engine else None)
 
 
@@ -282,7 +283,8 @@ def simulate_once(experiment: ExperimentModel, *, duration_s: float, muscles: st
 def _rollout_in_chunks(model: mujoco.MjModel, data: mujoco.MjData, state0: np.ndarray,
                        controls: np.ndarray | None, nstep: int) -> np.ndarray:
     """``state0`` and the ``nstep`` states after it, rolled out :data:`CHUNK_S` of simulated time at a time,
-    so that a run MuJoCo resets is given up soon after, not at its end.
+    so that a run MuJoCo resets is given up soon after, not at its end, with what went wrong
+    (:func:`upexdyn_mj.harness.instability.diagnose`) in its :class:`SimulationFailed`.
 
     Each chunk starts from the last one's state and constraint warm start: the result is the one
     rollout's to the bit (tested).
@@ -295,13 +297,13 @@ def _rollout_in_chunks(model: mujoco.MjModel, data: mujoco.MjData, state0: np.nd
         chunk_controls = None if controls is None else controls[None, first:first + steps]
         states, _ = rollout.rollout(model, data, start, chunk_controls, nstep=steps, initial_warmstart=warmstart)
         parts.append(states[0])
-        times = np.concatenate([[start[0]], states[0, :, 0]])
-        if not np.all(np.diff(times) > 0) or set(warning_counts(data)) & set(RESETS):
+        stopped = np.diff(np.concatenate([[start[0]], states[0, :, 0]])) <= 0
+        if stopped.any() or set(warning_counts(data)) & set(RESETS):
             # MuJoCo resets the data (time back to 0) where it finds a NaN or huge state or acceleration,
             # and rollout stops at the first warning (repeating the state after it)
             ran = np.vstack(parts)
-            reset_row = len(ran) - steps + int(np.argmax(np.diff(times) <= 0)) if not np.all(np.diff(times) > 0) \
-                else len(ran)
+            # the first row after the reset (past the end: a bad control in the chunk's last step)
+            reset_row = len(ran) - steps + int(np.argmax(stopped)) if stopped.any() else len(ran)
             instability = diagnose(model, data, ran, controls, reset_row)
             raise SimulationFailed(instability.message(), instability.summary())
         start, warmstart = states[0, -1].copy(), data.qacc_warmstart.copy()[None]
