@@ -55,7 +55,8 @@ class Instability:
     """the last recorded time every state quantity was finite and below :data:`HUGE` (None: not even the start)"""
     first_bad_s: float
     growth: str
-    """how the motion left its normal range, e.g. ``flexion speed 1.6 -> 165 rad/s in 1 step at t = 1.5000 s``"""
+    """how the motion left its normal range, e.g. ``flexion speed 4.03 -> 6.21e+07 rad/s in 7 steps from
+    t = 1.4970 s, first ECRB/fiber_length 0.0557 -> 0.101 m in the first step``"""
     cause: str
     """``input``, ``timestep`` or ``model``"""
     evidence: str
@@ -173,7 +174,8 @@ def _listed(names: list[str], most: int = 3) -> str:
 
 def _growth(model: mujoco.MjModel, run: np.ndarray, names: list[str]) -> tuple[int, str]:
     """The row where the speeds left their normal range (beyond :data:`WILD` times their median over the
-    rows before), and a line saying how they, and the muscle state that jumped most, grew from there."""
+    rows before), and a line saying how they grew from there, and which muscle state jumped most (by its
+    own value) in the first of those steps."""
     qvel = slice(1 + model.nq, 1 + model.nq + model.nv)
     speeds = np.abs(run[:, qvel]).max(axis=1) if model.nv else np.zeros(len(run))
     normal = float(np.median(speeds[:max(1, len(run) - _LEAD_STEPS)]))
