@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from converters.readers import is_simm
+from upexdyn_mj.config import project_root
 from upexdyn_mj.errors import InputError, SimulationFailed
 from upexdyn_mj.harness import reference_runs
 from upexdyn_mj.harness.experiments import Experiment, Family
@@ -259,7 +260,8 @@ def _with_opensim_record(failure: SimulationFailed, request: Request) -> Simulat
     path = reference_runs.failure_path(request.family.name, request.experiment.name)
     if not request.stock or not path.exists():
         return failure
-    known = f"OpenSim 4.6 fails on it too, as recorded in {path}: {path.read_text().strip()}"
+    where = path.relative_to(project_root()) if path.is_relative_to(project_root()) else path
+    known = f"OpenSim 4.6 has no run of it either, as recorded in {where}: {path.read_text().strip()}"
     return SimulationFailed(f"{failure}. {known}", f"{failure.summary}. {known}")
 
 
