@@ -217,10 +217,13 @@ def _rerun(model: mujoco.MjModel, data: mujoco.MjData, states: np.ndarray, contr
         fine_controls = np.repeat(span, FINER, axis=0)[None]  # each step's control held over its part
     finer = copy.copy(model)  # not the run's own: another thread may be running it
     finer.opt.timestep = h / FINER
-    fine, _ = rollout.rollout(finer, data, states[row], fine_controls, nstep=coarse * FINER)
+    start = f"run again from t = {states[row, 0]:.4f} s at {h / FINER:g} s"
+    try:
+        fine, _ = rollout.rollout(finer, data, states[row], fine_controls, nstep=coarse * FINER)
+    except Exception as error:  # the diagnosis must not hide the failure it explains
+        return f"{start}, it could not run ({error}); the step is not ruled out", "timestep"
     times = np.concatenate([[states[row, 0]], fine[0, :, 0]])
     held = bool(np.all(np.diff(times) > 0)) and not _bad(fine[0, :, 1:]).any()
-    start = f"run again from t = {states[row, 0]:.4f} s at {h / FINER:g} s"
     if held:
         return f"{start}, it holds to t = {times[-1]:.4f} s", "timestep"
     at = float(times[int(np.argmax((np.diff(times) <= 0) | _bad(fine[0, :, 1:]).any(axis=1)))])

@@ -45,7 +45,7 @@ def _record(text: str) -> None:
     try:
         _RECENT.append(text)
         _LOGGER.debug("MuJoCo: %s", text)
-    except Exception:  # noqa: S110 - a lost log line beats an aborted simulation
+    except Exception:  # a lost log line beats an aborted simulation
         pass
 
 
