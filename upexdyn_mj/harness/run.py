@@ -261,7 +261,8 @@ def _with_opensim_record(failure: SimulationFailed, request: Request) -> Simulat
     if not request.stock or not path.exists():
         return failure
     where = path.relative_to(project_root()) if path.is_relative_to(project_root()) else path
-    known = f"OpenSim 4.6 has no run of it either, as recorded in {where}: {path.read_text().strip()}"
+    note = " ".join(path.read_text().split())  # one line, as every error upexdyn-run prints
+    known = f"OpenSim 4.6 has no run of it either, as recorded in {where}: {note}"
     return SimulationFailed(f"{failure}. {known}", f"{failure.summary}. {known}")
 
 
