@@ -16,11 +16,13 @@ from upexdyn_mj import interrupts
 from upexdyn_mj.errors import InputError, SimulationFailed
 from upexdyn_mj.harness import machine_load
 from upexdyn_mj.harness.inputs import Start
+from upexdyn_mj.harness.instability import RESETS, diagnose
 from upexdyn_mj.harness.machine_load import MachineLoad
 from upexdyn_mj.harness.run_progress import RunProgress
 from upexdyn_mj.runtime.install import default_paths, equilibrate, installed, load_callbacks
 from upexdyn_mj.runtime.locking import lock_coordinates
 from upexdyn_mj.runtime.model_info import ModelInfo
+from upexdyn_mj.runtime.mujoco_warnings import quiet, warning_counts
 from upexdyn_mj.runtime.pruning import drop_muscles
 
 CHUNK_S = 0.25
@@ -237,7 +239,8 @@ def simulate(experiment: ExperimentModel, *, duration_s: float, muscles: str = "
                             progress=progress)
         # the wall time counts the failed attempt too: the user waited for both
         return replace(run, path_evaluation="stage", wall_s=run.wall_s + lost_s,
-                       notes=(f"with the path engine once per step: {failure}; run again computing every stage",))
+                       notes=(f"with the path engine once per step: {failure.summary}; run again computing every "
+                              "stage",))
     return replace(run, path_evaluation=experiment.path_evaluation if engine else None)
 
 
@@ -268,8 +271,9 @@ def simulate_once(experiment: ExperimentModel, *, duration_s: float, muscles: st
     controls = _control_table(experiment, start, nstep)
     spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
     state0 = np.empty(mujoco.mj_stateSize(model, spec))
-    with installed(model, data, muscles=muscles != "none", paths=experiment.paths,
-                   path_evaluation=experiment.path_evaluation):
+    # MuJoCo's warnings off the console and out of MUJOCO_LOG.TXT: a failure is diagnosed from the run
+    with quiet(), installed(model, data, muscles=muscles != "none", paths=experiment.paths,
+                            path_evaluation=experiment.path_evaluation):
         data.ctrl[:] = 0.0 if controls is None else controls[0]
         if muscles != "none":
             _set_muscle_start(model, data, start)
@@ -293,7 +297,8 @@ def _rollout_in_chunks(model: mujoco.MjModel, data: mujoco.MjData, state0: np.nd
                        controls: np.ndarray | None, nstep: int,
                        progress: Callable[[float], None] | None = None) -> np.ndarray:
     """``state0`` and the ``nstep`` states after it, rolled out :data:`CHUNK_S` of simulated time at a time,
-    so that a run MuJoCo resets is given up soon after, not at its end.
+    so that a run MuJoCo resets is given up soon after, not at its end, with what went wrong
+    (:func:`upexdyn_mj.harness.instability.diagnose`) in its :class:`SimulationFailed`.
 
     Each chunk starts from the last one's state and constraint warm start: the result is the one
     rollout's to the bit (tested).
@@ -307,12 +312,15 @@ def _rollout_in_chunks(model: mujoco.MjModel, data: mujoco.MjData, state0: np.nd
         chunk_controls = None if controls is None else controls[None, first:first + steps]
         states, _ = rollout.rollout(model, data, start, chunk_controls, nstep=steps, initial_warmstart=warmstart)
         parts.append(states[0])
-        times = np.concatenate([[start[0]], states[0, :, 0]])
-        if not np.all(np.diff(times) > 0):
-            # MuJoCo resets the data (time back to 0) where it finds a NaN or huge acceleration
-            at = float(times[int(np.argmax(np.diff(times) <= 0))])
-            raise SimulationFailed(f"MuJoCo found the simulation unstable at t = {at:.4f} s and reset it "
-                                   f"(step {model.opt.timestep:g} s); try a smaller --timestep")
+        stopped = np.diff(np.concatenate([[start[0]], states[0, :, 0]])) <= 0
+        if stopped.any() or set(warning_counts(data)) & set(RESETS):
+            # MuJoCo resets the data (time back to 0) where it finds a NaN or huge state or acceleration,
+            # and rollout stops at the first warning (repeating the state after it)
+            ran = np.vstack(parts)
+            # the first row after the reset (past the end: a bad control in the chunk's last step)
+            reset_row = len(ran) - steps + int(np.argmax(stopped)) if stopped.any() else len(ran)
+            instability = diagnose(model, data, ran, controls, reset_row)
+            raise SimulationFailed(instability.message(), instability.summary())
         start, warmstart = states[0, -1].copy(), data.qacc_warmstart.copy()[None]
         if progress is not None:
             progress((first + steps) * model.opt.timestep)
