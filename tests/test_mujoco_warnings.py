@@ -88,21 +88,21 @@ def _module4_wrist():
 def test_the_report_row_of_a_run_opensim_fails_too_says_what_is_recorded_of_it():
     """The row's text is the run's own SimulationFailed (summary), with the committed note of OpenSim 4.6
     failing on the same experiment (reference_results/opensim46/ms41/module4_wrist.failed.txt)."""
-    from upexdyn_mj.harness.run import Request, _with_opensim_record
+    from upexdyn_mj.harness.reference_runs import with_recorded_failure
     from upexdyn_mj.report.suite import Entry
     from upexdyn_mj.report.tables import fidelity_table
 
     family, experiment = _module4_wrist()
     failure = SimulationFailed("the diagnosis with its measurements", "unstable at t = 1.5040 s: a singularity")
-    known = _with_opensim_record(failure, Request(experiment=experiment, family=family))
+    known = with_recorded_failure(failure, family.name, experiment.name)
     entry = Entry("ms41", experiment, None, None, str(known), 0.0, known.summary)
     cell = fidelity_table([entry], "ms41").rows[0][2]
     assert cell.startswith("failed: unstable at t = 1.5040 s: a singularity. OpenSim 4.6 has no run of it either, "
                            "as recorded in reference_results/opensim46/ms41/module4_wrist.failed.txt: ")
     assert "stops at t = 1.50099 s" in cell and "PL Fiber velocity Newton method did not converge" in cell
     assert str(known).startswith("the diagnosis with its measurements. OpenSim 4.6 has no run of it either")
-    not_stock = _with_opensim_record(failure, Request(experiment=experiment, family=family, duration_s=1.0))
-    assert not_stock is failure, "a run that is not the stock experiment has no recorded OpenSim run to cite"
+    unrecorded = with_recorded_failure(failure, family.name, "module4_elbow")
+    assert unrecorded is failure, "OpenSim 4.6 ran the module 4 elbow: there is nothing recorded to cite"
 
 
 @pytest.mark.slow

@@ -10,8 +10,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from upexdyn_mj.config import references_dir
-from upexdyn_mj.errors import OpenSimFailed, OpenSimUnavailable, UpexdynError
+from upexdyn_mj.config import project_root, references_dir
+from upexdyn_mj.errors import OpenSimFailed, OpenSimUnavailable, SimulationFailed, UpexdynError
 from upexdyn_mj.harness.experiments import Experiment, Family
 from upexdyn_mj.harness.inputs import Start
 from upexdyn_mj.harness.storage import read_storage, write_storage
@@ -56,6 +56,19 @@ def recorded_failure(family: str, experiment: str, *, as_is: bool = False) -> st
     """The committed note that OpenSim 4.6 cannot run this experiment, if there is one."""
     path = failure_path(family, experiment, as_is=as_is)
     return f"no OpenSim 4.6 run, as recorded in {path}: {path.read_text().strip()}" if path.exists() else None
+
+
+def with_recorded_failure(failure: SimulationFailed, family: str, experiment: str) -> SimulationFailed:
+    """A run MuJoCo reset, with what ``make references`` recorded of OpenSim 4.6 on the same experiment where
+    it failed too (the module 4 wrist: PL's fibre velocity at 1.50 s), so that the message, and the report's
+    row built from it, say what is known."""
+    path = failure_path(family, experiment)
+    if not path.exists():
+        return failure
+    where = path.relative_to(project_root()) if path.is_relative_to(project_root()) else path
+    note = " ".join(path.read_text().split())  # one line, as every error upexdyn-run prints
+    known = f"OpenSim 4.6 has no run of it either, as recorded in {where}: {note}"
+    return SimulationFailed(f"{failure}. {known}", f"{failure.summary}. {known}")
 
 
 def stored_run(path: Path, free: Sequence[str]) -> Trajectories:

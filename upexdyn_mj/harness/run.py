@@ -10,7 +10,6 @@ from pathlib import Path
 import numpy as np
 
 from converters.readers import is_simm
-from upexdyn_mj.config import project_root
 from upexdyn_mj.errors import InputError, SimulationFailed
 from upexdyn_mj.harness import machine_load, reference_runs
 from upexdyn_mj.harness.duration import check_duration
@@ -231,7 +230,10 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
         try:
             result, *like = simulate_all(runs, duration, muscles, start.activation, meanwhile, start)
         except SimulationFailed as failure:
-            raise _with_opensim_record(failure, request) from None
+            if request.stock:
+                raise reference_runs.with_recorded_failure(failure, request.family.name,
+                                                           request.experiment.name) from None
+            raise
         load = result.load
         time_s, coords, wall = result.time_s, result.coordinates, result.wall_s
         speeds, muscle_states = result.speeds, result.muscle_states
@@ -306,19 +308,6 @@ def _step_given(request: Request, experiment_model) -> str:  # type: ignore[no-u
     if request.experiment.timestep_s is not None:
         return f"{request.experiment.source}: timestep_s = {request.experiment.timestep_s:g}"
     return f"the default step, {experiment_model.model.opt.timestep:g} s"
-
-
-def _with_opensim_record(failure: SimulationFailed, request: Request) -> SimulationFailed:
-    """A stock run MuJoCo reset, with what ``make references`` recorded of OpenSim 4.6 on the same
-    experiment where it failed too (the module 4 wrist: PL's fibre velocity at 1.50 s), so that the
-    message, and the report's row built from it, say what is known."""
-    path = reference_runs.failure_path(request.family.name, request.experiment.name)
-    if not request.stock or not path.exists():
-        return failure
-    where = path.relative_to(project_root()) if path.is_relative_to(project_root()) else path
-    note = " ".join(path.read_text().split())  # one line, as every error upexdyn-run prints
-    known = f"OpenSim 4.6 has no run of it either, as recorded in {where}: {note}"
-    return SimulationFailed(f"{failure}. {known}", f"{failure.summary}. {known}")
 
 
 def _paths(request: Request, spec) -> str:  # type: ignore[no-untyped-def]
