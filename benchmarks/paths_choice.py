@@ -89,6 +89,11 @@ def _measure(args: argparse.Namespace, names: list[str], rows: list[dict]) -> No
                              "scores": metrics["scores"]})
 
 
+def _times(ratio: float) -> str:
+    """A speed ratio to two significant figures below 10 (0.4x: MuJoCo the slower), whole above."""
+    return f"{ratio:.2g}x" if ratio < 10 else f"{ratio:.0f}x"
+
+
 def _cell(row: dict | None) -> str:
     """``wall s (ratio to OpenSim 4.6): like for like / as is deg`` of one run, or why there is none."""
     if row is None:
@@ -96,7 +101,7 @@ def _cell(row: dict | None) -> str:
     if "error" in row:
         return "no run"
     rmse = " / ".join("-" if r is None else f"{r:.3g}" for r in (row["rmse_like_for_like_deg"], row["rmse_as_is_deg"]))
-    ratio = f", {row['opensim_s'] / row['sim_s']:.0f}x" if row["opensim_s"] else ""
+    ratio = f", {_times(row['opensim_s'] / row['sim_s'])}" if row["opensim_s"] else ""
     return f"{row['sim_s']:.2f} s{ratio}: {rmse}"
 
 

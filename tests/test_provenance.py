@@ -43,7 +43,7 @@ def test_a_demo_runs_metrics_hold_its_commit_versions_date_machine_and_load(tmp_
     made = metrics["provenance"]
     if (REPO / ".git").exists():
         assert made["commit"] == _git("rev-parse", "HEAD", cwd=REPO).strip()
-        changed = _git("status", "--porcelain", cwd=REPO).strip()
+        changed = [line for line in _git("status", "--porcelain", cwd=REPO).splitlines() if line[3:] != "README.md"]
         assert made["tree"] == ("modified" if changed else "clean")
     else:
         assert made["commit"] == made["tree"] == "unknown"
@@ -135,6 +135,9 @@ def test_the_commit_is_unknown_outside_a_checkout_and_the_tree_modified_by_a_new
     _git("-c", "user.name=t", "-c", "user.email=t@t", "commit", "-q", "-m", "a", cwd=tmp_path)
     head = _git("rev-parse", "HEAD", cwd=tmp_path).strip()
     assert _git_state(tmp_path) == (head, "clean")
+    (tmp_path / "README.md").write_text("a figure a make target wrote\n")
+    _git("add", "README.md", cwd=tmp_path)
+    assert _git_state(tmp_path) == (head, "clean"), "README.md's generated blocks are no change of the code"
     (tmp_path / "b.txt").write_text("b\n")  # untracked: the code that ran is not the commit's
     assert _git_state(tmp_path) == (head, "modified")
     sub = tmp_path / "sub"

@@ -35,7 +35,8 @@ class Provenance:
     commit: str
     """``git rev-parse HEAD`` of the checkout this package runs from, or ``unknown`` (not a git checkout)"""
     tree: str
-    """``clean``, ``modified`` (changed or untracked files beside the commit) or ``unknown``"""
+    """``clean``, ``modified`` (changed or untracked files beside the commit) or ``unknown``; README.md is not
+    counted, since the make targets that measure (``make benchmark``, ``make startup``) write their figures into it"""
     python: str
     mujoco: str
     opensim: str
@@ -78,6 +79,10 @@ def _fixed() -> Provenance:
                       cpu_model=_cpu_model(), cores=os.cpu_count() or 1)
 
 
+GENERATED = "README.md"
+"""the one tracked file a measuring make target writes (its generated blocks), so not a change of the code"""
+
+
 def _git_state(source: Path) -> tuple[str, str]:
     """(commit, tree) of ``source``, one ``git status`` call; unknown where ``source`` is no checkout's top,
     as for a package installed into another repository's folder."""
@@ -93,7 +98,7 @@ def _git_state(source: Path) -> tuple[str, str]:
     heads = [line.split()[2] for line in lines if line.startswith("# branch.oid ")]
     if done.returncode != 0 or not heads or heads[0] == "(initial)":
         return UNKNOWN, UNKNOWN
-    changed = any(not line.startswith("#") for line in lines)
+    changed = any(not line.startswith("#") and line.split()[-1] != GENERATED for line in lines)
     return heads[0], "modified" if changed else "clean"
 
 

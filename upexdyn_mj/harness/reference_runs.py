@@ -55,7 +55,12 @@ def failure_path(family: str, experiment: str, *, as_is: bool = False) -> Path:
 def recorded_failure(family: str, experiment: str, *, as_is: bool = False) -> str | None:
     """The committed note that OpenSim 4.6 cannot run this experiment, if there is one."""
     path = failure_path(family, experiment, as_is=as_is)
-    return f"no OpenSim 4.6 run, as recorded in {path}: {path.read_text().strip()}" if path.exists() else None
+    return f"no OpenSim 4.6 run, as recorded in {_shown(path)}: {path.read_text().strip()}" if path.exists() else None
+
+
+def _shown(path: Path) -> Path:
+    """``path`` from the project's top where it is inside it (messages and README tables, on any machine)."""
+    return path.relative_to(project_root()) if path.is_relative_to(project_root()) else path
 
 
 def with_recorded_failure(failure: SimulationFailed, family: str, experiment: str) -> SimulationFailed:
@@ -65,9 +70,8 @@ def with_recorded_failure(failure: SimulationFailed, family: str, experiment: st
     path = failure_path(family, experiment)
     if not path.exists():
         return failure
-    where = path.relative_to(project_root()) if path.is_relative_to(project_root()) else path
     note = " ".join(path.read_text().split())  # one line, as every error upexdyn-run prints
-    known = f"OpenSim 4.6 has no run of it either, as recorded in {where}: {note}"
+    known = f"OpenSim 4.6 has no run of it either, as recorded in {_shown(path)}: {note}"
     return SimulationFailed(f"{failure}. {known}", f"{failure.summary}. {known}")
 
 
