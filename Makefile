@@ -42,7 +42,7 @@ MODULE6_7_schutte2014 = $(UPEXDYN_TUTORIAL33)/ModelFiles/MoBL_ARMS_module6_7_CMC
 MODULE6_7_demo = assets/osim/demo_arm.osim
 
 .PHONY: setup test test-all lint convert paths muscles report readme-results readme-suite gravity-shoulder gravity-elbow gravity-wrist gravity-all demo \
-        emg-shoulder emg-elbow emg-wrist emg-all reach reach-all references benchmark startup clean
+        emg-shoulder emg-elbow emg-wrist emg-all reach reach-all references benchmark setup-peer startup clean
 
 setup:
 	test -x .venv/bin/python || python3 -m venv .venv
@@ -141,14 +141,19 @@ references:
 	$(PYTHON) -m upexdyn_mj.harness.references --family ms41 --family schutte2014 --family demo --overwrite \
 		$(foreach e,$(EXPERIMENTS),--experiment $(e))
 
-# Speed and fidelity measurements; paths_choice and startup paste theirs into README.md's status and startup blocks.
+# MyoSuite's models (myo-sim), for make benchmark's rate against myoArm; without them that row says it was skipped.
+setup-peer:
+	.venv/bin/python -m pip install -e '.[peer]'
+
+# Speed and fidelity measurements; standing and startup paste theirs into README.md's status and startup blocks
+# (standing also writes $(OUT)/benchmark/benchmark.md and .json). paths_choice.py, run alone, adds the paths at every stage.
 benchmark:
 	$(PYTHON) benchmarks/module1_speed.py
 	$(PYTHON) benchmarks/paths_speed.py
 	$(PYTHON) benchmarks/modules23_speed.py
 	$(PYTHON) benchmarks/driven_speed.py
 	$(PYTHON) benchmarks/path_engine_speed.py
-	$(PYTHON) benchmarks/paths_choice.py --readme README.md
+	$(PYTHON) benchmarks/standing.py --out $(OUT)/benchmark --readme README.md
 	$(PYTHON) benchmarks/startup.py --readme README.md
 
 # Results and caches only: never assets/ (assets/osim is source; assets/mjcf holds the committed demo MJCF).
