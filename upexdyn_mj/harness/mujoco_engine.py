@@ -21,9 +21,9 @@ from upexdyn_mj.harness.machine_load import MachineLoad
 from upexdyn_mj.harness.run_progress import RunProgress
 from upexdyn_mj.runtime.install import default_paths, equilibrate, installed, load_callbacks
 from upexdyn_mj.runtime.locking import lock_coordinates
-from upexdyn_mj.runtime.model_info import ModelInfo
+from upexdyn_mj.runtime.model_info import ModelInfo, describe
 from upexdyn_mj.runtime.mujoco_warnings import quiet, warning_counts
-from upexdyn_mj.runtime.pruning import drop_muscles
+from upexdyn_mj.runtime.pruning import left_out
 
 CHUNK_S = 0.25
 """simulated time per rollout call: a failed run is found within this much of its failure"""
@@ -104,12 +104,30 @@ class ExperimentModel:
 def prepare(
     spec: mujoco.MjSpec, *, free: Iterable[str], values: Mapping[str, float],
     timestep_s: float | None = None, integrator: str | None = None, drop_idle_muscles: bool = True,
+    moving_slides: bool = True,
 ) -> ExperimentModel:
     """Lock, compile and set the initial pose; ``values`` in rad or m.
 
     ``drop_idle_muscles``: leave out the muscles (actuator and tendon) that span no free coordinate.
+    ``moving_slides``: False leaves out the moving path points' slides, which only MuJoCo's tendons need
+    (:func:`~upexdyn_mj.runtime.locking.lock_coordinates`): for runs on OpenSim's paths or without muscles.
     """
-    edited, info, joint_qpos = lock_coordinates(spec, free=free, values=values)
+    kept = tuple(free)
+    info = describe(spec)
+    idle: tuple[str, ...] = ()
+    cut = None
+    if drop_idle_muscles:
+        # chosen on the whole model, so that they go in the locking's own deletions (one per body)
+        whole = compile_spec(spec)
+        joint_values = info.joint_values(dict(values))
+        qpos = whole.qpos0.copy()
+        for j in range(whole.njnt):
+            qpos[whole.jnt_qposadr[j]] = joint_values[whole.joint(j).name]
+        moving = [whole.jnt_dofadr[j] for j in range(whole.njnt) if info.root_coordinate(whole.joint(j).name) in kept]
+        idle = _idle_muscles(whole, qpos, moving)
+        cut = left_out(spec, whole, idle)  # with the path sites and wrap geoms only they used
+    edited, info, joint_qpos = lock_coordinates(spec, free=kept, values=values, moving_slides=moving_slides,
+                                                leave_out=cut)
     if timestep_s is not None:
         edited.option.timestep = timestep_s
     if integrator is not None:
@@ -118,11 +136,7 @@ def prepare(
     qpos = model.qpos0.copy()
     for name, value in joint_qpos.items():
         qpos[model.joint(name).qposadr[0]] = value
-    idle = _idle_muscles(model, qpos) if drop_idle_muscles else ()
-    if idle:
-        drop_muscles(edited, model, idle)  # with the path sites and wrap geoms only they used
-        model = compile_spec(edited)
-    return ExperimentModel(model, info, tuple(free), qpos, idle, edited, dict(values))
+    return ExperimentModel(model, info, kept, qpos, idle, edited, dict(values))
 
 
 def without_actuators(experiment: ExperimentModel, names: Iterable[str]) -> ExperimentModel:
@@ -143,25 +157,32 @@ def without_actuators(experiment: ExperimentModel, names: Iterable[str]) -> Expe
     return replace(experiment, model=compile_spec(edited), spec=edited)
 
 
-def _idle_muscles(model: mujoco.MjModel, qpos: np.ndarray, poses: int = 3, seed: int = 0) -> tuple[str, ...]:
-    """Muscle actuators whose tendon Jacobian is zero at the initial and at random poses.
+def _idle_muscles(model: mujoco.MjModel, qpos: np.ndarray, dofs: Iterable[int] | None = None, poses: int = 3,
+                  seed: int = 0) -> tuple[str, ...]:
+    """Muscle actuators whose tendon Jacobian is zero on ``dofs`` (default: every one) at ``qpos`` and at
+    random poses about it (the joints of ``dofs`` moved).
 
-    With the locked coordinates folded away, such a tendon spans no joint that is left,
-    so its muscle applies no generalized force and leaving it out changes nothing else
-    (a quarter to a half of the 50 muscles in a one-joint experiment, and as large a
-    share of the tendon and muscle cost).
+    With the locked coordinates folded away (or, in the whole model, with ``dofs`` those of the joints that
+    move with the free coordinates, slides of moving points among them), such a tendon spans no joint that is
+    left, so its muscle applies no generalized force and leaving it out changes nothing else (a quarter to a
+    half of the 50 muscles in a one-joint experiment, and as large a share of the tendon and muscle cost).
     """
     data = mujoco.MjData(model)
     rng = np.random.default_rng(seed)
     moving = np.zeros(model.ntendon, dtype=bool)
+    counted = np.zeros(model.nv, dtype=bool)
+    counted[list(range(model.nv)) if dofs is None else list(dofs)] = True
+    shaken = np.zeros(model.nq, dtype=bool)  # the qpos of the joints of those dofs
+    shaken[[model.jnt_qposadr[model.dof_jntid[d]] for d in np.flatnonzero(counted)]] = True
     for k in range(poses + 1):
-        data.qpos[:] = qpos if k == 0 else qpos + rng.uniform(-0.3, 0.3, model.nq)
+        data.qpos[:] = qpos if k == 0 else qpos + np.where(shaken, rng.uniform(-0.3, 0.3, model.nq), 0.0)
         mujoco.mj_kinematics(model, data)
         mujoco.mj_comPos(model, data)
         mujoco.mj_tendon(model, data)
-        for t in range(model.ntendon):  # ten_J is sparse (ten_J_rowadr, ten_J_rownnz)
-            start = model.ten_J_rowadr[t]
-            moving[t] |= np.abs(data.ten_J[start:start + model.ten_J_rownnz[t]]).max(initial=0.0) > 1e-12
+        for t in range(model.ntendon):  # ten_J is sparse (ten_J_rowadr, ten_J_rownnz, ten_J_colind)
+            row = slice(model.ten_J_rowadr[t], model.ten_J_rowadr[t] + model.ten_J_rownnz[t])
+            on = counted[model.ten_J_colind[row]]
+            moving[t] |= np.abs(data.ten_J[row][on]).max(initial=0.0) > 1e-12
     return tuple(model.actuator(i).name for i in range(model.nu)
                  if model.actuator_trntype[i] == mujoco.mjtTrn.mjTRN_TENDON
                  and not moving[model.actuator_trnid[i, 0]])

@@ -217,9 +217,11 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
         from upexdyn_mj.harness.mujoco_engine import prepare, simulate_all, without_actuators
         from upexdyn_mj.harness.step_limit import check_step
 
-        experiment_model = prepare(spec, free=free, values=start.values, timestep_s=timestep)
+        paths = _paths(request, spec)
+        experiment_model = prepare(spec, free=free, values=start.values, timestep_s=timestep,
+                                   moving_slides=muscles != "none" and paths == "mujoco")  # where tendons pull
         check_step(experiment_model, muscles=muscles != "none", given=_step_given(request, experiment_model))
-        experiment_model.paths = paths = _paths(request, spec)
+        experiment_model.paths = paths
         experiment_model.path_evaluation = request.path_evaluation
         runs = [experiment_model]
         active = [m for m in experiment.opensim_without if m not in experiment_model.idle_muscles]

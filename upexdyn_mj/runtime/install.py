@@ -124,12 +124,14 @@ def installed(model: mujoco.MjModel, data: mujoco.MjData, *, muscles: bool = Tru
     length, speed and moment arms from OpenSim's own path, computed by the path
     engine (:mod:`upexdyn_mj.runtime.opensim_paths`); its force is in ``actuator_force`` as ever, which
     MuJoCo applies along the tendon (``qfrc_actuator``), and the engine adds the rest of OpenSim's force
-    to ``qfrc_passive``; ``mujoco`` from its MuJoCo tendon.
+    to ``qfrc_passive``; ``mujoco`` from its MuJoCo tendon (refused for a model made without its
+    moving-point slides, :mod:`upexdyn_mj.runtime.moving_slides`).
     ``path_evaluation`` (:data:`PATH_EVALUATIONS`): with ``opensim`` paths and RK4, ``step`` computes
     each path once per step and carries it over to the step's other three evaluations
     (:mod:`upexdyn_mj.runtime.opensim_paths.between_steps`), ``stage`` at every evaluation.
     """
     from upexdyn_mj.runtime import restraints
+    from upexdyn_mj.runtime.moving_slides import slides_dropped
 
     with ExitStack() as stack:
         stack.enter_context(restraints.register(model, data, restraints.restraint_table(model)))
@@ -140,6 +142,9 @@ def installed(model: mujoco.MjModel, data: mujoco.MjData, *, muscles: bool = Tru
             paths = paths or default_paths(model)
             if paths not in PATHS:
                 raise ValueError(f"paths must be one of {PATHS}, got {paths!r}")
+            if paths == "mujoco" and slides_dropped(model):
+                raise ValueError("paths='mujoco' on a model made without its moving-point slides (load(..., "
+                                 "moving_slides=False)): its tendons' moving points would stay put; load it whole")
             if path_evaluation not in PATH_EVALUATIONS:
                 raise ValueError(f"path_evaluation must be one of {PATH_EVALUATIONS}, got {path_evaluation!r}")
             if paths == "opensim":

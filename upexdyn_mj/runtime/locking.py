@@ -8,12 +8,19 @@ exact: a hinge turned by a constant C after free joints J1..Jk satisfies
 
 A moving path point whose slides all follow the one free coordinate linearly
 moves on a straight line, so its slides become one (:func:`merge_slides`):
-fewer degrees of freedom and equalities for MuJoCo's constraint solver.
+fewer degrees of freedom and equalities for MuJoCo's constraint solver. Where MuJoCo's tendons do not
+pull (OpenSim's paths, or no muscles), the moving points' slides go altogether
+(:mod:`upexdyn_mj.runtime.moving_slides`).
+
+Everything locking leaves out goes in one deletion per body (:mod:`upexdyn_mj.runtime.deletion`), the
+equalities of the folded joints with them, and so may the muscles an experiment leaves out
+(:func:`~upexdyn_mj.runtime.pruning.left_out`): one element at a time, the module 2 elbow took 500
+deletions of about 2 ms each.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Collection, Iterable, Mapping
 from dataclasses import replace
 
 import mujoco
@@ -23,18 +30,28 @@ from converters.mjcf import schema
 from converters.mjcf.transforms import matrix_from_quat, quat_from_matrix
 from converters.rotations import axis_angle
 from upexdyn_mj.runtime.model_info import CouplingInfo, ModelInfo, describe
+from upexdyn_mj.runtime.moving_slides import fold_moving_slides, mark_dropped
+from upexdyn_mj.runtime.pruning import LeftOut, delete_muscles
 
 __all__ = ["lock_coordinates", "fold_joint", "merge_slides"]
 
 
 def fold_joint(spec: mujoco.MjSpec, joint: mujoco.MjsJoint, qpos: float) -> None:
     """Replace ``joint`` by the fixed transform it has at ``qpos``, then delete it."""
+    _fold(joint, qpos)
+    spec.delete(joint)
+
+
+def _fold(joint: mujoco.MjsJoint, qpos: float, folded: Collection[str] = ()) -> None:
+    """Put the fixed transform ``joint`` has at ``qpos`` into its body's pose (the joint is left to delete);
+    ``folded``: joints of the body folded already, whose deletion is pending."""
     body = joint.parent
     earlier = []
     for j in body.joints:
         if j.name == joint.name:
             break
-        earlier.append(j)
+        if j.name not in folded:
+            earlier.append(j)
     rotation = matrix_from_quat(body.quat)
     axis = np.asarray(joint.axis, dtype=float)
     axis = axis / np.linalg.norm(axis)
@@ -49,11 +66,11 @@ def fold_joint(spec: mujoco.MjSpec, joint: mujoco.MjsJoint, qpos: float) -> None
         body.pos = np.asarray(body.pos, dtype=float) + rotation @ (axis * qpos)
     else:
         raise ValueError(f"cannot fold joint {joint.name!r} of type {joint.type}")
-    spec.delete(joint)
 
 
 def lock_coordinates(
-    spec: mujoco.MjSpec, *, free: Iterable[str], values: Mapping[str, float]
+    spec: mujoco.MjSpec, *, free: Iterable[str], values: Mapping[str, float], moving_slides: bool = True,
+    leave_out: LeftOut | None = None,
 ) -> tuple[mujoco.MjSpec, ModelInfo, dict[str, float]]:
     """A copy of ``spec`` with every independent coordinate not in ``free`` locked.
 
@@ -61,6 +78,11 @@ def lock_coordinates(
         spec: A converted model (left unchanged).
         free: Independent coordinates that stay free.
         values: Values of independent coordinates [rad or m]; others are 0.
+        moving_slides: False: the slides of moving path points are folded away too, free coordinate or
+            not (:func:`~upexdyn_mj.runtime.moving_slides.drop_moving_slides`, at their values here): for
+            runs whose MuJoCo tendons pull nothing (OpenSim's paths, or no muscles).
+        leave_out: Muscles to leave out too, with their path objects, in the same deletions
+            (:func:`~upexdyn_mj.runtime.pruning.left_out`).
 
     Returns:
         The edited copy, the info of the *original* model (with the couplings of
@@ -75,9 +97,17 @@ def lock_coordinates(
                        f"choose from {list(info.independent)}")
     edited = spec.copy()
     qpos = info.joint_values(dict(values))
+    slides, folded = ([], []) if moving_slides else fold_moving_slides(edited, qpos)
+    names = set(slides)
     for joint in list(edited.joints):
-        if info.root_coordinate(joint.name) not in free:
-            fold_joint(edited, joint, qpos[joint.name])
+        if joint.name not in names and info.root_coordinate(joint.name) not in free:
+            _fold(joint, qpos[joint.name], names)
+            folded.append(joint)
+            names.add(joint.name)
+    if slides:
+        mark_dropped(edited)
+    # with their equalities, and the muscles left out with their tendons: one deletion per body, not per element
+    delete_muscles(edited, leave_out or LeftOut(), also=folded)
     remaining = {j.name for j in edited.joints}
     for name, coordinate in info.coordinates.items():
         if coordinate.joint not in remaining and coordinate.joint in qpos:

@@ -13,20 +13,33 @@ geom's mass counts only in a body without an explicit inertial, which
 from __future__ import annotations
 
 from collections.abc import Iterable
+from dataclasses import dataclass
 
 import mujoco
 
-__all__ = ["drop_muscles"]
+from upexdyn_mj.runtime.deletion import TreeElement, delete_together
+
+__all__ = ["drop_muscles", "LeftOut", "left_out", "delete_muscles"]
 
 
-def drop_muscles(spec: mujoco.MjSpec, model: mujoco.MjModel, names: Iterable[str]) -> None:
-    """Delete the actuators ``names`` and their tendons (of the same name) from ``spec``, and the sites and
-    geoms that only those tendons' paths used; ``model`` is ``spec`` compiled before.
+@dataclass(frozen=True)
+class LeftOut:
+    """Muscles to leave out of a spec, with the path sites and wrap geoms only they use, by name."""
+
+    muscles: tuple[str, ...] = ()
+    """actuators and their tendons (of the same name)"""
+    sites: tuple[str, ...] = ()
+    geoms: tuple[str, ...] = ()
+
+
+def left_out(spec: mujoco.MjSpec, model: mujoco.MjModel, names: Iterable[str]) -> LeftOut:
+    """The muscles ``names`` with the sites and geoms only their tendons' paths use; ``model`` is ``spec``
+    compiled (locked or not: the same objects serve the same tendons).
 
     A site or geom stays when anything else refers to it: a kept tendon, a sensor, an
     actuator or an equality, or (a geom) when its body's inertia comes from its geoms.
     """
-    names = set(names)
+    names = tuple(names)
     dropped = {model.tendon(name).id for name in names}
     sites: dict[int, bool] = {}  # object id -> used by a kept tendon
     geoms: dict[int, bool] = {}
@@ -45,17 +58,26 @@ def drop_muscles(spec: mujoco.MjSpec, model: mujoco.MjModel, names: Iterable[str
         sites[referred] = True
     for referred in _other_references(model, mujoco.mjtObj.mjOBJ_GEOM):
         geoms[referred] = True
-    site_names = [model.site(i).name for i, used in sites.items() if not used]
     geom_names = [model.geom(i).name for i, used in geoms.items() if not used]
-    for name in names:
-        spec.delete(spec.actuator(name))
-        spec.delete(spec.tendon(name))
-    for name in site_names:
-        spec.delete(spec.site(name))
-    for name in geom_names:
-        geom = spec.geom(name)
-        if not _counts_in_inertia(spec, geom):
-            spec.delete(geom)
+    return LeftOut(names, tuple(model.site(i).name for i, used in sites.items() if not used),
+                   tuple(name for name in geom_names if not _counts_in_inertia(spec, spec.geom(name))))
+
+
+def delete_muscles(spec: mujoco.MjSpec, cut: LeftOut, also: Iterable[TreeElement] = ()) -> None:
+    """Delete ``cut`` from ``spec``, and the tree elements ``also`` in the same pass (:func:`delete_together`:
+    the tendons go with their sites, the actuators with their tendons)."""
+    delete_together(spec, [*also, *(spec.site(n) for n in cut.sites), *(spec.geom(n) for n in cut.geoms)])
+    for name in cut.muscles:  # any the sites did not take
+        if (actuator := spec.actuator(name)) is not None:
+            spec.delete(actuator)
+        if (tendon := spec.tendon(name)) is not None:
+            spec.delete(tendon)
+
+
+def drop_muscles(spec: mujoco.MjSpec, model: mujoco.MjModel, names: Iterable[str]) -> None:
+    """Delete the actuators ``names`` and their tendons (of the same name) from ``spec``, and the sites and
+    geoms that only those tendons' paths used (:func:`left_out`); ``model`` is ``spec`` compiled before."""
+    delete_muscles(spec, left_out(spec, model, names))
 
 
 def _counts_in_inertia(spec: mujoco.MjSpec, geom: mujoco.MjsGeom) -> bool:
