@@ -1,10 +1,11 @@
 """The models OpenSim-path runs step: their size, what preparing them costs and what a step costs, with the
 moving path points' slides and without them (issue 20, "No dynamics the engine does not need").
 
-Per experiment (``--experiment``, default module 2 elbow, module 4 elbow, module 2 shoulder and the reach, ms41): degrees of
-freedom, equalities and bodies of the prepared model both ways, the best of ``--repeat`` times of ``prepare``
-(locking, compiling, leaving out the idle muscles), and the best of ``--repeat`` rounds of ``--steps``
-RK4 steps from the start pose, muscles passive on OpenSim's paths, per step. Then the whole module 6/7
+Per experiment (``--experiment``, default module 2 elbow, module 4 elbow, module 2 shoulder and the reach,
+ms41): degrees of freedom, equalities and bodies of the prepared model both ways, the best of ``--repeat``
+times of ``prepare`` (locking, compiling, leaving out the idle muscles), and the best of ``--repeat`` rounds
+of ``--steps`` RK4 steps from the start pose, muscles passive on OpenSim's paths (and without muscles:
+MuJoCo's own share), per step. Then the whole module 6/7
 model through :func:`upexdyn_mj.load` with every coordinate free, both ways, the same figures at 1 ms.
 
 On a shared machine time the variants in one session, interleaved (this script does), best of several.

@@ -51,6 +51,25 @@ def test_load_without_slides_keeps_every_joint_but_the_moving_points(demo):
     kept = {slim.joint(j).name for j in range(slim.njnt)}
     assert kept == {whole.joint(j).name for j in range(whole.njnt) if j not in slides}
     assert slides_dropped(slim) and not slides_dropped(whole)
+    assert slim.nbody == whole.nbody - 2 and slim.nsite == whole.nsite
+
+
+def test_the_points_sites_stay_where_the_slides_held_them_at_qpos0(demo):
+    """Each moving point's site, now on its parent body, is where the whole model's body put it with every
+    coordinate at qpos0 (its slides where their equalities hold them): the drawn tendons are the same."""
+    _, whole, slim = demo
+    data = {m: mujoco.MjData(m) for m in (whole, slim)}
+    for model, d in data.items():
+        for eq in range(model.neq):  # each coupled joint (slides among them) where its root's qpos0 puts it
+            if model.eq_type[eq] == mujoco.mjtEq.mjEQ_JOINT:
+                d.qpos[model.jnt_qposadr[model.eq_obj1id[eq]]] = model.eq_data[eq, 0]
+        mujoco.mj_kinematics(model, d)
+        mujoco.mj_tendon(model, d)
+    for i in range(slim.nsite):
+        name = slim.site(i).name
+        # the site's pose composed on the parent, as the compiler composes the body's: equal to round-off
+        np.testing.assert_allclose(data[slim].site_xpos[i], data[whole].site(name).xpos, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(data[slim].ten_length, data[whole].ten_length, rtol=0, atol=1e-15)
 
 
 def test_the_path_engine_gives_the_same_forces_without_the_slides(module2_4):
@@ -107,6 +126,9 @@ def test_the_module6_7_model_keeps_its_21_coordinates_and_13_couplings(release_d
     whole, slim = upexdyn_mj.load(path), upexdyn_mj.load(path, moving_slides=False)
     assert (whole.nv, whole.neq) == (88, 80)
     assert (slim.nv, slim.neq) == (21, 13)
+    # each moving point's body goes, its site on the parent body
+    assert whole.nbody - slim.nbody == len(moving_point_bodies(upexdyn_mj.load_spec(path)))
+    assert slim.nsite == whole.nsite
 
 
 @pytest.mark.parametrize("free", [["elbow_flexion"], ["shoulder_elv"]])
