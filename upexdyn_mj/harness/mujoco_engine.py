@@ -116,7 +116,7 @@ def prepare(
     info = describe(spec)
     idle: tuple[str, ...] = ()
     cut = None
-    if drop_idle_muscles:
+    if drop_idle_muscles and len(spec.actuators):
         # chosen on the whole model, so that they go in the locking's own deletions (one per body)
         whole = compile_spec(spec)
         joint_values = info.joint_values(dict(values))
