@@ -53,13 +53,30 @@ with installed(model, datas[0]), installed(model, datas[1]):
             mujoco.mj_step(model, data)
 out["data"] = [{name: [float(v).hex() for v in getattr(d, name)] for name in ("qfrc_passive", "act_dot",
                "actuator_force", "qpos")} for d in datas]
+out["numba_refreshed"] = "numba.np.linalg" in sys.modules  # numba's typing and lowering registries, loaded
 print(json.dumps(out))
 """
 
+# A child that fills the cache with the restraint callback alone, as a run without muscles does.
+_RESTRAINTS_ONLY = r"""
+import sys
+import mujoco
+from converters.mjcf import compile_spec, write_mjcf
+from converters.osim import read_osim
+from upexdyn_mj.runtime import restraints
+from upexdyn_mj.runtime.install import installed
 
-def _child(osim: Path, cache: Path) -> dict:
+model = compile_spec(write_mjcf(read_osim(sys.argv[1])).spec)
+data = mujoco.MjData(model)
+with installed(model, data, muscles=False):
+    mujoco.mj_forward(model, data)
+print(restraints._passive.cache_hits)
+"""
+
+
+def _child(osim: Path, cache: Path, program: str = _CHILD):  # type: ignore[no-untyped-def]
     env = dict(os.environ, NUMBA_CACHE_DIR=str(cache))
-    done = subprocess.run([sys.executable, "-c", _CHILD, str(osim)], env=env, cwd=REPO, check=True,
+    done = subprocess.run([sys.executable, "-c", program, str(osim)], env=env, cwd=REPO, check=True,
                           capture_output=True, text=True)
     return json.loads(done.stdout.strip().splitlines()[-1])
 
@@ -71,11 +88,14 @@ def schutte_osim(tutorial33_dir) -> Path:
 
 def test_a_process_loading_the_cache_gets_the_same_forces_as_the_one_that_filled_it(schutte_osim, tmp_path):
     cache = tmp_path / "numba"
-    first = _child(schutte_osim, cache)
-    assert first["hits"] == [0, 0, 0], "an empty cache: the first process compiles"
+    assert _child(schutte_osim, cache, _RESTRAINTS_ONLY) == 0, "an empty cache: the first process compiles"
     assert list(cache.rglob("*.nbc")), "and fills the cache"
+    # the restraints loaded without numba's refresh of its target, then the muscles compiled after it
+    first = _child(schutte_osim, cache)
+    assert first["hits"] == [1, 0, 0] and first["numba_refreshed"], "a partly filled cache: loaded, then compiled"
     second = _child(schutte_osim, cache)
     assert second["hits"] == [1, 1, 1], "the next process loads every callback from the cache"
+    assert not second["numba_refreshed"], "loading compiled code needs none of numba's compiler registries"
     assert second["data"] == first["data"]  # bit for bit, both MjData
     assert first["data"][0] != first["data"][1], "the two MjData got their own states and forces"
     # two processes at once, both from the cache

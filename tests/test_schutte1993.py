@@ -78,3 +78,29 @@ def test_isometric_fibre_length_equals_opensims_equilibrium(tutorial_model, name
         model.realizeDynamics(state)
         # measured within 1.2e-11 N over these muscles: both solve the same equilibrium to round-off
         assert force == pytest.approx(muscle.getTendonForce(state), rel=0, abs=1e-8)
+
+
+def _spline_value_reference(packed: np.ndarray, x: float) -> float:
+    """The SimmSpline value as ``spline_value`` computed it with ``np.searchsorted`` (side left)."""
+    n = int(packed[0])
+    xs, ys, b, c, d = (packed[1 + k * n:1 + (k + 1) * n] for k in range(5))
+    if x < xs[0]:
+        return ys[0] + (x - xs[0]) * b[0]
+    if x > xs[n - 1]:
+        return ys[n - 1] + (x - xs[n - 1]) * b[n - 1]
+    k = min(max(int(np.searchsorted(xs, x)) - 1, 0), n - 2)
+    dx = x - xs[k]
+    return ys[k] + dx * (b[k] + dx * (c[k] + dx * d[k]))
+
+
+def test_spline_value_picks_the_knot_interval_of_numpys_searchsorted_bit_for_bit():
+    # the active force-length knots of the tutorial's Schutte muscles (SimmSpline), unevenly spaced
+    knots = (-5.0, 0.0, 0.401, 0.402, 0.4035, 0.52725, 0.62875, 0.71875, 0.86125, 1.045, 1.2175, 1.43875, 1.61875,
+             1.62, 1.621, 2.2, 5.0)
+    values = (0.0, 0.0, 0.0, 0.0, 0.5328, 0.7272, 0.8165, 0.9615, 1.0, 0.9255, 0.7377, 0.6054, 0.5, 0.0, 0.0, 0.0, 0.0)
+    packed = schutte1993.pack_spline(CubicSpline(knots, values))
+    rng = np.random.default_rng(5)
+    points = [*knots, *np.nextafter(knots, -np.inf), *np.nextafter(knots, np.inf), *rng.uniform(-6.0, 6.0, 400)]
+    ours = [schutte1993.spline_value(packed, float(x)) for x in points]
+    np.testing.assert_array_equal(ours, [_spline_value_reference(packed, float(x)) for x in points])
+    assert np.isnan(schutte1993.spline_value(packed, float("nan")))

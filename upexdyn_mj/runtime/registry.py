@@ -123,8 +123,36 @@ def _install_locators() -> bool:
     return True
 
 
+def _install_loader() -> None:
+    """numba's cache look-up, without its refresh of the target context for the runtime's own functions.
+
+    numba refreshes the CPU target before every look-up: the process's first refresh imports and installs
+    every typing and lowering implementation numba has (scipy.linalg and every installed package's entry
+    points among them), some 0.3-0.5 s of a user's first command, of which loading compiled code needs
+    only the runtime library's symbols (NRT's), which the code calls. A miss compiles as ever, and numba's
+    compiler refreshes the target itself before it compiles.
+    """
+    cache_class = _numba_caching("Cache")
+    if getattr(cache_class.load_overload, "_runtime_loader", False):
+        return
+    full = cache_class.load_overload
+
+    def load_overload(self: Any, sig: Any, target_context: Any) -> Any:
+        if not isinstance(self._impl.locator, _RuntimeSources):
+            return full(self, sig, target_context)
+        from numba.core.runtime import rtsys
+
+        rtsys.initialize(target_context)
+        with self._guard_against_spurious_io_errors():
+            return self._load_overload(sig, target_context)
+
+    load_overload._runtime_loader = True  # type: ignore[attr-defined]
+    cache_class.load_overload = load_overload
+
+
 CACHE = _install_locators()
 """``cache=`` of every numba function of the runtime (importing this module installs the stamp)"""
+_install_loader()
 
 
 @intrinsic

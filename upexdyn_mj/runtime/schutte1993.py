@@ -61,7 +61,16 @@ def spline_value(packed: NDArray[np.float64], x: float) -> float:
         return ys[0] + (x - xs[0]) * b[0]
     if x > xs[n - 1]:
         return ys[n - 1] + (x - xs[n - 1]) * b[n - 1]
-    k = np.searchsorted(xs, x) - 1
+    # np.searchsorted(xs, x) (side left) by hand: numba's lives in numba.np.arraymath, whose import (it
+    # brings scipy.linalg, 0.4 s) a process loading this code from the cache would otherwise pay
+    lo, hi = 0, n
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if xs[mid] < x:
+            lo = mid + 1
+        else:
+            hi = mid
+    k = lo - 1
     if k < 0:
         k = 0
     if k > n - 2:
