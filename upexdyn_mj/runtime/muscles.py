@@ -1,7 +1,7 @@
 """Compiled muscle actuators: ``mjcb_act_dyn``, ``mjcb_act_gain`` and ``mjcb_act_bias`` in numba.
 
 The MJCF describes each muscle (:mod:`converters.mjcf.actuators`); this module
-turns those ``<custom>`` numerics into a table, registers an ``MjData`` with it
+registers an ``MjData`` with the table of those ``<custom>`` numerics (:mod:`upexdyn_mj.runtime.muscle_rows`)
 (:mod:`upexdyn_mj.runtime.registry`: a cfunc cannot read struct fields, so the
 arrays it needs are found by the ``mjData*`` it gets),
 and computes, per muscle actuator (Schutte1993: :mod:`upexdyn_mj.runtime.schutte1993`;
@@ -21,22 +21,15 @@ process symbol (:attr:`~upexdyn_mj.runtime.registry.Registry.compiled_address`).
 from __future__ import annotations
 
 import math
+import threading
 
 import mujoco
 import numpy as np
 from numba import carray, cfunc, njit, types
 
 from converters.mjcf import schema
-from converters.mjcf.schema import MILLARD_CURVE_FIELDS, MILLARD_FIELDS, SCHUTTE_CURVES
-from converters.muscles import (
-    ActiveForceLengthCurve,
-    FiberForceLengthCurve,
-    ForceVelocityCurve,
-    MillardCurves,
-    Muscle,
-    TendonForceLengthCurve,
-)
 from upexdyn_mj.runtime import millard2012
+from upexdyn_mj.runtime.muscle_rows import COLUMNS, MuscleTable, muscle_table
 from upexdyn_mj.runtime.opensim_paths import forces as opensim_forces
 from upexdyn_mj.runtime.registry import CACHE, Registration, Registry, address_of, find, pointer
 from upexdyn_mj.runtime.registry import row as registry_row
@@ -44,8 +37,7 @@ from upexdyn_mj.runtime.schutte1993 import derivatives, isometric
 
 __all__ = ["MuscleTable", "muscle_table", "register", "actuation_callbacks", "equilibrate", "COLUMNS"]
 
-COLUMNS = 9  # kind, actadr, offsets of the parameters and of up to five curves in the buffer, relaxation step
-_RELAX = 8
+_RELAX = 8  # the row's relaxation step (:data:`COLUMNS`)
 RELAXED_RATE = 2.0
 """largest -h d(rate)/d(fibre) left to the integrator: classical RK4 is stable to 2.78 (Euler to 2)"""
 # Columns of a registry row after the mjData address.
@@ -54,60 +46,9 @@ _REGISTRY = Registry(12, "muscles")
 _REGISTRY_ADDRESS, _REGISTRY_COLUMNS = _REGISTRY.compiled_address, _REGISTRY.columns  # compiled: call it
 _SCHUTTE = schema.SCHUTTE
 _MILLARD = schema.MILLARD
-
-
-class MuscleTable:
-    """Per actuator id a row of :data:`COLUMNS` (kind 0: not a muscle), and one buffer holding every
-    array as ``[length, values...]``; ``muscles`` keeps the rebuilt Millard muscles by actuator id."""
-
-    def __init__(self, rows: np.ndarray, buffer: np.ndarray, muscles: dict[int, Muscle]) -> None:
-        self.rows = np.ascontiguousarray(rows, dtype=np.float64)
-        self.buffer = np.ascontiguousarray(buffer, dtype=np.float64)
-        self.muscles = muscles
-
-
-def _millard_muscle(name: str, data: np.ndarray) -> Muscle:
-    fields = dict(zip(MILLARD_FIELDS, data[1:1 + len(MILLARD_FIELDS)], strict=True))
-    k = 1 + len(MILLARD_FIELDS)
-    curves = {}
-    for curve, names in MILLARD_CURVE_FIELDS.items():
-        curves[curve] = dict(zip(names, data[k:k + len(names)], strict=True))
-        k += len(names)
-    flags = ("ignore_tendon_compliance", "ignore_activation_dynamics")
-    return Muscle(name=name, kind="Millard2012EquilibriumMuscle", applies_force=True,
-                  curves=MillardCurves(ActiveForceLengthCurve(**curves["active_force_length"]),
-                                       ForceVelocityCurve(**curves["force_velocity"]),
-                                       FiberForceLengthCurve(**curves["fiber_force_length"]),
-                                       TendonForceLengthCurve(**curves["tendon_force_length"])),
-                  **{f: (bool(v) if f in flags else float(v)) for f, v in fields.items()})
-
-
-def muscle_table(model: mujoco.MjModel) -> MuscleTable:
-    """Read the muscles of a converted model from its ``muscle:<name>`` numerics."""
-    numerics = schema.numerics(model, schema.MUSCLE)
-    rows = np.zeros((model.nu, COLUMNS))
-    buffer: list[float] = [0.0]  # offset 0: an empty array
-    muscles = {}
-
-    def put(array: np.ndarray) -> int:
-        buffer.append(float(len(array)))
-        buffer.extend(np.asarray(array, dtype=float))
-        return len(buffer) - len(array) - 1
-
-    for i in range(model.nu):
-        name = model.actuator(i).name
-        data = numerics.get(name)
-        if data is None:
-            continue
-        rows[i, 0], rows[i, 1] = data[0], model.actuator_actadr[i]
-        if int(data[0]) == _SCHUTTE:
-            arrays = [data[1:9]] + [numerics[f"{name}:{curve}"] for curve in SCHUTTE_CURVES]
-        else:
-            muscles[i] = _millard_muscle(name, data)
-            arrays = list(millard2012.pack_muscle(muscles[i]))
-        for k, array in enumerate(arrays):
-            rows[i, 2 + k] = put(array)
-    return MuscleTable(rows, np.array(buffer), muscles)
+_STIFFEST: dict[bytes, float] = {}
+"""per muscle (kind and packed arrays), its largest fibre stiffness (``_stiffness``) [1/s]"""
+_STIFFEST_LOCK = threading.Lock()  # two runs register at once, in threads: the second finds the first's
 
 
 @njit(cache=CACHE)
@@ -174,10 +115,21 @@ def relaxation_steps(table: MuscleTable, timestep: float, target: float = RELAXE
     for i, row in enumerate(table.rows):
         if int(row[0]) == 0 or (int(row[0]) == _MILLARD and _array(table.buffer, row[2])[millard2012.RIGID] > 0.5):
             continue
-        z = _stiffness(row, table.buffer) * timestep
+        z = _stiffest(row, table.buffer) * timestep
         if z > target:
             steps[i] = timestep * (1.0 / target - 1.0 / z)
     return steps
+
+
+def _stiffest(row: np.ndarray, buffer: np.ndarray) -> float:
+    """``_stiffness`` of the muscle in ``row``, computed once per process and muscle (2,436 states, 10-20 ms)."""
+    count = 6 if int(row[0]) == _MILLARD else 4
+    key = b"".join([row[:1].tobytes(), *(np.ascontiguousarray(_array(buffer, row[2 + k])).tobytes()
+                                         for k in range(count))])
+    with _STIFFEST_LOCK:
+        if key not in _STIFFEST:
+            _STIFFEST[key] = float(_stiffness(row, buffer))
+        return _STIFFEST[key]
 
 
 @njit(cache=CACHE, error_model="numpy")
