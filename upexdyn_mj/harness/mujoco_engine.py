@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import threading
 import time
 from collections.abc import Callable, Iterable, Mapping
 from concurrent.futures import ThreadPoolExecutor
@@ -28,7 +29,8 @@ from upexdyn_mj.runtime.pruning import drop_muscles
 CHUNK_S = 0.25
 """simulated time per rollout call: a failed run is found within this much of its failure"""
 
-__all__ = ["MujocoRun", "ExperimentModel", "prepare", "without_actuators", "simulate", "simulate_all"]
+__all__ = ["MujocoRun", "ExperimentModel", "prepare", "without_actuators", "simulate", "simulate_all",
+           "start_loading_callbacks"]
 
 
 @dataclass(frozen=True)
@@ -327,6 +329,25 @@ def _rollout_in_chunks(model: mujoco.MjModel, data: mujoco.MjData, state0: np.nd
         interrupts.reached(start[0])
     interrupts.reached(None)
     return np.vstack(parts)
+
+
+def start_loading_callbacks(*, muscles: bool) -> threading.Thread:
+    """Load the compiled callbacks (numba's cache, 0.3-1 s) in a thread of their own, so that the loading
+    overlaps the model's preparation: LLVM lets go of the GIL while it reads and links the code.
+
+    :func:`simulate_all` loads them again, which waits for an import still under way here; a failure here
+    is left to that call to raise, where the user sees it (the thread keeps quiet).
+    """
+
+    def load() -> None:
+        try:
+            load_callbacks(muscles)
+        except Exception:  # raised again in the main thread, by simulate_all's own call
+            pass
+
+    thread = threading.Thread(target=load, name="upexdyn-callbacks", daemon=True)
+    thread.start()
+    return thread
 
 
 def simulate_all(runs: list[ExperimentModel], duration_s: float, muscles: str, activation: float | None,

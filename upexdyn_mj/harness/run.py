@@ -188,6 +188,9 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
     model_path = request.model_path()
     model = model or read_subject(model_path, msl=request.muscle_file)
     check_request(request, model)
+    if request.engine == "mujoco":  # the compiled callbacks load in a thread while the model is made
+        from upexdyn_mj.harness.mujoco_engine import start_loading_callbacks
+        start_loading_callbacks(muscles=request.experiment.muscles != "none")
     made = provenance()  # now: its date is the run's
     experiment = request.experiment
     muscles = experiment.muscles

@@ -38,7 +38,7 @@ import numpy as np
 
 from converters.mjcf import schema
 from upexdyn_mj.errors import InputError
-from upexdyn_mj.runtime.restraints import restraint_table
+from upexdyn_mj.runtime.restraint_rows import restraint_table
 
 if TYPE_CHECKING:
     from upexdyn_mj.harness.mujoco_engine import ExperimentModel

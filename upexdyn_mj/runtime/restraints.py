@@ -2,8 +2,9 @@
 
 Each MjData it serves is registered (:mod:`upexdyn_mj.runtime.registry`) with its
 ``qpos``, ``qvel``, ``qfrc_passive`` and a table of restraints
-(:data:`RESTRAINT_COLUMNS` per row, :func:`restraint_table`), read from the
-model's own ``restraint:`` and ``coordinate:`` numerics (:mod:`converters.mjcf.schema`).
+(:data:`RESTRAINT_COLUMNS` per row, :func:`restraint_table`, both from
+:mod:`upexdyn_mj.runtime.restraint_rows`), read from the model's own ``restraint:``
+and ``coordinate:`` numerics (:mod:`converters.mjcf.schema`).
 
 Everything here, the callback included, is cached by numba (:data:`~upexdyn_mj.runtime.registry.CACHE`):
 the callback reads the registry's address from a process symbol, not from a Python global.
@@ -15,8 +16,8 @@ import mujoco
 import numpy as np
 from numba import carray, cfunc, njit, types
 
-from converters.mjcf import schema
 from upexdyn_mj.runtime.registry import CACHE, Registration, Registry, address_of, find, pointer, row
+from upexdyn_mj.runtime.restraint_rows import RESTRAINT_COLUMNS, restraint_table
 
 __all__ = ["register", "passive_callback", "limit_force", "restraint_table", "RESTRAINT_COLUMNS"]
 
@@ -24,7 +25,6 @@ __all__ = ["register", "passive_callback", "limit_force", "restraint_table", "RE
 _QPOS, _QVEL, _QFRC_PASSIVE, _RESTRAINTS, _NRESTRAINT, _NQ, _NV = range(1, 8)
 _REGISTRY = Registry(8, "restraints")
 _TABLE_ADDRESS, _COLUMNS = _REGISTRY.compiled_address, _REGISTRY.columns  # compiled code calls _TABLE_ADDRESS()
-RESTRAINT_COLUMNS = 10  # qposadr, dofadr, slope, offset, q_up, q_low, k_up, k_low, damping, transition
 
 
 @njit(cache=CACHE, fastmath=False)
@@ -91,16 +91,3 @@ def register(model: mujoco.MjModel, data: mujoco.MjData, restraints: np.ndarray)
     values = (data.qpos.ctypes.data, data.qvel.ctypes.data, data.qfrc_passive.ctypes.data, restraints.ctypes.data,
               len(restraints), model.nq, model.nv)
     return _REGISTRY.register(data, values, keep=restraints)
-
-
-def restraint_table(model: mujoco.MjModel) -> np.ndarray:
-    """Rows of :data:`RESTRAINT_COLUMNS` for every restraint left in ``model`` (a locked coordinate's are gone)."""
-    coordinates = schema.numerics(model, schema.COORDINATE)
-    acts_on = schema.texts(model, schema.RESTRAINT)
-    rows = []
-    for name, parameters in schema.numerics(model, schema.RESTRAINT).items():
-        coordinate = acts_on[name]
-        slope, offset = coordinates[coordinate][:2]
-        joint = model.joint(coordinate)  # the writer names a coordinate's primary joint after it
-        rows.append([joint.qposadr[0], joint.dofadr[0], slope, offset, *parameters[:len(schema.RESTRAINT_FIELDS)]])
-    return np.array(rows, dtype=float).reshape(-1, RESTRAINT_COLUMNS)
