@@ -111,7 +111,7 @@ gravity-all:
 	$(MAKE) gravity-shoulder gravity-elbow gravity-wrist FAMILY=schutte2014
 
 demo:
-	$(CLI) gravity --joint elbow --model demo --out "$(OUT)" --overwrite
+	$(CLI) gravity --joint elbow --model demo --pictures --out "$(OUT)" --overwrite
 
 # Module 4: EMG-driven, one joint free (the wrist: deviation and flexion), FAMILY's module 2/4 file.
 emg-shoulder:

@@ -19,6 +19,7 @@ def test_gravity_elbow_demo_writes_trajectory_metrics_and_plot(tmp_path, capsys)
     out = tmp_path / "module1_elbow_demo"
     for name in ("trajectory.csv", "metrics.json", "plot.png"):
         assert (out / name).is_file() and (out / name).stat().st_size > 0, name
+    assert not (out / "start.png").exists() and not (out / "end.png").exists(), "pictures are drawn on request"
     metrics = json.loads((out / "metrics.json").read_text())
     assert METRIC_KEYS <= set(metrics)
     assert metrics["experiment"] == "module1_elbow"
@@ -29,6 +30,15 @@ def test_gravity_elbow_demo_writes_trajectory_metrics_and_plot(tmp_path, capsys)
     for coordinate in metrics["coordinates"]:
         assert coordinate in header
     assert "RMSE" in capsys.readouterr().out
+
+
+def test_pictures_are_drawn_with_pictures_and_an_overwrite_without_them_leaves_none_of_the_old(tmp_path):
+    argv = ["gravity", "--joint", "elbow", "--model", "demo", "--duration", "0.2", "--out", str(tmp_path)]
+    out = tmp_path / "module1_elbow_demo"
+    assert main(argv + ["--pictures"]) == 0
+    assert (out / "start.png").stat().st_size > 0 and (out / "end.png").stat().st_size > 0
+    assert main(argv + ["--overwrite"]) == 0
+    assert (out / "plot.png").is_file() and not (out / "start.png").exists() and not (out / "end.png").exists()
 
 
 def test_gravity_second_run_without_overwrite_returns_2_and_keeps_the_first(tmp_path, capsys):
@@ -127,7 +137,7 @@ def test_convert_broken_model_returns_2_naming_the_file(tmp_path, capsys):
 
 def test_a_run_of_a_converted_mjcf_says_opensim_reads_only_the_osim(tmp_path, capsys):
     mjcf = REPO / "assets" / "mjcf" / "demo_arm.xml"
-    assert main(["gravity", "--joint", "elbow", "--model", str(mjcf), "--out", str(tmp_path)]) == 0
+    assert main(["gravity", "--joint", "elbow", "--model", str(mjcf), "--pictures", "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
     assert "elbow_flexion vs opensim: not run: OpenSim reads the .osim, not this MJCF" in out
     assert (tmp_path / "module1_elbow_demo_arm" / "end.png").is_file()

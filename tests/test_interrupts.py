@@ -127,7 +127,7 @@ def test_a_run_interrupted_while_it_writes_its_files_leaves_the_earlier_set_whol
     """SIGTERM while the new set is being written (plot and pictures: the issue's case, which left new
     numbers beside the old pictures): 0.02-0.1 s to the exit measured here."""
     out = tmp_path / "out"
-    argv = ["gravity", "--joint", "elbow", "--model", "demo", "--out", str(out)]
+    argv = ["gravity", "--joint", "elbow", "--model", "demo", "--pictures", "--out", str(out)]
     assert main(argv) == 0
     earlier = _snapshot(out)
     assert {"start.png", "end.png", "metrics.json"} <= {Path(name).name for name in earlier}
@@ -151,7 +151,8 @@ def test_an_overwrite_replaces_the_whole_set_and_a_killed_runs_partial_folder_is
     (killed / "metrics.json").write_text("{}")
     assert main(argv) == 2  # the earlier set is kept unless --overwrite
     assert main(argv + ["--overwrite"]) == 0
-    assert sorted(p.name for p in folder.iterdir()) == sorted(set(RUN_FILES) - {"run.mp4"})
+    # the set of a run without --pictures or --video: the earlier set's video is gone with the rest
+    assert sorted(p.name for p in folder.iterdir()) == sorted(set(RUN_FILES) - {"run.mp4", "start.png", "end.png"})
     assert (folder / "metrics.json").read_text() != "{}"
     assert not _hidden(out)
 

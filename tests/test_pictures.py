@@ -164,7 +164,7 @@ def test_a_run_writes_its_start_and_end_pictures_and_a_video(tmp_path):
 
     out = tmp_path / "runs"
     assert main(["gravity", "--joint", "elbow", "--model", "demo", "--duration", "1", "--out", str(out),
-                 "--video"]) == 0
+                 "--pictures", "--video"]) == 0
     folder = out / "module1_elbow_demo"
     start, end = (matplotlib.image.imread(folder / name)[..., :3] for name in ("start.png", "end.png"))
     assert start.shape == (480, 480, 3)

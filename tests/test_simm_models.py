@@ -239,7 +239,7 @@ def test_every_run_command_takes_the_muscle_file_of_a_joint_file(simm_dir, tmp_p
                         "0\t0.1\n1\t0.1\n")
     out = tmp_path / "out"
     assert main(["forward", "--model", str(lone), "--msl", str(renamed), "--controls", str(controls),
-                 "--duration", "0.02", "--out", str(out)]) == 0
+                 "--duration", "0.02", "--pictures", "--out", str(out)]) == 0
     metrics = json.loads((out / "forward_dynamic" / "metrics.json").read_text())
     assert metrics["stock"] is False and (out / "forward_dynamic" / "start.png").is_file()
     capsys.readouterr()

@@ -29,8 +29,8 @@ from pathlib import Path
 from types import FrameType
 from typing import Any, TypeVar
 
-__all__ = ["EXIT_CODE", "SIGNALS", "install", "register", "unregister", "deferred", "reached", "reached_s",
-           "written", "before_workers", "leave_to_parent", "in_child"]
+__all__ = ["EXIT_CODE", "SIGNALS", "install", "handled", "register", "unregister", "deferred", "reached",
+           "reached_s", "written", "before_workers", "leave_to_parent", "in_child"]
 
 EXIT_CODE = 130
 """128 + SIGINT: what a shell reports for a command ended by Ctrl-C"""
@@ -56,6 +56,11 @@ def install(report: Callable[[float | None, list[Path]], None]) -> None:
     _report = report
     for number in SIGNALS:
         signal.signal(number, _on_signal)
+
+
+def handled() -> bool:
+    """Whether :func:`install` was called: this process ends itself on a signal (the ``upexdyn-run`` command)."""
+    return _report is not None
 
 
 def before_workers() -> None:

@@ -11,6 +11,7 @@ from upexdyn_mj.cli.options import cache_option, data_options
 from upexdyn_mj.errors import InputError
 
 if TYPE_CHECKING:
+    from upexdyn_mj.harness.plot_process import PlotProcess
     from upexdyn_mj.harness.run import Request
     from upexdyn_mj.harness.subject import Subject
 
@@ -18,7 +19,8 @@ __all__ = ["add_run_options", "parse_set", "parse_free", "execute"]
 
 
 def add_run_options(parser: argparse.ArgumentParser, *, duration: str, free: str) -> None:
-    """--engine, --set, --free, --duration, --long, --timestep, --out, --overwrite, the data folders and --cache."""
+    """--engine, --set, --free, --duration, --long, --timestep, --paths, --out, --overwrite, --pictures, --video,
+    --geometry, the data folders and --cache."""
     parser.add_argument("--engine", default="mujoco", choices=("mujoco", "opensim"),
                         help="mujoco, or the same run in OpenSim 4.6 (slow)")
     parser.add_argument("--set", action="append", default=[], metavar="COORD=VALUE",
@@ -45,6 +47,9 @@ def add_run_options(parser: argparse.ArgumentParser, *, duration: str, free: str
     parser.add_argument("--msl", metavar="FILE.msl",
                         help="with a SIMM joint file as --model: its muscle file (default: the .msl of the same "
                              "stem beside it, else the one its muscle_file line names)")
+    parser.add_argument("--pictures", action="store_true",
+                        help="also write start.png and end.png: the model at the run's first and last pose "
+                             "(prepared while the simulation runs; 0.3-0.7 s more for a short run)")
     parser.add_argument("--video", action="store_true",
                         help="also write run.mp4: the run in real time, 30 frames per simulated second")
     parser.add_argument("--geometry", metavar="DIR",
@@ -84,6 +89,20 @@ def parse_free(items: list[str] | None) -> tuple[str, ...] | None:
 
 def execute(request: Request, args: argparse.Namespace, model: Subject | None = None) -> int:
     """Check ``request``, run it and write its results to ``OUT/<label>/``; prints a summary."""
+    from upexdyn_mj import interrupts
+    from upexdyn_mj.harness.plot_process import PlotProcess
+
+    # the command's own process (it ends itself on a signal, with its children): plot.png is drawn in a child
+    # forked now, before any thread starts, which imports matplotlib while this one reads the model and runs
+    plotter = PlotProcess() if interrupts.handled() else None
+    try:
+        return _execute(request, args, model, plotter)
+    finally:
+        if plotter is not None:
+            plotter.close()
+
+
+def _execute(request: Request, args: argparse.Namespace, model: Subject | None, plotter: PlotProcess | None) -> int:
     from upexdyn_mj.cli.options import writable_folder
     from upexdyn_mj.harness.outcome import refuse_overwrite
     from upexdyn_mj.harness.pictures import Painter
@@ -97,11 +116,22 @@ def execute(request: Request, args: argparse.Namespace, model: Subject | None = 
     check_request(request, model)
     directory = out / request.label
     refuse_overwrite([directory / name for name in RUN_FILES], args.overwrite)
-    painter = Painter(args.geometry)
-    # matplotlib (0.25 s) is imported while the simulations run: they let go of the GIL
+    painter = Painter(args.geometry)  # a bad --geometry is refused now, not after the run
+    drawn = args.pictures or args.video
+
+    def meanwhile() -> None:
+        """While the simulations run (they let go of the GIL): matplotlib's import (0.3-0.5 s), unless the
+        figure is drawn in its own process, and, if asked for, the model to draw and its GL context, in this
+        thread, which draws the pictures after the run (with matplotlib's PNG writer)."""
+        if plotter is None or args.pictures:
+            load_matplotlib()
+        if drawn:
+            painter.prepare(request.model_path(), request.muscle_file)
+
     outcome = run(request, announce=lambda line: print(line, file=sys.stderr, flush=True), model=model,
-                  meanwhile=load_matplotlib)
-    write_outputs(outcome, directory, overwrite=args.overwrite, painter=painter, video=args.video)
+                  meanwhile=meanwhile)
+    write_outputs(outcome, directory, overwrite=args.overwrite, painter=painter, pictures=args.pictures,
+                  video=args.video, plotter=plotter)
     summarise(outcome.metrics, directory)
     return 0
 

@@ -74,6 +74,15 @@ class Painter:
         self._geometry, self._cache = geometry, cache
         self._models: dict[Path, tuple[RenderModel, ModelInfo]] = {}
 
+    def prepare(self, model_path: Path, muscle_file: Path | None = None) -> None:
+        """Make ``model_path`` ready to draw now, its off-screen GL context too (together 0.3-0.6 s), e.g.
+        while a simulation runs; the pictures are then drawn in the same thread (a GL context is current
+        in the thread that made it)."""
+        from upexdyn_mj.pictures.images import HEIGHT, WIDTH
+
+        scene, _ = self._scene(model_path, muscle_file)
+        scene.renderer(WIDTH, HEIGHT)
+
     def stills(self, motion: Motion, directory: Path) -> list[Path]:
         """``start.png`` and ``end.png`` of ``motion`` in ``directory``, framed alike."""
         from upexdyn_mj.pictures.images import render_poses, save_png
