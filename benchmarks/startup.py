@@ -12,9 +12,11 @@ warm-up run:
 
 ``--breakdown`` times the parts of one warm run inside a fresh process, each
 imported on its own before the command runs: the interpreter, numpy and mujoco,
-numba and its CPU target, the restraint and muscle callbacks (compiled, or loaded
-from the cache), matplotlib, the plotting module, and the rest of the command (of
-which the simulations, ``wall_s`` in metrics.json).
+numba and its CPU target (LLVM), the restraint and muscle callbacks (compiled, or
+loaded from the cache), and the rest of the command (of which the simulations,
+``wall_s`` in metrics.json). The command runs as ``upexdyn-run`` does, with its
+signal handler, so that its figure is drawn in a process of its own
+(:mod:`upexdyn_mj.harness.plot_process`): matplotlib is not imported here.
 
 Module 2 needs the fitted conversion in the cache (``UPEXDYN_CACHE``); without it
 the first run fits the muscle paths against OpenSim 4.6 for a minute or two.
@@ -39,7 +41,7 @@ COMMANDS = {
     "module 1": ["gravity", "--joint", "elbow"],
     "module 2": ["gravity", "--joint", "elbow", "--muscles", "passive"],
 }
-TARGETS_S = {"module 1": 1.5, "module 2": 2.5}
+TARGETS_S = {"module 1": 1.0, "module 2": 1.5}  # issue 20 ("Whole process, warm caches, quiet machine")
 
 # Runs in the child: each part imported on its own, then the command itself (which finds them imported).
 _BREAKDOWN = r"""
@@ -53,8 +55,8 @@ import numba
 parts["numba"] = time.perf_counter() - t
 t = time.perf_counter()
 from numba.core.registry import cpu_target
-cpu_target.target_context.refresh()  # what compiling or loading from the cache needs first (imports scipy.linalg)
-parts["numba CPU target"] = time.perf_counter() - t
+cpu_target.target_context  # LLVM's JIT and numba's helpers: what loading from the cache needs first
+parts["numba CPU target (LLVM)"] = time.perf_counter() - t
 t = time.perf_counter()
 import upexdyn_mj.runtime.restraints
 parts["restraint callback"] = time.perf_counter() - t
@@ -62,14 +64,9 @@ if "--muscles" in sys.argv:
     t = time.perf_counter()
     import upexdyn_mj.runtime.muscles
     parts["muscle callbacks"] = time.perf_counter() - t
-t = time.perf_counter()
-from matplotlib.figure import Figure
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-parts["matplotlib Figure, Agg"] = time.perf_counter() - t
-t = time.perf_counter()
-import upexdyn_mj.harness.plotting
-parts["plotting module"] = time.perf_counter() - t
+from upexdyn_mj import interrupts
 from upexdyn_mj.cli import main
+interrupts.install(lambda reached_s, written: None)  # as upexdyn-run: the figure in a process of its own
 t = time.perf_counter()
 main(sys.argv[1:])
 parts["rest of the command"] = time.perf_counter() - t

@@ -11,8 +11,6 @@ import sys
 from collections.abc import Iterable, Iterator
 from typing import TypeVar
 
-from tqdm import tqdm
-
 __all__ = ["bar", "set_quiet", "shown"]
 
 _T = TypeVar("_T")
@@ -33,5 +31,7 @@ def shown(requested: bool = True) -> bool:
 def bar(items: Iterable[_T], *, desc: str, unit: str, requested: bool = True, total: int | None = None,
         leave: bool = False) -> Iterator[_T]:
     """``items``, with a bar over them where :func:`shown`."""
+    from tqdm import tqdm  # here: importing it costs 0.05-0.1 s that a command without bars need not pay
+
     return iter(tqdm(items, desc=desc, unit=unit, total=total, leave=leave, file=sys.stderr,
                      disable=not shown(requested)))

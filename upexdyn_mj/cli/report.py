@@ -12,7 +12,7 @@ __all__ = ["add_command"]
 
 
 def add_command(commands: argparse._SubParsersAction) -> None:
-    from upexdyn_mj.report.suite import SUITE_FAMILIES
+    from upexdyn_mj.report import SUITE_FAMILIES  # not from the suite: the parser should import no engine
 
     report = commands.add_parser(
         "report", help="run the whole benchmark in MuJoCo and write the report", formatter_class=HELP_FORMAT,

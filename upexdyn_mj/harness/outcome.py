@@ -4,10 +4,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from upexdyn_mj.errors import OutputExists
+
+if TYPE_CHECKING:  # in annotations only: the CLI imports this module to check its outputs, before numpy is needed
+    import numpy as np
 
 __all__ = ["Outcome", "Motion", "OUTPUT_FILES", "PICTURE_FILES", "VIDEO_FILE", "refuse_overwrite"]
 

@@ -10,10 +10,12 @@ from __future__ import annotations
 
 import sys
 import time
-
-from tqdm import tqdm
+from typing import TYPE_CHECKING
 
 from upexdyn_mj.progress import shown
+
+if TYPE_CHECKING:
+    from tqdm import tqdm
 
 __all__ = ["RunProgress", "SHOW_OVER_S"]
 
@@ -40,6 +42,8 @@ class RunProgress:
         if self.bar is None:
             if not shown() or self.estimated_total_s(done_s) <= self.show_over_s:
                 return
+            from tqdm import tqdm  # imported for a bar only (0.05-0.1 s)
+
             # initial: tqdm's rate, and so the time left, counts the time from here on only; a tick comes once
             # per chunk, each worth drawing (mininterval 0)
             self.bar = tqdm(total=round(self.duration_s, 6), initial=round(done_s, 6), desc=self.desc,

@@ -274,7 +274,9 @@ def write_storage(
         "\t".join(["time", *cols]),
     ]
     data = np.column_stack([t, *cols.values()]) if cols else t[:, None]
-    body = ["\t".join(repr(float(x)) for x in row) for row in data]
+    # tolist: Python floats, whose repr is the shortest that reads back exactly, without one float() per numpy
+    # scalar (a module 2 run's 5,001 rows of 47 states: 0.38 s before, 0.36 s; repr itself is the rest)
+    body = ["\t".join(map(repr, row)) for row in data.tolist()]
     if not overwrite and os.path.lexists(path):
         raise FileExistsError(f"{os.fspath(path)} exists; pass overwrite=True "
                               "to replace it")

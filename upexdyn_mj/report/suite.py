@@ -22,11 +22,9 @@ from upexdyn_mj.harness.pictures import Painter
 from upexdyn_mj.harness.results import write_outputs
 from upexdyn_mj.harness.run import Request, run
 from upexdyn_mj.progress import bar
+from upexdyn_mj.report import SUITE_FAMILIES
 
 __all__ = ["Entry", "run_suite", "SUITE_FAMILIES"]
-
-SUITE_FAMILIES = ("ms41", "schutte2014")
-"""the families of BENCHMARK.md whose files serve every module (ms33 and millard41 repeat ms41's paths)"""
 
 
 @dataclass
