@@ -112,6 +112,10 @@ def _execute(request: Request, args: argparse.Namespace, model: Subject | None, 
     from upexdyn_mj.harness.subject import read_subject
 
     out = writable_folder("--out", Path(args.out))
+    if request.engine == "mujoco":  # numba's import and the cached callbacks, in a thread while the model is read
+        from upexdyn_mj.harness.mujoco_engine import start_loading_callbacks
+
+        start_loading_callbacks(muscles=request.experiment.muscles != "none")
     model = model or read_subject(request.model_path(), msl=request.muscle_file)
     check_request(request, model)
     directory = out / request.label

@@ -331,12 +331,13 @@ def _rollout_in_chunks(model: mujoco.MjModel, data: mujoco.MjData, state0: np.nd
     return np.vstack(parts)
 
 
-def start_loading_callbacks(*, muscles: bool) -> threading.Thread:
+def start_loading_callbacks(*, muscles: bool) -> threading.Thread | None:
     """Load the compiled callbacks (numba's cache, 0.3-1 s) in a thread of their own, so that the loading
     overlaps the model's preparation: LLVM lets go of the GIL while it reads and links the code.
 
     :func:`simulate_all` loads them again, which waits for an import still under way here; a failure here
-    is left to that call to raise, where the user sees it (the thread keeps quiet).
+    is left to that call to raise, where the user sees it (the thread keeps quiet). Once per process (None
+    when a load of these callbacks, or of more, was started before).
     """
 
     def load() -> None:
@@ -345,9 +346,18 @@ def start_loading_callbacks(*, muscles: bool) -> threading.Thread:
         except Exception:  # raised again in the main thread, by simulate_all's own call
             pass
 
+    with _STARTED_LOCK:
+        if True in _STARTED or muscles in _STARTED:  # started already, these callbacks or more
+            return None
+        _STARTED.add(muscles)
     thread = threading.Thread(target=load, name="upexdyn-callbacks", daemon=True)
     thread.start()
     return thread
+
+
+_STARTED: set[bool] = set()
+"""the ``muscles`` of every :func:`start_loading_callbacks` of this process: a load starts once"""
+_STARTED_LOCK = threading.Lock()
 
 
 def simulate_all(runs: list[ExperimentModel], duration_s: float, muscles: str, activation: float | None,
