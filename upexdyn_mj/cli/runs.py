@@ -49,7 +49,7 @@ def add_run_options(parser: argparse.ArgumentParser, *, duration: str, free: str
                              "stem beside it, else the one its muscle_file line names)")
     parser.add_argument("--pictures", action="store_true",
                         help="also write start.png and end.png: the model at the run's first and last pose "
-                             "(prepared while the simulation runs; 0.3-0.7 s more for a short run)")
+                             "(made ready while the simulation runs; about 0.75 s more for a short run)")
     parser.add_argument("--video", action="store_true",
                         help="also write run.mp4: the run in real time, 30 frames per simulated second")
     parser.add_argument("--geometry", metavar="DIR",
@@ -126,8 +126,8 @@ def _execute(request: Request, args: argparse.Namespace, model: Subject | None, 
     def meanwhile() -> None:
         """While the simulations run (they let go of the GIL): matplotlib's import (0.3-0.5 s), unless the
         figure is drawn in its own process, and, if asked for, the model to draw and its GL context, in this
-        thread, which draws the pictures after the run (with matplotlib's PNG writer)."""
-        if plotter is None or args.pictures:
+        thread, which draws the pictures after the run."""
+        if plotter is None:
             load_matplotlib()
         if drawn:
             painter.prepare(request.model_path(), request.muscle_file)

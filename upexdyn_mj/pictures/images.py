@@ -35,7 +35,9 @@ def render_poses(scene: RenderModel, poses: Sequence[NDArray[np.float64]], width
 
 
 def save_png(image: NDArray[np.uint8], path: str | Path) -> Path:
-    import matplotlib.image
+    """``image`` (height, width, 3) as a PNG, written by Pillow, as ``matplotlib.image.imsave`` writes it, without
+    importing matplotlib (0.3-0.5 s), which a run whose figure is drawn in a process of its own never needs."""
+    from PIL import Image
 
-    matplotlib.image.imsave(str(path), image)
+    Image.fromarray(np.ascontiguousarray(image, dtype=np.uint8)).save(str(path), format="PNG")
     return Path(path)
