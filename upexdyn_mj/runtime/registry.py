@@ -52,7 +52,8 @@ _COMPILED = tuple(_HERE / f"{name}.py" for name in
                    "opensim_paths/between_steps",
                    "wraps/ellipsoid",
                    "wraps/ellipsoid_math", "wraps/ellipsoid_surface", "wraps/ellipsoid_tangent",
-                   "wraps/sphere_cylinder", "wraps/wrap_math", "wraps/torus", "wraps/torus_math"))
+                   "wraps/sphere_cylinder", "wraps/cylinder_spiral", "wraps/wrap_math", "wraps/torus",
+                   "wraps/torus_math"))
 """the modules whose functions numba caches"""
 _SOURCES = (*sorted(_HERE.rglob("*.py")), _HERE.parents[1] / "converters" / "mjcf" / "schema.py")
 """what their compiled code depends on: each other (calls, intrinsics, constants), the rest of the runtime (a

@@ -67,6 +67,7 @@ _SIGNIFICANT_M = np.finfo(float).eps ** 0.875  # SimTK::SignificantReal: closer 
 _SLOTS = 8  # wrap results remembered per path wrap in one computation (one per segment it was tried on)
 _KEY = 6 + RESULT_SIZE  # a remembered wrap's inputs: both ends in the wrap frame, the previous wrap
 _MEMO = _KEY + 1 + RESULT_SIZE  # ... then its code and its result
+_BUFFERS = 2 * RESULT_SIZE + 6  # a wrap's result, the best one, a segment's ends
 
 
 @njit(cache=CACHE, error_model="numpy")
@@ -201,8 +202,8 @@ def _recall(memo: np.ndarray, bits: np.ndarray, count: int, i: int, ends_bits: n
 @njit(cache=CACHE, error_model="numpy")
 def _remember(memo: np.ndarray, counts: np.ndarray, i: int, ends: np.ndarray, previous: np.ndarray, code: int,
               result: np.ndarray) -> None:
-    s = counts[i] % _SLOTS
-    counts[i] += 1
+    s = int(counts[i]) % _SLOTS
+    counts[i] += 1.0
     for k in range(6):
         memo[i, s, k] = ends[k]
     for k in range(RESULT_SIZE):
@@ -262,13 +263,15 @@ def compute_path(path: np.ndarray, points: np.ndarray, functions: np.ndarray, co
 @njit(cache=CACHE, error_model="numpy")
 def _apply_wraps(first_point, n_points, first_wrap, n_wraps, points, coordinates, wraps, objects, qpos,  # type: ignore[no-untyped-def]
                  xpos, xmat, previous, wrap_length, entries, n, cache, near) -> int:
-    buffers = np.zeros(2 * RESULT_SIZE + 6)  # result, best, the segment's ends
-    result, best, ends = buffers[:RESULT_SIZE], buffers[RESULT_SIZE:2 * RESULT_SIZE], buffers[2 * RESULT_SIZE:]
+    # one allocation: result, best, the segment's ends, the memo's counts, then the memo (no need to clear)
+    buffers = np.empty(_BUFFERS + n_wraps + n_wraps * _SLOTS * _MEMO)
+    buffers[:_BUFFERS + n_wraps] = 0.0
+    result, best, ends = buffers[:RESULT_SIZE], buffers[RESULT_SIZE:2 * RESULT_SIZE], buffers[2 * RESULT_SIZE:_BUFFERS]
+    counts = buffers[_BUFFERS:_BUFFERS + n_wraps]
     ends_bits, previous_bits = ends.view(np.uint64), previous.view(np.uint64)
     clock = near[near.shape[0] - 1, 0, 0] if near is not None else 0.0
-    memo = np.empty((n_wraps, _SLOTS, _MEMO))
+    memo = buffers[_BUFFERS + n_wraps:].reshape((n_wraps, _SLOTS, _MEMO))
     memo_bits = memo.view(np.uint64)
-    counts = np.zeros(n_wraps, dtype=np.int64)
     swapped = False  # the first two wraps' order
     code0, code1 = NO_WRAP, NO_WRAP
     max_iterations = 1 if n_wraps < 2 else 8
@@ -317,7 +320,7 @@ def _apply_wraps(first_point, n_points, first_wrap, n_wraps, points, coordinates
                 o1, o2 = _wrap_object_of(entries, pt1, wraps), _wrap_object_of(entries, pt2, wraps)
                 if o1 < 0 or o2 < 0 or o1 != o2:
                     _segment_ends(entries, pt1, pt2, obj, objects, xpos, xmat, ends)
-                    code = _recall(memo, memo_bits, counts[wi], wi, ends_bits, previous_bits[w], result)
+                    code = _recall(memo, memo_bits, int(counts[wi]), wi, ends_bits, previous_bits[w], result)
                     if code < 0 and near is not None:
                         code = recall_kept(near, w, ends, previous_bits[w], result, clock,
                                             int(objects[obj, 0]) == ELLIPSOID)

@@ -66,6 +66,7 @@ NUM_FAN_SAMPLES = 300
 """hybrid: the fan's blades are chord points i/300, i = 1 .. 298"""
 SV_BOUNDARY_BLEND = 0.3
 """hybrid: the axial solution fades out when its chord parameter is within 0.3 of either end"""
+_WORK_ROWS = 26
 @njit(cache=CACHE, error_model="numpy")
 def _no_wrap(previous, result, factor, code):
     """The early returns: r1/r2 are the previous wrap's times its (NaN) factor, over the new factor."""
@@ -90,10 +91,9 @@ def wrap_ellipsoid(p1_m, p2_m, dims_m, wrap_axis, wrap_sign, method, single_wrap
     (written). Returns NO_WRAP, INSIDE_RADIUS or MANDATORY_WRAP.
     """
     factor = 3.0 / (dims_m[0] + dims_m[1] + dims_m[2])
-    p1 = np.empty(3)
-    p2 = np.empty(3)
-    m = np.zeros(3)  # the centre, kept as in OpenSim (origin * factor)
-    a = np.empty(3)
+    work = np.empty((_WORK_ROWS, 3))  # every 3-vector below is a row: one allocation, not 26
+    p1, p2, a = work[0], work[1], work[2]
+    m = work[3]  # the centre, kept as in OpenSim (origin * factor)
     for i in range(3):
         p1[i] = p1_m[i] * factor
         p2[i] = p2_m[i] * factor
@@ -109,7 +109,7 @@ def wrap_ellipsoid(p1_m, p2_m, dims_m, wrap_axis, wrap_sign, method, single_wrap
     if p1e < -0.0001 or p2e < -0.0001:
         return _no_wrap(previous, result, factor, INSIDE_RADIUS)
 
-    p1p2 = np.empty(3)
+    p1p2 = work[4]
     for i in range(3):
         p1p2[i] = p1[i] - p2[i]
     p1m = normalize_or_zero(p1[0] - m[0], p1[1] - m[1], p1[2] - m[2])
@@ -119,8 +119,7 @@ def wrap_ellipsoid(p1_m, p2_m, dims_m, wrap_axis, wrap_sign, method, single_wrap
         return _no_wrap(previous, result, factor, NO_WRAP)
 
     # does the line p1 -> p2 cross the ellipsoid between them?
-    f1 = np.empty(3)
-    f2 = np.empty(3)
+    f1, f2 = work[5], work[6]
     for i in range(3):
         f1[i] = p1p2[i] / a[i]
         f2[i] = (p2[i] - m[i]) / a[i]
@@ -135,16 +134,14 @@ def wrap_ellipsoid(p1_m, p2_m, dims_m, wrap_axis, wrap_sign, method, single_wrap
     if not (0.0 < l1 and l1 < 1.0) or not (0.0 < l2 and l2 < 1.0):
         return _no_wrap(previous, result, factor, NO_WRAP)
 
-    r1 = np.empty(3)  # the chord's intersections with the surface, later the tangent points
-    r2 = np.empty(3)
-    c1 = np.empty(3)
-    sv = np.empty(3)
+    r1, r2 = work[7], work[8]  # the chord's intersections with the surface, later the tangent points
+    c1, sv = work[9], work[10]
     for i in range(3):
         r1[i] = p2[i] + l1 * p1p2[i]
         r2[i] = p2[i] + l2 * p1p2[i]
         c1[i] = previous[C1 + i]
         sv[i] = previous[SV + i]
-    r1r2 = np.empty(3)
+    r1r2 = work[11]
     for i in range(3):
         r1r2[i] = r2[i] - r1[i]
 
@@ -152,10 +149,9 @@ def wrap_ellipsoid(p1_m, p2_m, dims_m, wrap_axis, wrap_sign, method, single_wrap
     # axial ("Frans"): for each axis, where the chord crosses the plane normal to it, and the closest
     # surface point in that plane (the 2-d problem)
     mu0, mu1, mu2 = normalize_or_zero(p1p2[0], p1p2[1], p1p2[2])
-    mu = np.array([abs(mu0), abs(mu1), abs(mu2)])
-    t = np.empty(3)
-    t_sv = np.empty((3, 3))
-    t_c1 = np.empty((3, 3))
+    mu, t = work[12], work[13]
+    mu[0], mu[1], mu[2] = abs(mu0), abs(mu1), abs(mu2)
+    t_sv, t_c1 = work[14:17], work[17:20]
     for i in range(3):
         t[i] = (m[i] - r1[i]) / r1r2[i]
         for j in range(3):
@@ -186,7 +182,7 @@ def wrap_ellipsoid(p1_m, p2_m, dims_m, wrap_axis, wrap_sign, method, single_wrap
                 sv[i] = t_sv[best, i]
         if method == HYBRID and mu[best] < MU_BLEND_MAX:
             # fan: average the unit vectors from chord points to their closest surface points
-            v_sum = np.zeros(3)
+            v_sum = work[20]
             for i in range(3):
                 t_sv[2, i] = r1[i] + 0.5 * r1r2[i]
             # the closest point of a blade not found keeps the one before (t_c1[0], as OpenSim)
@@ -198,7 +194,7 @@ def wrap_ellipsoid(p1_m, p2_m, dims_m, wrap_axis, wrap_sign, method, single_wrap
             t_c1[0, 0] = t_sv[2, 0] + vx
             t_c1[0, 1] = t_sv[2, 1] + vy
             t_c1[0, 2] = t_sv[2, 2] + vz
-            out = np.empty((1, 3))
+            out = work[21:22]
             if mu[best] <= MU_BLEND_MIN:
                 out[0, :] = c1
                 find_closest_point(a[0], a[1], a[2], t_c1[0, 0], t_c1[0, 1], t_c1[0, 2], dims_m, -1, out, 0)
@@ -219,7 +215,7 @@ def wrap_ellipsoid(p1_m, p2_m, dims_m, wrap_axis, wrap_sign, method, single_wrap
                     c1[i] = out[0, i]
                 fan_weight = one_minus_t
     else:  # midpoint
-        out = np.empty((1, 3))
+        out = work[21:22]
         for i in range(3):
             sv[i] = r1[i] + 0.5 * (r2[i] - r1[i])
             out[0, i] = c1[i]
@@ -250,17 +246,16 @@ def wrap_ellipsoid(p1_m, p2_m, dims_m, wrap_axis, wrap_sign, method, single_wrap
             if fan_weight > 0.0:
                 bisection = (orig_c1_axis + c1[wrap_axis]) / 2.0
                 c1[wrap_axis] = c1[wrap_axis] + fan_weight * (bisection - c1[wrap_axis])
-                out = np.empty((1, 3))
+                out = work[21:22]
                 out[0, :] = c1
                 find_closest_point(a[0], a[1], a[2], c1[0], c1[1], c1[2], dims_m, -1, out, 0)
                 for i in range(3):
                     c1[i] = out[0, i]
 
     # the plane through p1, p2 and c1
-    p1c1 = np.empty(3)
+    p1c1, vs = work[22], work[23]
     for i in range(3):
         p1c1[i] = p1[i] - c1[i]
-    vs = np.empty(3)
     vs[0], vs[1], vs[2] = normalize_or_zero(p1p2[1] * p1c1[2] - p1p2[2] * p1c1[1],
                                             p1p2[2] * p1c1[0] - p1p2[0] * p1c1[2],
                                             p1p2[0] * p1c1[1] - p1p2[1] * p1c1[0])
@@ -278,8 +273,7 @@ def wrap_ellipsoid(p1_m, p2_m, dims_m, wrap_axis, wrap_sign, method, single_wrap
         result[FLAG] = 1.0
         return MANDATORY_WRAP
 
-    w1 = np.empty(3)
-    w2 = np.empty(3)
+    w1, w2 = work[24], work[25]
     length, n_points = calc_distance_on_ellipsoid(r1, r2, m, a, vs, vs4, False, factor, w1, w2)
     if wrap_sign != 0 and n_points > 2:
         # a wrong-way wrap: the first or last surface segment folds back towards p1 or p2

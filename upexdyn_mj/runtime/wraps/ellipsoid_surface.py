@@ -54,10 +54,13 @@ def calc_distance_on_ellipsoid(r1, r2, m, a, vs, vs4, far_side_wrap, factor, w_f
     for i in range(1, 3):
         if abs(vs[i]) > abs(vs[imax]):
             imax = i
-    u = np.zeros(3)
+    work = np.empty((10, 3))  # every buffer below is a row: one allocation
+    u = work[0]
+    for i in range(3):
+        u[i] = 0.0
     u[imax] = 1.0
     mu = (-(vs[0] * m[0] + vs[1] * m[1] + vs[2] * m[2]) - vs4) / (vs[0] * u[0] + vs[1] * u[1] + vs[2] * u[2])
-    a0 = np.empty(3)
+    a0 = work[1]
     for i in range(3):
         a0[i] = m[i] + mu * u[i]
     ar1 = normalize_or_zero(r1[0] - a0[0], r1[1] - a0[1], r1[2] - a0[2])
@@ -71,20 +74,17 @@ def calc_distance_on_ellipsoid(r1, r2, m, a, vs, vs4, far_side_wrap, factor, w_f
                 ar1[0] * ar2[1] - ar1[1] * ar2[0])
     vsy = (vsz[1] * ar1[2] - vsz[2] * ar1[1], vsz[2] * ar1[0] - vsz[0] * ar1[2],
            vsz[0] * ar1[1] - vsz[1] * ar1[0])
-    r0 = np.empty((3, 3))  # columns: ar1, vsy, vsz
+    r0 = work[2:5]  # columns: ar1, vsy, vsz
     for i in range(3):
         r0[i, 0] = ar1[i]
         r0[i, 1] = vsy[i]
         r0[i, 2] = vsz[i]
-    f2 = np.empty(3)
+    f2 = work[5]
     for j in range(3):
         f2[j] = (a0[j] - m[j]) / a[j]
     cc = (f2[0] * f2[0] + f2[1] * f2[1] + f2[2] * f2[2]) - 1.0
 
-    r = np.empty(3)
-    f1 = np.empty(3)
-    prev = np.empty(3)
-    cur = np.empty(3)
+    r, f1, prev, cur = work[6], work[7], work[8], work[9]
     for j in range(3):
         prev[j] = r1[j]
     total = 0.0

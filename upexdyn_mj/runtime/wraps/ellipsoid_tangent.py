@@ -26,11 +26,17 @@ def invert4(m, out):
     pivot is exactly zero: SimTK then throws ("Matrix is singular"), which aborts OpenSim's path
     computation; the caller fills NaN instead.
     """
+    return _invert4(m, out, np.empty(4), np.empty(4))
+
+
+@njit(cache=CACHE, error_model="numpy")
+def _invert4(m, out, ipiv, work):
+    """:func:`invert4` with its pivots and work row given (float64[4] each): calcTangentPoint inverts in its
+    inner loop, where an allocation per inverse cost as much as the inverse."""
     lu = out
     for i in range(4):
         for j in range(4):
             lu[i, j] = m[i, j]
-    ipiv = np.empty(4, dtype=np.int64)
     ok = True
     for j in range(4):
         # idamax: the first row with the largest |a| (NaN never counts as larger)
@@ -76,7 +82,6 @@ def invert4(m, out):
         for i in range(j):
             lu[i, j] *= ajj
     # dgetri: solve inv(A) * L = inv(U), column by column from the right
-    work = np.empty(4)
     for j in range(3, -1, -1):
         for i in range(j + 1, 4):
             work[i] = lu[i, j]
@@ -87,7 +92,7 @@ def invert4(m, out):
                 for i in range(4):
                     lu[i, j] += temp * lu[i, jj]
     for j in range(2, -1, -1):  # undo the row interchanges as column swaps
-        jp = ipiv[j]
+        jp = int(ipiv[j])
         if jp != j:
             for i in range(4):
                 tmp = lu[i, j]
@@ -125,14 +130,12 @@ def calc_tangent_point(p1e, r1, p1, m, a, vs, vs4):
         for i in range(3):
             r1[i] = p1[i]
         return True
-    nr1 = np.empty(3)
-    ee = np.empty(4)
-    v = np.empty(4)
-    vt = np.zeros(4)
-    diag = np.empty(4)
-    dedth = np.empty((4, 4))
-    dedth2 = np.empty((4, 4))
-    ddinv2 = np.empty((4, 4))
+    work = np.empty((5, 4, 4))  # one allocation for every buffer (each costs as much as a residual)
+    dedth, dedth2, ddinv2 = work[0], work[1], work[2]
+    nr1, ee, v, vt = work[3, 0], work[3, 1], work[3, 2], work[3, 3]
+    diag, ipiv, lapack_work = work[4, 0], work[4, 1], work[4, 2]
+    for i in range(4):
+        vt[i] = 0.0
     for i in range(3):
         nr1[i] = 2.0 * (r1[i] - m[i]) / (a[i] * a[i])
     d1 = -(nr1[0] * r1[0] + nr1[1] * r1[1] + nr1[2] * r1[2])
@@ -174,7 +177,7 @@ def calc_tangent_point(p1e, r1, p1, m, a, vs, vs4):
         while ssq >= ssqo and nit2 < 1000:
             for i in range(4):
                 dedth2[i, i] = diag[i] * (1.0 + alpha)
-            if not invert4(dedth2, ddinv2):
+            if not _invert4(dedth2, ddinv2, ipiv, lapack_work):
                 for i in range(3):
                     r1[i] = np.nan
                 return False

@@ -16,9 +16,9 @@ statement by statement, quirks included; the ones a caller sees:
   coincide, acos of a dot product rounded above 1 gives a NaN length, and a mandatory wrap is taken anyway;
 - cylinder: a line parallel to the axis reads IntersectLines' unset points as zero (see there);
 - cylinder: with ``single_wrap`` false and a wrap longer than 4 mm, the tangent points slide along the
-  axis until tangent to 0.1 degree (``_adjust_tangent_point``, up to 100 passes); with ``single_wrap``
-  true they stay where the apex-plane construction put them. OpenSim also adjusts a single wrap when
-  the model's visualizer is on: pass ``single_wrap=False`` then.
+  axis until tangent to 0.1 degree (``_adjust_tangent_point``, up to 100 passes: :mod:`.cylinder_spiral`);
+  with ``single_wrap`` true they stay where the apex-plane construction put them. OpenSim also adjusts a
+  single wrap when the model's visualizer is on: pass ``single_wrap=False`` then.
 """
 
 from __future__ import annotations
@@ -30,6 +30,7 @@ from numba import njit
 from upexdyn_mj.runtime.registry import CACHE
 
 from .common import C1, FACTOR, FLAG, INSIDE_RADIUS, LENGTH, MANDATORY_WRAP, NO_WRAP, R1, R2, RESULT_SIZE, SV, WRAPPED
+from .cylinder_spiral import spiral_path
 from .wrap_math import (
     DN,
     ORIGIN,
@@ -43,7 +44,6 @@ from .wrap_math import (
     intersect_lines,
     norm,
     normalize_or_zero,
-    rotate_about_z,
     scale,
     sub,
     two_pi_minus,
@@ -52,12 +52,6 @@ from .wrap_math import (
 
 __all__ = ["wrap_sphere", "wrap_cylinder"]
 
-_MAX_ITERATIONS = 100
-"""``WrapCylinder.cpp``: passes of tangent-point adjustment"""
-_TANGENCY_THRESHOLD_RAD = 0.1 * math.pi / 180.0
-"""``WrapCylinder.cpp``: 0.1 degree (its comment says 1)"""
-_SEGMENT_M = 0.002
-"""length of one drawn wrap segment; the cylinder adjusts tangency only with two or more"""
 
 
 @njit(cache=CACHE, error_model="numpy")
@@ -218,65 +212,6 @@ def _cylinder_candidates(p, radius_m):
 
 
 @njit(cache=CACHE, error_model="numpy")
-def _spiral_point(r1, theta_rad, axial_m, sense, t):
-    """``CalcSpiralWrapPoint(t)``: r1 turned by sense t theta about the axis and moved t axial along it."""
-    turned = rotate_about_z(sense * t * theta_rad, r1)
-    shift_m = t * axial_m
-    return (turned[0] + DN[0] * shift_m, turned[1] + DN[1] * shift_m, turned[2] + DN[2] * shift_m)
-
-
-@njit(cache=CACHE, error_model="numpy")
-def _adjust_tangent_point(pt, r, w):
-    """``WrapCylinder::_adjust_tangent_point``: (r, moved) with r slid along the axis unless pt-r and r-w
-    make the same angle with it to within the threshold (it overshoots by 1.5, as OpenSim does)."""
-    pr, _ = normalize_or_zero(sub(r, pt))
-    rw, _ = normalize_or_zero(sub(w, r))
-    alpha = math.acos(dot(pr, DN))
-    omega = math.acos(dot(rw, DN))
-    if abs(alpha - omega) > _TANGENCY_THRESHOLD_RAD:
-        p1a, _ = closest_point_on_line(pt, r, DN)
-        w1a, _ = closest_point_on_line(w, r, DN)
-        _, _, _, hit, _ = intersect_lines(pt, w, p1a, w1a)
-        return (r[0] + 1.5 * (hit[0] - r[0]), r[1] + 1.5 * (hit[1] - r[1]), r[2] + 1.5 * (hit[2] - r[2])), True
-    return r, False
-
-
-@njit(cache=CACHE, error_model="numpy")
-def _spiral_path(pt1, pt2, r1, r2, radius_m, far_side_wrap, single_wrap):
-    """``WrapCylinder::_make_spiral_path`` without the drawn points: (r1, r2, wrap_path_length [m]).
-
-    The helix from r1 to r2 is measured; unless the wrap is single (no visualizer), whenever it has two or
-    more 2 mm segments the tangent points are adjusted against its second and second-to-last sample points
-    and the helix restarts, at most 100 times.
-    """
-    sense = -1.0 if far_side_wrap else 1.0
-    iterations = 0
-    while True:
-        r1a, _ = closest_point_on_line(r1, P0, DN)
-        r2a, _ = closest_point_on_line(r2, P0, DN)
-        axial_m = dot(sub(r2a, r1a), DN)
-        uu = sub(r1, r1a)
-        vv = sub(r2, r2a)
-        theta_rad = math.atan2(dot(cross(uu, vv), DN), dot(uu, vv))
-        if far_side_wrap:
-            theta_rad = two_pi_minus(theta_rad)
-        x_m = radius_m * theta_rad
-        length_m = math.sqrt(x_m * x_m + axial_m * axial_m)
-        if single_wrap or iterations >= _MAX_ITERATIONS:
-            return r1, r2, length_m
-        segments = length_m / _SEGMENT_M
-        if not segments >= 2.0:  # (int) segments < 2: the loop never reaches its point i = 1
-            return r1, r2, length_m
-        t = 1.0 / float(int(segments))
-        r1, moved1 = _adjust_tangent_point(pt1, r1, _spiral_point(r1, theta_rad, axial_m, sense, t))
-        # OpenSim's lambda reads the r1 just adjusted, with the old theta and axial distance
-        r2, moved2 = _adjust_tangent_point(pt2, r2, _spiral_point(r1, theta_rad, axial_m, sense, 1.0 - t))
-        if not (moved1 or moved2):
-            return r1, r2, length_m
-        iterations += 1
-
-
-@njit(cache=CACHE, error_model="numpy")
 def wrap_cylinder(p1, p2, dims, wrap_axis, wrap_sign, method, single_wrap, previous, result):
     """``WrapCylinder::wrapLine``; dims = [radius_m, length_m], axis z, centred; returns the ``WrapAction``.
 
@@ -385,5 +320,5 @@ def wrap_cylinder(p1, p2, dims, wrap_axis, wrap_sign, method, single_wrap, previ
     half_length_m = dims[1] / 2.0
     if (r1[2] < -half_length_m or r1[2] > half_length_m) and (r2[2] < -half_length_m or r2[2] > half_length_m):
         return _end(result, NO_WRAP, r1, r2, 0.0, False)
-    r1, r2, length_m = _spiral_path(pt1, pt2, r1, r2, radius_m, long_wrap, single_wrap)
+    r1, r2, length_m, _ = spiral_path(pt1, pt2, r1, r2, radius_m, long_wrap, single_wrap)
     return _end(result, return_code, r1, r2, length_m, True)

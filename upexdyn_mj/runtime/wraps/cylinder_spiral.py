@@ -1,0 +1,181 @@
+"""``WrapCylinder::_make_spiral_path`` of OpenSim 4.6, compiled: the helix between the tangent points and
+OpenSim's tangent-point adjustment, each pass in a handful of operations.
+
+OpenSim's adjustment slides r1 and r2 along the axis, each by 1.5 times its distance from where the line from
+its end point through the helix's second (or second-to-last) sample point passes the axis line through it,
+until both lines make the helix's angle with the axis to 0.1 degree, at most 100 passes. On MoBL-ARMS' tori and
+finger cylinders most wraps run all 100 passes: the passes oscillate and drift (long wraps drift without end,
+OpenSim's 100th pass is where they happen to be), so there is no converged answer to solve for, and OpenSim's
+100th pass is what the engine must give. Each pass is computed as OpenSim computes it, test for test, but from
+what stays fixed across the passes:
+
+- r1 and r2 move along the axis only (their x and y stay to the bit), so the helix's turn theta, the sample
+  points' radial parts and their distance from r1, r2, pt1 and pt2 across the axis are fixed per sample count;
+- a pass's quantities are then its heights alone: the helix's axial distance and length, the two angles of
+  each test (``acos`` of a height over a distance, as OpenSim's ``NormalizeOrZero`` and ``acos``), and where the
+  line from pt through the sample point passes the axis line through r: at the height of the line's point
+  whose radial part is nearest r's (its parameter is fixed), which ``IntersectLines`` finds in general form.
+
+Results differ from OpenSim's step-by-step computation by round-off alone (the same tests decide the same
+moves); a pass whose line is within round-off of the degenerate cases of ``IntersectLines`` or
+``NormalizeOrZero`` is computed as OpenSim computes it (:func:`_slid`, :func:`_misalignment`).
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from upexdyn_mj.runtime.registry import CACHE
+
+from .wrap_math import (
+    DN,
+    EPS,
+    P0,
+    closest_point_on_line,
+    cross,
+    dot,
+    intersect_lines,
+    normalize_or_zero,
+    rotate_about_z,
+    sub,
+    two_pi_minus,
+)
+
+__all__ = ["spiral_path", "MAX_ITERATIONS", "TANGENCY_THRESHOLD_RAD", "SEGMENT_M"]
+
+MAX_ITERATIONS = 100
+"""``WrapCylinder.cpp``: passes of tangent-point adjustment"""
+TANGENCY_THRESHOLD_RAD = 0.1 * math.pi / 180.0
+"""``WrapCylinder.cpp``: 0.1 degree (its comment says 1)"""
+SEGMENT_M = 0.002
+"""length of one drawn wrap segment; the cylinder adjusts tangency only with two or more"""
+_PARALLEL = 1e-12
+"""a line pt -> sample point this close to the axis's direction (squared sine) or this flat [m] is left to
+``IntersectLines`` itself, which calls lines parallel below 2e-13 and a direction zero below ``Eps``"""
+
+
+@njit(cache=CACHE, error_model="numpy")
+def _helix(r1, r2, radius_m, far_side_wrap):
+    """(theta [rad], axial distance [m], length [m]) of the helix r1 -> r2, as the top of OpenSim's loop."""
+    r1a, _ = closest_point_on_line(r1, P0, DN)
+    r2a, _ = closest_point_on_line(r2, P0, DN)
+    axial_m = dot(sub(r2a, r1a), DN)
+    uu = sub(r1, r1a)
+    vv = sub(r2, r2a)
+    theta_rad = math.atan2(dot(cross(uu, vv), DN), dot(uu, vv))
+    if far_side_wrap:
+        theta_rad = two_pi_minus(theta_rad)
+    x_m = radius_m * theta_rad
+    return theta_rad, axial_m, math.sqrt(x_m * x_m + axial_m * axial_m)
+
+
+@njit(cache=CACHE, error_model="numpy")
+def _spiral_point(r1, theta_rad, axial_m, sense, t):
+    """``CalcSpiralWrapPoint(t)``: r1 turned by sense t theta about the axis and moved t axial along it."""
+    turned = rotate_about_z(sense * t * theta_rad, r1)
+    shift_m = t * axial_m
+    return (turned[0] + DN[0] * shift_m, turned[1] + DN[1] * shift_m, turned[2] + DN[2] * shift_m)
+
+
+@njit(cache=CACHE, error_model="numpy")
+def _misalignment(pt, r, w):
+    """``_adjust_tangent_point``'s test: |alpha - omega| [rad], the angles pt -> r and r -> w make with the axis."""
+    pr, _ = normalize_or_zero(sub(r, pt))
+    rw, _ = normalize_or_zero(sub(w, r))
+    return abs(math.acos(dot(pr, DN)) - math.acos(dot(rw, DN)))
+
+
+@njit(cache=CACHE, error_model="numpy")
+def _slid(pt, r, w):
+    """``_adjust_tangent_point``'s move: r slid along the axis 1.5 times as far as where line pt-w passes it."""
+    p1a, _ = closest_point_on_line(pt, r, DN)
+    w1a, _ = closest_point_on_line(w, r, DN)
+    _, _, _, hit, _ = intersect_lines(pt, w, p1a, w1a)
+    return (r[0] + 1.5 * (hit[0] - r[0]), r[1] + 1.5 * (hit[1] - r[1]), r[2] + 1.5 * (hit[2] - r[2]))
+
+
+@njit(cache=CACHE, error_model="numpy", inline="always")
+def _polar(dx, dy, dz):
+    """``acos(dot(NormalizeOrZero(d), dn))`` [rad], operation for operation; NaN where d is too short for a
+    direction (the caller computes that pass as OpenSim does)."""
+    mag = math.sqrt(dx * dx + dy * dy + dz * dz)
+    if not mag >= EPS:
+        return math.nan
+    return math.acos(dz * (1.0 / mag))
+
+
+@njit(cache=CACHE, error_model="numpy")
+def _sample(pt, r, r1, theta_rad, sense, t):
+    """What stays fixed of one test while the sample share is t: the sample point turned from r1 (x, y and the
+    factor its height takes of r1's), and the parameter along pt -> sample point of the point whose radial part
+    is nearest r's."""
+    w = rotate_about_z(sense * t * theta_rad, r1)
+    factor = rotate_about_z(sense * t * theta_rad, (0.0, 0.0, 1.0))[2]  # the rotation's zz: it multiplies z alone
+    ax, ay = w[0] - pt[0], w[1] - pt[1]
+    flat = ax * ax + ay * ay
+    return w[0], w[1], factor, ((r[0] - pt[0]) * ax + (r[1] - pt[1]) * ay) / flat, flat
+
+
+@njit(cache=CACHE, error_model="numpy")
+def spiral_path(pt1, pt2, r1, r2, radius_m, far_side_wrap, single_wrap):
+    """``WrapCylinder::_make_spiral_path`` without the drawn points: (r1, r2, wrap_path_length [m], passes).
+
+    The helix from r1 to r2 is measured; unless the wrap is single (no visualizer), whenever it has two or
+    more 2 mm segments the tangent points are adjusted against its second and second-to-last sample points
+    and the helix restarts, at most 100 times.
+    """
+    theta_rad, axial_m, length_m = _helix(r1, r2, radius_m, far_side_wrap)
+    if single_wrap:
+        return r1, r2, length_m, 0
+    sense = -1.0 if far_side_wrap else 1.0
+    x_m = radius_m * theta_rad
+    z1, z2 = r1[2], r2[2]
+    t_known = -1.0
+    w1x = w1y = f1 = s1 = flat1 = w2x = w2y = f2 = s2 = flat2 = 0.0
+    iterations = 0
+    while iterations < MAX_ITERATIONS:
+        if iterations > 0:  # the top of OpenSim's loop from the heights (theta does not change)
+            axial_m = z2 - z1
+            length_m = math.sqrt(x_m * x_m + axial_m * axial_m)
+        segments = length_m / SEGMENT_M
+        if not segments >= 2.0:  # (int) segments < 2: the loop never reaches its point i = 1
+            break
+        t = 1.0 / float(int(segments))
+        if t != t_known:
+            t_known = t
+            w1x, w1y, f1, s1, flat1 = _sample(pt1, r1, r1, theta_rad, sense, t)
+            w2x, w2y, f2, s2, flat2 = _sample(pt2, r2, r1, theta_rad, sense, 1.0 - t)
+        here1, here2 = (r1[0], r1[1], z1), (r2[0], r2[1], z2)
+        w1z = f1 * z1 + t * axial_m
+        d1 = abs(_polar(r1[0] - pt1[0], r1[1] - pt1[1], z1 - pt1[2]) - _polar(w1x - r1[0], w1y - r1[1], w1z - z1))
+        if d1 != d1:
+            d1 = _misalignment(pt1, here1, (w1x, w1y, w1z))
+        moved1 = d1 > TANGENCY_THRESHOLD_RAD
+        new1 = z1
+        if moved1:
+            rise = w1z - pt1[2]
+            if flat1 <= _PARALLEL * (flat1 + rise * rise) or abs(rise) < _PARALLEL:
+                new1 = _slid(pt1, here1, (w1x, w1y, w1z))[2]
+            else:
+                new1 = z1 + 1.5 * ((pt1[2] + s1 * rise) - z1)
+        # OpenSim's lambda reads the r1 just adjusted, with the old theta and axial distance
+        w2z = f2 * new1 + (1.0 - t) * axial_m
+        d2 = abs(_polar(r2[0] - pt2[0], r2[1] - pt2[1], z2 - pt2[2]) - _polar(w2x - r2[0], w2y - r2[1], w2z - z2))
+        if d2 != d2:
+            d2 = _misalignment(pt2, here2, (w2x, w2y, w2z))
+        moved2 = d2 > TANGENCY_THRESHOLD_RAD
+        if moved2:
+            rise = w2z - pt2[2]
+            if flat2 <= _PARALLEL * (flat2 + rise * rise) or abs(rise) < _PARALLEL:
+                z2 = _slid(pt2, here2, (w2x, w2y, w2z))[2]
+            else:
+                z2 = z2 + 1.5 * ((pt2[2] + s2 * rise) - z2)
+        z1 = new1
+        if not (moved1 or moved2):  # OpenSim's length of this pass, from its own formula
+            return here1, here2, length_m if iterations == 0 else _helix(here1, here2, radius_m, far_side_wrap)[2], \
+                iterations
+        iterations += 1
+    r1, r2 = (r1[0], r1[1], z1), (r2[0], r2[1], z2)
+    return r1, r2, _helix(r1, r2, radius_m, far_side_wrap)[2], iterations
