@@ -3,7 +3,8 @@
 Each scenario is a stock ms41 experiment's model, locked as its run locks it (every muscle kept), stepped
 through OpenSim 4.6's own trajectory of the experiment (the committed reference run) at the experiment's
 time step: one exact evaluation of every path (length and generalized force) per step, the wraps' previous
-results and the kept wraps carried from step to step as the runtime carries them. Reported per scenario:
+results and the kept wraps carried from step to step as the runtime carries them. Reported per scenario, in
+CPU time of this process (a busy machine's other processes do not count; on a quiet one it is the wall time):
 all paths per evaluation, each path, and the paths grouped by the costliest wrap kind they have.
 
 ``--save FILE.npz`` keeps every length [m] and generalized force; ``--compare FILE.npz`` gives the largest
@@ -126,7 +127,7 @@ def _run(ks, qpos, xpos, xmat, xanchor, xaxis, paths, points, functions, coordin
 
 
 def _evaluate(states: States, ks: np.ndarray, lengths: np.ndarray, forces: np.ndarray) -> float:
-    """Seconds for every path of ``ks`` over every state, from fresh wraps."""
+    """CPU seconds for every path of ``ks`` over every state, from fresh wraps."""
     t, m = states.tables, states.model
     n = max(len(t.wraps), 1)
     previous = np.zeros((n, RESULT_SIZE))
@@ -136,9 +137,9 @@ def _evaluate(states: States, ks: np.ndarray, lengths: np.ndarray, forces: np.nd
               t.coordinates, t.wraps, t.objects, previous, np.zeros(n), np.zeros((MAX_ENTRIES, ENTRY_COLUMNS)),
               np.zeros((n, 2, 4)), np.zeros((n + 1, NEAR_SLOTS, NEAR_COLUMNS)), np.zeros(m.nv), m.body_parentid,
               m.body_jntadr, m.body_jntnum, m.jnt_type, m.jnt_dofadr, lengths, forces)
-    start = time.perf_counter()
+    start = time.process_time()  # CPU time: what other processes take of a busy machine does not count
     _run(ks, *arrays)
-    return time.perf_counter() - start
+    return time.process_time() - start
 
 
 def _kinds(tables: PathTables, k: int) -> tuple[str, ...]:

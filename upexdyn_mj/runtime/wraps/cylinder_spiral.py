@@ -51,6 +51,10 @@ TANGENCY_THRESHOLD_RAD = 0.1 * math.pi / 180.0
 """``WrapCylinder.cpp``: 0.1 degree (its comment says 1)"""
 SEGMENT_M = 0.002
 """length of one drawn wrap segment; the cylinder adjusts tangency only with two or more"""
+_ABOVE2 = (TANGENCY_THRESHOLD_RAD * (1.0 + 1e-9)) ** 2
+_BELOW2 = (TANGENCY_THRESHOLD_RAD * (1.0 - 1e-9)) ** 2
+_BIN_MARGIN = 1e-12
+"""a length this close (relative) to a whole number of segments has its count from OpenSim's division"""
 _PARALLEL = 1e-12
 """a line pt -> sample point this close to the axis's direction (squared sine) or this flat [m] is left to
 ``IntersectLines`` itself, which calls lines parallel below 2e-13 and a direction zero below ``Eps``"""
@@ -97,13 +101,28 @@ def _slid(pt, r, w):
 
 
 @njit(cache=CACHE, error_model="numpy", inline="always")
-def _polar(dx, dy, dz):
-    """``acos(dot(NormalizeOrZero(d), dn))`` [rad], operation for operation; NaN where d is too short for a
-    direction (the caller computes that pass as OpenSim does)."""
+def _cosine(dx, dy, dz):
+    """``dot(NormalizeOrZero(d), dn)``, operation for operation: 0 where d is shorter than ``Eps`` (or NaN)."""
     mag = math.sqrt(dx * dx + dy * dy + dz * dz)
-    if not mag >= EPS:
-        return math.nan
-    return math.acos(dz * (1.0 / mag))
+    if mag >= EPS:
+        return dz * (1.0 / mag)
+    return 0.0
+
+
+@njit(cache=CACHE, error_model="numpy", inline="always")
+def _tilted(ca, cb):
+    """``abs(acos(ca) - acos(cb)) > 0.1 deg``, as OpenSim computes it, with the ``acos`` only near the threshold:
+    the difference is |ca - cb| / sqrt(1 - xi^2) for some xi between them, so bounds by the smallest and
+    largest |xi| decide it unless it lies within a billionth of the threshold (``acos``'s round-off is 1e-16)."""
+    d2 = (ca - cb) * (ca - cb)
+    hi = max(abs(ca), abs(cb))
+    lo = 0.0 if (ca < 0.0) != (cb < 0.0) else min(abs(ca), abs(cb))
+    if hi < 1.0:
+        if d2 > _ABOVE2 * (1.0 - lo * lo):
+            return True
+        if d2 < _BELOW2 * (1.0 - hi * hi):
+            return False
+    return abs(math.acos(ca) - math.acos(cb)) > TANGENCY_THRESHOLD_RAD
 
 
 @njit(cache=CACHE, error_model="numpy")
@@ -132,27 +151,33 @@ def spiral_path(pt1, pt2, r1, r2, radius_m, far_side_wrap, single_wrap):
     sense = -1.0 if far_side_wrap else 1.0
     x_m = radius_m * theta_rad
     z1, z2 = r1[2], r2[2]
-    t_known = -1.0
+    off1x, off1y, off2x, off2y = r1[0] - pt1[0], r1[1] - pt1[1], r2[0] - pt2[0], r2[1] - pt2[1]
+    t = -1.0
     w1x = w1y = f1 = s1 = flat1 = w2x = w2y = f2 = s2 = flat2 = 0.0
+    above2, below2 = math.inf, -math.inf  # squared lengths between which the sample count stays
     iterations = 0
     while iterations < MAX_ITERATIONS:
+        counted = iterations == 0
         if iterations > 0:  # the top of OpenSim's loop from the heights (theta does not change)
             axial_m = z2 - z1
-            length_m = math.sqrt(x_m * x_m + axial_m * axial_m)
-        segments = length_m / SEGMENT_M
-        if not segments >= 2.0:  # (int) segments < 2: the loop never reaches its point i = 1
-            break
-        t = 1.0 / float(int(segments))
-        if t != t_known:
-            t_known = t
-            w1x, w1y, f1, s1, flat1 = _sample(pt1, r1, r1, theta_rad, sense, t)
-            w2x, w2y, f2, s2, flat2 = _sample(pt2, r2, r1, theta_rad, sense, 1.0 - t)
+            length2 = x_m * x_m + axial_m * axial_m
+            if not above2 < length2 < below2:  # else well inside the sample count's bin: no need of its length
+                length_m = math.sqrt(length2)
+                counted = True
+        if counted:  # OpenSim's sample count, from the length
+            segments = length_m / SEGMENT_M
+            if not segments >= 2.0:  # (int) segments < 2: the loop never reaches its point i = 1
+                break
+            count = float(int(segments))
+            above2 = (count * SEGMENT_M * (1.0 + _BIN_MARGIN)) ** 2
+            below2 = ((count + 1.0) * SEGMENT_M * (1.0 - _BIN_MARGIN)) ** 2
+            if 1.0 / count != t:
+                t = 1.0 / count
+                w1x, w1y, f1, s1, flat1 = _sample(pt1, r1, r1, theta_rad, sense, t)
+                w2x, w2y, f2, s2, flat2 = _sample(pt2, r2, r1, theta_rad, sense, 1.0 - t)
         here1, here2 = (r1[0], r1[1], z1), (r2[0], r2[1], z2)
         w1z = f1 * z1 + t * axial_m
-        d1 = abs(_polar(r1[0] - pt1[0], r1[1] - pt1[1], z1 - pt1[2]) - _polar(w1x - r1[0], w1y - r1[1], w1z - z1))
-        if d1 != d1:
-            d1 = _misalignment(pt1, here1, (w1x, w1y, w1z))
-        moved1 = d1 > TANGENCY_THRESHOLD_RAD
+        moved1 = _tilted(_cosine(off1x, off1y, z1 - pt1[2]), _cosine(w1x - r1[0], w1y - r1[1], w1z - z1))
         new1 = z1
         if moved1:
             rise = w1z - pt1[2]
@@ -162,10 +187,7 @@ def spiral_path(pt1, pt2, r1, r2, radius_m, far_side_wrap, single_wrap):
                 new1 = z1 + 1.5 * ((pt1[2] + s1 * rise) - z1)
         # OpenSim's lambda reads the r1 just adjusted, with the old theta and axial distance
         w2z = f2 * new1 + (1.0 - t) * axial_m
-        d2 = abs(_polar(r2[0] - pt2[0], r2[1] - pt2[1], z2 - pt2[2]) - _polar(w2x - r2[0], w2y - r2[1], w2z - z2))
-        if d2 != d2:
-            d2 = _misalignment(pt2, here2, (w2x, w2y, w2z))
-        moved2 = d2 > TANGENCY_THRESHOLD_RAD
+        moved2 = _tilted(_cosine(off2x, off2y, z2 - pt2[2]), _cosine(w2x - r2[0], w2y - r2[1], w2z - z2))
         if moved2:
             rise = w2z - pt2[2]
             if flat2 <= _PARALLEL * (flat2 + rise * rise) or abs(rise) < _PARALLEL:
@@ -174,8 +196,7 @@ def spiral_path(pt1, pt2, r1, r2, radius_m, far_side_wrap, single_wrap):
                 z2 = z2 + 1.5 * ((pt2[2] + s2 * rise) - z2)
         z1 = new1
         if not (moved1 or moved2):  # OpenSim's length of this pass, from its own formula
-            return here1, here2, length_m if iterations == 0 else _helix(here1, here2, radius_m, far_side_wrap)[2], \
-                iterations
+            return here1, here2, _helix(here1, here2, radius_m, far_side_wrap)[2], iterations
         iterations += 1
     r1, r2 = (r1[0], r1[1], z1), (r2[0], r2[1], z2)
     return r1, r2, _helix(r1, r2, radius_m, far_side_wrap)[2], iterations

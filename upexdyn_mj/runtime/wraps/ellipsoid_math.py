@@ -35,6 +35,9 @@ ROUNDOFF_ERROR = 0.0000000000002
 """SimmMacros.h: ``EQUAL_WITHIN_ERROR(a, b)`` is ``|a - b| <= ROUNDOFF_ERROR``"""
 ELLIPSOID_TINY = 0.00000001
 """calcTangentPoint stops when the squared residual is below this"""
+_FAN_ROWS = 11  # a fan blade's chord point (3), Newton's t, its state, its closest point (3), unit vector (3)
+_ITERATING, _CONVERGED, _FOUND, _LOST = 0.0, 1.0, 2.0, 3.0
+"""a fan blade's state: in Newton's iteration, converged there, found by the 2-d problem, not found"""
 
 
 @njit(cache=CACHE, error_model="numpy")
@@ -200,63 +203,98 @@ def normalize_or_zero(x, y, z):
 
 
 @njit(cache=CACHE, error_model="numpy")
+def _newton_pass(u, v, w, t, state, a2, b2, c2):
+    """closest_point's Newton step for every fan blade still iterating (float64[n] each; the radii squared):
+    how many stepped. A loop without branches, in a function of its own, so that the compiler makes it
+    four blades an instruction (inside fan_sum it did not)."""
+    running = 0
+    for j in range(t.shape[0]):
+        uj, vj, wj, tj = u[j], v[j], w[j], t[j]
+        a2u2, b2v2, c2w2 = a2 * (uj * uj), b2 * (vj * vj), c2 * (wj * wj)
+        p, q, r = tj + a2, tj + b2, tj + c2
+        p2, q2, r2 = p * p, q * q, r * r
+        f = p2 * q2 * r2 - a2u2 * q2 * r2 - b2v2 * p2 * r2 - c2w2 * p2 * q2
+        pq, pr, qr, pqr = p * q, p * r, q * r, p * q * r
+        fp = 2.0 * (pqr * (qr + pr + pq) - a2u2 * qr * (q + r) - b2v2 * pr * (p + r) - c2w2 * pq * (p + q))
+        iterating = state[j] == _ITERATING
+        converged = abs(f) < 1e-09
+        step = iterating & (not converged)
+        t[j] = tj - f / fp if step else tj
+        state[j] = _CONVERGED if iterating & converged else state[j]
+        running += step
+    return running
+
+
+@njit(cache=CACHE, error_model="numpy")
+def _chord_starts(r1, r1r2, blades, a, b, c, largest, u, v, w, t, state):
+    """The fan's chord points r1 + (i / blades) r1r2 into u, v, w and closest_point's start for each (Eberly's:
+    0 inside, ``largest`` |p| outside) into t; every blade iterating."""
+    for j in range(t.shape[0]):
+        tt = float(j + 1) / blades
+        uj, vj, wj = r1[0] + tt * r1r2[0], r1[1] + tt * r1r2[1], r1[2] + tt * r1r2[2]
+        u[j], v[j], w[j] = uj, vj, wj
+        inside = (uj / a) * (uj / a) + (vj / b) * (vj / b) + (wj / c) * (wj / c) < 1.0
+        t[j] = 0.0 if inside else largest * math.sqrt(uj * uj + vj * vj + wj * wj)
+        state[j] = _ITERATING
+
+
+@njit(cache=CACHE, error_model="numpy")
+def _closest_points(u, v, w, t, state, x, y, z, a2, b2, c2, ex, ey, ez):
+    """closest_point's answer x, y, z for every fan blade its Newton iteration converged on, and for every blade
+    with its own point the unit vector from its chord point (``NormalizeOrZero``) into ex, ey, ez."""
+    for j in range(t.shape[0]):
+        converged = state[j] == _CONVERGED
+        tj = t[j]
+        xj = a2 * u[j] / (tj + a2) if converged else x[j]
+        yj = b2 * v[j] / (tj + b2) if converged else y[j]
+        zj = c2 * w[j] / (tj + c2) if converged else z[j]
+        x[j], y[j], z[j] = xj, yj, zj
+        dx, dy, dz = xj - u[j], yj - v[j], zj - w[j]
+        mag = math.sqrt(dx * dx + dy * dy + dz * dz)
+        rec = 1.0 / mag
+        big = mag >= 2.220446049250313e-16
+        ex[j] = dx * rec if big else 0.0
+        ey[j] = dy * rec if big else 0.0
+        ez[j] = dz * rec if big else 0.0
+
+
+@njit(cache=CACHE, error_model="numpy")
 def fan_sum(a, b, c, r1, r1r2, d0, d1, d2, cx, cy, cz, blades):
     """wrapLine's hybrid fan: the sum of the unit vectors from the chord points r1 + (i/blades) r1r2,
     i = 1 .. blades - 2, to their closest surface points, a blade whose point is not found using the
     blade before's (starting from (cx, cy, cz), as OpenSim's t_c1[0]). Returns (sum x, y, z, the last
     closest point x, y, z, the last chord point x, y, z).
 
-    The same arithmetic as :func:`closest_point` blade by blade, but four blades' Newton iterations in
-    lockstep: each is a chain of dependent divisions, and four independent chains keep the CPU busy
-    where one leaves it waiting (the fan is most of an ellipsoid's time). Blades on a coordinate plane
-    go through :func:`closest_point` itself.
+    The same arithmetic as :func:`closest_point` blade by blade, but every blade's Newton iteration in
+    lockstep, each pass over the blades a loop without branches (the CPU takes four blades per instruction,
+    divisions included), the unit vectors too; only the sum runs blade after blade, in OpenSim's order. Blades
+    on a coordinate plane go through :func:`closest_point` itself.
     """
-    lanes = 4
-    buf = np.empty((8, lanes))  # u, v, w, t, x, y, z, state (0 iterating, 1 found, 2 not found)
+    n = max(blades - 2, 0)
+    work = np.empty((_FAN_ROWS, n))
+    u, v, w, t, state = work[0], work[1], work[2], work[3], work[4]
+    x, y, z, ex, ey, ez = work[5], work[6], work[7], work[8], work[9], work[10]
     a2, b2, c2 = a * a, b * b, c * c
     largest = b if b > a else a  # closest_point's comparisons
     largest = c if c > largest else largest
+    _chord_starts(r1, r1r2, float(blades), a, b, c, largest, u, v, w, t, state)
+    for j in range(n):  # a point on a coordinate plane is closest_point's 2-d problem
+        uj, vj, wj = u[j], v[j], w[j]
+        if abs(0.0 - uj) <= ROUNDOFF_ERROR or abs(0.0 - vj) <= ROUNDOFF_ERROR or abs(0.0 - wj) <= ROUNDOFF_ERROR:
+            found, x[j], y[j], z[j], _ = closest_point(a, b, c, uj, vj, wj, d0, d1, d2, -1)
+            state[j] = _FOUND if found else _LOST
+    for _ in range(64):
+        if _newton_pass(u, v, w, t, state, a2, b2, c2) == 0:
+            break
+    _closest_points(u, v, w, t, state, x, y, z, a2, b2, c2, ex, ey, ez)
     vx, vy, vz = 0.0, 0.0, 0.0
-    u, v, w = 0.0, 0.0, 0.0
-    i = 1
-    while i < blades - 1:
-        k = min(lanes, blades - 1 - i)
-        for lane in range(k):
-            tt = float(i + lane) / blades
-            u, v, w = r1[0] + tt * r1r2[0], r1[1] + tt * r1r2[1], r1[2] + tt * r1r2[2]
-            buf[0, lane], buf[1, lane], buf[2, lane] = u, v, w
-            if abs(0.0 - u) <= ROUNDOFF_ERROR or abs(0.0 - v) <= ROUNDOFF_ERROR or abs(0.0 - w) <= ROUNDOFF_ERROR:
-                found, buf[4, lane], buf[5, lane], buf[6, lane], _ = closest_point(a, b, c, u, v, w, d0, d1, d2, -1)
-                buf[7, lane] = 1.0 if found else 2.0
-            else:
-                inside = (u / a) * (u / a) + (v / b) * (v / b) + (w / c) * (w / c) < 1.0
-                buf[3, lane] = 0.0 if inside else largest * math.sqrt(u * u + v * v + w * w)
-                buf[7, lane] = 0.0
-        for _ in range(64):
-            running = False
-            for lane in range(k):
-                if buf[7, lane] != 0.0:
-                    continue
-                u, v, w, t = buf[0, lane], buf[1, lane], buf[2, lane], buf[3, lane]
-                a2u2, b2v2, c2w2 = a2 * (u * u), b2 * (v * v), c2 * (w * w)
-                p, q, r = t + a2, t + b2, t + c2
-                p2, q2, r2 = p * p, q * q, r * r
-                f = p2 * q2 * r2 - a2u2 * q2 * r2 - b2v2 * p2 * r2 - c2w2 * p2 * q2
-                if abs(f) < 1e-09:
-                    buf[4, lane], buf[5, lane], buf[6, lane] = a2 * u / p, b2 * v / q, c2 * w / r
-                    buf[7, lane] = 1.0
-                    continue
-                pq, pr, qr, pqr = p * q, p * r, q * r, p * q * r
-                fp = 2.0 * (pqr * (qr + pr + pq) - a2u2 * qr * (q + r) - b2v2 * pr * (p + r) - c2w2 * pq * (p + q))
-                buf[3, lane] = t - f / fp
-                running = True
-            if not running:
-                break
-        for lane in range(k):  # in blade order, as OpenSim sums
-            u, v, w = buf[0, lane], buf[1, lane], buf[2, lane]
-            if buf[7, lane] == 1.0:
-                cx, cy, cz = buf[4, lane], buf[5, lane], buf[6, lane]
-            e = normalize_or_zero(cx - u, cy - v, cz - w)
+    for j in range(n):  # in blade order, as OpenSim sums
+        if state[j] == _FOUND or state[j] == _CONVERGED:
+            cx, cy, cz = x[j], y[j], z[j]
+            vx, vy, vz = vx + ex[j], vy + ey[j], vz + ez[j]
+        else:  # no point of its own: the one before's
+            e = normalize_or_zero(cx - u[j], cy - v[j], cz - w[j])
             vx, vy, vz = vx + e[0], vy + e[1], vz + e[2]
-        i += k
-    return vx, vy, vz, cx, cy, cz, u, v, w
+    if n == 0:
+        return vx, vy, vz, cx, cy, cz, 0.0, 0.0, 0.0
+    return vx, vy, vz, cx, cy, cz, u[n - 1], v[n - 1], w[n - 1]
