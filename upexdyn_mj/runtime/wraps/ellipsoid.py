@@ -66,7 +66,7 @@ NUM_FAN_SAMPLES = 300
 """hybrid: the fan's blades are chord points i/300, i = 1 .. 298"""
 SV_BOUNDARY_BLEND = 0.3
 """hybrid: the axial solution fades out when its chord parameter is within 0.3 of either end"""
-_WORK_ROWS = 26
+_WORK_ROWS = 26  # wrap_ellipsoid's 3-vectors
 @njit(cache=CACHE, error_model="numpy")
 def _no_wrap(previous, result, factor, code):
     """The early returns: r1/r2 are the previous wrap's times its (NaN) factor, over the new factor."""
@@ -82,6 +82,46 @@ def _no_wrap(previous, result, factor, code):
 
 
 @njit(cache=CACHE, error_model="numpy")
+def _crossing(p1_m, p2_m, dims_m, factor):
+    """wrapLine's tests before it wraps, in scalars (nine calls in ten end here: no buffers for them): (the code
+    of an early return or -1, p1e, p2e, l1, l2), p1e and p2e the ends' (p/a)^2 - 1, l1 and l2 where the line
+    p2 + l (p1 - p2) meets the surface."""
+    p1e = -1.0
+    p2e = -1.0
+    m = 0.0 * factor  # the centre, kept as in OpenSim (origin * factor)
+    for i in range(3):
+        a = dims_m[i] * factor
+        q1 = (p1_m[i] * factor - m) / a
+        q2 = (p2_m[i] * factor - m) / a
+        p1e += q1 * q1
+        p2e += q2 * q2
+    if p1e < -0.0001 or p2e < -0.0001:
+        return INSIDE_RADIUS, p1e, p2e, 0.0, 0.0
+    p1x, p1y, p1z = p1_m[0] * factor, p1_m[1] * factor, p1_m[2] * factor
+    p2x, p2y, p2z = p2_m[0] * factor, p2_m[1] * factor, p2_m[2] * factor
+    p1m = normalize_or_zero(p1x - m, p1y - m, p1z - m)
+    p2m = normalize_or_zero(p2x - m, p2y - m, p2z - m)
+    ppm = (p1m[0] * p2m[0] + p1m[1] * p2m[1] + p1m[2] * p2m[2]) - 1.0
+    if abs(ppm) < 0.0001:  # p1 and p2 in the same direction from the centre
+        return NO_WRAP, p1e, p2e, 0.0, 0.0
+    # does the line p1 -> p2 cross the ellipsoid between them?
+    ax, ay, az = dims_m[0] * factor, dims_m[1] * factor, dims_m[2] * factor
+    f1x, f1y, f1z = (p1x - p2x) / ax, (p1y - p2y) / ay, (p1z - p2z) / az
+    f2x, f2y, f2z = (p2x - m) / ax, (p2y - m) / ay, (p2z - m) / az
+    aa = f1x * f1x + f1y * f1y + f1z * f1z
+    bb = 2.0 * (f1x * f2x + f1y * f2y + f1z * f2z)
+    cc = (f2x * f2x + f2y * f2y + f2z * f2z) - 1.0
+    disc = bb * bb - 4.0 * aa * cc
+    if disc < 0.0:
+        return NO_WRAP, p1e, p2e, 0.0, 0.0
+    l1 = (-bb + np.sqrt(disc)) / (2.0 * aa)
+    l2 = (-bb - np.sqrt(disc)) / (2.0 * aa)
+    if not (0.0 < l1 and l1 < 1.0) or not (0.0 < l2 and l2 < 1.0):
+        return NO_WRAP, p1e, p2e, 0.0, 0.0
+    return -1, p1e, p2e, l1, l2
+
+
+@njit(cache=CACHE, error_model="numpy")
 def wrap_ellipsoid(p1_m, p2_m, dims_m, wrap_axis, wrap_sign, method, single_wrap, previous, result):
     """``WrapEllipsoid::wrapLine`` of the segment p1_m -> p2_m (see :mod:`upexdyn_mj.runtime.wraps.common`).
 
@@ -91,48 +131,19 @@ def wrap_ellipsoid(p1_m, p2_m, dims_m, wrap_axis, wrap_sign, method, single_wrap
     (written). Returns NO_WRAP, INSIDE_RADIUS or MANDATORY_WRAP.
     """
     factor = 3.0 / (dims_m[0] + dims_m[1] + dims_m[2])
+    code, p1e, p2e, l1, l2 = _crossing(p1_m, p2_m, dims_m, factor)
+    if code >= 0:
+        return _no_wrap(previous, result, factor, code)
     work = np.empty((_WORK_ROWS, 3))  # every 3-vector below is a row: one allocation, not 26
     p1, p2, a = work[0], work[1], work[2]
     m = work[3]  # the centre, kept as in OpenSim (origin * factor)
+    p1p2 = work[4]
     for i in range(3):
         p1[i] = p1_m[i] * factor
         p2[i] = p2_m[i] * factor
         m[i] = 0.0 * factor
         a[i] = dims_m[i] * factor
-    p1e = -1.0
-    p2e = -1.0
-    for i in range(3):
-        q1 = (p1[i] - m[i]) / a[i]
-        q2 = (p2[i] - m[i]) / a[i]
-        p1e += q1 * q1
-        p2e += q2 * q2
-    if p1e < -0.0001 or p2e < -0.0001:
-        return _no_wrap(previous, result, factor, INSIDE_RADIUS)
-
-    p1p2 = work[4]
-    for i in range(3):
         p1p2[i] = p1[i] - p2[i]
-    p1m = normalize_or_zero(p1[0] - m[0], p1[1] - m[1], p1[2] - m[2])
-    p2m = normalize_or_zero(p2[0] - m[0], p2[1] - m[1], p2[2] - m[2])
-    ppm = (p1m[0] * p2m[0] + p1m[1] * p2m[1] + p1m[2] * p2m[2]) - 1.0
-    if abs(ppm) < 0.0001:  # p1 and p2 in the same direction from the centre
-        return _no_wrap(previous, result, factor, NO_WRAP)
-
-    # does the line p1 -> p2 cross the ellipsoid between them?
-    f1, f2 = work[5], work[6]
-    for i in range(3):
-        f1[i] = p1p2[i] / a[i]
-        f2[i] = (p2[i] - m[i]) / a[i]
-    aa = f1[0] * f1[0] + f1[1] * f1[1] + f1[2] * f1[2]
-    bb = 2.0 * (f1[0] * f2[0] + f1[1] * f2[1] + f1[2] * f2[2])
-    cc = (f2[0] * f2[0] + f2[1] * f2[1] + f2[2] * f2[2]) - 1.0
-    disc = bb * bb - 4.0 * aa * cc
-    if disc < 0.0:
-        return _no_wrap(previous, result, factor, NO_WRAP)
-    l1 = (-bb + np.sqrt(disc)) / (2.0 * aa)
-    l2 = (-bb - np.sqrt(disc)) / (2.0 * aa)
-    if not (0.0 < l1 and l1 < 1.0) or not (0.0 < l2 and l2 < 1.0):
-        return _no_wrap(previous, result, factor, NO_WRAP)
 
     r1, r2 = work[7], work[8]  # the chord's intersections with the surface, later the tangent points
     c1, sv = work[9], work[10]
