@@ -4,10 +4,12 @@ OpenSim's tangent-point adjustment, each pass in a handful of operations.
 OpenSim's adjustment slides r1 and r2 along the axis, each by 1.5 times its distance from where the line from
 its end point through the helix's second (or second-to-last) sample point passes the axis line through it,
 until both lines make the helix's angle with the axis to 0.1 degree, at most 100 passes. On MoBL-ARMS' tori and
-finger cylinders most wraps run all 100 passes: the passes oscillate and drift (long wraps drift without end,
-OpenSim's 100th pass is where they happen to be), so there is no converged answer to solve for, and OpenSim's
-100th pass is what the engine must give. Each pass is computed as OpenSim computes it, test for test, but from
-what stays fixed across the passes:
+finger cylinders most wraps run all 100 passes, and the passes oscillate and drift: over OpenSim's own module 2
+elbow trajectory (6032 wraps at 100 passes) the 100th pass still moves the tangent points by 0.37 mm (median;
+up to 16 mm) and the wrap by 6 um (up to 8 mm), only 1 % sit at a fixed point, and run to 20000 passes the
+tori's tube wraps grow to 23 m (median). There is no converged answer to solve for: OpenSim's 100th pass is the
+answer, and the engine must give it. Each pass is computed as OpenSim computes it, test for test, but from what
+stays fixed across the passes:
 
 - r1 and r2 move along the axis only (their x and y stay to the bit), so the helix's turn theta, the sample
   points' radial parts and their distance from r1, r2, pt1 and pt2 across the axis are fixed per sample count;
