@@ -132,11 +132,29 @@ def _sample(pt, r, r1, theta_rad, sense, t):
     """What stays fixed of one test while the sample share is t: the sample point turned from r1 (x, y and the
     factor its height takes of r1's), and the parameter along pt -> sample point of the point whose radial part
     is nearest r's."""
-    w = rotate_about_z(sense * t * theta_rad, r1)
-    factor = rotate_about_z(sense * t * theta_rad, (0.0, 0.0, 1.0))[2]  # the rotation's zz: it multiplies z alone
-    ax, ay = w[0] - pt[0], w[1] - pt[1]
+    wx, wy, factor = _turned(sense * t * theta_rad, r1)
+    ax, ay = wx - pt[0], wy - pt[1]
     flat = ax * ax + ay * ay
-    return w[0], w[1], factor, ((r[0] - pt[0]) * ax + (r[1] - pt[1]) * ay) / flat, flat
+    return wx, wy, factor, ((r[0] - pt[0]) * ax + (r[1] - pt[1]) * ay) / flat, flat
+
+
+@njit(cache=CACHE, error_model="numpy")
+def _turned(angle_rad, v):
+    """:func:`~.wrap_math.rotate_about_z` of v, operation for operation, as (x, y, and the factor its height
+    takes): the rotation's third row is (0, 0, zz), so a sample point's height is zz times r1's."""
+    ca2 = math.cos(angle_rad / 2.0)
+    sa2 = math.sin(angle_rad / 2.0)
+    if ca2 < 0.0:  # SimTK's canonical quaternion has a non-negative scalar part
+        ca2 = -ca2
+        sa2 = -sa2
+    q0, q1, q2, q3 = ca2, sa2 * DN[0], sa2 * DN[1], sa2 * DN[2]
+    q00, q11, q22, q33 = q0 * q0, q1 * q1, q2 * q2, q3 * q3
+    q01, q02, q03 = q0 * q1, q0 * q2, q0 * q3
+    q12, q13, q23 = q1 * q2, q1 * q3, q2 * q3
+    q00mq11, q22mq33 = q00 - q11, q22 - q33
+    row0 = (q00 + q11 - q22 - q33, 2.0 * (q12 - q03), 2.0 * (q13 + q02))
+    row1 = (2.0 * (q12 + q03), q00mq11 + q22mq33, 2.0 * (q23 - q01))
+    return dot(row0, v), dot(row1, v), q00mq11 - q22mq33
 
 
 @njit(cache=CACHE, error_model="numpy")
@@ -198,7 +216,9 @@ def spiral_path(pt1, pt2, r1, r2, radius_m, far_side_wrap, single_wrap):
                 z2 = z2 + 1.5 * ((pt2[2] + s2 * rise) - z2)
         z1 = new1
         if not (moved1 or moved2):  # OpenSim's length of this pass, from its own formula
-            return here1, here2, _helix(here1, here2, radius_m, far_side_wrap)[2], iterations
+            if iterations > 0:
+                length_m = _helix(here1, here2, radius_m, far_side_wrap)[2]
+            return here1, here2, length_m, iterations
         iterations += 1
     r1, r2 = (r1[0], r1[1], z1), (r2[0], r2[1], z2)
     return r1, r2, _helix(r1, r2, radius_m, far_side_wrap)[2], iterations
