@@ -66,6 +66,7 @@ NUM_FAN_SAMPLES = 300
 """hybrid: the fan's blades are chord points i/300, i = 1 .. 298"""
 SV_BOUNDARY_BLEND = 0.3
 """hybrid: the axial solution fades out when its chord parameter is within 0.3 of either end"""
+_WORK_ROWS = 26  # wrap_ellipsoid's 3-vectors
 @njit(cache=CACHE, error_model="numpy")
 def _no_wrap(previous, result, factor, code):
     """The early returns: r1/r2 are the previous wrap's times its (NaN) factor, over the new factor."""
@@ -81,6 +82,46 @@ def _no_wrap(previous, result, factor, code):
 
 
 @njit(cache=CACHE, error_model="numpy")
+def _crossing(p1_m, p2_m, dims_m, factor):
+    """wrapLine's tests before it wraps, in scalars (nine calls in ten end here: no buffers for them): (the code
+    of an early return or -1, p1e, p2e, l1, l2), p1e and p2e the ends' (p/a)^2 - 1, l1 and l2 where the line
+    p2 + l (p1 - p2) meets the surface."""
+    p1e = -1.0
+    p2e = -1.0
+    m = 0.0 * factor  # the centre, kept as in OpenSim (origin * factor)
+    for i in range(3):
+        a = dims_m[i] * factor
+        q1 = (p1_m[i] * factor - m) / a
+        q2 = (p2_m[i] * factor - m) / a
+        p1e += q1 * q1
+        p2e += q2 * q2
+    if p1e < -0.0001 or p2e < -0.0001:
+        return INSIDE_RADIUS, p1e, p2e, 0.0, 0.0
+    p1x, p1y, p1z = p1_m[0] * factor, p1_m[1] * factor, p1_m[2] * factor
+    p2x, p2y, p2z = p2_m[0] * factor, p2_m[1] * factor, p2_m[2] * factor
+    p1m = normalize_or_zero(p1x - m, p1y - m, p1z - m)
+    p2m = normalize_or_zero(p2x - m, p2y - m, p2z - m)
+    ppm = (p1m[0] * p2m[0] + p1m[1] * p2m[1] + p1m[2] * p2m[2]) - 1.0
+    if abs(ppm) < 0.0001:  # p1 and p2 in the same direction from the centre
+        return NO_WRAP, p1e, p2e, 0.0, 0.0
+    # does the line p1 -> p2 cross the ellipsoid between them?
+    ax, ay, az = dims_m[0] * factor, dims_m[1] * factor, dims_m[2] * factor
+    f1x, f1y, f1z = (p1x - p2x) / ax, (p1y - p2y) / ay, (p1z - p2z) / az
+    f2x, f2y, f2z = (p2x - m) / ax, (p2y - m) / ay, (p2z - m) / az
+    aa = f1x * f1x + f1y * f1y + f1z * f1z
+    bb = 2.0 * (f1x * f2x + f1y * f2y + f1z * f2z)
+    cc = (f2x * f2x + f2y * f2y + f2z * f2z) - 1.0
+    disc = bb * bb - 4.0 * aa * cc
+    if disc < 0.0:
+        return NO_WRAP, p1e, p2e, 0.0, 0.0
+    l1 = (-bb + np.sqrt(disc)) / (2.0 * aa)
+    l2 = (-bb - np.sqrt(disc)) / (2.0 * aa)
+    if not (0.0 < l1 and l1 < 1.0) or not (0.0 < l2 and l2 < 1.0):
+        return NO_WRAP, p1e, p2e, 0.0, 0.0
+    return -1, p1e, p2e, l1, l2
+
+
+@njit(cache=CACHE, error_model="numpy")
 def wrap_ellipsoid(p1_m, p2_m, dims_m, wrap_axis, wrap_sign, method, single_wrap, previous, result):
     """``WrapEllipsoid::wrapLine`` of the segment p1_m -> p2_m (see :mod:`upexdyn_mj.runtime.wraps.common`).
 
@@ -90,61 +131,28 @@ def wrap_ellipsoid(p1_m, p2_m, dims_m, wrap_axis, wrap_sign, method, single_wrap
     (written). Returns NO_WRAP, INSIDE_RADIUS or MANDATORY_WRAP.
     """
     factor = 3.0 / (dims_m[0] + dims_m[1] + dims_m[2])
-    p1 = np.empty(3)
-    p2 = np.empty(3)
-    m = np.zeros(3)  # the centre, kept as in OpenSim (origin * factor)
-    a = np.empty(3)
+    code, p1e, p2e, l1, l2 = _crossing(p1_m, p2_m, dims_m, factor)
+    if code >= 0:
+        return _no_wrap(previous, result, factor, code)
+    work = np.empty((_WORK_ROWS, 3))  # every 3-vector below is a row: one allocation, not 26
+    p1, p2, a = work[0], work[1], work[2]
+    m = work[3]  # the centre, kept as in OpenSim (origin * factor)
+    p1p2 = work[4]
     for i in range(3):
         p1[i] = p1_m[i] * factor
         p2[i] = p2_m[i] * factor
         m[i] = 0.0 * factor
         a[i] = dims_m[i] * factor
-    p1e = -1.0
-    p2e = -1.0
-    for i in range(3):
-        q1 = (p1[i] - m[i]) / a[i]
-        q2 = (p2[i] - m[i]) / a[i]
-        p1e += q1 * q1
-        p2e += q2 * q2
-    if p1e < -0.0001 or p2e < -0.0001:
-        return _no_wrap(previous, result, factor, INSIDE_RADIUS)
-
-    p1p2 = np.empty(3)
-    for i in range(3):
         p1p2[i] = p1[i] - p2[i]
-    p1m = normalize_or_zero(p1[0] - m[0], p1[1] - m[1], p1[2] - m[2])
-    p2m = normalize_or_zero(p2[0] - m[0], p2[1] - m[1], p2[2] - m[2])
-    ppm = (p1m[0] * p2m[0] + p1m[1] * p2m[1] + p1m[2] * p2m[2]) - 1.0
-    if abs(ppm) < 0.0001:  # p1 and p2 in the same direction from the centre
-        return _no_wrap(previous, result, factor, NO_WRAP)
 
-    # does the line p1 -> p2 cross the ellipsoid between them?
-    f1 = np.empty(3)
-    f2 = np.empty(3)
-    for i in range(3):
-        f1[i] = p1p2[i] / a[i]
-        f2[i] = (p2[i] - m[i]) / a[i]
-    aa = f1[0] * f1[0] + f1[1] * f1[1] + f1[2] * f1[2]
-    bb = 2.0 * (f1[0] * f2[0] + f1[1] * f2[1] + f1[2] * f2[2])
-    cc = (f2[0] * f2[0] + f2[1] * f2[1] + f2[2] * f2[2]) - 1.0
-    disc = bb * bb - 4.0 * aa * cc
-    if disc < 0.0:
-        return _no_wrap(previous, result, factor, NO_WRAP)
-    l1 = (-bb + np.sqrt(disc)) / (2.0 * aa)
-    l2 = (-bb - np.sqrt(disc)) / (2.0 * aa)
-    if not (0.0 < l1 and l1 < 1.0) or not (0.0 < l2 and l2 < 1.0):
-        return _no_wrap(previous, result, factor, NO_WRAP)
-
-    r1 = np.empty(3)  # the chord's intersections with the surface, later the tangent points
-    r2 = np.empty(3)
-    c1 = np.empty(3)
-    sv = np.empty(3)
+    r1, r2 = work[7], work[8]  # the chord's intersections with the surface, later the tangent points
+    c1, sv = work[9], work[10]
     for i in range(3):
         r1[i] = p2[i] + l1 * p1p2[i]
         r2[i] = p2[i] + l2 * p1p2[i]
         c1[i] = previous[C1 + i]
         sv[i] = previous[SV + i]
-    r1r2 = np.empty(3)
+    r1r2 = work[11]
     for i in range(3):
         r1r2[i] = r2[i] - r1[i]
 
@@ -152,10 +160,9 @@ def wrap_ellipsoid(p1_m, p2_m, dims_m, wrap_axis, wrap_sign, method, single_wrap
     # axial ("Frans"): for each axis, where the chord crosses the plane normal to it, and the closest
     # surface point in that plane (the 2-d problem)
     mu0, mu1, mu2 = normalize_or_zero(p1p2[0], p1p2[1], p1p2[2])
-    mu = np.array([abs(mu0), abs(mu1), abs(mu2)])
-    t = np.empty(3)
-    t_sv = np.empty((3, 3))
-    t_c1 = np.empty((3, 3))
+    mu, t = work[12], work[13]
+    mu[0], mu[1], mu[2] = abs(mu0), abs(mu1), abs(mu2)
+    t_sv, t_c1 = work[14:17], work[17:20]
     for i in range(3):
         t[i] = (m[i] - r1[i]) / r1r2[i]
         for j in range(3):
@@ -186,7 +193,7 @@ def wrap_ellipsoid(p1_m, p2_m, dims_m, wrap_axis, wrap_sign, method, single_wrap
                 sv[i] = t_sv[best, i]
         if method == HYBRID and mu[best] < MU_BLEND_MAX:
             # fan: average the unit vectors from chord points to their closest surface points
-            v_sum = np.zeros(3)
+            v_sum = work[20]
             for i in range(3):
                 t_sv[2, i] = r1[i] + 0.5 * r1r2[i]
             # the closest point of a blade not found keeps the one before (t_c1[0], as OpenSim)
@@ -198,7 +205,7 @@ def wrap_ellipsoid(p1_m, p2_m, dims_m, wrap_axis, wrap_sign, method, single_wrap
             t_c1[0, 0] = t_sv[2, 0] + vx
             t_c1[0, 1] = t_sv[2, 1] + vy
             t_c1[0, 2] = t_sv[2, 2] + vz
-            out = np.empty((1, 3))
+            out = work[21:22]
             if mu[best] <= MU_BLEND_MIN:
                 out[0, :] = c1
                 find_closest_point(a[0], a[1], a[2], t_c1[0, 0], t_c1[0, 1], t_c1[0, 2], dims_m, -1, out, 0)
@@ -219,7 +226,7 @@ def wrap_ellipsoid(p1_m, p2_m, dims_m, wrap_axis, wrap_sign, method, single_wrap
                     c1[i] = out[0, i]
                 fan_weight = one_minus_t
     else:  # midpoint
-        out = np.empty((1, 3))
+        out = work[21:22]
         for i in range(3):
             sv[i] = r1[i] + 0.5 * (r2[i] - r1[i])
             out[0, i] = c1[i]
@@ -250,17 +257,16 @@ def wrap_ellipsoid(p1_m, p2_m, dims_m, wrap_axis, wrap_sign, method, single_wrap
             if fan_weight > 0.0:
                 bisection = (orig_c1_axis + c1[wrap_axis]) / 2.0
                 c1[wrap_axis] = c1[wrap_axis] + fan_weight * (bisection - c1[wrap_axis])
-                out = np.empty((1, 3))
+                out = work[21:22]
                 out[0, :] = c1
                 find_closest_point(a[0], a[1], a[2], c1[0], c1[1], c1[2], dims_m, -1, out, 0)
                 for i in range(3):
                     c1[i] = out[0, i]
 
     # the plane through p1, p2 and c1
-    p1c1 = np.empty(3)
+    p1c1, vs = work[22], work[23]
     for i in range(3):
         p1c1[i] = p1[i] - c1[i]
-    vs = np.empty(3)
     vs[0], vs[1], vs[2] = normalize_or_zero(p1p2[1] * p1c1[2] - p1p2[2] * p1c1[1],
                                             p1p2[2] * p1c1[0] - p1p2[0] * p1c1[2],
                                             p1p2[0] * p1c1[1] - p1p2[1] * p1c1[0])
@@ -278,8 +284,7 @@ def wrap_ellipsoid(p1_m, p2_m, dims_m, wrap_axis, wrap_sign, method, single_wrap
         result[FLAG] = 1.0
         return MANDATORY_WRAP
 
-    w1 = np.empty(3)
-    w2 = np.empty(3)
+    w1, w2 = work[24], work[25]
     length, n_points = calc_distance_on_ellipsoid(r1, r2, m, a, vs, vs4, False, factor, w1, w2)
     if wrap_sign != 0 and n_points > 2:
         # a wrong-way wrap: the first or last surface segment folds back towards p1 or p2
