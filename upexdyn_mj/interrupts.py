@@ -94,7 +94,13 @@ def in_child(function: Callable[..., _T], /, *args: Any, **kwargs: Any) -> _T:
     context = multiprocessing.get_context("fork")  # the child needs what this process has loaded, not a new one
     receive, send = context.Pipe(duplex=False)
     child = context.Process(target=_serve, args=(send, function, args, kwargs), daemon=True)
-    child.start()
+    # a signal between the fork and multiprocessing's note of the child would leave the child unended (it held
+    # the command's output open); held back here, it reaches the handler once the child can be found
+    held = signal.pthread_sigmask(signal.SIG_BLOCK, SIGNALS)
+    try:
+        child.start()
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, held)
     send.close()
     try:
         kind, value = receive.recv()
@@ -113,6 +119,7 @@ def _serve(send: Any, function: Callable[..., Any], args: tuple, kwargs: dict) -
     the group) is the parent's to act on."""
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, SIGNALS)  # held back by the parent across the fork
     try:
         answer: tuple[str, Any] = ("result", function(*args, **kwargs))
     except BaseException as error:  # noqa: BLE001 (handed to the parent, which raises it)
