@@ -139,29 +139,95 @@ def test_a_run_with_paths_once_per_step_follows_the_run_computing_them_every_sta
     assert 0.0 < gap_deg.max() < 1e-3
 
 
-def test_a_run_failing_once_per_step_is_run_again_at_every_stage_and_says_so(elbow_experiment, monkeypatch):
+def _resetting_first_chunk(monkeypatch, *, every_time: bool = False) -> list[bool]:  # noqa: ANN001
+    """Make MuJoCo appear to reset the first chunk run with the engine once per step (every chunk, with
+    ``every_time``); returns, per chunk rolled out, whether the engine ran once per step."""
+    from upexdyn_mj.harness import mujoco_engine
+    from upexdyn_mj.runtime.opensim_paths.forces import once_per_step
+
+    calls: list[bool] = []
+    chunk = mujoco_engine._chunk
+
+    def resetting(model, data, start, controls, steps, warmstart):  # noqa: ANN001, ANN202
+        calls.append(once_per_step(data))
+        states, reset_at = chunk(model, data, start, controls, steps, warmstart)
+        if every_time or (calls[-1] and calls.count(True) == 1):
+            return states, 5
+        return states, reset_at
+
+    monkeypatch.setattr(mujoco_engine, "_chunk", resetting)
+    return calls
+
+
+def test_a_chunk_reset_once_per_step_is_run_again_at_every_stage_alone_and_the_run_says_so(elbow_experiment,
+                                                                                         monkeypatch):
+    """Only the chunk MuJoCo reset is simulated again, at every stage; then the run goes on once per step
+    (it is not the run at every stage), and its note says when and what was run again."""
+    from upexdyn_mj.harness.mujoco_engine import CHUNK_S, simulate
+
+    elbow_experiment.path_evaluation = "stage"
+    stage = simulate(elbow_experiment, duration_s=2 * CHUNK_S, muscles="passive", activation=0.0)
+    calls = _resetting_first_chunk(monkeypatch)
+    elbow_experiment.path_evaluation = "step"
+    run = simulate(elbow_experiment, duration_s=2 * CHUNK_S, muscles="passive", activation=0.0)
+    assert calls == [True, False, True]  # the first chunk, again at every stage, the second once per step
+    assert run.path_evaluation == "step" and "run again computing every stage" in run.notes[0]
+    first = len(run.time_s) // 2 + 1  # the state0 row and the first chunk's
+    gap_deg = np.degrees(np.abs(run.coordinates["elbow_flexion"] - stage.coordinates["elbow_flexion"]))
+    # the first chunk is the run at every stage (the failed attempt left its wraps' previous results and the
+    # fibre solves' guesses, which move only round-off); the second carries over again
+    assert gap_deg[:first].max() < 1e-9
+    assert 0.0 < gap_deg[first:].max() < 1e-3
+
+
+def test_a_chunk_reset_at_every_stage_too_ends_the_run_without_simulating_more(elbow_experiment, monkeypatch):
     from upexdyn_mj.harness import mujoco_engine
     from upexdyn_mj.harness.mujoco_engine import SimulationFailed, simulate
 
-    calls = []
-    once = mujoco_engine.simulate_once
+    calls = _resetting_first_chunk(monkeypatch, every_time=True)
+    diagnosed = []
 
-    def failing_per_step(experiment, **kwargs):  # noqa: ANN001, ANN003, ANN202
-        calls.append(experiment.path_evaluation)
-        if experiment.path_evaluation == "step":
-            raise SimulationFailed("MuJoCo found the simulation unstable at t = 0.0100 s")
-        return once(experiment, **kwargs)
+    class _Diagnosis:
+        def message(self) -> str:
+            return "MuJoCo found the simulation unstable at t = 0.0050 s"
 
-    monkeypatch.setattr(mujoco_engine, "simulate_once", failing_per_step)
+        def summary(self) -> str:
+            return "unstable at t = 0.0050 s"
+
+    monkeypatch.setattr(mujoco_engine, "diagnose", lambda *a: diagnosed.append(a[4]) or _Diagnosis())
     elbow_experiment.path_evaluation = "step"
-    run = simulate(elbow_experiment, duration_s=0.02, muscles="passive", activation=0.0)
-    assert calls == ["step", "stage"]
-    assert run.path_evaluation == "stage" and "0.0100 s" in run.notes[0]
+    with pytest.raises(SimulationFailed, match="0.0050 s"):
+        simulate(elbow_experiment, duration_s=0.5, muscles="passive", activation=0.0)
+    assert calls == [True, False]  # once per step, then that chunk at every stage, and no more
+    assert diagnosed == [1 + 5]  # the reset row of the chunk run again, after the start state's row
+    calls.clear()
     elbow_experiment.path_evaluation = "stage"
     with pytest.raises(SimulationFailed):  # at every stage already: nothing left to try
-        monkeypatch.setattr(mujoco_engine, "simulate_once", lambda e, **k: (_ for _ in ()).throw(
-            SimulationFailed("unstable")))
-        simulate(elbow_experiment, duration_s=0.02, muscles="passive", activation=0.0)
+        simulate(elbow_experiment, duration_s=0.5, muscles="passive", activation=0.0)
+    assert calls == [False]
+
+
+def test_every_stage_computes_every_evaluation_then_carries_over_afresh(elbow_experiment):
+    import mujoco
+
+    from upexdyn_mj.runtime.install import installed
+    from upexdyn_mj.runtime.opensim_paths.forces import _schedule, every_stage, once_per_step
+
+    model = elbow_experiment.model
+    data = mujoco.MjData(model)
+    data.qpos[:] = elbow_experiment.initial_qpos
+    with installed(model, data, paths="opensim", path_evaluation="step"):
+        for _ in range(3):
+            mujoco.mj_step(model, data)
+        step, states = _schedule(data)
+        assert once_per_step(data) and step[0] == model.opt.timestep and states[:, 1].any()
+        with every_stage(data):
+            assert not once_per_step(data)
+        assert once_per_step(data) and step[0] == model.opt.timestep
+        assert not states[:, 1].any()  # no q_e: each path's next evaluation is exact
+    other = mujoco.MjData(model)
+    with every_stage(other):  # not registered: nothing to change
+        assert not once_per_step(other)
 
 
 def test_extra_forward_calls_between_steps_change_nothing(elbow_experiment):

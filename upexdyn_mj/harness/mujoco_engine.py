@@ -215,32 +215,19 @@ def _muscle_states(model: mujoco.MjModel, act: np.ndarray) -> dict[str, np.ndarr
 def simulate(experiment: ExperimentModel, *, duration_s: float, muscles: str = "none",
              activation: float | None = 0.0, start: Start | None = None,
              progress: Callable[[float], None] | None = None) -> MujocoRun:
-    """:func:`simulate_once`; with the path engine once per step, a run MuJoCo finds unstable is run again
-    with the engine at every stage, and the run says so (:attr:`MujocoRun.notes`).
+    """:func:`simulate_once`, saying how the path engine ran (:attr:`MujocoRun.path_evaluation`).
 
-    The carry-over between steps (:mod:`upexdyn_mj.runtime.opensim_paths.between_steps`) changes a run by
-    about 1e-4 deg where the motion is well posed; where it is not (the as-is wrist of the schutte2014
-    files: EDCM's torus letting go and wrapping again, a run that 1 ms against 0.5 ms every stage moves
-    by degrees), the two runs part, and once per step can swing the wrist past its range until MuJoCo
-    resets the run.
+    With the engine once per step, a stretch of the run MuJoCo resets is run again at every stage
+    (:func:`_rollout_in_chunks`), not the whole run: where the motion is well posed the carry-over
+    (:mod:`upexdyn_mj.runtime.opensim_paths.between_steps`) changes a run by about 1e-4 deg; where it is
+    not (the as-is wrists and reach of the schutte2014 files, whose paths jump: ECRL by 19 cm at flexion
+    -41.05 deg) any change of the evaluations is another realization of the motion, which may miss the
+    blow-up the first one met, as the run at every stage from the start did.
     """
     # None: the model's recorded paths, as installed() takes them
     engine = muscles != "none" and (experiment.paths or default_paths(experiment.model)) == "opensim"
-    began = time.perf_counter()
-    try:
-        run = simulate_once(experiment, duration_s=duration_s, muscles=muscles, activation=activation, start=start,
-                            progress=progress)
-    except SimulationFailed as failure:
-        if not engine or experiment.path_evaluation != "step":
-            raise
-        lost_s = time.perf_counter() - began
-        again = replace(experiment, path_evaluation="stage")
-        run = simulate_once(again, duration_s=duration_s, muscles=muscles, activation=activation, start=start,
-                            progress=progress)
-        # the wall time counts the failed attempt too: the user waited for both
-        return replace(run, path_evaluation="stage", wall_s=run.wall_s + lost_s,
-                       notes=(f"with the path engine once per step: {failure.summary}; run again computing every "
-                              "stage",))
+    run = simulate_once(experiment, duration_s=duration_s, muscles=muscles, activation=activation, start=start,
+                        progress=progress)
     return replace(run, path_evaluation=experiment.path_evaluation if engine else None)
 
 
@@ -280,7 +267,7 @@ def simulate_once(experiment: ExperimentModel, *, duration_s: float, muscles: st
         mujoco.mj_getState(model, data, state0, spec)
         began = machine_load.sample()
         begin = time.perf_counter()
-        states = _rollout_in_chunks(model, data, state0, controls, nstep, progress)
+        states, notes = _rollout_in_chunks(model, data, state0, controls, nstep, progress)
         wall = time.perf_counter() - begin
         load = MachineLoad.between(began, machine_load.sample())
     # FULLPHYSICS is time, qpos, qvel, act, ... in the order of the mjtState bits
@@ -290,43 +277,86 @@ def simulate_once(experiment: ExperimentModel, *, duration_s: float, muscles: st
     integrator = mujoco.mjtIntegrator(model.opt.integrator).name.removeprefix("mjINT_")
     return MujocoRun(states[:, 0], experiment.coordinate_values(states[:, qpos_at:qvel_at]), wall,
                      model.opt.timestep, integrator, experiment.coordinate_speeds(states[:, qvel_at:act_at]),
-                     _muscle_states(model, states[:, act_at:act_at + model.na]), load=load)
+                     _muscle_states(model, states[:, act_at:act_at + model.na]), notes=notes, load=load)
 
 
 def _rollout_in_chunks(model: mujoco.MjModel, data: mujoco.MjData, state0: np.ndarray,
                        controls: np.ndarray | None, nstep: int,
-                       progress: Callable[[float], None] | None = None) -> np.ndarray:
+                       progress: Callable[[float], None] | None = None) -> tuple[np.ndarray, tuple[str, ...]]:
     """``state0`` and the ``nstep`` states after it, rolled out :data:`CHUNK_S` of simulated time at a time,
     so that a run MuJoCo resets is given up soon after, not at its end, with what went wrong
-    (:func:`upexdyn_mj.harness.instability.diagnose`) in its :class:`SimulationFailed`.
+    (:func:`upexdyn_mj.harness.instability.diagnose`) in its :class:`SimulationFailed`; and a note for each
+    chunk run again.
 
     Each chunk starts from the last one's state and constraint warm start: the result is the one
-    rollout's to the bit (tested).
+    rollout's to the bit (tested). A chunk MuJoCo resets with the path engine once per step is run again
+    from its start with the engine at every stage (then once per step again): only a run that fails so too
+    is given up, and a run never simulates its whole span twice.
     """
     per_chunk = max(1, int(round(CHUNK_S / model.opt.timestep)))
     parts = [state0[None]]
     start, warmstart = state0, None
+    notes: list[str] = []
     interrupts.reached(state0[0])  # where an interrupted run says it stopped
     for first in range(0, nstep, per_chunk):
         steps = min(per_chunk, nstep - first)
         chunk_controls = None if controls is None else controls[None, first:first + steps]
-        states, _ = rollout.rollout(model, data, start, chunk_controls, nstep=steps, initial_warmstart=warmstart)
-        parts.append(states[0])
-        stopped = np.diff(np.concatenate([[start[0]], states[0, :, 0]])) <= 0
-        if stopped.any() or set(warning_counts(data)) & set(RESETS):
-            # MuJoCo resets the data (time back to 0) where it finds a NaN or huge state or acceleration,
-            # and rollout stops at the first warning (repeating the state after it)
+        states, reset_at = _chunk(model, data, start, chunk_controls, steps, warmstart)
+        if reset_at is not None and _engine_once_per_step(data):
+            from upexdyn_mj.runtime.opensim_paths.forces import every_stage
+
+            failed_s = float(states[max(reset_at - 1, 0), 0])
+            _clear_warnings(data)
+            with every_stage(data):
+                states, reset_at = _chunk(model, data, start, chunk_controls, steps, warmstart)
+            if reset_at is None:
+                notes.append(f"with the path engine once per step MuJoCo reset the run after t = {failed_s:.4f} s; "
+                             f"the {steps * model.opt.timestep:g} s from t = {start[0]:.4f} s were run again "
+                             "computing every stage, then once per step again")
+        parts.append(states)
+        if reset_at is not None:
             ran = np.vstack(parts)
             # the first row after the reset (past the end: a bad control in the chunk's last step)
-            reset_row = len(ran) - steps + int(np.argmax(stopped)) if stopped.any() else len(ran)
+            reset_row = len(ran) - steps + reset_at
             instability = diagnose(model, data, ran, controls, reset_row)
             raise SimulationFailed(instability.message(), instability.summary())
-        start, warmstart = states[0, -1].copy(), data.qacc_warmstart.copy()[None]
+        start, warmstart = states[-1].copy(), data.qacc_warmstart.copy()[None]
         if progress is not None:
             progress((first + steps) * model.opt.timestep)
         interrupts.reached(start[0])
     interrupts.reached(None)
-    return np.vstack(parts)
+    return np.vstack(parts), tuple(notes)
+
+
+def _chunk(model: mujoco.MjModel, data: mujoco.MjData, start: np.ndarray, controls: np.ndarray | None,
+           steps: int, warmstart: np.ndarray | None) -> tuple[np.ndarray, int | None]:
+    """The ``steps`` states after ``start``, and the index among them of the first after a reset (``steps``:
+    a bad control in the last step), or None where MuJoCo reset nothing."""
+    states, _ = rollout.rollout(model, data, start, controls, nstep=steps, initial_warmstart=warmstart)
+    # MuJoCo resets the data (time back to 0) where it finds a NaN or huge state or acceleration,
+    # and rollout stops at the first warning (repeating the state after it)
+    stopped = np.diff(np.concatenate([[start[0]], states[0, :, 0]])) <= 0
+    if stopped.any():
+        return states[0], int(np.argmax(stopped))
+    if set(warning_counts(data)) & set(RESETS):
+        return states[0], steps
+    return states[0], None
+
+
+def _engine_once_per_step(data: mujoco.MjData) -> bool:
+    """Whether the path engine serves ``data`` once per step (imported only then: a run without muscles
+    should not wait for the engine's compiled code)."""
+    import sys
+
+    forces = sys.modules.get("upexdyn_mj.runtime.opensim_paths.forces")
+    return forces is not None and forces.once_per_step(data)
+
+
+def _clear_warnings(data: mujoco.MjData) -> None:
+    """Zero ``data``'s warning counters, so that a chunk run again is judged by its own warnings."""
+    for kind in range(int(mujoco.mjtWarning.mjNWARNING)):
+        data.warning[kind].number = 0
+        data.warning[kind].lastinfo = 0
 
 
 def simulate_all(runs: list[ExperimentModel], duration_s: float, muscles: str, activation: float | None,

@@ -35,7 +35,7 @@ from numba import njit
 from upexdyn_mj.runtime.registry import CACHE
 
 __all__ = ["MAX_STEP", "SECANT_MIN", "SMOOTH_M", "SMOOTH_RATIO", "JUMP_M", "HOLD_STEPS", "STEP_SHARE",
-           "STATE_COLUMNS", "due", "carried", "record_exact"]
+           "STATE_COLUMNS", "due", "carried", "record_exact", "forget"]
 
 MAX_STEP = 0.005
 """rad or m: the farthest any generalized position may be from q_e for a carry-over (a 1 ms step at 5 rad/s;
@@ -60,6 +60,15 @@ STATE_COLUMNS = 6
 """per actuator: t_e [s], 1 if q_e is set, L_e [m], 1 if q_p is set (one step before q_e), L_p [m], the
 time [s] up to which every evaluation is exact"""
 (_TIME, _HAS_E, _LENGTH, _HAS_P, _LENGTH_P, _EXACT_UNTIL) = range(STATE_COLUMNS)
+
+
+def forget(states: np.ndarray) -> None:
+    """Drop every actuator's exact computations and hold (``states`` of shape (nu, :data:`STATE_COLUMNS`)): the
+    next evaluation of each path is exact. For a run taken up again from an earlier state, whose exact
+    computations belong to the trajectory it left."""
+    states[:, _HAS_E] = 0.0
+    states[:, _HAS_P] = 0.0
+    states[:, _EXACT_UNTIL] = -np.inf
 
 
 @njit(cache=CACHE, error_model="numpy")

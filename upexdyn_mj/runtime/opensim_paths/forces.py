@@ -13,12 +13,16 @@ actuator's row of ``actuator_moment``. The two sum to ``force * Q``. ``mjcb_act_
 
 from __future__ import annotations
 
+import ctypes
+from collections.abc import Iterator
+from contextlib import contextmanager
+
 import mujoco
 import numpy as np
 from numba import carray, njit
 
 from upexdyn_mj.runtime.data_time import time_offset
-from upexdyn_mj.runtime.opensim_paths.between_steps import STATE_COLUMNS, carried, due, record_exact
+from upexdyn_mj.runtime.opensim_paths.between_steps import STATE_COLUMNS, carried, due, forget, record_exact
 from upexdyn_mj.runtime.opensim_paths.engine import (
     ENTRY_COLUMNS,
     MAX_ENTRIES,
@@ -40,7 +44,7 @@ from upexdyn_mj.runtime.registry import CACHE, Registration, Registry, find, poi
 from upexdyn_mj.runtime.registry import row as registry_row
 from upexdyn_mj.runtime.wraps.common import RESULT_SIZE, fresh_previous
 
-__all__ = ["register", "length_speed", "apply", "path_of", "engine_lengths"]
+__all__ = ["register", "length_speed", "apply", "path_of", "engine_lengths", "once_per_step", "every_stage"]
 
 # columns of a registry row after the mjData address
 (_QPOS, _QVEL, _XPOS, _XMAT, _XANCHOR, _XAXIS, _QFRC, _NQ, _NV, _NBODY, _NJNT, _PARENT, _JNTADR, _JNTNUM, _JNTTYPE,
@@ -195,3 +199,42 @@ def engine_lengths(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
         if path_of(data._address, i) >= 0:
             out[i] = length_speed(data._address, i)[0]
     return out
+
+
+def _schedule(data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray] | None:
+    """(the step [s], 0 at every evaluation; the carry-over states (nu, STATE_COLUMNS)) of ``data``'s
+    registration, as views of the arrays its compiled code reads; None if ``data`` is not registered."""
+    slots = np.flatnonzero(_REGISTRY.table[:, 0] == data._address)
+    if len(slots) == 0:
+        return None
+    r = _REGISTRY.table[slots[0]]
+    step = np.ctypeslib.as_array((ctypes.c_double * 1).from_address(int(r[_STEP])))
+    nu = max(int(r[_NU]), 1)
+    states = np.ctypeslib.as_array((ctypes.c_double * (nu * STATE_COLUMNS)).from_address(int(r[_STATE])))
+    return step, states.reshape(nu, STATE_COLUMNS)
+
+
+def once_per_step(data: mujoco.MjData) -> bool:
+    """Whether the path engine computes ``data``'s paths once per step (:func:`register`'s ``once_per_step``)."""
+    schedule = _schedule(data)
+    return schedule is not None and schedule[0][0] > 0.0
+
+
+@contextmanager
+def every_stage(data: mujoco.MjData) -> Iterator[None]:
+    """While the block runs, ``data``'s paths are computed at every evaluation; after it, once per step as
+    registered, each path's carry-over starting afresh from its next exact computation (the block may have
+    taken the run up again from an earlier state: nothing is carried over from the trajectory it left).
+    Nothing changes for data the engine does not serve."""
+    schedule = _schedule(data)
+    if schedule is None:
+        yield
+        return
+    step, states = schedule
+    registered = float(step[0])
+    step[0] = 0.0
+    try:
+        yield
+    finally:
+        step[0] = registered
+        forget(states)
