@@ -45,6 +45,8 @@ class Request:
     release: str | None = None
     tutorial33: str | None = None
     timestep_s: float | None = None
+    integrator: str | None = None
+    """MuJoCo's integrator, ``rk4`` (None), ``implicit`` or ``implicitfast`` (``benchmarks/integrator_choice.py``)"""
     as_is: bool = False
     """engine opensim: keep the forces the experiment's [opensim_reference] leaves out"""
     cache: Path | None = None
@@ -210,14 +212,15 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
                           duration_s=duration)
     without_coords = None
     if request.engine == "mujoco":
-        # muscle runs: RK4 at 0.5 ms unless the experiment says (elbow and wrist: 1 ms); at 1 ms the ms41
-        # shoulder drifts 0.13 deg after a bounce on its restraint
+        # muscle runs: RK4 at 0.5 ms unless the experiment says, each experiment's step chosen by its measured
+        # figures (experiments/*.toml, benchmarks/integrator_choice.py)
         timestep = request.timestep_s or experiment.timestep_s or (MUSCLE_TIMESTEP_S if muscles != "none" else None)
         # imported here, not at the top: an input error found above should not wait for MuJoCo's engine
         from upexdyn_mj.harness.mujoco_engine import prepare, simulate_all, without_actuators
         from upexdyn_mj.harness.step_limit import check_step
 
-        experiment_model = prepare(spec, free=free, values=start.values, timestep_s=timestep)
+        experiment_model = prepare(spec, free=free, values=start.values, timestep_s=timestep,
+                                   integrator=request.integrator)
         check_step(experiment_model, muscles=muscles != "none", given=_step_given(request, experiment_model))
         experiment_model.paths = paths = _paths(request, spec)
         experiment_model.path_evaluation = request.path_evaluation
