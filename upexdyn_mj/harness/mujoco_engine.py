@@ -5,7 +5,9 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Iterable, Mapping
 from concurrent.futures import ThreadPoolExecutor
+from contextlib import AbstractContextManager, nullcontext
 from dataclasses import dataclass, field, replace
+from functools import partial
 
 import mujoco
 import numpy as np
@@ -302,12 +304,14 @@ def _rollout_in_chunks(model: mujoco.MjModel, data: mujoco.MjData, state0: np.nd
         steps = min(per_chunk, nstep - first)
         chunk_controls = None if controls is None else controls[None, first:first + steps]
         states, reset_at = _chunk(model, data, start, chunk_controls, steps, warmstart)
+        at_every_stage: Callable[[], AbstractContextManager[None]] = nullcontext
         if reset_at is not None and _engine_once_per_step(data):
             from upexdyn_mj.runtime.opensim_paths.forces import every_stage
 
             failed_s = float(states[max(reset_at - 1, 0), 0])
             _clear_warnings(data)
-            with every_stage(data):
+            at_every_stage = partial(every_stage, data)
+            with at_every_stage():
                 states, reset_at = _chunk(model, data, start, chunk_controls, steps, warmstart)
             if reset_at is None:
                 notes.append(f"with the path engine once per step MuJoCo reset the run after t = {failed_s:.4f} s; "
@@ -318,7 +322,8 @@ def _rollout_in_chunks(model: mujoco.MjModel, data: mujoco.MjData, state0: np.nd
             ran = np.vstack(parts)
             # the first row after the reset (past the end: a bad control in the chunk's last step)
             reset_row = len(ran) - steps + reset_at
-            instability = diagnose(model, data, ran, controls, reset_row)
+            with at_every_stage():  # the failure diagnosed is the one of the chunk's last run
+                instability = diagnose(model, data, ran, controls, reset_row)
             raise SimulationFailed(instability.message(), instability.summary())
         start, warmstart = states[-1].copy(), data.qacc_warmstart.copy()[None]
         if progress is not None:
