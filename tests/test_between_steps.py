@@ -142,11 +142,11 @@ def test_a_run_with_paths_once_per_step_follows_the_run_computing_them_every_sta
 def _resetting_first_chunk(monkeypatch, *, every_time: bool = False) -> list[bool]:  # noqa: ANN001
     """Make MuJoCo appear to reset the first chunk run with the engine once per step (every chunk, with
     ``every_time``); returns, per chunk rolled out, whether the engine ran once per step."""
-    from upexdyn_mj.harness import mujoco_engine
+    from upexdyn_mj.harness import chunks
     from upexdyn_mj.runtime.opensim_paths.forces import once_per_step
 
     calls: list[bool] = []
-    chunk = mujoco_engine._chunk
+    chunk = chunks._chunk
 
     def resetting(model, data, start, controls, steps, warmstart):  # noqa: ANN001, ANN202
         calls.append(once_per_step(data))
@@ -155,7 +155,7 @@ def _resetting_first_chunk(monkeypatch, *, every_time: bool = False) -> list[boo
             return states, 5
         return states, reset_at
 
-    monkeypatch.setattr(mujoco_engine, "_chunk", resetting)
+    monkeypatch.setattr(chunks, "_chunk", resetting)
     return calls
 
 
@@ -163,7 +163,8 @@ def test_a_chunk_reset_once_per_step_is_run_again_at_every_stage_alone_and_the_r
                                                                                          monkeypatch):
     """Only the chunk MuJoCo reset is simulated again, at every stage; then the run goes on once per step
     (it is not the run at every stage), and its note says when and what was run again."""
-    from upexdyn_mj.harness.mujoco_engine import CHUNK_S, simulate
+    from upexdyn_mj.harness.chunks import CHUNK_S
+    from upexdyn_mj.harness.mujoco_engine import simulate
 
     elbow_experiment.path_evaluation = "stage"
     stage = simulate(elbow_experiment, duration_s=2 * CHUNK_S, muscles="passive", activation=0.0)
@@ -181,8 +182,9 @@ def test_a_chunk_reset_once_per_step_is_run_again_at_every_stage_alone_and_the_r
 
 
 def test_a_chunk_reset_at_every_stage_too_ends_the_run_without_simulating_more(elbow_experiment, monkeypatch):
-    from upexdyn_mj.harness import mujoco_engine
-    from upexdyn_mj.harness.mujoco_engine import SimulationFailed, simulate
+    from upexdyn_mj.errors import SimulationFailed
+    from upexdyn_mj.harness import chunks
+    from upexdyn_mj.harness.mujoco_engine import simulate
 
     calls = _resetting_first_chunk(monkeypatch, every_time=True)
     diagnosed = []
@@ -194,7 +196,7 @@ def test_a_chunk_reset_at_every_stage_too_ends_the_run_without_simulating_more(e
         def summary(self) -> str:
             return "unstable at t = 0.0050 s"
 
-    monkeypatch.setattr(mujoco_engine, "diagnose", lambda *a: diagnosed.append(a[4]) or _Diagnosis())
+    monkeypatch.setattr(chunks, "diagnose", lambda *a: diagnosed.append(a[4]) or _Diagnosis())
     elbow_experiment.path_evaluation = "step"
     with pytest.raises(SimulationFailed, match="0.0050 s"):
         simulate(elbow_experiment, duration_s=0.5, muscles="passive", activation=0.0)

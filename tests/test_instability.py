@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 from upexdyn_mj.errors import SimulationFailed
+from upexdyn_mj.harness.chunks import rollout_in_chunks
 from upexdyn_mj.harness.instability import state_names
-from upexdyn_mj.harness.mujoco_engine import _rollout_in_chunks
 from upexdyn_mj.runtime.mujoco_warnings import quiet
 
 SLIDER = """
@@ -38,7 +38,7 @@ def _run(h: float, k: float, *, qpos: float = 0.0, qvel: float = 0.0, controls: 
     mujoco.set_mjcb_passive(passive)
     try:
         with quiet(), pytest.raises(SimulationFailed) as failure:
-            _rollout_in_chunks(model, data, state0, controls, int(round(seconds / h)))
+            rollout_in_chunks(model, data, state0, controls, int(round(seconds / h)))
     finally:
         mujoco.set_mjcb_passive(None)
     return str(failure.value)

@@ -51,12 +51,12 @@ def test_leaving_out_an_unknown_actuator_is_an_input_error(spec):
 
 def test_a_run_rolled_out_in_chunks_is_the_one_rollout_to_the_bit(spec, monkeypatch):
     """Chunks (so a reset run is given up early) carry state and constraint warm start over exactly."""
-    from upexdyn_mj.harness import mujoco_engine
+    from upexdyn_mj.harness import chunks
 
     ex = prepare(spec, free=["elbow_flexion"], values=POSE, timestep_s=1e-3)
-    monkeypatch.setattr(mujoco_engine, "CHUNK_S", 0.04)  # 10 chunks of 40 steps, the last one short
+    monkeypatch.setattr(chunks, "CHUNK_S", 0.04)  # 10 chunks of 40 steps, the last one short
     chunked = simulate(ex, duration_s=0.37, muscles="passive", activation=0.0)
-    monkeypatch.setattr(mujoco_engine, "CHUNK_S", 10.0)
+    monkeypatch.setattr(chunks, "CHUNK_S", 10.0)
     whole = simulate(ex, duration_s=0.37, muscles="passive", activation=0.0)
     assert len(whole.time_s) == 371
     np.testing.assert_array_equal(chunked.time_s, whole.time_s)

@@ -82,8 +82,9 @@ def test_a_short_run_shows_no_progress(monkeypatch):
 
 def test_a_run_reports_its_simulated_time_after_each_chunk(demo_osim):
     from converters.osim import read_osim
+    from upexdyn_mj.harness.chunks import CHUNK_S
     from upexdyn_mj.harness.models import writer_spec
-    from upexdyn_mj.harness.mujoco_engine import CHUNK_S, prepare, simulate
+    from upexdyn_mj.harness.mujoco_engine import prepare, simulate
 
     experiment = prepare(writer_spec(read_osim(demo_osim)), free=["elbow_flexion"], values={"elbow_flexion": 0.7},
                          timestep_s=1e-3)

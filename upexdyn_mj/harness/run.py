@@ -45,8 +45,7 @@ class Request:
     release: str | None = None
     tutorial33: str | None = None
     timestep_s: float | None = None
-    integrator: str | None = None
-    """MuJoCo's integrator, ``rk4`` (None), ``implicit`` or ``implicitfast`` (``benchmarks/integrator_choice.py``)"""
+    integrator: str | None = None  # MuJoCo's: rk4 (None), implicit or implicitfast (benchmarks/integrator_choice.py)
     as_is: bool = False
     """engine opensim: keep the forces the experiment's [opensim_reference] leaves out"""
     cache: Path | None = None
@@ -212,8 +211,7 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
                           duration_s=duration)
     without_coords = None
     if request.engine == "mujoco":
-        # muscle runs: RK4 at 0.5 ms unless the experiment says, each experiment's step chosen by its measured
-        # figures (experiments/*.toml, benchmarks/integrator_choice.py)
+        # muscle runs: RK4 at 0.5 ms unless the experiment says (each step chosen by its figures: experiments/)
         timestep = request.timestep_s or experiment.timestep_s or (MUSCLE_TIMESTEP_S if muscles != "none" else None)
         # imported here, not at the top: an input error found above should not wait for MuJoCo's engine
         from upexdyn_mj.harness.mujoco_engine import prepare, simulate_all, without_actuators

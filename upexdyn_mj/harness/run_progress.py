@@ -1,7 +1,7 @@
 """Progress of one long simulation: a bar with the time left, once a run is estimated at over a minute.
 
 The estimate is the wall time so far over the simulated time so far, times the simulated time left; it is
-taken again after every chunk (:data:`upexdyn_mj.harness.mujoco_engine.CHUNK_S`), so a run that slows
+taken again after every chunk (:data:`upexdyn_mj.harness.chunks.CHUNK_S`), so a run that slows
 down part way (the path engine computing every stage) gets its bar then. Drawn only where
 :func:`upexdyn_mj.progress.shown` (a terminal, not ``--quiet``).
 """
