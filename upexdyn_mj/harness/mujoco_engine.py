@@ -19,15 +19,9 @@ from upexdyn_mj.harness.machine_load import MachineLoad
 from upexdyn_mj.harness.run_progress import RunProgress
 from upexdyn_mj.runtime.install import default_paths, equilibrate, installed, load_callbacks
 from upexdyn_mj.runtime.locking import lock_coordinates
-<<<<<<< HEAD
-from upexdyn_mj.runtime.model_info import ModelInfo
-from upexdyn_mj.runtime.mujoco_warnings import quiet
-from upexdyn_mj.runtime.pruning import drop_muscles
-=======
 from upexdyn_mj.runtime.model_info import ModelInfo, describe
-from upexdyn_mj.runtime.mujoco_warnings import quiet, warning_counts
+from upexdyn_mj.runtime.mujoco_warnings import quiet
 from upexdyn_mj.runtime.pruning import left_out
->>>>>>> main
 
 __all__ = ["MujocoRun", "ExperimentModel", "prepare", "without_actuators", "simulate", "simulate_all"]
 
