@@ -181,7 +181,7 @@ def test_a_chunk_reset_once_per_step_is_run_again_at_every_stage_alone_and_the_r
     assert 0.0 < gap_deg[first:].max() < 1e-3
 
 
-def test_a_chunk_reset_at_every_stage_too_ends_the_run_without_simulating_more(elbow_experiment, monkeypatch):
+def test_a_chunk_reset_at_every_stage_too_is_the_whole_run_at_every_stage_and_no_more(elbow_experiment, monkeypatch):
     from upexdyn_mj.errors import SimulationFailed
     from upexdyn_mj.harness import chunks
     from upexdyn_mj.harness.mujoco_engine import simulate
@@ -200,8 +200,9 @@ def test_a_chunk_reset_at_every_stage_too_ends_the_run_without_simulating_more(e
     elbow_experiment.path_evaluation = "step"
     with pytest.raises(SimulationFailed, match="0.0050 s"):
         simulate(elbow_experiment, duration_s=0.5, muscles="passive", activation=0.0)
-    assert calls == [True, False]  # once per step, then that chunk at every stage, and no more
-    assert diagnosed == [1 + 5]  # the reset row of the chunk run again, after the start state's row
+    # once per step, then that chunk at every stage; then, the last resort, the whole run at every stage
+    assert calls == [True, False, False]
+    assert diagnosed == [1 + 5, 1 + 5]  # the reset row of the chunk run again, after the start state's row
     calls.clear()
     elbow_experiment.path_evaluation = "stage"
     with pytest.raises(SimulationFailed):  # at every stage already: nothing left to try

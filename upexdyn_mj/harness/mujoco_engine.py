@@ -11,7 +11,7 @@ import mujoco
 import numpy as np
 
 from converters.mjcf import compile_spec
-from upexdyn_mj.errors import InputError
+from upexdyn_mj.errors import InputError, SimulationFailed
 from upexdyn_mj.harness import machine_load
 from upexdyn_mj.harness.chunks import rollout_in_chunks
 from upexdyn_mj.harness.inputs import Start
@@ -238,12 +238,26 @@ def simulate(experiment: ExperimentModel, *, duration_s: float, muscles: str = "
     carry-over (:mod:`upexdyn_mj.runtime.opensim_paths.between_steps`) changes a run by about 1e-4 deg;
     where it is not (the schutte2014 wrists and reach as is, whose paths jump: ECRL by 19 cm at flexion
     -41.05 deg) any change of the evaluations is another realization of the motion, which may miss the
-    blow-up the first one met, as the run at every stage from the start did.
+    blow-up the first one met, as the run at every stage from the start did. Where the chunk fails at every
+    stage too, the whole run is run again at every stage (the run says so, :attr:`MujocoRun.notes`).
     """
     # None: the model's recorded paths, as installed() takes them
     engine = muscles != "none" and (experiment.paths or default_paths(experiment.model)) == "opensim"
-    run = simulate_once(experiment, duration_s=duration_s, muscles=muscles, activation=activation, start=start,
-                        progress=progress)
+    began = time.perf_counter()
+    try:
+        run = simulate_once(experiment, duration_s=duration_s, muscles=muscles, activation=activation, start=start,
+                            progress=progress)
+    except SimulationFailed as failure:
+        if not engine or experiment.path_evaluation != "step":
+            raise
+        # the last resort, where the chunk run again at every stage failed too: the whole run at every stage
+        # (the schutte2014 module 3 wrist as is once the moving points' slides were dropped: at 2.608 s)
+        lost_s = time.perf_counter() - began
+        run = simulate_once(replace(experiment, path_evaluation="stage"), duration_s=duration_s, muscles=muscles,
+                            activation=activation, start=start, progress=progress)
+        return replace(run, path_evaluation="stage", wall_s=run.wall_s + lost_s,  # the user waited for both
+                       notes=(f"with the path engine once per step, and that chunk at every stage: {failure.summary};"
+                              " the whole run again computing every stage",))
     return replace(run, path_evaluation=experiment.path_evaluation if engine else None)
 
 
