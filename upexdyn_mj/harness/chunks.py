@@ -3,8 +3,9 @@
 A run MuJoCo resets is given up soon after its failure, not at its end. With the path engine once per step
 (:mod:`upexdyn_mj.runtime.opensim_paths.between_steps`) a reset chunk is first run again at every stage:
 the schutte2014 wrists as is cross ECRL's path jump (306 to 498 mm at flexion -41.05 deg, OpenSim's own
-path), which once per step blew them up five or six times in 5 s, and each chunk run again held; the
-module 4 wrist fails so too, where OpenSim 4.6 stops as well. No run is simulated twice.
+path), which once per step blew them up five or six times in 5 s, and each chunk run again held. A chunk
+that fails at every stage too ends this rollout (:func:`upexdyn_mj.harness.mujoco_engine.simulate` then runs
+the whole run at every stage, its last resort).
 """
 
 from __future__ import annotations
@@ -40,7 +41,7 @@ def rollout_in_chunks(model: mujoco.MjModel, data: mujoco.MjData, state0: np.nda
     Each chunk starts from the last one's state and constraint warm start: the result is the one
     rollout's to the bit (tested). A chunk MuJoCo resets with the path engine once per step is run again
     from its start with the engine at every stage (then once per step again): only a run that fails so too
-    is given up, and a run never simulates its whole span twice.
+    is given up.
     """
     per_chunk = max(1, int(round(CHUNK_S / model.opt.timestep)))
     parts = [state0[None]]
