@@ -10,24 +10,19 @@ from dataclasses import dataclass, field, replace
 
 import mujoco
 import numpy as np
-from mujoco import rollout
 
 from converters.mjcf import compile_spec
-from upexdyn_mj import interrupts
 from upexdyn_mj.errors import InputError, SimulationFailed
 from upexdyn_mj.harness import machine_load
+from upexdyn_mj.harness.chunks import rollout_in_chunks
 from upexdyn_mj.harness.inputs import Start
-from upexdyn_mj.harness.instability import RESETS, diagnose
 from upexdyn_mj.harness.machine_load import MachineLoad
 from upexdyn_mj.harness.run_progress import RunProgress
 from upexdyn_mj.runtime.install import default_paths, equilibrate, installed, load_callbacks
 from upexdyn_mj.runtime.locking import lock_coordinates
 from upexdyn_mj.runtime.model_info import ModelInfo, describe
-from upexdyn_mj.runtime.mujoco_warnings import quiet, warning_counts
+from upexdyn_mj.runtime.mujoco_warnings import quiet
 from upexdyn_mj.runtime.pruning import left_out
-
-CHUNK_S = 0.25
-"""simulated time per rollout call: a failed run is found within this much of its failure"""
 
 __all__ = ["MujocoRun", "ExperimentModel", "prepare", "without_actuators", "simulate", "simulate_all",
            "start_loading_callbacks"]
@@ -238,14 +233,15 @@ def _muscle_states(model: mujoco.MjModel, act: np.ndarray) -> dict[str, np.ndarr
 def simulate(experiment: ExperimentModel, *, duration_s: float, muscles: str = "none",
              activation: float | None = 0.0, start: Start | None = None,
              progress: Callable[[float], None] | None = None) -> MujocoRun:
-    """:func:`simulate_once`; with the path engine once per step, a run MuJoCo finds unstable is run again
-    with the engine at every stage, and the run says so (:attr:`MujocoRun.notes`).
+    """:func:`simulate_once`, saying how the path engine ran (:attr:`MujocoRun.path_evaluation`).
 
-    The carry-over between steps (:mod:`upexdyn_mj.runtime.opensim_paths.between_steps`) changes a run by
-    about 1e-4 deg where the motion is well posed; where it is not (the as-is wrist of the schutte2014
-    files: EDCM's torus letting go and wrapping again, a run that 1 ms against 0.5 ms every stage moves
-    by degrees), the two runs part, and once per step can swing the wrist past its range until MuJoCo
-    resets the run.
+    With the engine once per step, a chunk of the run MuJoCo resets is run again at every stage, not the
+    whole run (:func:`~upexdyn_mj.harness.chunks.rollout_in_chunks`): where the motion is well posed the
+    carry-over (:mod:`upexdyn_mj.runtime.opensim_paths.between_steps`) changes a run by about 1e-4 deg;
+    where it is not (the schutte2014 wrists and reach as is, whose paths jump: ECRL by 19 cm at flexion
+    -41.05 deg) any change of the evaluations is another realization of the motion, which may miss the
+    blow-up the first one met, as the run at every stage from the start did. Where the chunk fails at every
+    stage too, the whole run is run again at every stage (the run says so, :attr:`MujocoRun.notes`).
     """
     # None: the model's recorded paths, as installed() takes them
     engine = muscles != "none" and (experiment.paths or default_paths(experiment.model)) == "opensim"
@@ -256,14 +252,14 @@ def simulate(experiment: ExperimentModel, *, duration_s: float, muscles: str = "
     except SimulationFailed as failure:
         if not engine or experiment.path_evaluation != "step":
             raise
+        # the last resort, where the chunk run again at every stage failed too: the whole run at every stage
+        # (the schutte2014 module 3 wrist as is once the moving points' slides were dropped: at 2.608 s)
         lost_s = time.perf_counter() - began
-        again = replace(experiment, path_evaluation="stage")
-        run = simulate_once(again, duration_s=duration_s, muscles=muscles, activation=activation, start=start,
-                            progress=progress)
-        # the wall time counts the failed attempt too: the user waited for both
-        return replace(run, path_evaluation="stage", wall_s=run.wall_s + lost_s,
-                       notes=(f"with the path engine once per step: {failure.summary}; run again computing every "
-                              "stage",))
+        run = simulate_once(replace(experiment, path_evaluation="stage"), duration_s=duration_s, muscles=muscles,
+                            activation=activation, start=start, progress=progress)
+        return replace(run, path_evaluation="stage", wall_s=run.wall_s + lost_s,  # the user waited for both
+                       notes=(f"with the path engine once per step, and that chunk at every stage: {failure.summary};"
+                              " the whole run again computing every stage",))
     return replace(run, path_evaluation=experiment.path_evaluation if engine else None)
 
 
@@ -303,7 +299,7 @@ def simulate_once(experiment: ExperimentModel, *, duration_s: float, muscles: st
         mujoco.mj_getState(model, data, state0, spec)
         began = machine_load.sample()
         begin = time.perf_counter()
-        states = _rollout_in_chunks(model, data, state0, controls, nstep, progress)
+        states, notes = rollout_in_chunks(model, data, state0, controls, nstep, progress)
         wall = time.perf_counter() - begin
         load = MachineLoad.between(began, machine_load.sample())
     # FULLPHYSICS is time, qpos, qvel, act, ... in the order of the mjtState bits
@@ -313,43 +309,7 @@ def simulate_once(experiment: ExperimentModel, *, duration_s: float, muscles: st
     integrator = mujoco.mjtIntegrator(model.opt.integrator).name.removeprefix("mjINT_")
     return MujocoRun(states[:, 0], experiment.coordinate_values(states[:, qpos_at:qvel_at]), wall,
                      model.opt.timestep, integrator, experiment.coordinate_speeds(states[:, qvel_at:act_at]),
-                     _muscle_states(model, states[:, act_at:act_at + model.na]), load=load)
-
-
-def _rollout_in_chunks(model: mujoco.MjModel, data: mujoco.MjData, state0: np.ndarray,
-                       controls: np.ndarray | None, nstep: int,
-                       progress: Callable[[float], None] | None = None) -> np.ndarray:
-    """``state0`` and the ``nstep`` states after it, rolled out :data:`CHUNK_S` of simulated time at a time,
-    so that a run MuJoCo resets is given up soon after, not at its end, with what went wrong
-    (:func:`upexdyn_mj.harness.instability.diagnose`) in its :class:`SimulationFailed`.
-
-    Each chunk starts from the last one's state and constraint warm start: the result is the one
-    rollout's to the bit (tested).
-    """
-    per_chunk = max(1, int(round(CHUNK_S / model.opt.timestep)))
-    parts = [state0[None]]
-    start, warmstart = state0, None
-    interrupts.reached(state0[0])  # where an interrupted run says it stopped
-    for first in range(0, nstep, per_chunk):
-        steps = min(per_chunk, nstep - first)
-        chunk_controls = None if controls is None else controls[None, first:first + steps]
-        states, _ = rollout.rollout(model, data, start, chunk_controls, nstep=steps, initial_warmstart=warmstart)
-        parts.append(states[0])
-        stopped = np.diff(np.concatenate([[start[0]], states[0, :, 0]])) <= 0
-        if stopped.any() or set(warning_counts(data)) & set(RESETS):
-            # MuJoCo resets the data (time back to 0) where it finds a NaN or huge state or acceleration,
-            # and rollout stops at the first warning (repeating the state after it)
-            ran = np.vstack(parts)
-            # the first row after the reset (past the end: a bad control in the chunk's last step)
-            reset_row = len(ran) - steps + int(np.argmax(stopped)) if stopped.any() else len(ran)
-            instability = diagnose(model, data, ran, controls, reset_row)
-            raise SimulationFailed(instability.message(), instability.summary())
-        start, warmstart = states[0, -1].copy(), data.qacc_warmstart.copy()[None]
-        if progress is not None:
-            progress((first + steps) * model.opt.timestep)
-        interrupts.reached(start[0])
-    interrupts.reached(None)
-    return np.vstack(parts)
+                     _muscle_states(model, states[:, act_at:act_at + model.na]), notes=notes, load=load)
 
 
 def start_loading_callbacks(*, muscles: bool) -> threading.Thread | None:

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -13,11 +12,11 @@ from converters.readers import is_simm
 from upexdyn_mj.errors import InputError, SimulationFailed
 from upexdyn_mj.harness import machine_load, reference_runs
 from upexdyn_mj.harness.duration import check_duration
-from upexdyn_mj.harness.experiments import Experiment, Family
-from upexdyn_mj.harness.inputs import Start, input_file, resolve_start
+from upexdyn_mj.harness.inputs import Start, resolve_start
 from upexdyn_mj.harness.models import fitted_spec, writer_spec
 from upexdyn_mj.harness.outcome import Motion, Outcome
 from upexdyn_mj.harness.provenance import provenance
+from upexdyn_mj.harness.request import Request
 from upexdyn_mj.harness.scoring import score
 from upexdyn_mj.harness.states import read_states
 from upexdyn_mj.harness.storage import read_storage
@@ -28,72 +27,6 @@ __all__ = ["Request", "Outcome", "run", "check_request", "MUSCLE_TIMESTEP_S"]
 
 MUSCLE_TIMESTEP_S = 5e-4
 _RANGE_TOL = 1e-9  # rad or m: a value on the bound, written in degrees, may round past it
-
-
-@dataclass(frozen=True)
-class Request:
-    """An experiment as the user asked for it; overrides make it non-stock."""
-
-    experiment: Experiment
-    family: Family
-    engine: str = "mujoco"
-    set_values: dict[str, float] = field(default_factory=dict)
-    """display units: deg for rotational coordinates, else rad or m"""
-    free: tuple[str, ...] | None = None
-    duration_s: float | None = None
-    model_file: Path | None = None
-    release: str | None = None
-    tutorial33: str | None = None
-    timestep_s: float | None = None
-    as_is: bool = False
-    """engine opensim: keep the forces the experiment's [opensim_reference] leaves out"""
-    cache: Path | None = None
-    """where fitted conversions are kept (None: :func:`upexdyn_mj.config.cache_dir`)"""
-    controls_file: Path | None = None
-    """the controls instead of the experiment's (``upexdyn-run forward --controls``)"""
-    states_file: Path | None = None
-    """the initial states instead of the experiment's"""
-    start_s: float | None = None
-    """the start time instead of the experiment's (None: the states file's first row, if one is given)"""
-    compare: bool = True
-    """a MuJoCo run is scored against OpenSim 4.6 too (committed, else run live); ``forward`` asks for it"""
-    paths: str | None = None
-    """MuJoCo's muscle paths: ``opensim`` (the path engine), ``mujoco`` (the fitted tendons), None:
-    the model's recorded choice (:func:`upexdyn_mj.runtime.install.default_paths`)"""
-    path_evaluation: str = "step"
-    """with ``opensim`` paths: exact once per RK4 step, carried over between (``step``), or every stage"""
-    muscle_file: Path | None = None
-    """a SIMM model's muscle file (``--msl``; None: the ``.msl`` beside its ``.jnt``, else its ``muscle_file``)"""
-    long: bool = False
-    """``--long``: a run without controls may be longer than :data:`upexdyn_mj.harness.duration.MAX_SIMULATED_S`"""
-
-    @property
-    def stock(self) -> bool:
-        return (not self.set_values and self.free is None and self.duration_s is None and self.model_file is None
-                and self.controls_file is None and self.states_file is None and self.start_s is None
-                and self.muscle_file is None)
-
-    @property
-    def label(self) -> str:
-        """The run's folder name: experiment and family, or the model file's name for ``--model FILE``."""
-        source = self.family.name if self.model_file is None else Path(self.model_file).stem
-        suffix = "" if self.engine == "mujoco" else f"_{self.engine}"
-        return f"{self.experiment.name}_{source}{suffix}"
-
-    def model_path(self) -> Path:
-        if self.model_file is not None:
-            return self.model_file
-        return self.family.model_path(self.experiment.model, release=self.release, tutorial33=self.tutorial33)
-
-    def input_path(self, kind: str) -> Path | None:
-        """The run's ``controls``, ``states`` or ``tracked`` file: the request's own, else the experiment's."""
-        given = {"controls": self.controls_file, "states": self.states_file}.get(kind)
-        if given is not None:
-            return Path(given)
-        template = getattr(self.experiment, kind)
-        if not template:
-            return None
-        return input_file(template, self.family, release=self.release, tutorial33=self.tutorial33)
 
 
 def _positive(name: str, value: float | None) -> None:
@@ -213,8 +146,7 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
                           duration_s=duration)
     without_coords = None
     if request.engine == "mujoco":
-        # muscle runs: RK4 at 0.5 ms unless the experiment says (elbow and wrist: 1 ms); at 1 ms the ms41
-        # shoulder drifts 0.13 deg after a bounce on its restraint
+        # muscle runs: RK4 at 0.5 ms unless the experiment says (each step chosen by its figures: experiments/)
         timestep = request.timestep_s or experiment.timestep_s or (MUSCLE_TIMESTEP_S if muscles != "none" else None)
         # imported here, not at the top: an input error found above should not wait for MuJoCo's engine
         from upexdyn_mj.harness.mujoco_engine import prepare, simulate_all, without_actuators
@@ -222,6 +154,7 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
 
         paths = _paths(request, spec)
         experiment_model = prepare(spec, free=free, values=start.values, timestep_s=timestep,
+                                   integrator=request.integrator,
                                    moving_slides=muscles != "none" and paths == "mujoco")  # where tendons pull
         check_step(experiment_model, muscles=muscles != "none", given=_step_given(request, experiment_model))
         experiment_model.paths = paths
