@@ -26,6 +26,10 @@ from upexdyn_mj.runtime.model_info import describe
 __all__ = ["Request", "Outcome", "run", "check_request", "MUSCLE_TIMESTEP_S"]
 
 MUSCLE_TIMESTEP_S = 5e-4
+KEEP_MOVING_SLIDES = True
+"""runs keep the moving path points' slides even on OpenSim's paths: leaving them out moved schutte2014's module 2
+wrist like for like from 0.0411 to 0.0575 deg RMSE (its first step's acceleration by 0.05 rad/s^2, not the slides'
+armature, not the solver's tolerance; cause not found yet), past issue 20's 0.005 deg (ms41's runs moved <= 0.0006)"""
 _RANGE_TOL = 1e-9  # rad or m: a value on the bound, written in degrees, may round past it
 
 
@@ -155,7 +159,7 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
         paths = _paths(request, spec)
         experiment_model = prepare(spec, free=free, values=start.values, timestep_s=timestep,
                                    integrator=request.integrator,
-                                   moving_slides=muscles != "none" and paths == "mujoco")  # where tendons pull
+                                   moving_slides=KEEP_MOVING_SLIDES or (muscles != "none" and paths == "mujoco"))
         check_step(experiment_model, muscles=muscles != "none", given=_step_given(request, experiment_model))
         experiment_model.paths = paths
         experiment_model.path_evaluation = request.path_evaluation
