@@ -155,7 +155,7 @@ def update_readme(entries: list[Entry], readme: Path, report: Path) -> None:
     _, totals = timing_table(entries)
     section = _markdown([_Block("table", headline_table(entries))]).rstrip()
     loaded = sum(run_loaded(e) for e in entries)
-    busy = f"{loaded or 'no'} of {len(entries)} runs timed on a loaded machine"
+    busy = f"{loaded or 'none'} of {len(entries)} runs timed on a loaded machine"
     summary = (f"{len(entries)} runs, {totals['mujoco_s']:.0f} s of MuJoCo simulation ({totals['process_s']:.0f} s in "
                f"all); RMSE against the committed OpenSim 4.6 runs, like for like. The full report: `{report}`. "
                + measured_on(busy))
