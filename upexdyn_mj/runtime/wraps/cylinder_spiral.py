@@ -43,6 +43,7 @@ from .wrap_math import (
     rotate_about_z,
     sub,
     two_pi_minus,
+    z_rotation_rows,
 )
 
 __all__ = ["spiral_path", "MAX_ITERATIONS", "TANGENCY_THRESHOLD_RAD", "SEGMENT_M"]
@@ -138,23 +139,22 @@ def _sample(pt, r, r1, theta_rad, sense, t):
     return wx, wy, factor, ((r[0] - pt[0]) * ax + (r[1] - pt[1]) * ay) / flat, flat
 
 
+@njit(cache=CACHE, error_model="numpy", inline="always")
+def _adjusted_height(pt, here, w, flat, s):
+    """A tangent point's new height after a pass that tilted it (``here``: its place now): slid along the line to
+    ``w`` where that line is (nearly) flat, else OpenSim's 1.5 x step towards ``pt``'s height plus ``s`` of the rise."""
+    rise = w[2] - pt[2]
+    if flat <= _PARALLEL * (flat + rise * rise) or abs(rise) < _PARALLEL:
+        return _slid(pt, here, w)[2]
+    return here[2] + 1.5 * ((pt[2] + s * rise) - here[2])
+
+
 @njit(cache=CACHE, error_model="numpy")
 def _turned(angle_rad, v):
     """:func:`~.wrap_math.rotate_about_z` of v, operation for operation, as (x, y, and the factor its height
     takes): the rotation's third row is (0, 0, zz), so a sample point's height is zz times r1's."""
-    ca2 = math.cos(angle_rad / 2.0)
-    sa2 = math.sin(angle_rad / 2.0)
-    if ca2 < 0.0:  # SimTK's canonical quaternion has a non-negative scalar part
-        ca2 = -ca2
-        sa2 = -sa2
-    q0, q1, q2, q3 = ca2, sa2 * DN[0], sa2 * DN[1], sa2 * DN[2]
-    q00, q11, q22, q33 = q0 * q0, q1 * q1, q2 * q2, q3 * q3
-    q01, q02, q03 = q0 * q1, q0 * q2, q0 * q3
-    q12, q13, q23 = q1 * q2, q1 * q3, q2 * q3
-    q00mq11, q22mq33 = q00 - q11, q22 - q33
-    row0 = (q00 + q11 - q22 - q33, 2.0 * (q12 - q03), 2.0 * (q13 + q02))
-    row1 = (2.0 * (q12 + q03), q00mq11 + q22mq33, 2.0 * (q23 - q01))
-    return dot(row0, v), dot(row1, v), q00mq11 - q22mq33
+    row0, row1, row2 = z_rotation_rows(angle_rad)
+    return dot(row0, v), dot(row1, v), row2[2]
 
 
 @njit(cache=CACHE, error_model="numpy")
@@ -198,22 +198,12 @@ def spiral_path(pt1, pt2, r1, r2, radius_m, far_side_wrap, single_wrap):
         here1, here2 = (r1[0], r1[1], z1), (r2[0], r2[1], z2)
         w1z = f1 * z1 + t * axial_m
         moved1 = _tilted(_cosine(off1x, off1y, z1 - pt1[2]), _cosine(w1x - r1[0], w1y - r1[1], w1z - z1))
-        new1 = z1
-        if moved1:
-            rise = w1z - pt1[2]
-            if flat1 <= _PARALLEL * (flat1 + rise * rise) or abs(rise) < _PARALLEL:
-                new1 = _slid(pt1, here1, (w1x, w1y, w1z))[2]
-            else:
-                new1 = z1 + 1.5 * ((pt1[2] + s1 * rise) - z1)
+        new1 = _adjusted_height(pt1, here1, (w1x, w1y, w1z), flat1, s1) if moved1 else z1
         # OpenSim's lambda reads the r1 just adjusted, with the old theta and axial distance
         w2z = f2 * new1 + (1.0 - t) * axial_m
         moved2 = _tilted(_cosine(off2x, off2y, z2 - pt2[2]), _cosine(w2x - r2[0], w2y - r2[1], w2z - z2))
         if moved2:
-            rise = w2z - pt2[2]
-            if flat2 <= _PARALLEL * (flat2 + rise * rise) or abs(rise) < _PARALLEL:
-                z2 = _slid(pt2, here2, (w2x, w2y, w2z))[2]
-            else:
-                z2 = z2 + 1.5 * ((pt2[2] + s2 * rise) - z2)
+            z2 = _adjusted_height(pt2, here2, (w2x, w2y, w2z), flat2, s2)
         z1 = new1
         if not (moved1 or moved2):  # OpenSim's length of this pass, from its own formula
             if iterations > 0:

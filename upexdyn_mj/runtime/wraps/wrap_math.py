@@ -17,7 +17,7 @@ from upexdyn_mj.runtime.registry import CACHE
 
 __all__ = ["EPS", "ORIGIN", "P0", "DN", "add", "sub", "scale", "dot", "cross", "norm", "normalize_or_zero",
            "unit_vec", "closest_point_on_line", "intersect_lines", "intersect_line_seg_plane", "dsign",
-           "two_pi_minus", "rotate_about_z"]
+           "two_pi_minus", "rotate_about_z", "z_rotation_rows"]
 
 EPS = 2.220446049250313e-16
 """``SimTK::Eps``, the threshold of ``WrapMath::NormalizeOrZero``"""
@@ -161,9 +161,10 @@ def two_pi_minus(x):
     return s + (err + _TWO_PI_LO)
 
 
-@njit(cache=CACHE, error_model="numpy")
-def rotate_about_z(angle_rad, v):
-    """``SimTK::Rotation(angle, dn) * v`` for dn = z: SimTK builds it from the quaternion (cos a/2, sin a/2 dn)."""
+@njit(cache=CACHE, error_model="numpy", inline="always")
+def z_rotation_rows(angle_rad):
+    """The rows of ``SimTK::Rotation(angle, dn)`` for dn = z, as SimTK builds it from the quaternion
+    (cos a/2, sin a/2 dn)."""
     ca2 = math.cos(angle_rad / 2.0)
     sa2 = math.sin(angle_rad / 2.0)
     if ca2 < 0.0:  # SimTK's canonical quaternion has a non-negative scalar part
@@ -177,4 +178,11 @@ def rotate_about_z(angle_rad, v):
     row0 = (q00 + q11 - q22 - q33, 2.0 * (q12 - q03), 2.0 * (q13 + q02))
     row1 = (2.0 * (q12 + q03), q00mq11 + q22mq33, 2.0 * (q23 - q01))
     row2 = (2.0 * (q13 - q02), 2.0 * (q23 + q01), q00mq11 - q22mq33)
+    return row0, row1, row2
+
+
+@njit(cache=CACHE, error_model="numpy")
+def rotate_about_z(angle_rad, v):
+    """``SimTK::Rotation(angle, dn) * v`` for dn = z (:func:`z_rotation_rows`)."""
+    row0, row1, row2 = z_rotation_rows(angle_rad)
     return (dot(row0, v), dot(row1, v), dot(row2, v))
