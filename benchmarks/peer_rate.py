@@ -1,8 +1,11 @@
 """Simulated seconds per wall-clock second: the ms41 module 6/7 model against MyoSuite's myoArm, in one run.
 
 - **ms41 module 6/7**: the fitted conversion the harness caches, loaded through :func:`upexdyn_mj.load`
-  with every coordinate free, OpenSim's paths (the model's recorded choice) and its compliant-tendon
-  muscles, under :func:`upexdyn_mj.installed`, fibres equilibrated first;
+  with every coordinate free and without the fitted tendons' moving-point slides (``moving_slides=False``:
+  OpenSim's paths compute moving points themselves), OpenSim's paths (the model's recorded choice) and its
+  compliant-tendon muscles, under :func:`upexdyn_mj.installed`, fibres equilibrated first;
+- **the same model in MuJoCo alone**: no callbacks (no muscle force, no restraints), the floor that this
+  model's integrator and time step set, whatever the muscles and paths cost;
 - **myoArm** (``myo_sim.load_model("myoarm")``, 63 muscles on MuJoCo's own tendons, rigid tendons):
   plain MuJoCo. It comes from the optional extra ``pip install -e '.[peer]'`` (myo-sim); without it
   its row says so and the rest runs.
@@ -88,8 +91,9 @@ def _steps(model: mujoco.MjModel, data: mujoco.MjData, steps: int, steps_per_dra
     return None
 
 
-def ms41_module6_7(simulated_s: float) -> Rate:
-    """The converted ms41 module 6/7 model as a user steps it (the fit runs once if it is not cached)."""
+def ms41_module6_7(simulated_s: float) -> tuple[Rate, Rate]:
+    """The converted ms41 module 6/7 model as a user steps it (the fit runs once if it is not cached), and
+    the same model in MuJoCo alone."""
     import upexdyn_mj
     from upexdyn_mj.harness.experiments import load_experiment, load_family
     from upexdyn_mj.harness.models import fitted_spec, fitted_spec_path
@@ -98,11 +102,14 @@ def ms41_module6_7(simulated_s: float) -> Rate:
 
     source = Request(experiment=load_experiment("module7_reach"), family=load_family("ms41")).model_path()
     fitted_spec(source, announce=print)
-    model = upexdyn_mj.load(fitted_spec_path(source))
+    model = upexdyn_mj.load(fitted_spec_path(source), moving_slides=False)
     data = mujoco.MjData(model)
     with quiet(), upexdyn_mj.installed(model, data):
         upexdyn_mj.equilibrate(model, data)
-        return drive("ms41 module 6/7", model, data, simulated_s)
+        ours = drive("ms41 module 6/7", model, data, simulated_s)
+    with quiet():
+        alone = drive("ms41 module 6/7 in MuJoCo alone (no callbacks)", model, mujoco.MjData(model), simulated_s)
+    return ours, alone
 
 
 def myoarm(simulated_s: float) -> Rate | str:
@@ -126,16 +133,26 @@ def describe(rate: Rate) -> str:
             f"{1e3 * rate.timestep_s:g} ms {rate.integrator} step; nv {rate.nv}, {rate.muscles} muscles{stopped})")
 
 
+def limits(ours: Rate, alone: Rate, peer: Rate) -> str:
+    """What bounds the ratio: MuJoCo's own step at this model's integrator, and the callbacks' share."""
+    callbacks_us = ours.step_us - alone.step_us
+    return (f"MuJoCo alone would be at {alone.per_wall_s / peer.per_wall_s:.2g}x myoArm's rate ({alone.step_us:.0f} us "
+            f"per {1e3 * alone.timestep_s:g} ms {alone.integrator} step against myoArm's {peer.step_us:.0f} us per "
+            f"{1e3 * peer.timestep_s:g} ms); the muscles and OpenSim's paths add {callbacks_us:.0f} us per step "
+            f"({callbacks_us / ours.step_us:.0%} of it)")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--ms41-s", type=float, default=1.0, help="simulated seconds of ms41 module 6/7")
     parser.add_argument("--myoarm-s", type=float, default=10.0, help="simulated seconds of myoArm")
     args = parser.parse_args()
-    ours, peer = ms41_module6_7(args.ms41_s), myoarm(args.myoarm_s)
+    (ours, alone), peer = ms41_module6_7(args.ms41_s), myoarm(args.myoarm_s)
     print(describe(ours))
+    print(describe(alone))
     print(peer if isinstance(peer, str) else describe(peer))
     if not isinstance(peer, str):
-        print(f"ratio: {ours.per_wall_s / peer.per_wall_s:.3g}x myoArm's rate")
+        print(f"ratio: {ours.per_wall_s / peer.per_wall_s:.3g}x myoArm's rate; {limits(ours, alone, peer)}")
 
 
 if __name__ == "__main__":

@@ -139,10 +139,12 @@ def table(rows: list[Row], scales: list[Scale]) -> str:
         f"scaled to this machine by one run per family timed again here: {scaled}.")
 
 
-def peer_lines(ours: peer_rate.Rate, peer: peer_rate.Rate | str) -> str:
-    lines = [f"- {peer_rate.describe(ours)}", f"- {peer if isinstance(peer, str) else peer_rate.describe(peer)}"]
+def peer_lines(ours: peer_rate.Rate, alone: peer_rate.Rate, peer: peer_rate.Rate | str) -> str:
+    lines = [f"- {peer_rate.describe(ours)}", f"- {peer_rate.describe(alone)}",
+             f"- {peer if isinstance(peer, str) else peer_rate.describe(peer)}"]
     if not isinstance(peer, str):
-        lines.append(f"- ms41 module 6/7 at {ours.per_wall_s / peer.per_wall_s:.2g}x myoArm's rate")
+        lines.append(f"- ms41 module 6/7 at {ours.per_wall_s / peer.per_wall_s:.2g}x myoArm's rate: "
+                     f"{peer_rate.limits(ours, alone, peer)}")
     return "\n".join(lines)
 
 
@@ -157,12 +159,13 @@ def main() -> None:
     scales = [retime(family) for family in args.family or FAMILIES]
     start = sample()  # after OpenSim's runs: their child processes would count as other load
     rows = [row for scale in scales for name in names for row in measure(scale.family, name, scale)]
-    ours, peer = peer_rate.ms41_module6_7(1.0), peer_rate.myoarm(10.0)
+    (ours, alone), peer = peer_rate.ms41_module6_7(1.0), peer_rate.myoarm(10.0)
     load = MachineLoad.between(start, sample())
-    text = table(rows, scales) + "\n\nAgainst the peer, in plain MuJoCo steps:\n\n" + peer_lines(ours, peer)
+    text = table(rows, scales) + "\n\nAgainst the peer, in plain MuJoCo steps:\n\n" + peer_lines(ours, alone, peer)
     text += "\n\n" + measured_on(load.describe())
     print(text)
     record = {"rows": [asdict(r) for r in rows], "scales": [asdict(s) for s in scales], "ms41_rate": asdict(ours),
+              "ms41_alone_rate": asdict(alone),
               "myoarm_rate": peer if isinstance(peer, str) else asdict(peer), "machine_load": load.as_dict()}
     with staged_folder(args.out, OUTPUTS, overwrite=True) as work:
         (work / "benchmark.json").write_text(json.dumps(record, indent=1) + "\n")
