@@ -74,3 +74,63 @@ def test_no_import_cycles():
         if state[name] == 0:
             visit(name, [name])
     assert not cycles
+
+
+FLOORS = {
+    "converters": ("upexdyn_mj", "opensim"),
+    "upexdyn_mj.runtime": ("opensim", "upexdyn_mj.opensim_engine", "upexdyn_mj.fitting", "upexdyn_mj.checks",
+                           "upexdyn_mj.harness", "upexdyn_mj.report", "upexdyn_mj.cli", "upexdyn_mj.pictures"),
+    "upexdyn_mj.opensim_engine": ("upexdyn_mj.runtime", "upexdyn_mj.fitting", "upexdyn_mj.checks",
+                                  "upexdyn_mj.harness", "upexdyn_mj.report", "upexdyn_mj.cli"),
+    "upexdyn_mj.bench_inputs": ("opensim", "upexdyn_mj.runtime", "upexdyn_mj.opensim_engine", "upexdyn_mj.checks"),
+    "upexdyn_mj.harness": ("upexdyn_mj.report", "upexdyn_mj.cli"),
+    "upexdyn_mj.checks": ("upexdyn_mj.report", "upexdyn_mj.cli"),
+}
+"""per floor, what its modules never import (at any depth, in functions too): the developers' brief's house"""
+
+
+def _below(module: str, prefix: str) -> bool:
+    return module == prefix or module.startswith(prefix + ".")
+
+
+def test_each_floor_imports_only_what_it_may():
+    crossings = sorted((name, module) for name, path in _modules().items() for floor, banned in FLOORS.items()
+                       if _below(name, floor) for module, _ in _imports(path, name)
+                       if any(_below(module, b) for b in banned))
+    assert not crossings
+
+
+FILE_READS = ("open", "read_text", "read_bytes", "load", "loadtxt", "genfromtxt", "from_xml_path", "from_file")
+"""calls that read a file, which the runtime leaves to its callers (a model from a string in memory is no file)"""
+OWN_SOURCES = {"upexdyn_mj.runtime.registry"}
+"""hashes the runtime's own source files into numba's cache stamp: it reads code, never a model or data"""
+
+
+def test_the_runtime_reads_no_files():
+    reads = []
+    for name, path in _modules().items():
+        if not _below(name, "upexdyn_mj.runtime") or name in OWN_SOURCES:
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Call):
+                called = node.func.attr if isinstance(node.func, ast.Attribute) else getattr(node.func, "id", "")
+                if called in FILE_READS:
+                    reads.append((name, node.lineno, called))
+    assert not reads
+
+
+def test_the_runtime_raises_only_upexdyn_errors():
+    """Every error a user can cause is an UpexdynError (the package's promise), the runtime's too; an
+    ``AssertionError`` marks a broken invariant of the code itself, which no input reaches."""
+    import upexdyn_mj.errors
+
+    allowed = {n for n in upexdyn_mj.errors.__all__} | {"AssertionError"}
+    raised = []
+    for name, path in _modules().items():
+        if not _below(name, "upexdyn_mj.runtime"):
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Raise) and isinstance(node.exc, ast.Call) and isinstance(node.exc.func, ast.Name):
+                if node.exc.func.id not in allowed:
+                    raised.append((name, node.lineno, node.exc.func.id))
+    assert not raised

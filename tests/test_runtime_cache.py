@@ -135,7 +135,7 @@ def test_the_compiled_code_reads_the_registry_tables_of_this_process():
     table = restraints._REGISTRY
     assert ll.address_of_symbol("upexdyn_mj_restraints_registry") == table.address == table.table.ctypes.data
     assert registry.Registry(table.columns, "restraints").table is table.table, "one table per registry"
-    with pytest.raises(ValueError, match="columns"):
+    with pytest.raises(AssertionError, match="columns"):  # no user can cause it: two runtimes in one process
         registry.Registry(table.columns + 1, "restraints")
 
 

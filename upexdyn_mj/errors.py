@@ -4,12 +4,26 @@ from __future__ import annotations
 
 from converters.errors import ConversionError, UpexdynError
 
-__all__ = ["UpexdynError", "ConversionError", "InputError", "DataNotFound", "OutputExists", "OpenSimUnavailable",
-           "OpenSimFailed", "SimulationFailed"]
+__all__ = ["UpexdynError", "ConversionError", "InputError", "ModelError", "DataNotFound", "OutputExists",
+           "OpenSimUnavailable", "OpenSimFailed", "SimulationFailed", "UnsupportedMuJoCo", "CapacityExceeded"]
 
 
 class InputError(UpexdynError, ValueError):
     """An option, experiment file, family, joint or coordinate that is not valid; the message names it."""
+
+
+class ModelError(UpexdynError, ValueError):
+    """A model the runtime cannot serve: a muscle or curve parameter outside OpenSim's range, a path function
+    or body it does not know, a joint it cannot fold; the message names the element."""
+
+
+class UnsupportedMuJoCo(UpexdynError, RuntimeError):
+    """The installed MuJoCo's ``mjData`` is not laid out as the compiled callbacks read it (a version outside
+    the tested range); the message says what was found."""
+
+
+class CapacityExceeded(UpexdynError, RuntimeError):
+    """More ``MjData`` registered with the compiled callbacks at once than they have slots for."""
 
 
 class DataNotFound(UpexdynError, FileNotFoundError):

@@ -21,8 +21,8 @@ import numpy as np
 
 from converters.model import Model
 from converters.stamps import code_stamp, library_stamp
+from upexdyn_mj.bench_inputs import BENCH, Bench
 from upexdyn_mj.checks import muscle_bench
-from upexdyn_mj.checks.muscle_bench import BENCH, Bench
 from upexdyn_mj.staging import write_text_whole
 
 __all__ = ["OpenSimAnswers", "opensim_answers", "load_answers", "save_answers", "cached_answers_path", "muscle_check",

@@ -1,4 +1,4 @@
-"""OpenSim 4.6's answers to the muscle check (:mod:`upexdyn_mj.checks.muscle_bench`).
+"""OpenSim 4.6's answers to the muscle check (its inputs: :mod:`upexdyn_mj.bench_inputs`).
 
 Each muscle of the ``.osim`` file is cloned (every property, curves included)
 into a new model, where its path runs from the ground origin to the origin of a
@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from converters.muscles import Muscle
-from upexdyn_mj.checks.muscle_bench import BENCH, Bench, mtu_length, oscillation
+from upexdyn_mj.bench_inputs import BENCH, Bench, mtu_length, oscillation
 from upexdyn_mj.opensim_engine.model import opensim_module
 
 __all__ = ["opensim_equilibrium", "opensim_trajectory", "ACCURACY"]

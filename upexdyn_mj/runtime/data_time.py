@@ -16,6 +16,8 @@ import struct
 
 import mujoco
 
+from upexdyn_mj.errors import UnsupportedMuJoCo
+
 __all__ = ["time_offset"]
 
 _SENTINELS = (1234.5678901234567, -9876.054321987654)
@@ -32,7 +34,7 @@ def _offset() -> int:
         pattern = struct.pack("d", sentinel)
         found.append(_find(data._address, pattern))
     if found[0] != found[1] or found[0] < 0:
-        raise RuntimeError(f"cannot locate mjData.time in MuJoCo {mujoco.__version__} (found {found})")
+        raise UnsupportedMuJoCo(f"cannot locate mjData.time in MuJoCo {mujoco.__version__} (found {found})")
     return found[0]
 
 
@@ -50,5 +52,5 @@ def time_offset(data: mujoco.MjData) -> int:
     offset = _offset()
     held = struct.unpack("d", ctypes.string_at(data._address + offset, 8))[0]
     if held != data.time and not (held != held and data.time != data.time):  # NaN equals NaN here
-        raise RuntimeError(f"mjData.time is not at byte {offset} of this MjData ({held} != {data.time})")
+        raise UnsupportedMuJoCo(f"mjData.time is not at byte {offset} of this MjData ({held} != {data.time})")
     return offset

@@ -30,7 +30,7 @@ def delete_together(spec: mujoco.MjSpec, elements: Iterable[TreeElement]) -> Non
     by_body: dict[str, list[TreeElement]] = {}
     for element in elements:
         if element.frame is not None:
-            raise ValueError(f"{element.name!r} is in a frame already: delete it on its own")
+            raise AssertionError(f"{element.name!r} is in a frame already: delete it on its own")
         by_body.setdefault(element.parent.name, []).append(element)
     frames = []
     for group in by_body.values():

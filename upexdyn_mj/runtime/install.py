@@ -10,6 +10,7 @@ import mujoco
 import numpy as np
 
 from converters.mjcf import schema
+from upexdyn_mj.errors import InputError, ModelError
 
 __all__ = ["installed", "callbacks_installed", "equilibrate", "has_muscles", "load_callbacks", "PATHS",
            "PATH_EVALUATIONS", "default_paths"]
@@ -94,9 +95,9 @@ def default_paths(model: mujoco.MjModel | mujoco.MjSpec) -> str:
         return "mujoco"
     recorded = recorded.strip()
     if recorded not in PATHS:
-        raise ValueError(f"the model's {schema.PATHS_DEFAULT} text is {recorded!r}; it must be one of {PATHS}")
+        raise ModelError(f"the model's {schema.PATHS_DEFAULT} text is {recorded!r}; it must be one of {PATHS}")
     if recorded == "opensim" and not schema.texts(model, schema.OPENSIM_PATH):
-        raise ValueError(f"the model's {schema.PATHS_DEFAULT} is 'opensim' but it holds no opensim_path: texts")
+        raise ModelError(f"the model's {schema.PATHS_DEFAULT} is 'opensim' but it holds no opensim_path: texts")
     return recorded
 
 
@@ -141,12 +142,12 @@ def installed(model: mujoco.MjModel, data: mujoco.MjData, *, muscles: bool = Tru
 
             paths = paths or default_paths(model)
             if paths not in PATHS:
-                raise ValueError(f"paths must be one of {PATHS}, got {paths!r}")
+                raise InputError(f"paths must be one of {PATHS}, got {paths!r}")
             if paths == "mujoco" and slides_dropped(model):
-                raise ValueError("paths='mujoco' on a model made without its moving-point slides (load(..., "
+                raise InputError("paths='mujoco' on a model made without its moving-point slides (load(..., "
                                  "moving_slides=False)): its tendons' moving points would stay put; load it whole")
             if path_evaluation not in PATH_EVALUATIONS:
-                raise ValueError(f"path_evaluation must be one of {PATH_EVALUATIONS}, got {path_evaluation!r}")
+                raise InputError(f"path_evaluation must be one of {PATH_EVALUATIONS}, got {path_evaluation!r}")
             if paths == "opensim":
                 from upexdyn_mj.runtime.opensim_paths import forces
 

@@ -29,6 +29,7 @@ import numpy as np
 from converters.mjcf import schema
 from converters.mjcf.transforms import matrix_from_quat, quat_from_matrix
 from converters.rotations import axis_angle
+from upexdyn_mj.errors import InputError, ModelError
 from upexdyn_mj.runtime.model_info import CouplingInfo, ModelInfo, describe
 from upexdyn_mj.runtime.moving_slides import fold_moving_slides, mark_dropped
 from upexdyn_mj.runtime.pruning import LeftOut, delete_muscles
@@ -62,10 +63,10 @@ def _fold(joint: mujoco.MjsJoint, qpos: float, folded: Collection[str] = ()) -> 
         body.quat = quat_from_matrix(rotation @ turn)
     elif joint.type == mujoco.mjtJoint.mjJNT_SLIDE:
         if any(j.type != mujoco.mjtJoint.mjJNT_SLIDE for j in earlier):
-            raise ValueError(f"cannot fold slide {joint.name!r}: a hinge precedes it in body {body.name!r}")
+            raise ModelError(f"cannot fold slide {joint.name!r}: a hinge precedes it in body {body.name!r}")
         body.pos = np.asarray(body.pos, dtype=float) + rotation @ (axis * qpos)
     else:
-        raise ValueError(f"cannot fold joint {joint.name!r} of type {joint.type}")
+        raise ModelError(f"cannot fold joint {joint.name!r} of type {joint.type}")
 
 
 def lock_coordinates(
@@ -93,7 +94,7 @@ def lock_coordinates(
     free = set(free)
     unknown = free - set(info.independent)
     if unknown:
-        raise KeyError(f"not independent coordinates of this model: {sorted(unknown)}; "
+        raise InputError(f"not independent coordinates of this model: {sorted(unknown)}; "
                        f"choose from {list(info.independent)}")
     edited = spec.copy()
     qpos = info.joint_values(dict(values))
@@ -223,5 +224,5 @@ def _plain_slides(joints: list[mujoco.MjsJoint]) -> bool:
 
 def _acting_on(acts_on: Mapping[str, str], restraint: str) -> str:
     if restraint not in acts_on:
-        raise KeyError(f"restraint {restraint!r} has no <text> naming its coordinate")
+        raise ModelError(f"restraint {restraint!r} has no <text> naming its coordinate")
     return acts_on[restraint]

@@ -48,6 +48,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from converters.muscles import Muscle
+from upexdyn_mj.errors import ModelError
 from upexdyn_mj.runtime import millard_curves as mc
 from upexdyn_mj.runtime.quintic import GUESS_NODES
 from upexdyn_mj.runtime.quintic import curve_value_derivative as _cvd
@@ -84,7 +85,7 @@ def force_velocity_inverse(con_slope_at_vmax: float, con_slope_near_vmax: float,
     Outside the domain the slopes are 1 / (the end slopes), so these must be > 0.
     """
     if not (con_slope_at_vmax > _SIG and ecc_slope_at_vmax > _SIG):
-        raise ValueError("the inverse force-velocity curve needs positive end slopes")
+        raise ModelError("the inverse force-velocity curve needs positive end slopes")
     fv = mc.force_velocity(con_slope_at_vmax, con_slope_near_vmax, isometric_slope, ecc_slope_at_vmax,
                            ecc_slope_near_vmax, max_ecc_multiplier, con_curviness, ecc_curviness)
     return mc.QuinticCurve(fv.points[..., ::-1], fv.y0, fv.y1, fv.x0, fv.x1, 1.0 / fv.dydx0, 1.0 / fv.dydx1,
@@ -99,7 +100,7 @@ def pack_muscle(muscle: Muscle) -> tuple[NDArray[np.float64], ...]:
     Raises ValueError where OpenSim's ``extendFinalizeFromProperties`` throws.
     """
     if muscle.kind != "Millard2012EquilibriumMuscle":
-        raise ValueError(f"{muscle.name}: not a Millard2012EquilibriumMuscle ({muscle.kind})")
+        raise ModelError(f"{muscle.name}: not a Millard2012EquilibriumMuscle ({muscle.kind})")
     c = muscle.curves
     al, v, fp, t = c.active_force_length, c.force_velocity, c.fiber_force_length, c.tendon_force_length
     beta = float(muscle.fiber_damping)
@@ -108,11 +109,11 @@ def pack_muscle(muscle: Muscle) -> tuple[NDArray[np.float64], ...]:
         beta = 0.0
     a_min = float(muscle.minimum_activation)
     if v.concentric_slope_near_vmax < _SQRT_EPS or v.eccentric_slope_near_vmax < _SQRT_EPS:
-        raise ValueError(f"{muscle.name}: force-velocity slopes near vmax must be >= SqrtEps")
+        raise ModelError(f"{muscle.name}: force-velocity slopes near vmax must be >= SqrtEps")
     con_at, ecc_at, fal_min = v.concentric_slope_at_vmax, v.eccentric_slope_at_vmax, al.minimum_value
     if not muscle.ignore_tendon_compliance and not damped:  # classic Hill model with an elastic tendon
         if a_min < 0.01:
-            raise ValueError(f"{muscle.name}: minimum_activation < 0.01 with the undamped elastic-tendon model")
+            raise ModelError(f"{muscle.name}: minimum_activation < 0.01 with the undamped elastic-tendon model")
         fal_min = max(fal_min, 0.1)
         con_at = max(con_at, 0.5 * v.concentric_slope_near_vmax)
         ecc_at = max(ecc_at, 0.5 * v.eccentric_slope_near_vmax)
@@ -121,11 +122,11 @@ def pack_muscle(muscle: Muscle) -> tuple[NDArray[np.float64], ...]:
         fal_min = min(fal_min, 0.0)
         con_at, ecc_at = min(con_at, 0.0), min(ecc_at, 0.0)
         if a_min < 0.0:
-            raise ValueError(f"{muscle.name}: minimum_activation < 0")
+            raise ModelError(f"{muscle.name}: minimum_activation < 0")
     if muscle.min_control < a_min:
-        raise ValueError(f"{muscle.name}: min_control < minimum_activation")
+        raise ModelError(f"{muscle.name}: min_control < minimum_activation")
     if not 0.0 <= a_min <= 1.0 - _SIG:
-        raise ValueError(f"{muscle.name}: minimum_activation must be in [0, 1)")
+        raise ModelError(f"{muscle.name}: minimum_activation must be in [0, 1)")
     afl = mc.active_force_length(al.min_norm_active_fiber_length, al.transition_norm_fiber_length,
                                  al.max_norm_active_fiber_length, al.shallow_ascending_slope, fal_min)
     fv = mc.force_velocity(con_at, v.concentric_slope_near_vmax, v.isometric_slope, ecc_at,
@@ -142,7 +143,7 @@ def pack_muscle(muscle: Muscle) -> tuple[NDArray[np.float64], ...]:
     l_opt, alpha0, phi_max = muscle.optimal_fiber_length, muscle.pennation_angle_at_optimal, \
         float(muscle.maximum_pennation_angle)
     if l_opt <= 0 or not 0 <= alpha0 <= math.pi / 2 - _SIG or not 0 <= phi_max <= math.pi / 2:
-        raise ValueError(f"{muscle.name}: invalid optimal fiber length or pennation angles")
+        raise ModelError(f"{muscle.name}: invalid optimal fiber length or pennation angles")
     height = l_opt * math.sin(alpha0)
     sin_max = math.sin(phi_max)
     pen_lmin = height / sin_max if phi_max > _SIG else 0.01 * l_opt

@@ -33,6 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from upexdyn_mj.errors import ModelError
 from upexdyn_mj.runtime.quintic import HEADER, curve_value_derivative, guess_table
 
 __all__ = ["QuinticCurve", "HEADER", "curve_value_derivative", "corner_control_points", "active_force_length",
@@ -58,7 +59,7 @@ def corner_control_points(
     ``curviness`` (already scaled, in [0, 1]) of the way from each end to that corner.
     """
     if not 0.0 <= curviness <= 1.0:
-        raise ValueError("curviness must be in [0, 1]")
+        raise ModelError("curviness must be in [0, 1]")
     if abs(dydx0 - dydx1) > _ROOT_EPS:
         xc = (y1 - y0 - x1 * dydx1 + x0 * dydx0) / (dydx0 - dydx1)
     else:
@@ -68,7 +69,7 @@ def corner_control_points(
     b = (xc - x1) ** 2 + (yc - y1) ** 2
     c = (x1 - x0) ** 2 + (y1 - y0) ** 2
     if not (c > a and c > b):
-        raise ValueError("the two tangent lines do not form a C-shaped corner")
+        raise ModelError("the two tangent lines do not form a C-shaped corner")
     xm0, ym0 = x0 + curviness * (xc - x0), y0 + curviness * (yc - y0)
     xm1, ym1 = x1 + curviness * (xc - x1), y1 + curviness * (yc - y1)
     return np.array([[x0, y0], [xm0, ym0], [xm0, ym0], [xm1, ym1], [xm1, ym1], [x1, y1]], dtype=float)
@@ -101,7 +102,7 @@ class QuinticCurve:
     def __post_init__(self) -> None:
         pts = np.array(self.points, dtype=float)
         if pts.ndim != 3 or pts.shape[1:] != (6, 2):
-            raise ValueError(f"points must have shape (n, 6, 2), got {pts.shape}")
+            raise ModelError(f"points must have shape (n, 6, 2), got {pts.shape}")
         pts.setflags(write=False)
         object.__setattr__(self, "points", pts)
 
@@ -149,7 +150,7 @@ class QuinticCurve:
     def derivative(self, x: np.ndarray | float, order: int = 1) -> np.ndarray | float:
         """d^order y / dx^order at x (order 0, 1 or 2), vectorised over x."""
         if order not in (0, 1, 2):
-            raise ValueError("order must be 0, 1 or 2")
+            raise ModelError("order must be 0, 1 or 2")
         xa = np.asarray(x, dtype=float)
         flat = xa.reshape(-1)
         out = np.empty_like(flat)
@@ -219,9 +220,9 @@ def active_force_length(
     x0, x1, x2, x3 = min_norm_active_fiber_length, transition_norm_fiber_length, 1.0, max_norm_active_fiber_length
     ylow, dydx = minimum_value, shallow_ascending_slope
     if not (x0 >= 0 and x1 > x0 + _ROOT_EPS and x2 > x1 + _ROOT_EPS and x3 > x2 + _ROOT_EPS):
-        raise ValueError("need 0 <= min < transition < 1 < max")
+        raise ModelError("need 0 <= min < transition < 1 < max")
     if ylow < 0 or not 0 <= dydx < (1 - ylow) / (x2 - x1):
-        raise ValueError("minimum_value or shallow_ascending_slope out of range")
+        raise ModelError("minimum_value or shallow_ascending_slope out of range")
     c = _scale_curviness(1.0)
     x_delta = 0.05 * x2
     xs = x2 - x_delta
@@ -258,7 +259,7 @@ def force_velocity(
     de, dne = eccentric_slope_at_vmax, eccentric_slope_near_vmax
     if not (fmax_e > 1 and 0 <= dc < 1 and dc < dnc <= 1 and diso > 1 and 0 <= de < fmax_e - 1
             and de <= dne < fmax_e - 1 and 0 <= concentric_curviness <= 1 and 0 <= eccentric_curviness <= 1):
-        raise ValueError("force-velocity parameters out of range")
+        raise ModelError("force-velocity parameters out of range")
     cc, ce = _scale_curviness(concentric_curviness), _scale_curviness(eccentric_curviness)
     x_near_c = -0.9
     y_near_c = 0.5 * dnc * (x_near_c + 1.0) + 0.5 * dc * (x_near_c + 1.0)
@@ -291,11 +292,11 @@ def fiber_force_length(
     if all(v is None for v in opt):
         k_low, k_iso, curv = 0.2, 2.0 / (e1 - e0), 0.75
     elif any(v is None for v in opt):
-        raise ValueError("stiffness_at_low_force, stiffness_at_one_norm_force, curviness: all or none")
+        raise ModelError("stiffness_at_low_force, stiffness_at_one_norm_force, curviness: all or none")
     else:
         k_low, k_iso, curv = (float(v) for v in opt)  # type: ignore[arg-type]
     if not (e1 > e0 and k_iso > 1 / (e1 - e0) and 0 < k_low < 1 / (e1 - e0) and 0 <= curv <= 1):
-        raise ValueError("fiber force-length parameters out of range")
+        raise ModelError("fiber force-length parameters out of range")
     c = _scale_curviness(curv)
     x_zero, x_iso = 1 + e0, 1 + e1
     delta = min(0.1 * (1.0 / k_iso), 0.1 * (x_iso - x_zero))
@@ -325,11 +326,11 @@ def tendon_force_length(
     if all(v is None for v in opt):
         k_iso, f_toe, curv = 1.375 / e_iso, 2.0 / 3.0, 0.5
     elif any(v is None for v in opt):
-        raise ValueError("stiffness_at_one_norm_force, norm_force_at_toe_end, curviness: all or none")
+        raise ModelError("stiffness_at_one_norm_force, norm_force_at_toe_end, curviness: all or none")
     else:
         k_iso, f_toe, curv = (float(v) for v in opt)  # type: ignore[arg-type]
     if not (e_iso > 0 and 0 < f_toe < 1 and k_iso > 1 / e_iso and 0 <= curv <= 1):
-        raise ValueError("tendon force-length parameters out of range")
+        raise ModelError("tendon force-length parameters out of range")
     c = _scale_curviness(curv)
     x_iso = 1.0 + e_iso
     x_toe = (f_toe - 1) / k_iso + x_iso

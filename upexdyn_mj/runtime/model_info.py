@@ -13,6 +13,7 @@ import mujoco
 import numpy as np
 
 from converters.mjcf import schema
+from upexdyn_mj.errors import InputError
 
 __all__ = ["CoordinateInfo", "RestraintInfo", "CouplingInfo", "ModelInfo", "describe"]
 
@@ -95,7 +96,7 @@ class ModelInfo:
                 break
         name = self.coordinate_of_joint(joint)
         if name is None:
-            raise KeyError(f"joint {joint!r} carries no coordinate and follows none")
+            raise InputError(f"joint {joint!r} carries no coordinate and follows none")
         return name
 
     def joint_values(self, values: dict[str, float]) -> dict[str, float]:

@@ -22,6 +22,7 @@ import numpy as np
 from converters.mjcf import schema
 from converters.mjcf.opensim_paths import decode
 from converters.mjcf.transforms import matrix_from_quat
+from upexdyn_mj.errors import ModelError
 from upexdyn_mj.runtime.deletion import TreeElement, delete_together
 
 __all__ = ["DROPPED", "moving_point_bodies", "drop_moving_slides", "fold_moving_slides", "mark_dropped",
@@ -82,7 +83,7 @@ def fold_moving_slides(spec: mujoco.MjSpec, qpos: Mapping[str, float] | None = N
         slides = list(body.joints)
         for joint in slides:
             if joint.type != mujoco.mjtJoint.mjJNT_SLIDE:
-                raise ValueError(f"moving point {name!r} has a joint that is no slide: {joint.name!r}")
+                raise ModelError(f"moving point {name!r} has a joint that is no slide: {joint.name!r}")
             coupling = couplings.get(joint.name)
             # a joint equality at qpos0 = 0: qpos = data[0] + data[1] root + ... with the root at 0
             value = qpos.get(joint.name, coupling.data[0] if coupling is not None else 0.0)

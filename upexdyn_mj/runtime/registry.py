@@ -36,6 +36,7 @@ from numba.core import caching, cgutils
 from numba.extending import intrinsic
 
 from converters.stamps import library_stamp
+from upexdyn_mj.errors import CapacityExceeded
 
 if TYPE_CHECKING:
     import mujoco
@@ -252,19 +253,20 @@ class Registry:
             _TABLES[symbol] = table, threading.Lock()
         self.table, self._lock = _TABLES[symbol]
         if self.table.shape[1] != columns:
-            raise ValueError(f"the {what} registry has {self.table.shape[1]} columns in this process, not {columns}")
+            raise AssertionError(f"the {what} registry has {self.table.shape[1]} columns in this process, "
+                                 f"not {columns}")  # two versions of the runtime in one process: a bug
         self.address: int = self.table.ctypes.data
         self.compiled_address = _symbol_address(symbol)
 
     def register(self, data: mujoco.MjData, row: Sequence[int], keep: Any = None) -> Registration:
         """Put ``[data address, *row]`` in a free slot; ``keep`` holds what the row's addresses point at."""
         if len(row) != self.columns - 1:
-            raise ValueError(f"{self.what} registry rows have {self.columns - 1} values after the address, "
+            raise AssertionError(f"{self.what} registry rows have {self.columns - 1} values after the address, "
                              f"got {len(row)}")
         with self._lock:
             free = np.nonzero(self.table[:, 0] == 0)[0]
             if len(free) == 0:
-                raise RuntimeError(f"more than {SLOTS} MjData registered for {self.what} at once; "
+                raise CapacityExceeded(f"more than {SLOTS} MjData registered for {self.what} at once; "
                                    "close some Registrations")
             slot = int(free[0])
             self.table[slot] = (data._address, *row)

@@ -28,6 +28,7 @@ import numpy as np
 
 from converters.mjcf import schema
 from converters.mjcf.opensim_paths import decode
+from upexdyn_mj.errors import ModelError
 from upexdyn_mj.runtime.wraps.common import AXIAL, HYBRID, MIDPOINT
 
 __all__ = ["PathTables", "path_tables", "has_opensim_paths", "FIXED", "MOVING", "CONDITIONAL", "POINT_COLUMNS",
@@ -77,7 +78,7 @@ def _function(record: dict, functions: list[float]) -> int:  # type: ignore[type
         coefficients = [float(v) for v in record["coefficients"]]
         functions += [1.0, float(len(coefficients)), *coefficients]
     else:
-        raise ValueError(f"unknown path function kind {record['kind']!r}")
+        raise ModelError(f"unknown path function kind {record['kind']!r}")
     return start
 
 
@@ -113,7 +114,7 @@ def path_tables(model: mujoco.MjModel, names: list[str] | None = None) -> PathTa
             return 0
         found = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)
         if found < 0:
-            raise ValueError(f"path engine: body {name!r} is not in the model")
+            raise ModelError(f"path engine: body {name!r} is not in the model")
         return found
 
     for name in names:
