@@ -101,3 +101,42 @@ def test_unknown_attribute_and_missing_file_are_clear():
         upexdyn_mj.nothing  # noqa: B018
     with pytest.raises(upexdyn_mj.UpexdynError, match="no such MJCF file"):
         upexdyn_mj.load("no/such/file.xml")
+
+
+def test_convert_writes_the_mjcf_in_one_pass_without_opensim(tmp_path):
+    """``upexdyn_mj.convert`` reads, writes and saves without OpenSim by default: in a fresh process it never
+    imports ``opensim`` (the fit, which needs it, is opt-in), and what it saves is what it returns."""
+    import subprocess
+    import sys
+
+    from conftest import DEMO_OSIM
+
+    out = tmp_path / "demo.xml"
+    script = ("import sys, upexdyn_mj; c = upexdyn_mj.convert(sys.argv[1], sys.argv[2]); "
+              "print(c.source is not None, c.path_fit is None, 'opensim' in sys.modules)")
+    done = subprocess.run([sys.executable, "-c", script, str(DEMO_OSIM), str(out)], capture_output=True, text=True,
+                          check=True)
+    assert done.stdout.split() == ["True", "True", "False"]
+    model = upexdyn_mj.load(out)
+    conversion = upexdyn_mj.convert(DEMO_OSIM)
+    compiled = conversion.spec.compile()
+    assert (model.nq, model.nu, model.ntendon) == (compiled.nq, compiled.nu, compiled.ntendon)
+    assert compiled.ntendon == len(conversion.source.paths) > 0
+    assert [t.data for t in conversion.spec.texts if t.name == "paths:default"] == ["opensim"]
+
+
+def test_convert_refuses_an_existing_output_and_bad_inputs_and_writes_nothing(tmp_path):
+    from conftest import DEMO_OSIM
+
+    out = tmp_path / "demo.xml"
+    out.write_text("mine")
+    with pytest.raises(upexdyn_mj.UpexdynError, match="exists"):
+        upexdyn_mj.convert(DEMO_OSIM, out)
+    assert out.read_text() == "mine"
+    with pytest.raises(upexdyn_mj.UpexdynError, match="no such model file"):
+        upexdyn_mj.convert(tmp_path / "missing.osim")
+    with pytest.raises(upexdyn_mj.UpexdynError, match="unknown model file type"):
+        upexdyn_mj.convert(out)
+    with pytest.raises(upexdyn_mj.UpexdynError, match="paths='exact'.*must be one of"):
+        upexdyn_mj.convert(DEMO_OSIM, tmp_path / "other.xml", paths="exact")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["demo.xml"]

@@ -150,7 +150,7 @@ def test_conversion_report_lists_the_ligaments_as_omitted(osim, ligament_osim: P
 def test_fitted_convert_with_report_fits_the_ligament_paths(ligament_osim: Path, tmp_path: Path):
     """The user's failing command (``ValueError: 's_glenohum' is not in list``), now with the ligaments fitted."""
     out, report_file = tmp_path / "fitted.xml", tmp_path / "report.json"
-    argv = ["convert", str(ligament_osim), "-o", str(out), "--report", str(report_file), "--poses", "20",
+    argv = ["convert", str(ligament_osim), "-o", str(out), "--fit", "--report", str(report_file), "--poses", "20",
             "--cache", str(tmp_path / "cache")]
     assert main(argv) == 0
     report = json.loads(report_file.read_text())
@@ -228,8 +228,8 @@ def test_convert_of_the_refused_4x_file_returns_2_naming_file_and_muscle(control
 @pytest.mark.slow
 def test_fitted_convert_with_report_of_the_3x_file(osim, controls_30000_osim: Path, tmp_path: Path):
     out, report_file = tmp_path / "fitted.xml", tmp_path / "report.json"
-    argv = ["convert", str(controls_30000_osim), "-o", str(out), "--report", str(report_file), "--poses", "20",
-            "--cache", str(tmp_path / "cache")]
+    argv = ["convert", str(controls_30000_osim), "-o", str(out), "--fit", "--report", str(report_file), "--poses",
+            "20", "--cache", str(tmp_path / "cache")]
     assert main(argv) == 0
     report = json.loads(report_file.read_text())
     assert report["muscles"]["timestep_s"] > 0 and report["path_fit"]["poses"] > 0

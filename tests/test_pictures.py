@@ -200,7 +200,7 @@ def test_a_bone_in_a_format_nothing_reads_is_drawn_as_capsules_and_says_why(tmp_
     from dataclasses import replace
 
     from converters.model import Frame, Mesh
-    from upexdyn_mj.harness.pictures import add_found_meshes
+    from upexdyn_mj.pictures.bone_meshes import add_found_meshes
 
     (tmp_path / "humerus.asc").write_text("NORM_ASCII\n")  # SIMM's own polyhedron format
     model = replace(read_osim(DEMO_OSIM), meshes=(Mesh("humerus.asc", Frame("upper_arm")),),

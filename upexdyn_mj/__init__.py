@@ -1,10 +1,11 @@
 """upexdyn-mj: OpenSim's MoBL-ARMS benchmark models in MuJoCo, with OpenSim's restraints and muscles.
 
-Step a converted model in your own MuJoCo code::
+Convert an OpenSim model, then step it in your own MuJoCo code::
 
     import mujoco
     import upexdyn_mj
 
+    upexdyn_mj.convert("arm.osim", "arm.xml")              # seconds; fit=True also fits plain-MuJoCo tendons
     model = upexdyn_mj.load("assets/mjcf/demo_arm.xml")   # exact inertias
     data = mujoco.MjData(model)
     with upexdyn_mj.installed(model, data):               # restraint and muscle callbacks, for this data
@@ -38,15 +39,17 @@ prefer_headless()  # before anything imports mujoco: it picks its OpenGL once
 from upexdyn_mj.errors import ConversionError, UpexdynError  # noqa: E402
 
 if TYPE_CHECKING:
+    from upexdyn_mj.converting import convert
     from upexdyn_mj.loading import load, load_spec
     from upexdyn_mj.runtime.install import equilibrate, installed
     from upexdyn_mj.runtime.model_info import describe
 
-__all__ = ["load", "load_spec", "installed", "equilibrate", "describe", "UpexdynError", "ConversionError"]
+__all__ = ["convert", "load", "load_spec", "installed", "equilibrate", "describe", "UpexdynError", "ConversionError"]
 __version__ = "0.1.0"
 
 # Imported on first use, so that `upexdyn-run --help` or an input error does not pay for MuJoCo and numba.
 _LAZY = {
+    "convert": "upexdyn_mj.converting",
     "load": "upexdyn_mj.loading",
     "load_spec": "upexdyn_mj.loading",
     "installed": "upexdyn_mj.runtime.install",

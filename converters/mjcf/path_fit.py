@@ -23,11 +23,24 @@ from numpy.typing import NDArray
 from converters.mjcf.transforms import matrix_from_quat, quat_from_matrix
 from converters.rotations import axis_angle
 
-__all__ = ["FitTarget", "FitResult", "fit_tendon", "residual_mm", "tendon_lengths_and_arms"]
+__all__ = ["FitTarget", "FitResult", "PathFit", "fit_tendon", "residual_mm", "tendon_lengths_and_arms"]
 
 _MM = 1e3
 _SHIFT_SCALE_M = 0.01  # prior: stand-ins move by about a centimetre at most
 _PRIOR_WEIGHT = 0.05
+
+
+@dataclass
+class PathFit:
+    """What a reference-driven conversion chose and fitted, per muscle (:func:`upexdyn_mj.fitting.fit.fit_paths`)."""
+
+    muscles: dict[str, dict] = field(default_factory=dict)
+    poses: int = 0
+    opensim_s: float = 0.0
+    """wall time of the reference's samples [s]"""
+    fit_s: float = 0.0
+    """wall time of the choices and fits [s]"""
+    stages_s: dict[str, float] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)

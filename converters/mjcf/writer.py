@@ -50,6 +50,7 @@ from converters.mjcf.coupling import (
 )
 from converters.mjcf.muscle_paths import PathNote, PathOptions, add_paths
 from converters.mjcf.opensim_paths import add_opensim_paths
+from converters.mjcf.path_fit import PathFit
 from converters.mjcf.tendons import MovingAxis, TendonPlan
 from converters.mjcf.transforms import quat_from_matrix
 from converters.mjcf.visuals import add_visuals
@@ -92,6 +93,10 @@ class Conversion:
     tendons: list[TendonPlan] = field(default_factory=list)
     moving_axes: list[MovingAxis] = field(default_factory=list)
     path_notes: list[PathNote] = field(default_factory=list)
+    source: Model | None = None
+    """the intermediate model it was written from (:func:`upexdyn_mj.convert` reads the file once and keeps it)"""
+    path_fit: PathFit | None = None
+    """what fitting the plain-MuJoCo tendons against OpenSim chose, None where they were not fitted"""
 
 
 def restraint_si(force: CoordinateLimitForce, motion: MotionType) -> tuple[float, ...]:

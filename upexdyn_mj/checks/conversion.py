@@ -63,7 +63,7 @@ def conversion_report(osim_path: Path, mjcf_path: Path, conversion: Conversion, 
 
     A SIMM model has no OpenSim counterpart: :func:`upexdyn_mj.checks.simm_conversion.simm_conversion_report`.
     """
-    model = read_osim(osim_path)
+    model = conversion.source or read_osim(osim_path)  # upexdyn_mj.convert's conversions carry the model read
     spec = mujoco.MjSpec.from_file(str(mjcf_path))  # the file as written, not the in-memory spec
     mj_model = compile_spec(spec)
     samples = sample_poses(model, poses, seed)
@@ -132,7 +132,8 @@ def path_approximations(model_path: Path, conversion: Conversion, cache: Path | 
     """Each path's approximations with their measured effect (a short path check: 10-point sweeps, 100 poses)."""
     from upexdyn_mj.checks.paths import path_report
 
-    report, _ = path_report(model_path, read_osim(model_path), conversion, cache_dir=cache, sweep_points=10,
+    report, _ = path_report(model_path, conversion.source or read_osim(model_path), conversion, cache_dir=cache,
+                            sweep_points=10,
                             random_poses=100)
     muscles = {}
     for name, m in report["muscles"].items():
@@ -170,10 +171,12 @@ def measure_muscles(compiled: mujoco.MjModel, model_path: Path, model: Model | N
     return relaxed, report
 
 
-def muscle_approximations(mjcf: Path, model_path: Path, cache: Path | None, timestep_s: float) -> dict | None:
+def muscle_approximations(mjcf: Path, model_path: Path, cache: Path | None, timestep_s: float,
+                          model: Model | None = None) -> dict | None:
     """The muscles the runtime relaxes at ``timestep_s``, with their measured force errors when
-    OpenSim's muscle-check answers for ``model_path`` are at hand (``cache`` or the committed ones)."""
-    measured = measure_muscles(mujoco.MjModel.from_xml_path(str(mjcf)), model_path, None, cache, timestep_s)
+    OpenSim's muscle-check answers for ``model_path`` are at hand (``cache`` or the committed ones);
+    ``model``: the file as read already (None: read here)."""
+    measured = measure_muscles(mujoco.MjModel.from_xml_path(str(mjcf)), model_path, model, cache, timestep_s)
     if measured is None:
         return None
     relaxed, report = measured

@@ -6,10 +6,14 @@ import argparse
 import json
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from upexdyn_mj.cli.options import HELP_FORMAT, writable_folder
 from upexdyn_mj.errors import InputError
 from upexdyn_mj.harness.outcome import refuse_overwrite
+
+if TYPE_CHECKING:  # the parser imports nothing heavy: MuJoCo comes with the command that needs it
+    from converters.mjcf import Conversion
 
 __all__ = ["add_commands"]
 
@@ -17,8 +21,10 @@ __all__ = ["add_commands"]
 def add_commands(commands: argparse._SubParsersAction) -> None:
     convert = commands.add_parser(
         "convert", help="convert an .osim (or SIMM .jnt) model to MJCF", formatter_class=HELP_FORMAT,
-        description="Convert an OpenSim .osim model to MJCF. Muscle paths are chosen and fitted against OpenSim "
-                    "4.6 unless --no-fit; --report writes what was converted and how, measured against OpenSim.")
+        description="Convert an OpenSim .osim model (or a SIMM joint file) to MJCF, in seconds: OpenSim's own muscle "
+                    "paths for the runtime's path engine, and MuJoCo tendons as the writer places them. --fit "
+                    "also fits those tendons against OpenSim 4.6 (minutes; only plain-MuJoCo runs use them); "
+                    "--report writes what was converted and how, measured against OpenSim.")
     convert.add_argument("model", help="the .osim file, or a SIMM joint file (.jnt)")
     convert.add_argument("--msl", metavar="FILE.msl",
                          help="the muscle file of a SIMM joint file (default: the .msl of the same stem beside it, "
@@ -41,8 +47,13 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
                               "opensim (OpenSim's own paths, computed by the runtime's path engine) or mujoco (the "
                               "fitted spatial tendons: plain MuJoCo, e.g. for MJX); default: opensim where the model "
                               "has muscle paths, else mujoco; the tendons are in the file either way, and a run's "
-                              "--paths overrides")
-    _conversion_options(convert)
+                              "--paths overrides; mujoco implies --fit")
+    fitting = convert.add_mutually_exclusive_group()
+    fitting.add_argument("--fit", action="store_true",
+                         help="fit the MuJoCo tendons (segments, conditional points, stand-in wraps) against OpenSim "
+                              "4.6's paths: about 4 s per muscle path (3.5 min for MoBL-ARMS's 50 here)")
+    fitting.add_argument("--no-fit", action="store_true", help="the default, kept for older scripts")
+    convert.add_argument("--cache", metavar="DIR", help="the cache folder (default: UPEXDYN_CACHE or the user's)")
     convert.set_defaults(handler=run_convert)
 
     paths = commands.add_parser(
@@ -119,24 +130,9 @@ def _muscle_file(args: argparse.Namespace) -> Path | None:
     return msl
 
 
-def _add_bone_meshes(conversion, args: argparse.Namespace) -> None:  # type: ignore[no-untyped-def]
-    """The model's bone meshes into the MJCF (converted into the cache), in place of the writer's capsules."""
-    from upexdyn_mj.config import cache_dir
-    from upexdyn_mj.harness.pictures import add_found_meshes
-    from upexdyn_mj.harness.subject import read_subject
-
-    model = read_subject(_model_file(args), msl=getattr(args, "msl", None)).osim
-    found, missing = add_found_meshes(conversion.spec, model, args.geometry, Path(args.cache) if args.cache else None)
-    conversion.omitted.extend(missing)
-    if model.meshes:
-        print(f"bone meshes: {found} of {len({m.file for m in model.meshes})} files found"
-              + (f", converted into {cache_dir(args.cache) / 'meshes'}" if found else
-                 "; the bodies are drawn as capsules (give --geometry DIR)"))
-
-
 def run_convert(args: argparse.Namespace) -> int:
-    from converters.mjcf import record_default_paths
     from converters.mjcf.save import save_mjcf
+    from upexdyn_mj.converting import convert
     from upexdyn_mj.staging import staged_files
 
     out = Path(args.output)
@@ -151,24 +147,26 @@ def run_convert(args: argparse.Namespace) -> int:
     from upexdyn_mj.config import geometry_dirs
 
     geometry_dirs(args.geometry)  # a bad --geometry is refused before the conversion, not after it
-    conversion, fit = _conversion(args)
-    if args.paths is not None:  # else the writer's: opensim where the model has muscle paths, mujoco otherwise
-        try:
-            record_default_paths(conversion.spec, args.paths)
-        except ValueError as error:
-            raise InputError(f"--paths {args.paths}: {args.model}: {error}") from None
-    _add_bone_meshes(conversion, args)
+    fit = args.fit or (args.paths == "mujoco" and not args.no_fit)  # an explicit --no-fit wins over the implied one
+    try:
+        conversion = convert(args.model, fit=fit, paths=args.paths, msl=args.msl, geometry=args.geometry,
+                             cache=Path(args.cache) if args.cache else None, progress=fit,
+                             announce=lambda line: print(line, file=sys.stderr, flush=True))
+    except InputError as error:  # named as the user typed it
+        raise InputError(str(error).replace(f"paths={args.paths!r}", f"--paths {args.paths}")) from None
     report_path = Path(args.report) if args.report else None
     # both files written aside, renamed into place together once both are complete
     with staged_files([out] + ([report_path] if report_path else []), overwrite=args.overwrite) as partial:
         save_mjcf(conversion.spec, partial[0])
         if report_path is not None:
-            report = _conversion_check(args, partial[0], conversion, fit)
+            report = _conversion_check(args, partial[0], conversion)
             report["mjcf"] = str(out)
             partial[1].write_text(json.dumps(report, indent=2) + "\n")
+    path_fit = conversion.path_fit
+    fitted = (f"{len(path_fit.muscles)} muscles with choices or fits, OpenSim {path_fit.opensim_s:.0f} s, fitting "
+              f"{path_fit.fit_s:.0f} s" if path_fit else "not fitted: --fit fits them against OpenSim 4.6")
     print(f"wrote {out}: {len(conversion.coordinates)} coordinates, {len(conversion.couplings)} couplings, "
-          f"{len(conversion.tendons)} tendons ({len(fit.muscles)} muscles with choices or fits, "
-          f"OpenSim {fit.opensim_s:.0f} s, fitting {fit.fit_s:.0f} s)")
+          f"{len(conversion.tendons)} tendons ({fitted})")
     if report_path is not None:
         k = report["kinematics"]
         if k["poses"]:
@@ -179,8 +177,9 @@ def run_convert(args: argparse.Namespace) -> int:
     return 0
 
 
-def _conversion_check(args: argparse.Namespace, mjcf: Path, conversion, fit) -> dict:  # type: ignore[no-untyped-def]
+def _conversion_check(args: argparse.Namespace, mjcf: Path, conversion: Conversion) -> dict:
     """The ``--report`` of ``convert``: the MJCF file ``mjcf`` measured against OpenSim 4.6 (or SIMM)."""
+    from converters.mjcf.path_fit import PathFit
     from converters.readers import is_simm
     from upexdyn_mj.checks.conversion import conversion_report, muscle_approximations, path_approximations
     from upexdyn_mj.harness.run import MUSCLE_TIMESTEP_S
@@ -194,13 +193,16 @@ def _conversion_check(args: argparse.Namespace, mjcf: Path, conversion, fit) -> 
                                         msl=Path(args.msl) if getattr(args, "msl", None) else None)
     else:
         report = conversion_report(model_path, mjcf, conversion, poses=args.poses, seed=args.seed)
+    fit = conversion.path_fit or PathFit()
     report["path_fit"] = {"poses": fit.poses, "opensim_s": fit.opensim_s, "fit_s": fit.fit_s,
                           "muscles": fit.muscles}
     if simm:  # its "paths" section compares with SIMM's own paths, not OpenSim's
         report["path_fit"]["note"] = "not fitted: a SIMM model has no OpenSim counterpart to fit against"
+    elif conversion.path_fit is None:
+        report["path_fit"]["note"] = "not fitted (convert --fit fits the MuJoCo tendons against OpenSim 4.6)"
     elif conversion.tendons:
         report["paths"] = path_approximations(model_path, conversion, cache)
-    if muscles := muscle_approximations(mjcf, model_path, cache, MUSCLE_TIMESTEP_S):
+    if muscles := muscle_approximations(mjcf, model_path, cache, MUSCLE_TIMESTEP_S, conversion.source):
         report["muscles"] = muscles
     return report
 

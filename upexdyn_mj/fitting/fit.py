@@ -27,7 +27,6 @@ import itertools
 import time
 from collections import Counter
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import mujoco
@@ -35,7 +34,7 @@ import numpy as np
 
 from converters.mjcf import Conversion, compile_spec, write_mjcf
 from converters.mjcf.muscle_paths import PathOptions
-from converters.mjcf.path_fit import FitTarget, tendon_lengths_and_arms
+from converters.mjcf.path_fit import FitTarget, PathFit, tendon_lengths_and_arms
 from converters.mjcf.stand_ins import fit_stand_ins
 from converters.model import GeometryPath, Model
 from converters.readers import is_simm, read_model
@@ -46,24 +45,13 @@ from upexdyn_mj.fitting.poses import random_poses, sweep_poses
 from upexdyn_mj.progress import bar as progress_bar
 from upexdyn_mj.runtime.model_info import describe
 
-__all__ = ["PathFit", "fit_paths", "fitting_poses", "FIT_SEED"]
+__all__ = ["PathFit", "fit_paths", "fit_model_paths", "fitting_poses", "FIT_SEED"]
 
 FIT_SEED = 1000
 _MM = 1e3
 _FIT_ABOVE_MM = 0.5
 _MAX_MOMENT_ARM_M = 0.08
 _MIN_SHARE = 0.1  # a wrap goes on every segment that gets at least this share of its wraps in OpenSim
-
-
-@dataclass
-class PathFit:
-    """What the reference-driven conversion chose and fitted, per muscle."""
-
-    muscles: dict[str, dict] = field(default_factory=dict)
-    poses: int = 0
-    opensim_s: float = 0.0
-    fit_s: float = 0.0
-    stages_s: dict[str, float] = field(default_factory=dict)
 
 
 def fitting_poses(osim_path: Path, model: Model, n_random: int = 150, sweep_points: int = 15,
@@ -290,14 +278,22 @@ def _mask_invalid(conversion: Conversion, poses: list[dict[str, float]], referen
 
 
 def fit_paths(osim_path: Path, *, cache_dir: Path | None = None, fit: bool = True,
-                           progress: Callable[[str], None] | None = None,
-                           show_progress: bool = False, msl: Path | None = None) -> tuple[Conversion, PathFit]:
-    """Read ``osim_path`` and write its MJCF, paths chosen and fitted against OpenSim 4.6.
+              progress: Callable[[str], None] | None = None,
+              show_progress: bool = False, msl: Path | None = None) -> tuple[Conversion, PathFit]:
+    """Read ``osim_path`` and write its MJCF, paths chosen and fitted against OpenSim 4.6 (:func:`fit_model_paths`)."""
+    return fit_model_paths(read_model(osim_path, msl=msl), osim_path, cache_dir=cache_dir, fit=fit, progress=progress,
+                           show_progress=show_progress)
+
+
+def fit_model_paths(model: Model, osim_path: Path, *, cache_dir: Path | None = None, fit: bool = True,
+                    progress: Callable[[str], None] | None = None,
+                    show_progress: bool = False) -> tuple[Conversion, PathFit]:
+    """Write ``model`` (read from ``osim_path``, which OpenSim 4.6 loads for the reference) as MJCF, its paths
+    chosen and fitted against OpenSim 4.6.
 
     ``progress`` hears a line per fitted muscle; ``show_progress`` draws progress bars (tqdm, on
     stderr) over the OpenSim samples and the fits, the two slow stages (about 15 s and 60 s for 50 muscles).
     """
-    model = read_model(osim_path, msl=msl)
     report = PathFit()
     if is_simm(osim_path):
         # A SIMM model has no OpenSim counterpart to fit against: its tendons are as the writer places them.

@@ -19,8 +19,10 @@ from upexdyn_mj.staging import staged_files
 __all__ = ["fitted_spec", "fitted_spec_path", "writer_spec", "conversion_stamp"]
 
 _PACKAGE = Path(__file__).resolve().parent.parent
-FITTING_CODE = (CONVERTERS, _PACKAGE / "fitting", _PACKAGE / "opensim_engine", _PACKAGE / "runtime" / "model_info.py")
-"""what a fitted conversion is made by: the readers and the writer, the fit, OpenSim's samples, the coordinate map"""
+FITTING_CODE = (CONVERTERS, _PACKAGE / "converting.py", _PACKAGE / "fitting", _PACKAGE / "opensim_engine",
+                _PACKAGE / "runtime" / "model_info.py")
+"""what a fitted conversion is made by: the readers, the writer and the pipeline around them, the fit, OpenSim's
+samples, the coordinate map"""
 FITTING_LIBRARIES = ("mujoco", "opensim", "numpy", "scipy")
 """MuJoCo writes the MJCF, OpenSim samples the paths, numpy and scipy fit them"""
 
@@ -62,15 +64,14 @@ def fitted_spec(model_path: Path, cache: Path | None = None,
     """
     path = fitted_spec_path(model_path, cache, msl)
     if not path.exists():
-        from upexdyn_mj.fitting.fit import fit_paths  # the fitting code and OpenSim only when not cached
+        from upexdyn_mj.converting import convert  # the fitting code and OpenSim only when not cached
 
         if announce and is_simm(model_path):
             announce(f"converting {model_path} (a SIMM model: no OpenSim to fit its paths against); cached as {path}")
         elif announce:
             announce(f"fitting the muscle paths of {model_path} against OpenSim 4.6 once (1-3 min); "
                      f"cached as {path}")
-        conversion, _ = fit_paths(Path(model_path), cache_dir=cache_dir(cache) / "opensim_paths",
-                                  show_progress=announce is not None, msl=msl)
+        conversion = convert(model_path, fit=True, msl=msl, meshes=False, cache=cache, progress=announce is not None)
         with staged_files([path], overwrite=True, result=False) as (partial,):  # never half a model for a run
             save_mjcf(conversion.spec, partial)
     return mujoco.MjSpec.from_file(str(path))

@@ -14,14 +14,14 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from converters.model import Model
-from upexdyn_mj.config import cache_dir, geometry_dirs
+from upexdyn_mj.config import geometry_dirs
 from upexdyn_mj.harness.outcome import PICTURE_FILES, VIDEO_FILE, Motion
 from upexdyn_mj.harness.subject import read_subject
-from upexdyn_mj.pictures.scene import RenderModel, mesh_files, place_camera, render_model
+from upexdyn_mj.pictures.bone_meshes import add_found_meshes
+from upexdyn_mj.pictures.scene import RenderModel, place_camera, render_model
 from upexdyn_mj.runtime.model_info import ModelInfo, describe
 
-__all__ = ["Painter", "viewable_model", "dressed_spec", "add_found_meshes"]
+__all__ = ["Painter", "viewable_model", "dressed_spec"]
 
 
 def viewable_model(path: Path, geometry: str | Path | None = None, cache: Path | None = None,  # type: ignore[no-untyped-def]
@@ -44,21 +44,6 @@ def dressed_spec(path: Path, geometry: str | Path | None = None, cache: Path | N
     spec = writer_spec(subject.osim)
     add_found_meshes(spec, subject.osim, geometry, cache)
     return spec
-
-
-def add_found_meshes(spec: mujoco.MjSpec, model: Model, geometry: str | Path | None = None,
-                     cache: Path | None = None) -> tuple[int, list[tuple[str, str, str]]]:
-    """``model``'s bone meshes that are found, converted into ``cache``'s ``meshes/``, added to ``spec`` (a
-    conversion of ``model``); returns how many files were found and the omissions of those that were not."""
-    from converters.mjcf.visuals import add_meshes
-
-    unreadable: dict[str, str] = {}
-    files = mesh_files(model, cache_dir(cache) / "meshes", geometry_dirs(geometry), unreadable)
-    missing = add_meshes(spec, model.meshes, files, model.ground)
-    # a file found but not readable is not missing: say why it is drawn as capsules
-    missing = [(f"bone mesh ({unreadable[name]}; the body is drawn as capsules)", name, source)
-               if name in unreadable else (kind, name, source) for kind, name, source in missing]
-    return len(files), missing
 
 
 class Painter:
