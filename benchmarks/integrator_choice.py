@@ -76,7 +76,7 @@ def main() -> None:
             for label, request in variants:
                 try:
                     print(_row(name, label, run(request), stock), flush=True)
-                except Exception as error:  # noqa: BLE001 - a failed variant is a row of the table
+                except Exception as error:
                     print(f"{name:17} {label:16} failed: {str(error)[:120]}", flush=True)
 
 

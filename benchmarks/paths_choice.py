@@ -72,7 +72,7 @@ def _measure(args: argparse.Namespace, names: list[str], rows: list[dict]) -> No
                                   path_evaluation=evaluation)
                 try:
                     metrics = run(request).metrics
-                except Exception as error:  # noqa: BLE001 - a failed run is a row of the table
+                except Exception as error:
                     print(f"{family_name:12} {name:17} {mode:14} failed: {error}", flush=True)
                     rows.append({"family": family_name, "experiment": name, "paths": mode, "error": str(error)})
                     continue

@@ -96,7 +96,7 @@ def measure(family: str, name: str, scale: Scale) -> list[Row]:
         request = Request(experiment=load_experiment(name), family=load_family(family), paths=paths)
         try:
             metrics = run(request).metrics
-        except Exception as error:  # noqa: BLE001 - a failed run is a row of the table
+        except Exception as error:
             rows.append(Row(family, name, paths, error=" ".join(str(error).split())))
             continue
         rows.append(Row(family, name, paths, metrics["wall_s"], here, _worst(metrics["scores"], "opensim"),

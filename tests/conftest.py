@@ -105,7 +105,7 @@ def osim():
     return _opensim
 
 
-def realize_muscle_state(osim, model, state, muscle, activation: float, fiber: float | None,  # noqa: ANN001
+def realize_muscle_state(osim, model, state, muscle, activation: float, fiber: float | None,
                          excitation: float) -> None:
     """Put one OpenSim muscle in a state and realize the model to Acceleration.
 

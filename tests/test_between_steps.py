@@ -139,7 +139,7 @@ def test_a_run_with_paths_once_per_step_follows_the_run_computing_them_every_sta
     assert 0.0 < gap_deg.max() < 1e-3
 
 
-def _resetting_first_chunk(monkeypatch, *, every_time: bool = False) -> list[bool]:  # noqa: ANN001
+def _resetting_first_chunk(monkeypatch, *, every_time: bool = False) -> list[bool]:
     """Make MuJoCo appear to reset the first chunk run with the engine once per step (every chunk, with
     ``every_time``); returns, per chunk rolled out, whether the engine ran once per step."""
     from upexdyn_mj.harness import chunks
@@ -148,7 +148,7 @@ def _resetting_first_chunk(monkeypatch, *, every_time: bool = False) -> list[boo
     calls: list[bool] = []
     chunk = chunks._chunk
 
-    def resetting(model, data, start, controls, steps, warmstart):  # noqa: ANN001, ANN202
+    def resetting(model, data, start, controls, steps, warmstart):
         calls.append(once_per_step(data))
         states, reset_at = chunk(model, data, start, controls, steps, warmstart)
         if every_time or (calls[-1] and calls.count(True) == 1):

@@ -54,7 +54,7 @@ def test_bad_option_is_refused_before_any_work(option, value, pattern, tmp_path,
     assert not (tmp_path / "out").exists()
 
 
-def _must_not_run(*args, **kwargs):  # noqa: ANN002, ANN003, ANN202
+def _must_not_run(*args, **kwargs):
     raise AssertionError("the simulation ran although the input was bad")
 
 
@@ -135,7 +135,7 @@ def test_experiment_files_are_checked_on_load(edit, message, tmp_path, capsys, m
 def test_an_opensim_failure_is_an_error_of_one_line(options, message, tmp_path, capsys, monkeypatch):
     from upexdyn_mj import opensim_engine
 
-    def fail(*args, **kwargs):  # noqa: ANN002, ANN003, ANN202
+    def fail(*args, **kwargs):
         raise RuntimeError("SimTK Exception thrown at Assembler.cpp: assembly failed")
 
     monkeypatch.setattr(opensim_engine, "run_forward", fail)

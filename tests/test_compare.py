@@ -15,7 +15,7 @@ from upexdyn_mj.harness.compare import compare, read_trajectory
 REFERENCE = REPO / "reference_results" / "opensim46" / "ms41" / "module4_elbow.sto"  # ours, in degrees
 
 
-def _write_sto(path, time_s, columns: dict, in_degrees: bool) -> None:  # noqa: ANN001
+def _write_sto(path, time_s, columns: dict, in_degrees: bool) -> None:
     lines = ["run", "version=1", f"nRows={len(time_s)}", f"nColumns={len(columns) + 1}",
              f"inDegrees={'yes' if in_degrees else 'no'}", "endheader", "\t".join(["time", *columns])]
     for i, t in enumerate(time_s):

@@ -15,7 +15,7 @@ NODES = ((1.0, 1.0), (2.0, 3.0), (3.0, 2.0))
 TIMES = (0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 5.0)  # before, on, between and after the nodes
 
 
-def _opensim_values(control, times) -> np.ndarray:  # noqa: ANN001
+def _opensim_values(control, times) -> np.ndarray:
     return np.array([control.getControlValue(float(t)) for t in times])
 
 
@@ -31,7 +31,7 @@ def test_a_curve_equals_opensims_control_linear(osim, use_steps, extrapolate):
     np.testing.assert_allclose(ours.at(np.array(TIMES)), _opensim_values(control, TIMES), rtol=0, atol=1e-15)
 
 
-def _times(controls, n: int = 400, margin_s: float = 0.2) -> np.ndarray:  # noqa: ANN001
+def _times(controls, n: int = 400, margin_s: float = 0.2) -> np.ndarray:
     first, last = controls.span_s
     rng = np.random.default_rng(0)
     nodes = next(iter(controls.curves.values())).time_s

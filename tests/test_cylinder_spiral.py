@@ -32,7 +32,7 @@ and, on wraps that drift (it expands up to 1.3 times a pass), grows: measured 1.
 to 1.5 m, 4.6e-13 m over the 8011 adjusted wraps of the module 2 elbow sweep"""
 
 
-def opensim_passes(pt1, pt2, r1, r2, radius_m, far_side_wrap):  # noqa: ANN001, ANN201
+def opensim_passes(pt1, pt2, r1, r2, radius_m, far_side_wrap):
     """``_make_spiral_path`` with every pass computed: (r1, r2, length [m], passes)."""
     sense = -1.0 if far_side_wrap else 1.0
     iterations = 0
@@ -52,7 +52,7 @@ def opensim_passes(pt1, pt2, r1, r2, radius_m, far_side_wrap):  # noqa: ANN001, 
         iterations += 1
 
 
-def configuration(rng: np.random.Generator):  # noqa: ANN201
+def configuration(rng: np.random.Generator):
     """(pt1, pt2, r1, r2, radius [m], far side): r1 and r2 where the lines from pt1 and pt2 touch the circle
     in the cross-section, at heights off tangency by up to 5 mm, as the apex construction leaves them."""
     radius = rng.uniform(0.003, 0.010)

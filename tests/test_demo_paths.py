@@ -31,7 +31,8 @@ Measured MuJoCo vs OpenSim 4.6 (50 random poses, seed 0; moment arms vs computeM
   elbow moment arm.
 - DEM_TRI: length 2.7e-4 mm, moment arm 6.5e-4 mm (wraps at 32 of 50 poses).
 - DEM_DELT: length 2.5e-13 mm, moment arm 2.6e-13 mm (wraps at 10 of 50 poses).
-- Stand-ins, asserted finite only (the writer when this test was written): DEM_PEC (ellipsoid replaced by a cylinder)
+- Stand-ins, bounded 5 % above these measured errors (the writer places them by rule, no fit: a change to the
+  writer that moves them shows here): DEM_PEC (ellipsoid replaced by a cylinder)
   length max 4.3 mm (rms 1.9), moment arm max 5.5 mm; DEM_ECR (torus replaced by a sphere of the hole's radius)
   length max 3.2 mm (rms 0.9), moment arm max 14.7 mm; DEM_BRA (conditional point "always there") length max
   8.5 mm (rms 2.7), moment arm max 63 mm (with ``PathOptions.conditionals`` "omit": 2.2 mm and 7.0 mm).
@@ -356,12 +357,17 @@ def test_committed_mjcf_loads_with_a_tendon_per_muscle_and_exact_paths(reference
         np.testing.assert_allclose(samples.length_m[:, j], reference.length_m[:, i], rtol=0, atol=LENGTH_ATOL_M)
 
 
+STAND_IN_MAX_M = {"DEM_PEC": (4.5e-3, 5.8e-3), "DEM_ECR": (3.4e-3, 15.5e-3), "DEM_BRA": (9.0e-3, 66e-3)}
+"""(length, moment arm) largest errors [m] of the writer's stand-ins: the measured ones (module docstring) + 5 %"""
+
+
 @pytest.mark.parametrize("muscle", STAND_INS)
-def test_stand_in_errors_are_finite(reference, ours, muscle):
+def test_stand_in_errors_stay_at_their_measured_sizes(reference, ours, muscle):
     """Ellipsoid, torus and conditional point are approximated; the sizes are in the module docstring."""
     i, j = _column(reference, muscle), _column(ours, muscle)
     length_error = np.abs(ours.length_m[:, j] - reference.length_m[:, i])
     crossed = np.isfinite(reference.moment_arm_m[0, i])
     arm_error = np.abs(ours.moment_arm_m[:, j][:, crossed] - reference.moment_arm_m[:, i][:, crossed])
-    assert np.all(np.isfinite(length_error)) and np.all(np.isfinite(arm_error))
-    assert length_error.max() < 0.05  # 5 cm: a sanity bound only
+    print(f"{muscle}: length max {1e3 * length_error.max():.2f} mm, moment arm max {1e3 * arm_error.max():.2f} mm")
+    length_max_m, arm_max_m = STAND_IN_MAX_M[muscle]
+    assert length_error.max() <= length_max_m and arm_error.max() <= arm_max_m

@@ -267,7 +267,7 @@ def test_bimanual_writer_has_100_actuators_and_both_arms_coordinates(bimanual_os
     assert mujoco.MjModel.from_xml_path(str(out)).nu == 100
 
 
-def _frames(conversion, path: Path, poses: list[dict[str, float]]):  # noqa: ANN001, ANN202
+def _frames(conversion, path: Path, poses: list[dict[str, float]]):
     """OpenSim's body frames at ``poses``, the body names, and MuJoCo's body-frame positions and rotations."""
     from upexdyn_mj.checks.conversion import mujoco_body_frames
     from upexdyn_mj.opensim_engine import sample_body_frames

@@ -19,16 +19,16 @@ class _Reached(Exception):
     """The simulation was reached: every check before it passed."""
 
 
-def _reach(*args, **kwargs):  # noqa: ANN002, ANN003, ANN202
+def _reach(*args, **kwargs):
     raise _Reached
 
 
-def _must_not_run(*args, **kwargs):  # noqa: ANN002, ANN003, ANN202
+def _must_not_run(*args, **kwargs):
     raise AssertionError("the simulation ran although the input was bad")
 
 
 @pytest.fixture
-def no_simulation(monkeypatch):  # noqa: ANN201
+def no_simulation(monkeypatch):
     from upexdyn_mj.harness import mujoco_engine
     from upexdyn_mj.harness import run as harness_run
 

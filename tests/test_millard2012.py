@@ -62,7 +62,7 @@ def _random_pose(osim, model, state, rng):
         coordinate.setSpeedValue(state, float(rng.uniform(-2.0, 2.0)))
 
 
-def _only(osim, model, state, name):  # noqa: ANN001, ANN202
+def _only(osim, model, state, name):
     """The muscle ``name``, every other one disabled: their (random, earlier) states could make OpenSim throw."""
     for m in model.getMuscles():
         m.setAppliesForce(state, m.getName() == name)

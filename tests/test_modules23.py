@@ -24,16 +24,27 @@ def _scores(experiment: str, family: str) -> dict:
     return next(iter(outcome.metrics["scores"].values()))
 
 
-@pytest.mark.parametrize("family, experiment, limit", [
-    ("ms41", "module2_shoulder", 0.25), ("ms41", "module3_shoulder", 0.1), ("ms41", "module3_elbow", 0.4),
-    ("ms41", "module2_elbow", 0.5), ("ms41", "module2_wrist", 0.1), ("ms41", "module3_wrist", 0.1),
-    ("schutte2014", "module2_shoulder", 0.25), ("schutte2014", "module3_shoulder", 0.01),
-    ("schutte2014", "module2_elbow", 0.25), ("schutte2014", "module3_elbow", 0.1),
-])
-def test_follows_opensim_without_edcm(tutorial33_dir, release_dir, osim, family, experiment, limit):
+def _bound(measured_deg: float) -> float:
+    """Twice a figure measured here, plus 0.002 deg for another machine's rounding (the [regression] rule)."""
+    return 2.0 * measured_deg + 0.002
+
+
+# (RMSE, |final posture - OpenSim's|) [deg] like for like against OpenSim 4.6, measured 2026-12-22
+MEASURED_DEG = {
+    ("ms41", "module2_shoulder"): (0.0128, 0.0104), ("ms41", "module3_shoulder"): (0.0148, 0.0225),
+    ("ms41", "module3_elbow"): (0.0039, 0.00013), ("ms41", "module2_elbow"): (0.0018, 0.00006),
+    ("ms41", "module2_wrist"): (0.0001, 0.00002), ("ms41", "module3_wrist"): (0.00003, 0.00002),
+    ("schutte2014", "module2_shoulder"): (0.0158, 0.0123), ("schutte2014", "module3_shoulder"): (0.00065, 0.00045),
+    ("schutte2014", "module2_elbow"): (0.1352, 0.0414), ("schutte2014", "module3_elbow"): (0.0087, 0.00033),
+}
+
+
+@pytest.mark.parametrize("family, experiment", list(MEASURED_DEG))
+def test_follows_opensim_without_edcm(tutorial33_dir, release_dir, osim, family, experiment):
     scores = _scores(experiment, family)
-    assert scores["opensim"]["rmse_deg"] < limit
-    assert abs(scores["opensim"]["final_mean_deg"] - scores["opensim"]["reference_final_mean_deg"]) < 0.5
+    rmse_deg, final_deg = MEASURED_DEG[family, experiment]
+    assert scores["opensim"]["rmse_deg"] < _bound(rmse_deg)
+    assert abs(scores["opensim"]["final_mean_deg"] - scores["opensim"]["reference_final_mean_deg"]) < _bound(final_deg)
 
 
 @pytest.mark.parametrize("experiment", ["module2_elbow", "module3_elbow"])
@@ -41,21 +52,23 @@ def test_ms41_elbow_misses_the_published_result_by_edcms_detour_alone(release_di
     """With OpenSim's own paths (the path engine, the default since issue 11) MuJoCo keeps EDCM's torus detour
     as OpenSim 4.6 has it: the run with every force follows OpenSim 4.6 as is and misses the published run by
     degrees, and the same run without EDCM follows the published run. Measured: 0.043 and 0.038 deg without
-    EDCM against published, 0.0032 and 0.0039 deg against OpenSim as is; the limits leave 2-5x over them.
+    EDCM against published, 0.0032 and 0.0039 deg against OpenSim as is; the limits are twice the larger plus
+    0.002 deg.
     (Written at issue 4 for the fitted tendons, which cannot follow the detour, this test asserted the
     opposite and failed since the engine became the default.)"""
     outcome = run(Request(experiment=load_experiment(experiment), family=load_family("ms41")))
     coordinate, scores = next(iter(outcome.metrics["scores"].items()))
     published_time_s, published_deg = outcome.references[coordinate]["published"]
     without_edcm = score(outcome.time_s, outcome.without_deg[coordinate], published_time_s, published_deg)
-    assert without_edcm.rmse_deg < 0.1
-    assert scores["opensim_as_is"]["rmse_deg"] < 0.02
+    assert without_edcm.rmse_deg < _bound(0.043)
+    assert scores["opensim_as_is"]["rmse_deg"] < _bound(0.0039)
     assert scores["published"]["rmse_deg"] > 5.0  # EDCM's detour, in OpenSim 4.6 and in MuJoCo alike
 
 
-@pytest.mark.parametrize("experiment", ["module2_wrist", "module3_wrist"])
-def test_schutte2014_wrist_is_within_1_2_degrees_of_opensim(tutorial33_dir, osim, experiment):
-    """Short of the 0.5 deg RMSE goal (closing note of issue 4), with the final posture within it."""
+@pytest.mark.parametrize("experiment, rmse_deg, final_deg", [("module2_wrist", 0.0411, 0.0184),
+                                                             ("module3_wrist", 0.0485, 0.0211)])
+def test_schutte2014_wrist_follows_opensim(tutorial33_dir, osim, experiment, rmse_deg, final_deg):
+    """Like for like against OpenSim 4.6 (measured 2026-12-22; 1.2 deg when the fitted tendons ran it, issue 4)."""
     scores = _scores(experiment, "schutte2014")["opensim"]
-    assert scores["rmse_deg"] < 1.2
-    assert abs(scores["final_mean_deg"] - scores["reference_final_mean_deg"]) < 0.5
+    assert scores["rmse_deg"] < _bound(rmse_deg)
+    assert abs(scores["final_mean_deg"] - scores["reference_final_mean_deg"]) < _bound(final_deg)

@@ -29,13 +29,13 @@ def demo():
 
 
 @pytest.fixture(scope="module")
-def module2_4(release_dir, tmp_path_factory):  # noqa: ARG001
+def module2_4(release_dir, tmp_path_factory):
     """The ms41 modules 2-4 file (50 muscles on the path engine) converted, loaded both ways."""
     path = save_mjcf(write_mjcf(read_osim(MODULE2_4)).spec, tmp_path_factory.mktemp("m24") / "module2_4.xml")
     return path, upexdyn_mj.load(path), upexdyn_mj.load(path, moving_slides=False)
 
 
-def _coordinate_dofs(model: mujoco.MjModel, info) -> list[int]:  # noqa: ANN001
+def _coordinate_dofs(model: mujoco.MjModel, info) -> list[int]:
     return [model.joint(c.joint).dofadr[0] for c in info.coordinates.values()]
 
 
@@ -120,7 +120,7 @@ def test_load_without_slides_needs_opensim_paths(module2_4, tmp_path):
         upexdyn_mj.load(old, moving_slides=False)
 
 
-def test_the_module6_7_model_keeps_its_21_coordinates_and_13_couplings(release_dir, tmp_path):  # noqa: ARG001
+def test_the_module6_7_model_keeps_its_21_coordinates_and_13_couplings(release_dir, tmp_path):
     """Issue 20's figures: 88 degrees of freedom become 21, 80 equalities 13."""
     path = save_mjcf(write_mjcf(read_osim(MS41 / "MOBL_ARMS_module6_7_CMC.osim")).spec, tmp_path / "m67.xml")
     whole, slim = upexdyn_mj.load(path), upexdyn_mj.load(path, moving_slides=False)
@@ -132,7 +132,7 @@ def test_the_module6_7_model_keeps_its_21_coordinates_and_13_couplings(release_d
 
 
 @pytest.mark.parametrize("free", [["elbow_flexion"], ["shoulder_elv"]])
-def test_an_experiment_without_slides_leaves_out_the_same_muscles(release_dir, free):  # noqa: ARG001
+def test_an_experiment_without_slides_leaves_out_the_same_muscles(release_dir, free):
     """A muscle that moves with the free coordinate through a moving point alone is no idle muscle
     without its slide either; the joints left are the experiment's own less the moving points'."""
     spec = write_mjcf(read_osim(MODULE2_4)).spec

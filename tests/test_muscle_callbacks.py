@@ -26,7 +26,7 @@ def schutte(tutorial33_dir):
     return model, compile_spec(conversion.spec)
 
 
-def _random_muscle_state(compiled, *, activation, excitation, spread, seed, relax=False):  # noqa: ANN001, ANN202
+def _random_muscle_state(compiled, *, activation, excitation, spread, seed, relax=False):
     """At the default pose: muscles equilibrated at ``activation`` (None: their defaults), random
     excitations in ``excitation`` and fibre lengths off equilibrium by up to ``spread``, then
     mj_forward with the callbacks installed (stiff fibres relaxed if ``relax``). Returns the data and

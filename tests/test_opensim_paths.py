@@ -13,7 +13,7 @@ import pytest
 pytest.importorskip("opensim")
 
 from upexdyn_mj.fitting import poses as pose_sets
-from upexdyn_mj.opensim_engine import paths as op  # noqa: E402
+from upexdyn_mj.opensim_engine import paths as op
 
 SEVEN = ["elv_angle", "shoulder_elv", "shoulder_rot", "elbow_flexion", "pro_sup", "deviation", "flexion"]
 SHOULDER = SEVEN[:3]

@@ -45,7 +45,7 @@ class Engine:
         return length, self.q.copy()
 
 
-def _joint_velocities(model: mujoco.MjModel, info, values: dict, name: str, step: float = 1e-6) -> np.ndarray:  # noqa: ANN001
+def _joint_velocities(model: mujoco.MjModel, info, values: dict, name: str, step: float = 1e-6) -> np.ndarray:
     """qvel for a unit speed of coordinate ``name``: its joint and the joints coupled to it (the wrist's
     coupled coordinates move two joints each), by a central difference of the couplings."""
     plus = info.joint_values({**values, name: values[name] + step})
@@ -57,7 +57,7 @@ def _joint_velocities(model: mujoco.MjModel, info, values: dict, name: str, step
 
 
 @pytest.fixture(scope="module")
-def module2_4(release_dir, osim):  # noqa: ARG001 - needs the data and OpenSim
+def module2_4(release_dir, osim):
     from upexdyn_mj.opensim_engine.model import enforced_couplers, load_model
 
     model = read_osim(MODULE2_4)

@@ -8,7 +8,7 @@ from upexdyn_mj.checks.path_failures import CHOICES, FAILURES, classify, counts,
 from upexdyn_mj.opensim_engine.paths import PathSamples
 
 
-def _samples(length_m, chord_m, arms_m, suspect) -> PathSamples:  # noqa: ANN001
+def _samples(length_m, chord_m, arms_m, suspect) -> PathSamples:
     n = len(length_m)
     return PathSamples(["M"], ["q"], np.zeros((n, 1)), np.array(length_m, float)[:, None],
                        np.array(arms_m, float)[:, None, None], None, "4.6", 0.0,

@@ -22,7 +22,7 @@ def _loud():
     progress.set_quiet(False)
 
 
-def _terminal(monkeypatch) -> _Terminal:  # noqa: ANN001
+def _terminal(monkeypatch) -> _Terminal:
     # in the test's body: pytest puts its own capture back into sys.stderr after the fixtures ran
     screen = _Terminal()
     monkeypatch.setattr(sys, "stderr", screen)

@@ -17,7 +17,7 @@ FAMILIES = ("ms41", "schutte2014")
 
 @pytest.mark.parametrize("name", stock_experiments())
 @pytest.mark.parametrize("family", FAMILIES)
-def test_mujoco_stays_within_its_tolerance_of_opensim(family, name, release_dir, tutorial33_dir):  # noqa: ARG001
+def test_mujoco_stays_within_its_tolerance_of_opensim(family, name, release_dir, tutorial33_dir):
     if (failure := recorded_failure(family, name)) is not None:
         pytest.skip(failure)
     if not reference_path(family, name).exists():
@@ -28,11 +28,11 @@ def test_mujoco_stays_within_its_tolerance_of_opensim(family, name, release_dir,
     assert not found, "\n".join(found)
 
 
-def _stiffer(factor: float, restraint: str):  # noqa: ANN202
+def _stiffer(factor: float, restraint: str):
     """A writer_spec that scales one CoordinateLimitForce's two stiffnesses by ``factor``."""
     from upexdyn_mj.harness.models import writer_spec
 
-    def edited(model):  # noqa: ANN001, ANN202
+    def edited(model):
         spec = writer_spec(model)
         for numeric in spec.numerics:
             if numeric.name == schema.name_of(schema.RESTRAINT, restraint):
@@ -46,7 +46,7 @@ def _stiffer(factor: float, restraint: str):  # noqa: ANN202
 
 
 def test_a_restraint_10_percent_stiffer_fails_the_check_naming_experiment_coordinate_and_figure(
-        monkeypatch, release_dir):  # noqa: ARG001
+        monkeypatch, release_dir):
     """Module 1's elbow falls onto its flexion restraint; 10% more stiffness moves the run beyond the
     tolerance its file gives, and the check says where and by how much."""
     from upexdyn_mj.harness import run as run_module

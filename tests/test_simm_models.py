@@ -85,7 +85,10 @@ def test_conversion_lists_every_feature_not_converted(converted):
     restraints = {"dynamic": 34, "std_CrouchGaitSP": 34, "gait2d": 11}.get(key, 0)
     fitted = [a for a in conversion.approximations if a.what.startswith("SIMM restraint functions")]
     assert len(model.limit_forces) == len(fitted) == restraints
-    assert all(0.0 < a.max_error < 1000.0 and a.unit == "N m" for a in fitted)
+    # measured: 3.72 N m (dynamic, std_CrouchGaitSP) and 557 N m (gait2d's bent f43, which a CoordinateLimitForce
+    # cannot follow); 1 % over them: the fit is exactly rounded, the same bits on any CPU
+    worst_nm = {"dynamic": 3.76, "std_CrouchGaitSP": 3.76, "gait2d": 562.0}.get(key, 0.0)
+    assert all(0.0 < a.max_error <= worst_nm and a.unit == "N m" for a in fitted)
 
 
 def test_kinematics_match_simms_own_joint_transform(converted, simm_dir):

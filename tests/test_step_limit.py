@@ -35,7 +35,7 @@ def test_a_growing_mode_sets_no_limit():
 
 def _experiment_model(family_name: str, name: str, *, timestep_s: float | None = None,
                       set_values: dict[str, float] | None = None, specs: dict | None = None,
-                      drop_idle_muscles: bool = True):  # noqa: ANN202
+                      drop_idle_muscles: bool = True):
     from upexdyn_mj.harness.experiments import load_experiment, load_family
     from upexdyn_mj.harness.inputs import resolve_start
     from upexdyn_mj.harness.models import writer_spec

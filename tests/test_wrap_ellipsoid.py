@@ -132,7 +132,7 @@ def configurations(rng: np.random.Generator, dims: tuple[float, float, float]) -
 # OpenSim side
 
 
-def _model(osim, dims, quadrant: str, method: str, posed: bool = False):  # noqa: ANN001, ANN202
+def _model(osim, dims, quadrant: str, method: str, posed: bool = False):
     """The test model, its state, the GeometryPath and the coordinates."""
     model = osim.Model()
     model.setName("wrap_ellipsoid")
@@ -166,13 +166,13 @@ def _model(osim, dims, quadrant: str, method: str, posed: bool = False):  # noqa
     return model, state, path, coords, bodies
 
 
-def _pose_matrix(osim, xyz) -> np.ndarray:  # noqa: ANN001
+def _pose_matrix(osim, xyz) -> np.ndarray:
     rot = osim.Rotation()
     rot.setRotationToBodyFixedXYZ(osim.Vec3(*xyz))
     return np.array([[rot.get(i, j) for j in range(3)] for i in range(3)])
 
 
-def _vec(v) -> np.ndarray:  # noqa: ANN001
+def _vec(v) -> np.ndarray:
     return np.array([v[0], v[1], v[2]])
 
 
@@ -191,7 +191,7 @@ def _to_base(rot: np.ndarray, trans: np.ndarray, s: np.ndarray) -> np.ndarray:
     return np.array([trans[i] + (rot[i, 0] * s[0] + rot[i, 1] * s[1] + rot[i, 2] * s[2]) for i in range(3)])
 
 
-def compare(osim, dims, quadrant: str, method: str, configs, posed: bool = False, seed: int = 0) -> dict:  # noqa: ANN001
+def compare(osim, dims, quadrant: str, method: str, configs, posed: bool = False, seed: int = 0) -> dict:
     """Evaluate every configuration in OpenSim and here, in order; returns the statistics."""
     model, state, path, coords, bodies = _model(osim, dims, quadrant, method, posed)
     axis, sign = QUADRANTS[quadrant]
@@ -298,14 +298,14 @@ CASES += [(d, q, m) for d in ("near_sphere", "Extensor_ellipse", "Thorax", "need
 
 
 @pytest.mark.parametrize(("dims", "quadrant", "method"), CASES)
-def test_against_opensim(osim, dims: str, quadrant: str, method: str) -> None:  # noqa: ANN001
+def test_against_opensim(osim, dims: str, quadrant: str, method: str) -> None:
     seed = zlib.crc32(f"{dims} {quadrant} {method}".encode())
     configs = configurations(np.random.default_rng(seed), DIMS[dims])
     _check(compare(osim, DIMS[dims], quadrant, method, configs), f"{dims} {quadrant} {method}")
 
 
 @pytest.mark.parametrize("method", list(METHODS))
-def test_posed_on_a_moving_body(osim, method: str) -> None:  # noqa: ANN001
+def test_posed_on_a_moving_body(osim, method: str) -> None:
     """Elbow_PT_ECRL as in MoBL-ARMS (quadrant x, translated and rotated) on a body that moves too."""
     configs = configurations(np.random.default_rng(7), DIMS["Elbow_PT_ECRL"])
     _check(compare(osim, DIMS["Elbow_PT_ECRL"], "x", method, configs, posed=True, seed=3),

@@ -33,7 +33,7 @@ CASES = [(kind, quadrant, single, False) for kind in DIMS for quadrant in QUADRA
 CASES += [(kind, quadrant, False, True) for kind in DIMS for quadrant in ("all", "-y")]
 
 
-def build_model(osim, kind: str, quadrant: str, method: str, single: bool, posed: bool):  # noqa: ANN201
+def build_model(osim, kind: str, quadrant: str, method: str, single: bool, posed: bool):
     """(model, state, path, P1's joint, P2's joint, wrap pose as (rotation matrix, translation) or None)."""
     model = osim.Model()
     ground = model.updGround()
@@ -80,14 +80,14 @@ def build_model(osim, kind: str, quadrant: str, method: str, single: bool, posed
     return model, state, spring.getGeometryPath(), joints, pose
 
 
-def to_wrap_frame(pose, p_m) -> np.ndarray:  # noqa: ANN001
+def to_wrap_frame(pose, p_m) -> np.ndarray:
     """``Transform::shiftBaseStationToFrame``, ~R (p - t), summed in SimTK's order (numpy's may use FMA)."""
     rot, shift = pose
     v = [float(p_m[i]) - shift[i] for i in range(3)]
     return np.array([rot[0][i] * v[0] + rot[1][i] * v[1] + rot[2][i] * v[2] for i in range(3)])
 
 
-def from_wrap_frame(pose, p_m) -> np.ndarray:  # noqa: ANN001
+def from_wrap_frame(pose, p_m) -> np.ndarray:
     """``Transform::shiftFrameStationToBase``, t + R p."""
     rot, shift = pose
     return np.array([shift[i] + (rot[i][0] * p_m[0] + rot[i][1] * p_m[1] + rot[i][2] * p_m[2]) for i in range(3)])
@@ -142,7 +142,7 @@ def configurations(kind: str, rng: np.random.Generator, n: int) -> np.ndarray:
     return out
 
 
-def our_path(fn, p1: np.ndarray, p2: np.ndarray, dims: np.ndarray, axis: int, sign: int, method: int,  # noqa: ANN001
+def our_path(fn, p1: np.ndarray, p2: np.ndarray, dims: np.ndarray, axis: int, sign: int, method: int,
              single: bool, previous: np.ndarray, result: np.ndarray) -> tuple[float, bool, int]:
     """``GeometryPath::applyWrapObjects`` + ``calcLengthAfterPathComputation`` for one wrap on P1-P2:
     (length [m], wrap taken, code). A mandatory wrap is taken; a wrapped one when its length change is
@@ -159,7 +159,7 @@ def our_path(fn, p1: np.ndarray, p2: np.ndarray, dims: np.ndarray, axis: int, si
     return straight, False, code
 
 
-def compare_case(osim, kind: str, quadrant: str, single: bool, posed: bool, n: int = N_CONFIGS,  # noqa: ANN001
+def compare_case(osim, kind: str, quadrant: str, single: bool, posed: bool, n: int = N_CONFIGS,
                  seed: int = 0) -> dict:
     """Run one case; return the statistics and the list of mismatches (empty when OpenSim is matched)."""
     method_name = METHODS[(list(QUADRANTS).index(quadrant) + single) % 3]
@@ -230,7 +230,7 @@ def compare_case(osim, kind: str, quadrant: str, single: bool, posed: bool, n: i
 
 @pytest.mark.parametrize(("kind", "quadrant", "single", "posed"), CASES,
                          ids=[f"{k}-{q}-{'single' if s else 'multi'}{'-posed' if p else ''}" for k, q, s, p in CASES])
-def test_matches_opensim(osim, kind: str, quadrant: str, single: bool, posed: bool) -> None:  # noqa: ANN001
+def test_matches_opensim(osim, kind: str, quadrant: str, single: bool, posed: bool) -> None:
     stats = compare_case(osim, kind, quadrant, single, posed)
     assert not stats["mismatch"], f"{len(stats['mismatch'])} of {stats['n']}: {stats['mismatch'][:3]}"
     # the mix reaches every branch that matters: wraps taken, and misses
@@ -248,7 +248,7 @@ QUIRKS = [  # (kind, quadrant, p1, p2 [m] in the wrap frame, what OpenSim does)
 
 
 @pytest.mark.parametrize(("kind", "quadrant", "p1", "p2", "what"), QUIRKS, ids=[q[-1] for q in QUIRKS])
-def test_quirks(osim, kind: str, quadrant: str, p1: tuple, p2: tuple, what: str) -> None:  # noqa: ANN001
+def test_quirks(osim, kind: str, quadrant: str, p1: tuple, p2: tuple, what: str) -> None:
     """Hand-made configurations of OpenSim's quirks, each in both OpenSim and ours, single and not."""
     axis, sign = QUADRANTS[quadrant]
     ends = np.array([p1, p2])

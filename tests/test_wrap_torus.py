@@ -69,7 +69,7 @@ def _configurations(rng: np.random.Generator, inner_m: float, outer_m: float, n:
 class _Case:
     """An OpenSim model for one torus, quadrant and method, and its state."""
 
-    def __init__(self, osim, inner_m, outer_m, quadrant, method, single_wrap):  # noqa: ANN001
+    def __init__(self, osim, inner_m, outer_m, quadrant, method, single_wrap):
         self.osim = osim
         model = osim.Model()
         ground = model.updGround()
@@ -112,7 +112,7 @@ class _Case:
         self.pose = self.torus.getTransform()
         self.bodies = [model.getBodySet().get("a"), model.getBodySet().get("b")]
 
-    def set_points(self, p1_torus, p2_torus):  # noqa: ANN001
+    def set_points(self, p1_torus, p2_torus):
         """Put P1 and P2 (given in the torus frame [m]) there through the free joints' translations."""
         for joint, p in zip(self.joints, (p1_torus, p2_torus), strict=True):
             g = self.pose.shiftFrameStationToBase(self.osim.Vec3(*p))
@@ -137,7 +137,7 @@ class _Case:
         return length, None
 
 
-def _ours(p1, p2, dims, quadrant, method, single_wrap, previous, result):  # noqa: ANN001
+def _ours(p1, p2, dims, quadrant, method, single_wrap, previous, result):
     """Our length as GeometryPath forms it, and whether the path wraps; ``previous`` updated as OpenSim does."""
     axis, sign = QUADRANTS[quadrant]
     code = wrap_torus(p1, p2, dims, axis, sign, METHODS[method], single_wrap, previous, result)
@@ -155,7 +155,7 @@ def _ours(p1, p2, dims, quadrant, method, single_wrap, previous, result):  # noq
     return straight, False
 
 
-def _run_case(osim, inner_m, outer_m, quadrant="all", method="hybrid", single_wrap=True, n=350, seed=0):  # noqa: ANN001
+def _run_case(osim, inner_m, outer_m, quadrant="all", method="hybrid", single_wrap=True, n=350, seed=0):
     case = _Case(osim, inner_m, outer_m, quadrant, method, single_wrap)
     rng = np.random.default_rng(seed)
     dims = np.array([inner_m, outer_m])
@@ -196,23 +196,24 @@ def _run_case(osim, inner_m, outer_m, quadrant="all", method="hybrid", single_wr
 
 
 @pytest.mark.parametrize("quadrant", list(QUADRANTS))
-def test_torus_quadrants(osim, quadrant) -> None:  # noqa: ANN001
-    _run_case(osim, 0.01, 0.05, quadrant=quadrant, seed=hash(quadrant) % 1000)
+def test_torus_quadrants(osim, quadrant) -> None:
+    # a seed of its own per quadrant, the same in every process (hash() of a str is salted per process)
+    _run_case(osim, 0.01, 0.05, quadrant=quadrant, seed=list(QUADRANTS).index(quadrant))
 
 
 @pytest.mark.parametrize(("inner_m", "outer_m"), [(0.009, 0.012), (0.04, 0.06), (0.008, 0.019)])
-def test_torus_mobl_shapes(osim, inner_m, outer_m) -> None:  # noqa: ANN001
+def test_torus_mobl_shapes(osim, inner_m, outer_m) -> None:
     """EDCM's (hole radius 3 mm), Delt3's and INFSP's tori from MoBL-ARMS 4.1."""
     _run_case(osim, inner_m, outer_m, seed=int(inner_m * 1e4))
 
 
 @pytest.mark.parametrize("method", ["midpoint", "axial"])
-def test_torus_ignores_method(osim, method) -> None:  # noqa: ANN001
+def test_torus_ignores_method(osim, method) -> None:
     _run_case(osim, 0.01, 0.05, method=method, n=210, seed=7)
 
 
 @pytest.mark.parametrize("quadrant", ["all", "-y"])
-def test_torus_multi_wrap_path(osim, quadrant) -> None:  # noqa: ANN001
+def test_torus_multi_wrap_path(osim, quadrant) -> None:
     """singleWrap false: _make_spiral_path slides the tangent points towards tangency."""
     _run_case(osim, 0.01, 0.05, quadrant=quadrant, single_wrap=False, seed=11)
 
@@ -233,7 +234,7 @@ def test_torus_never_reads_previous_factor() -> None:
     assert code == wc.NO_WRAP
 
 
-def test_edcm_torus_in_mobl_arms(osim, release_dir) -> None:  # noqa: ANN001
+def test_edcm_torus_in_mobl_arms(osim, release_dir) -> None:
     """MoBL-ARMS 4.1's EDCM over its WrapTorus: our wrap of its range (points 1-4, GeometryPath's
     least-change segment, singleWrap false: EDCM has 4 wraps) against OpenSim's own wrap points."""
     model = osim.Model(str(release_dir / "Model" / "4.1" / "MOBL_ARMS_41.osim"))

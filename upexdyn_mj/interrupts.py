@@ -122,13 +122,13 @@ def _serve(send: Any, function: Callable[..., Any], args: tuple, kwargs: dict) -
     signal.pthread_sigmask(signal.SIG_UNBLOCK, SIGNALS)  # held back by the parent across the fork
     try:
         answer: tuple[str, Any] = ("result", function(*args, **kwargs))
-    except BaseException as error:  # noqa: BLE001 (handed to the parent, which raises it)
+    except BaseException as error:
         answer = ("error", error)
     try:
         if answer[0] == "error":  # an exception whose class takes other arguments than it keeps does not unpickle
             pickle.loads(pickle.dumps(answer[1]))
         send.send(answer)
-    except Exception as error:  # noqa: BLE001 (an answer that does not pickle)
+    except Exception as error:
         from upexdyn_mj.errors import UpexdynError
 
         kind = UpexdynError if isinstance(answer[1], UpexdynError) else RuntimeError  # still one line to the user

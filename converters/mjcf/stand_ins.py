@@ -151,7 +151,7 @@ class _Slide:
         return _Slide(point, point.active_range.coordinate, s0, offset, active, joints)
 
 
-def _slides_hook(mj_model: mujoco.MjModel, slides: list[_Slide], target: FitTarget):  # noqa: ANN202
+def _slides_hook(mj_model: mujoco.MjModel, slides: list[_Slide], target: FitTarget):
     """``extra`` for fit_tendon: 5 polynomial coefficients per sliding point update the target's poses."""
     def apply(x: NDArray[np.float64]) -> None:
         for n, slide in enumerate(slides):

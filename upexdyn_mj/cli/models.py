@@ -100,7 +100,7 @@ def _model_file(args: argparse.Namespace, suffixes: tuple[str, ...] = (".osim", 
     return path
 
 
-def _conversion(args: argparse.Namespace):  # noqa: ANN202 (Conversion, PathFit)
+def _conversion(args: argparse.Namespace):
     from converters.readers import is_simm
     from upexdyn_mj.fitting.fit import fit_paths
 

@@ -22,7 +22,7 @@ _STYLE = {"published": ("k", "--", "published (CompareResults)"), "opensim": ("t
 
 def load_matplotlib() -> None:
     """Import what :func:`plot_run` needs now (about 0.25 s), e.g. in a thread while a simulation runs."""
-    import matplotlib.backends.backend_agg  # noqa: F401
+    import matplotlib.backends.backend_agg
     import matplotlib.figure  # noqa: F401
 
 

@@ -26,7 +26,7 @@ __all__ = ["opensim_equilibrium", "opensim_trajectory", "ACCURACY"]
 ACCURACY = 1e-8
 
 
-def _bench_model(osim, osim_path: Path, muscles: Sequence[Muscle]):  # noqa: ANN001, ANN202
+def _bench_model(osim, osim_path: Path, muscles: Sequence[Muscle]):
     source = osim.Model(str(osim_path))
     forces = source.getForceSet()
     bench = osim.Model()
@@ -56,7 +56,7 @@ def _bench_model(osim, osim_path: Path, muscles: Sequence[Muscle]):  # noqa: ANN
     return bench, copies
 
 
-def _tendon_forces(bench, state, copies) -> np.ndarray:  # noqa: ANN001
+def _tendon_forces(bench, state, copies) -> np.ndarray:
     bench.realizeDynamics(state)
     return np.array([c.getTendonForce(state) for c in copies])
 
