@@ -60,20 +60,22 @@ lint:
 
 # Start-up time of the CLI in fresh processes (module 1 and module 2 runs), pasted into README.md's startup block.
 startup:
-	$(PYTHON) benchmarks/startup.py --readme README.md
+	$(PYTHON) benchmarks/startup.py --readme docs/results.md
 
 # The default suite's counts and time as CI runs it (a fresh cache, then warm), pasted into README.md's suite block.
 readme-suite:
-	$(PYTHON) benchmarks/suite_time.py --warm-too --readme README.md
+	$(PYTHON) benchmarks/suite_time.py --warm-too --readme docs/results.md
 
 # Muscle paths are fitted against OpenSim 4.6 (segments, conditional points, stand-ins; never --no-fit).
 convert:
 	"$(UPEXDYN_RUN)" convert "$(MS41_DIR)/MOBL_ARMS_module1_nomuscles.osim" \
 		-o $(MJCF_DIR)/ms41_module1_nomuscles.xml --report $(MJCF_DIR)/ms41_module1_nomuscles.report.json --overwrite
-	"$(UPEXDYN_RUN)" convert "$(MODULE6_7_ms41)" --cache "$(CACHE)" \
+	"$(UPEXDYN_RUN)" convert "$(MODULE6_7_ms41)" --fit --cache "$(CACHE)" \
 		-o $(MJCF_DIR)/ms41_module6_7_CMC.xml --report $(MJCF_DIR)/ms41_module6_7_CMC.report.json --overwrite
-	"$(UPEXDYN_RUN)" convert assets/osim/demo_arm.osim --cache "$(CACHE)" \
+	"$(UPEXDYN_RUN)" convert assets/osim/demo_arm.osim --fit --cache "$(CACHE)" \
 		-o $(MJCF_DIR)/demo_arm.xml --report $(MJCF_DIR)/demo_arm.report.json --overwrite
+	"$(UPEXDYN_RUN)" convert assets/osim/demo_arm_muscles.osim --fit --cache "$(CACHE)" \
+		-o $(MJCF_DIR)/demo_arm_muscles.xml --overwrite
 
 # The whole benchmark in MuJoCo (ms41 and schutte2014) and its report: $(OUT)/report/index.md, index.html, runs/.
 report:
@@ -81,7 +83,7 @@ report:
 
 # The same, and README.md's "Results" table regenerated from it (so it never drifts from the report).
 readme-results:
-	"$(UPEXDYN_RUN)" report --out "$(OUT)/report" --overwrite --readme README.md
+	"$(UPEXDYN_RUN)" report --out "$(OUT)/report" --overwrite --readme docs/results.md
 
 # Muscle-path fidelity report of FAMILY's module 6/7 model: $(OUT)/paths/$(FAMILY)/paths.json, paths.md, plots/.
 paths:
@@ -154,7 +156,7 @@ benchmark:
 	$(PYTHON) benchmarks/driven_speed.py
 	$(PYTHON) benchmarks/path_engine_speed.py
 	$(PYTHON) benchmarks/standing.py --out $(OUT)/benchmark --readme README.md
-	$(PYTHON) benchmarks/startup.py --readme README.md
+	$(PYTHON) benchmarks/startup.py --readme docs/results.md
 
 # Results and caches only: never assets/ (assets/osim is source; assets/mjcf holds the committed demo MJCF).
 clean:

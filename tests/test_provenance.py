@@ -19,6 +19,7 @@ from conftest import REPO
 from upexdyn_mj.cli import main
 from upexdyn_mj.harness import machine_load
 from upexdyn_mj.harness.machine_load import LOADED_OTHERS_CORES, MachineLoad, sample
+from upexdyn_mj.harness.provenance import GENERATED
 
 
 def _installed(distribution: str) -> str:
@@ -43,7 +44,7 @@ def test_a_demo_runs_metrics_hold_its_commit_versions_date_machine_and_load(tmp_
     made = metrics["provenance"]
     if (REPO / ".git").exists():
         assert made["commit"] == _git("rev-parse", "HEAD", cwd=REPO).strip()
-        changed = [line for line in _git("status", "--porcelain", cwd=REPO).splitlines() if line[3:] != "README.md"]
+        changed = [line for line in _git("status", "--porcelain", cwd=REPO).splitlines() if line[3:] not in GENERATED]
         assert made["tree"] == ("modified" if changed else "clean")
     else:
         assert made["commit"] == made["tree"] == "unknown"
@@ -138,6 +139,10 @@ def test_the_commit_is_unknown_outside_a_checkout_and_the_tree_modified_by_a_new
     (tmp_path / "README.md").write_text("a figure a make target wrote\n")
     _git("add", "README.md", cwd=tmp_path)
     assert _git_state(tmp_path) == (head, "clean"), "README.md's generated blocks are no change of the code"
+    (tmp_path / "docs").mkdir()
+    (tmp_path / "docs" / "results.md").write_text("a figure make startup wrote\n")
+    _git("add", "docs/results.md", cwd=tmp_path)
+    assert _git_state(tmp_path) == (head, "clean"), "nor are docs/results.md's"
     (tmp_path / "b.txt").write_text("b\n")  # untracked: the code that ran is not the commit's
     assert _git_state(tmp_path) == (head, "modified")
     sub = tmp_path / "sub"

@@ -35,8 +35,9 @@ class Provenance:
     commit: str
     """``git rev-parse HEAD`` of the checkout this package runs from, or ``unknown`` (not a git checkout)"""
     tree: str
-    """``clean``, ``modified`` (changed or untracked files beside the commit) or ``unknown``; README.md is not
-    counted, since the make targets that measure (``make benchmark``, ``make startup``) write their figures into it"""
+    """``clean``, ``modified`` (changed or untracked files beside the commit) or ``unknown``; README.md and
+    docs/results.md are not counted, since the make targets that measure (``make benchmark``, ``make startup``)
+    write their figures into them"""
     python: str
     mujoco: str
     opensim: str
@@ -79,8 +80,8 @@ def _fixed() -> Provenance:
                       cpu_model=_cpu_model(), cores=os.cpu_count() or 1)
 
 
-GENERATED = "README.md"
-"""the one tracked file a measuring make target writes (its generated blocks), so not a change of the code"""
+GENERATED = ("README.md", "docs/results.md")
+"""the tracked files the measuring make targets write (their generated blocks), so no change of the code"""
 
 
 def _git_state(source: Path) -> tuple[str, str]:
@@ -98,7 +99,7 @@ def _git_state(source: Path) -> tuple[str, str]:
     heads = [line.split()[2] for line in lines if line.startswith("# branch.oid ")]
     if done.returncode != 0 or not heads or heads[0] == "(initial)":
         return UNKNOWN, UNKNOWN
-    changed = any(not line.startswith("#") and line.split()[-1] != GENERATED for line in lines)
+    changed = any(not line.startswith("#") and line.split()[-1] not in GENERATED for line in lines)
     return heads[0], "modified" if changed else "clean"
 
 
