@@ -57,6 +57,7 @@ test-all:
 
 lint:
 	$(PYTHON) -m ruff check .
+	$(PYTHON) -m ruff format --check .
 
 # Start-up time of the CLI in fresh processes (module 1 and module 2 runs), pasted into README.md's startup block.
 startup:

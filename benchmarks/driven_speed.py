@@ -43,8 +43,11 @@ def process_wall_s(command: list[str], family: str, repeats: int = 3) -> float:
     with tempfile.TemporaryDirectory() as out:
         for _ in range(repeats + 1):  # the first fills numba's cache if it is cold
             start = time.perf_counter()
-            subprocess.run([str(cli), *command, "--family", family, "--out", out, "--overwrite"], check=True,
-                           stdout=subprocess.DEVNULL)
+            subprocess.run(
+                [str(cli), *command, "--family", family, "--out", out, "--overwrite"],
+                check=True,
+                stdout=subprocess.DEVNULL,
+            )
             walls.append(time.perf_counter() - start)
     return statistics.median(walls[1:])
 
@@ -52,8 +55,11 @@ def process_wall_s(command: list[str], family: str, repeats: int = 3) -> float:
 def figures(request: Request) -> dict[str, tuple[float, float]]:
     """Per free coordinate (RMSE, max) [deg] of MuJoCo like for like against the committed OpenSim run."""
     metrics = run(request).metrics
-    return {c: (s["opensim"]["rmse_deg"], s["opensim"]["max_abs_deg"]) for c, s in metrics["scores"].items()
-            if s.get("opensim")}
+    return {
+        c: (s["opensim"]["rmse_deg"], s["opensim"]["max_abs_deg"])
+        for c, s in metrics["scores"].items()
+        if s.get("opensim")
+    }
 
 
 def main() -> None:
@@ -61,11 +67,16 @@ def main() -> None:
     parser.add_argument("--family", action="append", help="default: ms41 and schutte2014")
     parser.add_argument("--experiment", action="append", help="default: module4_* and module7_reach")
     parser.add_argument("--paths", default="mujoco", choices=("mujoco", "opensim"), help="MuJoCo's muscle paths")
-    parser.add_argument("--no-opensim", action="store_true",
-                        help="take OpenSim 4.6's wall time from the reference's provenance instead of running it")
+    parser.add_argument(
+        "--no-opensim",
+        action="store_true",
+        help="take OpenSim 4.6's wall time from the reference's provenance instead of running it",
+    )
     args = parser.parse_args()
-    print(f"{'family':12} {'experiment':17} {'process_s':>9} {'mujoco_s':>8} {'opensim_s':>9} {'ratio':>6}  "
-          "figures vs OpenSim 4.6 (RMSE/max deg) at dt and dt/2")
+    print(
+        f"{'family':12} {'experiment':17} {'process_s':>9} {'mujoco_s':>8} {'opensim_s':>9} {'ratio':>6}  "
+        "figures vs OpenSim 4.6 (RMSE/max deg) at dt and dt/2"
+    )
     for family_name in args.family or ["ms41", "schutte2014"]:
         family = load_family(family_name)
         for name in args.experiment or list(COMMANDS):
@@ -81,8 +92,11 @@ def main() -> None:
             request = Request(experiment=experiment, family=family, paths=args.paths)
             outcome = run(request)
             mujoco_s = outcome.metrics.get("like_for_like_wall_s", outcome.metrics["wall_s"])
-            at_step = {c: (s["opensim"]["rmse_deg"], s["opensim"]["max_abs_deg"])
-                       for c, s in outcome.metrics["scores"].items() if s.get("opensim")}
+            at_step = {
+                c: (s["opensim"]["rmse_deg"], s["opensim"]["max_abs_deg"])
+                for c, s in outcome.metrics["scores"].items()
+                if s.get("opensim")
+            }
             at_half = figures(replace(request, timestep_s=step / 2))
             if args.no_opensim:
                 book = json.loads((reference_path(family_name, name).parent / "provenance.json").read_text())
@@ -98,11 +112,25 @@ def main() -> None:
                 shown.append(f"{c} {rmse:.3f}/{peak:.3f} -> {half_rmse:.3f}/{half_peak:.3f}")
                 if abs(half_rmse - rmse) > 0.1 * rmse or abs(half_peak - peak) > 0.1 * peak:
                     flags.append(f"halving moves {c}'s figures by more than a tenth")
-            print(f"{family_name:12} {name:17} {process:9.2f} {mujoco_s:8.3f} {opensim_s:9.1f} "
-                  f"{opensim_s / mujoco_s:6.0f}  {'; '.join(shown)}  {'; '.join(flags)}", flush=True)
-            print(json.dumps({"family": family_name, "experiment": name, "process_s": process, "mujoco_s": mujoco_s,
-                              "opensim_s": opensim_s, "figures": at_step, "figures_half_step": at_half}),
-                  file=sys.stderr)
+            print(
+                f"{family_name:12} {name:17} {process:9.2f} {mujoco_s:8.3f} {opensim_s:9.1f} "
+                f"{opensim_s / mujoco_s:6.0f}  {'; '.join(shown)}  {'; '.join(flags)}",
+                flush=True,
+            )
+            print(
+                json.dumps(
+                    {
+                        "family": family_name,
+                        "experiment": name,
+                        "process_s": process,
+                        "mujoco_s": mujoco_s,
+                        "opensim_s": opensim_s,
+                        "figures": at_step,
+                        "figures_half_step": at_half,
+                    }
+                ),
+                file=sys.stderr,
+            )
 
 
 if __name__ == "__main__":

@@ -35,8 +35,14 @@ from upexdyn_mj.runtime.model_info import describe
 EXPERIMENTS = ("module2_elbow", "module4_elbow", "module2_shoulder", "module7_reach")
 
 
-def _step_costs(models: dict[bool, mujoco.MjModel], starts: dict[bool, np.ndarray], activation: float | None,
-                steps: int, repeat: int, muscles: bool = True) -> dict[bool, float]:
+def _step_costs(
+    models: dict[bool, mujoco.MjModel],
+    starts: dict[bool, np.ndarray],
+    activation: float | None,
+    steps: int,
+    repeat: int,
+    muscles: bool = True,
+) -> dict[bool, float]:
     """Best seconds per ``mj_step`` of each model, muscles passive on OpenSim's paths (``muscles``; else the
     restraints alone: MuJoCo's own share) from ``starts`` (qpos), over ``repeat`` rounds of ``steps`` steps
     taken in turn (a load spike spoils a round, not a variant)."""
@@ -77,18 +83,19 @@ def experiment_rows(name: str, family_name: str, steps: int, repeat: int) -> Non
     for _ in range(repeat):  # interleaved: the two variants see the same load
         for slides in (True, False):
             start = time.perf_counter()
-            prepared[slides] = prepare(spec, free=experiment.free, values=values, timestep_s=step,
-                                       moving_slides=slides)
+            prepared[slides] = prepare(spec, free=experiment.free, values=values, timestep_s=step, moving_slides=slides)
             timings[slides] = min(timings.get(slides, float("inf")), time.perf_counter() - start)
     models, starts = {k: e.model for k, e in prepared.items()}, {k: e.initial_qpos for k, e in prepared.items()}
     costs = _step_costs(models, starts, experiment.initial_activation, steps, repeat)
     bare = _step_costs(models, starts, None, steps, repeat, muscles=False)
     for slides in (True, False):
         m = prepared[slides].model
-        print(f"{name} [{family_name}] {'with' if slides else 'without'} slides: nv {m.nv}, equalities {m.neq}, "
-              f"bodies {m.nbody}, muscles {m.nu}; prepare {timings[slides] * 1e3:.0f} ms; "
-              f"{costs[slides] * 1e6:.0f} us per {m.opt.timestep:g} s RK4 step (passive, OpenSim's paths), "
-              f"{bare[slides] * 1e6:.0f} us without muscles")
+        print(
+            f"{name} [{family_name}] {'with' if slides else 'without'} slides: nv {m.nv}, equalities {m.neq}, "
+            f"bodies {m.nbody}, muscles {m.nu}; prepare {timings[slides] * 1e3:.0f} ms; "
+            f"{costs[slides] * 1e6:.0f} us per {m.opt.timestep:g} s RK4 step (passive, OpenSim's paths), "
+            f"{bare[slides] * 1e6:.0f} us without muscles"
+        )
 
 
 def whole_model_rows(family_name: str, steps: int, repeat: int) -> None:
@@ -103,9 +110,11 @@ def whole_model_rows(family_name: str, steps: int, repeat: int) -> None:
     costs = _step_costs(models, starts, None, steps, repeat)
     bare = _step_costs(models, starts, None, steps, repeat, muscles=False)
     for slides, model in models.items():
-        print(f"module6_7 [{family_name}] through load(moving_slides={slides}), every coordinate free: nv {model.nv}, "
-              f"equalities {model.neq}, bodies {model.nbody}; {costs[slides] * 1e6:.0f} us per 1 ms RK4 step, "
-              f"{1e-3 / costs[slides]:.3f} simulated s per s; {bare[slides] * 1e6:.0f} us without muscles")
+        print(
+            f"module6_7 [{family_name}] through load(moving_slides={slides}), every coordinate free: nv {model.nv}, "
+            f"equalities {model.neq}, bodies {model.nbody}; {costs[slides] * 1e6:.0f} us per 1 ms RK4 step, "
+            f"{1e-3 / costs[slides]:.3f} simulated s per s; {bare[slides] * 1e6:.0f} us without muscles"
+        )
 
 
 def main() -> None:

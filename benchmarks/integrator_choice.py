@@ -32,14 +32,18 @@ def _worst(metrics: dict, reference: str) -> float | None:
 
 def _gap_deg(a, b) -> float:  # type: ignore[no-untyped-def]
     """The largest difference between two outcomes' trajectories [deg], ``b`` interpolated at ``a``'s times."""
-    return max(float(np.max(np.abs(a.trajectory_deg[c] - np.interp(a.time_s, b.time_s, b.trajectory_deg[c]))))
-               for c in a.trajectory_deg)
+    return max(
+        float(np.max(np.abs(a.trajectory_deg[c] - np.interp(a.time_s, b.time_s, b.trajectory_deg[c]))))
+        for c in a.trajectory_deg
+    )
 
 
 def _row(name: str, label: str, outcome, stock=None) -> str:  # type: ignore[no-untyped-def]
     m = outcome.metrics
-    figures = [(_worst(m, "opensim"), None if stock is None else _worst(stock.metrics, "opensim")),
-               (_worst(m, "opensim_as_is"), None if stock is None else _worst(stock.metrics, "opensim_as_is"))]
+    figures = [
+        (_worst(m, "opensim"), None if stock is None else _worst(stock.metrics, "opensim")),
+        (_worst(m, "opensim_as_is"), None if stock is None else _worst(stock.metrics, "opensim_as_is")),
+    ]
     cells, holds = [], True
     for value, base in figures:
         change = None if value is None or base is None else value - base
@@ -69,10 +73,15 @@ def main() -> None:
             step = experiment.timestep_s or MUSCLE_TIMESTEP_S
             stock = run(Request(experiment=experiment, family=family))
             print(_row(name, f"RK4 {step * 1e3:g} ms", stock), flush=True)
-            variants = [(f"RK4 {h * 1e3:g} ms", Request(experiment=experiment, family=family, timestep_s=h))
-                        for h in args.step if h != step]
-            variants += [(f"{i} {step * 1e3:g} ms", Request(experiment=experiment, family=family, integrator=i))
-                         for i in args.integrator]
+            variants = [
+                (f"RK4 {h * 1e3:g} ms", Request(experiment=experiment, family=family, timestep_s=h))
+                for h in args.step
+                if h != step
+            ]
+            variants += [
+                (f"{i} {step * 1e3:g} ms", Request(experiment=experiment, family=family, integrator=i))
+                for i in args.integrator
+            ]
             for label, request in variants:
                 try:
                     print(_row(name, label, run(request), stock), flush=True)

@@ -38,17 +38,21 @@ def main() -> None:
                 start = time.perf_counter()
                 run = simulate(ex, duration_s=experiment.duration_s)
                 walls.append(time.perf_counter() - start)
-            half = simulate(prepare(spec, free=experiment.free, values=values, timestep_s=0.0005),
-                            duration_s=experiment.duration_s)
+            half = simulate(
+                prepare(spec, free=experiment.free, values=values, timestep_s=0.0005), duration_s=experiment.duration_s
+            )
             c = experiment.free[0]
             fine = np.interp(run.time_s, half.time_s, half.coordinates[c])
             change = float(np.degrees(np.sqrt(np.mean((run.coordinates[c] - fine) ** 2))))
-            os_run = opensim_engine.run_forward(path, free=experiment.free, pose=values,
-                                                duration_s=experiment.duration_s)
+            os_run = opensim_engine.run_forward(
+                path, free=experiment.free, pose=values, duration_s=experiment.duration_s
+            )
             mj = min(walls)
             flag = "" if mj <= TARGET_WALL_S else "  (over the 0.2 s goal)"
-            print(f"{family_name:12} {joint:9} {mj:9.3f} {os_run.wall_s:9.3f} {os_run.wall_s / mj:7.1f} "
-                  f"{change:16.5f}{flag}")
+            print(
+                f"{family_name:12} {joint:9} {mj:9.3f} {os_run.wall_s:9.3f} {os_run.wall_s / mj:7.1f} "
+                f"{change:16.5f}{flag}"
+            )
 
 
 if __name__ == "__main__":

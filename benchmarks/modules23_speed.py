@@ -59,16 +59,24 @@ def main() -> None:
                 c = experiment.free[0]
                 fine = np.interp(run.time_s, half.time_s, half.coordinates[c])
                 change = float(np.degrees(np.max(np.abs(run.coordinates[c] - fine))))
-                os_run = opensim_engine.run_forward(path, free=experiment.free, pose=values,
-                                                    duration_s=experiment.duration_s, muscles="passive",
-                                                    disable_forces=experiment.opensim_without,
-                                                    initial_activation=activation)
+                os_run = opensim_engine.run_forward(
+                    path,
+                    free=experiment.free,
+                    pose=values,
+                    duration_s=experiment.duration_s,
+                    muscles="passive",
+                    disable_forces=experiment.opensim_without,
+                    initial_activation=activation,
+                )
                 mj = min(walls)
                 flags = [f"over the {TARGET_WALL_S:g} s goal"] * (mj > TARGET_WALL_S)
                 flags += [f"under {TARGET_RATIO:g}x"] * (os_run.wall_s / mj < TARGET_RATIO)
                 flags += [f"halving over {HALVING_LIMIT_DEG} deg"] * (change > HALVING_LIMIT_DEG)
-                print(f"{family_name:12} {experiment.name:18} {mj:9.3f} {os_run.wall_s:9.2f} "
-                      f"{os_run.wall_s / mj:7.1f} {change:20.4f}  {'; '.join(flags)}", flush=True)
+                print(
+                    f"{family_name:12} {experiment.name:18} {mj:9.3f} {os_run.wall_s:9.2f} "
+                    f"{os_run.wall_s / mj:7.1f} {change:20.4f}  {'; '.join(flags)}",
+                    flush=True,
+                )
 
 
 if __name__ == "__main__":

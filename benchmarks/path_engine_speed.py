@@ -40,8 +40,7 @@ from upexdyn_mj.runtime.opensim_paths.tables import WRAP_KINDS, PathTables, path
 from upexdyn_mj.runtime.wraps.common import RESULT_SIZE, fresh_previous
 
 FAMILY = "ms41"
-SCENARIOS = ("module2_elbow", "module2_shoulder", "module2_wrist", "module4_elbow", "module4_shoulder",
-             "module7_reach")
+SCENARIOS = ("module2_elbow", "module2_shoulder", "module2_wrist", "module4_elbow", "module4_shoulder", "module7_reach")
 """the module 2 and 4 sweeps (module 4's wrist has no OpenSim run) and the reach"""
 DEFAULT_STEP_S = 5e-4  # the runner's muscle step where an experiment names none
 _KIND_NAMES = {v: k for k, v in WRAP_KINDS.items()}
@@ -113,15 +112,71 @@ def scenario_states(name: str, stride: int) -> States:
 
 
 @njit
-def _run(ks, qpos, xpos, xmat, xanchor, xaxis, paths, points, functions, coordinates, wraps, objects,  # type: ignore[no-untyped-def]
-         previous, wrap_length, entries, cache, near, q, parent, jntadr, jntnum, jnttype, dofadr, lengths, forces):
+def _run(
+    ks,
+    qpos,
+    xpos,
+    xmat,
+    xanchor,
+    xaxis,
+    paths,
+    points,
+    functions,
+    coordinates,
+    wraps,
+    objects,  # type: ignore[no-untyped-def]
+    previous,
+    wrap_length,
+    entries,
+    cache,
+    near,
+    q,
+    parent,
+    jntadr,
+    jntnum,
+    jnttype,
+    dofadr,
+    lengths,
+    forces,
+):
     """Every path of ``ks`` at every state in order, as the runtime evaluates them."""
     for t in range(qpos.shape[0]):
         for k in ks:
-            n, length = compute_path(paths[k], points, functions, coordinates, wraps, objects, qpos[t], xpos[t],
-                                     xmat[t], previous, wrap_length, entries, cache, near)
-            generalized_force(entries, n, points, functions, coordinates, qpos[t], xpos[t], xmat[t], parent,
-                              jntadr, jntnum, jnttype, dofadr, xanchor[t], xaxis[t], cache, q)
+            n, length = compute_path(
+                paths[k],
+                points,
+                functions,
+                coordinates,
+                wraps,
+                objects,
+                qpos[t],
+                xpos[t],
+                xmat[t],
+                previous,
+                wrap_length,
+                entries,
+                cache,
+                near,
+            )
+            generalized_force(
+                entries,
+                n,
+                points,
+                functions,
+                coordinates,
+                qpos[t],
+                xpos[t],
+                xmat[t],
+                parent,
+                jntadr,
+                jntnum,
+                jnttype,
+                dofadr,
+                xanchor[t],
+                xaxis[t],
+                cache,
+                q,
+            )
             lengths[t, k] = length
             forces[t, k, :] = q
 
@@ -133,10 +188,32 @@ def _evaluate(states: States, ks: np.ndarray, lengths: np.ndarray, forces: np.nd
     previous = np.zeros((n, RESULT_SIZE))
     for row in previous:
         fresh_previous(row)
-    arrays = (states.qpos, states.xpos, states.xmat, states.xanchor, states.xaxis, t.paths, t.points, t.functions,
-              t.coordinates, t.wraps, t.objects, previous, np.zeros(n), np.zeros((MAX_ENTRIES, ENTRY_COLUMNS)),
-              np.zeros((n, 2, 4)), np.zeros((n + 1, NEAR_SLOTS, NEAR_COLUMNS)), np.zeros(m.nv), m.body_parentid,
-              m.body_jntadr, m.body_jntnum, m.jnt_type, m.jnt_dofadr, lengths, forces)
+    arrays = (
+        states.qpos,
+        states.xpos,
+        states.xmat,
+        states.xanchor,
+        states.xaxis,
+        t.paths,
+        t.points,
+        t.functions,
+        t.coordinates,
+        t.wraps,
+        t.objects,
+        previous,
+        np.zeros(n),
+        np.zeros((MAX_ENTRIES, ENTRY_COLUMNS)),
+        np.zeros((n, 2, 4)),
+        np.zeros((n + 1, NEAR_SLOTS, NEAR_COLUMNS)),
+        np.zeros(m.nv),
+        m.body_parentid,
+        m.body_jntadr,
+        m.body_jntnum,
+        m.jnt_type,
+        m.jnt_dofadr,
+        lengths,
+        forces,
+    )
     start = time.process_time()  # CPU time: what other processes take of a busy machine does not count
     _run(ks, *arrays)
     return time.process_time() - start
@@ -157,8 +234,16 @@ def measure(states: States) -> Timing:
     scratch_l, scratch_f = np.zeros_like(lengths), np.zeros_like(forces)
     for k, name in enumerate(names):
         per_path[name] = _evaluate(states, np.array([k]), scratch_l, scratch_f) / n_states * 1e6
-    return Timing(states.name, n_states, total_s / n_states * 1e6, per_path,
-                  {name: _kinds(states.tables, k) for k, name in enumerate(names)}, states.idle, lengths, forces)
+    return Timing(
+        states.name,
+        n_states,
+        total_s / n_states * 1e6,
+        per_path,
+        {name: _kinds(states.tables, k) for k, name in enumerate(names)},
+        states.idle,
+        lengths,
+        forces,
+    )
 
 
 def by_kind(timing: Timing) -> dict[str, float]:
@@ -171,11 +256,15 @@ def by_kind(timing: Timing) -> dict[str, float]:
 
 
 def report(timing: Timing, top: int) -> None:
-    print(f"{timing.name}: {timing.states} states, all {len(timing.per_path_us)} paths {timing.total_us:.1f} us "
-          f"per evaluation (per path summed: {sum(timing.per_path_us.values()):.1f} us)")
+    print(
+        f"{timing.name}: {timing.states} states, all {len(timing.per_path_us)} paths {timing.total_us:.1f} us "
+        f"per evaluation (per path summed: {sum(timing.per_path_us.values()):.1f} us)"
+    )
     run = [name for name in timing.per_path_us if name not in timing.idle]
-    print(f"  the {len(run)} paths its run computes (the rest span no free coordinate): "
-          f"{sum(timing.per_path_us[name] for name in run):.1f} us")
+    print(
+        f"  the {len(run)} paths its run computes (the rest span no free coordinate): "
+        f"{sum(timing.per_path_us[name] for name in run):.1f} us"
+    )
     print("  by costliest wrap kind: " + ", ".join(f"{k} {us:.1f}" for k, us in by_kind(timing).items()))
     for name, us in sorted(timing.per_path_us.items(), key=lambda item: -item[1])[:top]:
         print(f"    {name:10s} {us:8.2f} us  {' '.join(timing.kinds[name])}")
@@ -195,9 +284,11 @@ def compare(timings: list[Timing], saved: np.lib.npyio.NpzFile) -> None:
         dl = np.abs(timing.lengths_m - old_l)[both]
         df = np.nanmax(np.abs(timing.forces_m - old_f), axis=2)[both]
         worst = np.unravel_index(np.argmax(np.where(both, np.abs(timing.lengths_m - old_l), 0.0)), old_l.shape)
-        print(f"{timing.name}: against the saved engine, length max {dl.max():.3g} m "
-              f"(state {worst[0]}, {timing.per_path_us and list(timing.per_path_us)[worst[1]]}), generalized force "
-              f"max {df.max():.3g} m, NaN changed at {nan_changed} samples")
+        print(
+            f"{timing.name}: against the saved engine, length max {dl.max():.3g} m "
+            f"(state {worst[0]}, {timing.per_path_us and list(timing.per_path_us)[worst[1]]}), generalized force "
+            f"max {df.max():.3g} m, NaN changed at {nan_changed} samples"
+        )
 
 
 def main() -> None:
@@ -212,14 +303,21 @@ def main() -> None:
     for name in args.scenarios:
         states = scenario_states(name, args.stride)
         if not timings:  # compile once, outside the timing
-            _evaluate(states, np.array([0]), np.zeros((states.qpos.shape[0], len(states.tables.names))),
-                      np.zeros((states.qpos.shape[0], len(states.tables.names), states.model.nv)))
+            _evaluate(
+                states,
+                np.array([0]),
+                np.zeros((states.qpos.shape[0], len(states.tables.names))),
+                np.zeros((states.qpos.shape[0], len(states.tables.names), states.model.nv)),
+            )
         timing = measure(states)
         report(timing, args.top)
         timings.append(timing)
     if args.save:
-        np.savez_compressed(args.save, **{f"{t.name}/lengths": t.lengths_m for t in timings},
-                            **{f"{t.name}/forces": t.forces_m for t in timings})
+        np.savez_compressed(
+            args.save,
+            **{f"{t.name}/lengths": t.lengths_m for t in timings},
+            **{f"{t.name}/forces": t.forces_m for t in timings},
+        )
     if args.compare:
         compare(timings, np.load(args.compare))
 

@@ -46,8 +46,10 @@ def main() -> None:
     args = parser.parse_args()
     names = args.experiment or [n for n in stock_experiments() if load_experiment(n).muscles != "none"]
     rows = []
-    print(f"{'family':12} {'experiment':17} {'paths':14} {'sim_s':>7} {'opensim_s':>9} {'ratio':>6} "
-          f"{'like_for_like':>13} {'as_is':>7}  (worst RMSE, deg)")
+    print(
+        f"{'family':12} {'experiment':17} {'paths':14} {'sim_s':>7} {'opensim_s':>9} {'ratio':>6} "
+        f"{'like_for_like':>13} {'as_is':>7}  (worst RMSE, deg)"
+    )
     start = sample()
     _measure(args, names, rows)
     load = MachineLoad.between(start, sample())
@@ -68,8 +70,9 @@ def _measure(args: argparse.Namespace, names: list[str], rows: list[dict]) -> No
             opensim_s = reference_wall_s(family_name, name)
             for mode in args.mode or list(MODES):
                 paths, evaluation = MODES[mode]
-                request = Request(experiment=load_experiment(name), family=family, paths=paths,
-                                  path_evaluation=evaluation)
+                request = Request(
+                    experiment=load_experiment(name), family=family, paths=paths, path_evaluation=evaluation
+                )
                 try:
                     metrics = run(request).metrics
                 except Exception as error:
@@ -81,12 +84,24 @@ def _measure(args: argparse.Namespace, names: list[str], rows: list[dict]) -> No
                 goal = SPEED_GOAL_S.get(name)
                 flag = f"  over {goal:g} s" if goal is not None and sim_s > goal else ""
                 ratio = f"{opensim_s / sim_s:6.0f}" if opensim_s else f"{'-':>6}"
-                print(f"{family_name:12} {name:17} {mode:14} {sim_s:7.2f} {opensim_s or float('nan'):9.1f} {ratio} "
-                      f"{like if like is not None else float('nan'):13.4f} "
-                      f"{as_is if as_is is not None else float('nan'):7.4f}{flag}", flush=True)
-                rows.append({"family": family_name, "experiment": name, "paths": mode, "sim_s": sim_s,
-                             "opensim_s": opensim_s, "rmse_like_for_like_deg": like, "rmse_as_is_deg": as_is,
-                             "scores": metrics["scores"]})
+                print(
+                    f"{family_name:12} {name:17} {mode:14} {sim_s:7.2f} {opensim_s or float('nan'):9.1f} {ratio} "
+                    f"{like if like is not None else float('nan'):13.4f} "
+                    f"{as_is if as_is is not None else float('nan'):7.4f}{flag}",
+                    flush=True,
+                )
+                rows.append(
+                    {
+                        "family": family_name,
+                        "experiment": name,
+                        "paths": mode,
+                        "sim_s": sim_s,
+                        "opensim_s": opensim_s,
+                        "rmse_like_for_like_deg": like,
+                        "rmse_as_is_deg": as_is,
+                        "scores": metrics["scores"],
+                    }
+                )
 
 
 def _times(ratio: float) -> str:
@@ -109,8 +124,10 @@ def status_table(rows: list[dict]) -> str:
     """The README's Status table: per family and experiment, each kind of path's run against OpenSim 4.6."""
     by_key = {(r["family"], r["experiment"], r["paths"]): r for r in rows}
     runs = sorted({(r["family"], r["experiment"]) for r in rows}, key=lambda k: (k[0] != "ms41", k))
-    lines = ["| family | experiment | OpenSim 4.6 recorded [s] | " + " | ".join(f"`{m}` paths" for m in MODES) + " |",
-             "|---|---|---|" + "---|" * len(MODES)]
+    lines = [
+        "| family | experiment | OpenSim 4.6 recorded [s] | " + " | ".join(f"`{m}` paths" for m in MODES) + " |",
+        "|---|---|---|" + "---|" * len(MODES),
+    ]
     for family, experiment in runs:
         failed = by_key.get((family, experiment, "-"))
         if failed is not None:
@@ -118,11 +135,14 @@ def status_table(rows: list[dict]) -> str:
             continue
         opensim_s = reference_wall_s(family, experiment)
         cells = [_cell(by_key.get((family, experiment, mode))) for mode in MODES]
-        lines.append(f"| {family} | {experiment} | {f'{opensim_s:.0f}' if opensim_s else '-'} | "
-                     + " | ".join(cells) + " |")
-    return "\n".join(lines) + ("\n\nEach cell: MuJoCo's simulation wall time, its ratio to OpenSim 4.6's recorded "
-                               "time for the same run, and the worst coordinate's RMSE against OpenSim 4.6 like for "
-                               "like / as is [deg].")
+        lines.append(
+            f"| {family} | {experiment} | {f'{opensim_s:.0f}' if opensim_s else '-'} | " + " | ".join(cells) + " |"
+        )
+    return "\n".join(lines) + (
+        "\n\nEach cell: MuJoCo's simulation wall time, its ratio to OpenSim 4.6's recorded "
+        "time for the same run, and the worst coordinate's RMSE against OpenSim 4.6 like for "
+        "like / as is [deg]."
+    )
 
 
 if __name__ == "__main__":

@@ -69,9 +69,16 @@ def measure(osim_path: Path, work: Path) -> dict[str, float | int]:
     start = time.perf_counter()
     mujoco_paths.sample_tendons(mj_model, info, poses, reference.muscles, reference.coordinates)
     mujoco_s = time.perf_counter() - start
-    return {"muscles": len(conversion.tendons), "convert_s": convert_s, "opensim_fit_s": fit.opensim_s,
-            "fit_s": fit.fit_s, "compile_s": compile_s, "mujoco_s": mujoco_s, "opensim_s": opensim_s,
-            "opensim_load_s": opensim_load_s}
+    return {
+        "muscles": len(conversion.tendons),
+        "convert_s": convert_s,
+        "opensim_fit_s": fit.opensim_s,
+        "fit_s": fit.fit_s,
+        "compile_s": compile_s,
+        "mujoco_s": mujoco_s,
+        "opensim_s": opensim_s,
+        "opensim_load_s": opensim_load_s,
+    }
 
 
 def _timed(call) -> float:
@@ -83,8 +90,10 @@ def _timed(call) -> float:
 def main() -> None:
     import opensim  # noqa: F401 (import time is not the benchmark's)
 
-    print(f"{'family':12} {'muscles':>7} {'convert_s':>9} {'(opensim':>9} {'fit)':>7} {'compile_s':>9} "
-          f"{'mujoco_s':>9} {'opensim_s':>9} {'ratio':>7} {'ratio_no_load':>13}")
+    print(
+        f"{'family':12} {'muscles':>7} {'convert_s':>9} {'(opensim':>9} {'fit)':>7} {'compile_s':>9} "
+        f"{'mujoco_s':>9} {'opensim_s':>9} {'ratio':>7} {'ratio_no_load':>13}"
+    )
     for family in FAMILIES:
         path = _model_file(family)
         if path is None:
@@ -100,12 +109,16 @@ def main() -> None:
             flags.append("conversion over the 5 min goal")
         if m["compile_s"] > COMPILE_GOAL_S:
             flags.append("compile over the 1 s goal")
-        print(f"{family:12} {m['muscles']:7d} {m['convert_s']:9.1f} {m['opensim_fit_s']:9.1f} {m['fit_s']:7.1f} "
-              f"{m['compile_s']:9.3f} {m['mujoco_s']:9.3f} {m['opensim_s']:9.3f} "
-              f"{m['opensim_s'] / m['mujoco_s']:7.1f} {(m['opensim_s'] - m['opensim_load_s']) / m['mujoco_s']:13.1f}"
-              + (f"  ({'; '.join(flags)})" if flags else ""))
-    print(f"({N_POSES} random poses, lengths and moment arms of every muscle; opensim_s includes loading the model, "
-          "ratio_no_load takes off the time of a 1-pose call)")
+        print(
+            f"{family:12} {m['muscles']:7d} {m['convert_s']:9.1f} {m['opensim_fit_s']:9.1f} {m['fit_s']:7.1f} "
+            f"{m['compile_s']:9.3f} {m['mujoco_s']:9.3f} {m['opensim_s']:9.3f} "
+            f"{m['opensim_s'] / m['mujoco_s']:7.1f} {(m['opensim_s'] - m['opensim_load_s']) / m['mujoco_s']:13.1f}"
+            + (f"  ({'; '.join(flags)})" if flags else "")
+        )
+    print(
+        f"({N_POSES} random poses, lengths and moment arms of every muscle; opensim_s includes loading the model, "
+        "ratio_no_load takes off the time of a 1-pose call)"
+    )
 
 
 if __name__ == "__main__":

@@ -53,8 +53,9 @@ class Rate:
         return 1e6 * self.wall_s * self.timestep_s / self.simulated_s
 
 
-def drive(name: str, model: mujoco.MjModel, data: mujoco.MjData, simulated_s: float, repeats: int = 3,
-          seed: int = 0) -> Rate:
+def drive(
+    name: str, model: mujoco.MjModel, data: mujoco.MjData, simulated_s: float, repeats: int = 3, seed: int = 0
+) -> Rate:
     """Step ``model`` ``repeats`` times for ``simulated_s`` under random excitations, from one state (after an
     untimed warm-up); the median wall time, since one timing of a second or less moves by half on a busy host."""
     rng = np.random.default_rng(seed)
@@ -65,13 +66,21 @@ def drive(name: str, model: mujoco.MjModel, data: mujoco.MjData, simulated_s: fl
     for k in range(repeats):
         mujoco.mj_setState(model, data, start_state, mujoco.mjtState.mjSTATE_INTEGRATION)
         start = time.perf_counter()
-        stopped = _steps(model, data, round(simulated_s / model.opt.timestep), steps_per_draw,
-                         np.random.default_rng(seed + 1 + k))
+        stopped = _steps(
+            model, data, round(simulated_s / model.opt.timestep), steps_per_draw, np.random.default_rng(seed + 1 + k)
+        )
         walls.append(time.perf_counter() - start)
     simulated = data.time - start_state[0]
-    return Rate(model=name, simulated_s=simulated, wall_s=float(np.median(walls)), timestep_s=model.opt.timestep,
-                integrator=mujoco.mjtIntegrator(model.opt.integrator).name.removeprefix("mjINT_"), nv=model.nv,
-                muscles=model.nu, stopped=stopped)
+    return Rate(
+        model=name,
+        simulated_s=simulated,
+        wall_s=float(np.median(walls)),
+        timestep_s=model.opt.timestep,
+        integrator=mujoco.mjtIntegrator(model.opt.integrator).name.removeprefix("mjINT_"),
+        nv=model.nv,
+        muscles=model.nu,
+        stopped=stopped,
+    )
 
 
 def _state(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
@@ -80,8 +89,9 @@ def _state(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
     return state
 
 
-def _steps(model: mujoco.MjModel, data: mujoco.MjData, steps: int, steps_per_draw: int,
-           rng: np.random.Generator) -> str | None:
+def _steps(
+    model: mujoco.MjModel, data: mujoco.MjData, steps: int, steps_per_draw: int, rng: np.random.Generator
+) -> str | None:
     for k in range(steps):
         if k % steps_per_draw == 0:
             data.ctrl[:] = rng.uniform(0.0, 1.0, model.nu)
@@ -129,17 +139,21 @@ def myoarm(simulated_s: float) -> Rate | str:
 
 def describe(rate: Rate) -> str:
     stopped = f", stopped: {rate.stopped}" if rate.stopped else ""
-    return (f"{rate.model}: {rate.per_wall_s:.3g} simulated s per s ({rate.step_us:.0f} us per "
-            f"{1e3 * rate.timestep_s:g} ms {rate.integrator} step; nv {rate.nv}, {rate.muscles} muscles{stopped})")
+    return (
+        f"{rate.model}: {rate.per_wall_s:.3g} simulated s per s ({rate.step_us:.0f} us per "
+        f"{1e3 * rate.timestep_s:g} ms {rate.integrator} step; nv {rate.nv}, {rate.muscles} muscles{stopped})"
+    )
 
 
 def limits(ours: Rate, alone: Rate, peer: Rate) -> str:
     """What bounds the ratio: MuJoCo's own step at this model's integrator, and the callbacks' share."""
     callbacks_us = ours.step_us - alone.step_us
-    return (f"MuJoCo alone would be at {alone.per_wall_s / peer.per_wall_s:.2g}x myoArm's rate ({alone.step_us:.0f} us "
-            f"per {1e3 * alone.timestep_s:g} ms {alone.integrator} step against myoArm's {peer.step_us:.0f} us per "
-            f"{1e3 * peer.timestep_s:g} ms); the muscles and OpenSim's paths add {callbacks_us:.0f} us per step "
-            f"({callbacks_us / ours.step_us:.0%} of it)")
+    return (
+        f"MuJoCo alone would be at {alone.per_wall_s / peer.per_wall_s:.2g}x myoArm's rate ({alone.step_us:.0f} us "
+        f"per {1e3 * alone.timestep_s:g} ms {alone.integrator} step against myoArm's {peer.step_us:.0f} us per "
+        f"{1e3 * peer.timestep_s:g} ms); the muscles and OpenSim's paths add {callbacks_us:.0f} us per step "
+        f"({callbacks_us / ours.step_us:.0%} of it)"
+    )
 
 
 def main() -> None:

@@ -39,11 +39,16 @@ def main() -> int:
     from upexdyn_mj.harness.machine_load import MachineLoad, sample
 
     began = sample()
-    runs = [json.loads(subprocess.run([sys.executable, "-c", _PROBE], capture_output=True, text=True,
-                                      check=True).stdout) for _ in range(args.repeats)]
+    runs = [
+        json.loads(subprocess.run([sys.executable, "-c", _PROBE], capture_output=True, text=True, check=True).stdout)
+        for _ in range(args.repeats)
+    ]
     load = MachineLoad.between(began, sample())
-    for key, what in (("provenance_wall_ms", "provenance(), wall [ms]"),
-                      ("provenance_cpu_ms", "provenance(), CPU [ms]"), ("sample_ms", "sample(), wall [ms]")):
+    for key, what in (
+        ("provenance_wall_ms", "provenance(), wall [ms]"),
+        ("provenance_cpu_ms", "provenance(), CPU [ms]"),
+        ("sample_ms", "sample(), wall [ms]"),
+    ):
         values = [r[key] for r in runs]
         print(f"{what}: median {statistics.median(values):.3g}, min {min(values):.3g}, max {max(values):.3g}")
     # the probes are our children: waited for, their CPU is ours, so "others" is everyone else

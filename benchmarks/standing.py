@@ -75,8 +75,9 @@ def retime(family: str) -> Scale:
     recorded = reference_wall_s(family, name)
     if recorded is None:
         raise SystemExit(f"reference_results/opensim46/{family}: no recorded wall time for {name}")
-    outcome = run(Request(experiment=load_experiment(name), family=load_family(family), engine="opensim",
-                          compare=False))
+    outcome = run(
+        Request(experiment=load_experiment(name), family=load_family(family), engine="opensim", compare=False)
+    )
     return Scale(family, name, recorded, outcome.metrics["wall_s"])
 
 
@@ -99,8 +100,17 @@ def measure(family: str, name: str, scale: Scale) -> list[Row]:
         except Exception as error:
             rows.append(Row(family, name, paths, error=" ".join(str(error).split())))
             continue
-        rows.append(Row(family, name, paths, metrics["wall_s"], here, _worst(metrics["scores"], "opensim"),
-                        _worst(metrics["scores"], "opensim_as_is")))
+        rows.append(
+            Row(
+                family,
+                name,
+                paths,
+                metrics["wall_s"],
+                here,
+                _worst(metrics["scores"], "opensim"),
+                _worst(metrics["scores"], "opensim_as_is"),
+            )
+        )
     return rows
 
 
@@ -122,8 +132,10 @@ def _cell(row: Row | None) -> str:
 def table(rows: list[Row], scales: list[Scale]) -> str:
     """Per family and experiment: OpenSim 4.6 here, and MuJoCo with each kind of path against it."""
     by_key = {(r.family, r.experiment, r.paths): r for r in rows}
-    lines = ["| family | experiment | OpenSim 4.6 here [s] | `opensim` paths | `mujoco` paths (fitted) |",
-             "|---|---|---|---|---|"]
+    lines = [
+        "| family | experiment | OpenSim 4.6 here [s] | `opensim` paths | `mujoco` paths (fitted) |",
+        "|---|---|---|---|---|",
+    ]
     for family, name in dict.fromkeys((r.family, r.experiment) for r in rows):
         if (failed := by_key.get((family, name, "-"))) is not None:
             lines.append(f"| {family} | {name} | {failed.error} | | |")
@@ -131,20 +143,28 @@ def table(rows: list[Row], scales: list[Scale]) -> str:
         here = next((r.opensim_here_s for r in rows if (r.family, r.experiment) == (family, name)), None)
         cells = " | ".join(_cell(by_key.get((family, name, paths))) for paths in PATHS)
         lines.append(f"| {family} | {name} | {f'{here:.0f}' if here else '-'} | {cells} |")
-    scaled = "; ".join(f"{s.family} {s.experiment} {s.here_s:.1f} s here against {s.recorded_s:.1f} s recorded "
-                       f"(x{s.factor:.2f})" for s in scales)
+    scaled = "; ".join(
+        f"{s.family} {s.experiment} {s.here_s:.1f} s here against {s.recorded_s:.1f} s recorded (x{s.factor:.2f})"
+        for s in scales
+    )
     return "\n".join(lines) + (
         "\n\nEach cell: MuJoCo's simulation wall time, its ratio to OpenSim 4.6 on this machine, and the worst "
         "coordinate's RMSE against OpenSim 4.6 like for like / as is [deg]. OpenSim 4.6's recorded times are "
-        f"scaled to this machine by one run per family timed again here: {scaled}.")
+        f"scaled to this machine by one run per family timed again here: {scaled}."
+    )
 
 
 def peer_lines(ours: peer_rate.Rate, alone: peer_rate.Rate, peer: peer_rate.Rate | str) -> str:
-    lines = [f"- {peer_rate.describe(ours)}", f"- {peer_rate.describe(alone)}",
-             f"- {peer if isinstance(peer, str) else peer_rate.describe(peer)}"]
+    lines = [
+        f"- {peer_rate.describe(ours)}",
+        f"- {peer_rate.describe(alone)}",
+        f"- {peer if isinstance(peer, str) else peer_rate.describe(peer)}",
+    ]
     if not isinstance(peer, str):
-        lines.append(f"- ms41 module 6/7 at {ours.per_wall_s / peer.per_wall_s:.2g}x myoArm's rate: "
-                     f"{peer_rate.limits(ours, alone, peer)}")
+        lines.append(
+            f"- ms41 module 6/7 at {ours.per_wall_s / peer.per_wall_s:.2g}x myoArm's rate: "
+            f"{peer_rate.limits(ours, alone, peer)}"
+        )
     return "\n".join(lines)
 
 
@@ -164,9 +184,14 @@ def main() -> None:
     text = table(rows, scales) + "\n\nAgainst the peer, in plain MuJoCo steps:\n\n" + peer_lines(ours, alone, peer)
     text += "\n\n" + measured_on(load.describe())
     print(text)
-    record = {"rows": [asdict(r) for r in rows], "scales": [asdict(s) for s in scales], "ms41_rate": asdict(ours),
-              "ms41_alone_rate": asdict(alone),
-              "myoarm_rate": peer if isinstance(peer, str) else asdict(peer), "machine_load": load.as_dict()}
+    record = {
+        "rows": [asdict(r) for r in rows],
+        "scales": [asdict(s) for s in scales],
+        "ms41_rate": asdict(ours),
+        "ms41_alone_rate": asdict(alone),
+        "myoarm_rate": peer if isinstance(peer, str) else asdict(peer),
+        "machine_load": load.as_dict(),
+    }
     with staged_folder(args.out, OUTPUTS, overwrite=True) as work:
         (work / "benchmark.json").write_text(json.dumps(record, indent=1) + "\n")
         (work / "benchmark.md").write_text("# Where upexdyn-mj stands\n\n" + text + "\n")

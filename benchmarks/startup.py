@@ -108,8 +108,14 @@ def breakdown(name: str, out: Path) -> dict[str, float]:
     """Seconds per part of one warm run of ``name`` in a fresh process."""
     args = COMMANDS[name] + ["--out", str(out), "--overwrite"]
     start = time.perf_counter()
-    done = subprocess.run([sys.executable, "-c", _BREAKDOWN, *args], env=_env(), check=True,
-                          stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    done = subprocess.run(
+        [sys.executable, "-c", _BREAKDOWN, *args],
+        env=_env(),
+        check=True,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     total = time.perf_counter() - start
     parts = json.loads(done.stderr.strip().splitlines()[-1])
     interpreter = _run([sys.executable, "-c", "pass"], _env())
@@ -129,9 +135,11 @@ def main() -> None:
     parser.add_argument("--readme", type=Path, help="paste the warm medians into this README's startup block")
     args = parser.parse_args()
     names = [args.only] if args.only else list(COMMANDS)
-    print(f"upexdyn-run start-up, median of {args.runs} fresh processes after one warm-up "
-          f"(UPEXDYN_CACHE={os.environ.get('UPEXDYN_CACHE', '(default)')}, "
-          f"NUMBA_CACHE_DIR={os.environ.get('NUMBA_CACHE_DIR', '(default: the cache folder)')})")
+    print(
+        f"upexdyn-run start-up, median of {args.runs} fresh processes after one warm-up "
+        f"(UPEXDYN_CACHE={os.environ.get('UPEXDYN_CACHE', '(default)')}, "
+        f"NUMBA_CACHE_DIR={os.environ.get('NUMBA_CACHE_DIR', '(default: the cache folder)')})"
+    )
     warm: dict[str, float] = {}
     start = sample()
     with tempfile.TemporaryDirectory(prefix="startup-") as tmp:
@@ -143,8 +151,11 @@ def main() -> None:
                 if kind == "warm":
                     warm[name] = statistics.median(walls)
                 target = f" (target {TARGETS_S[name]:.1f} s)" if kind == "warm" else ""
-                print(f"{name} {kind:4}: median {statistics.median(walls):6.2f} s{target}; runs "
-                      + " ".join(f"{w:.2f}" for w in walls), flush=True)
+                print(
+                    f"{name} {kind:4}: median {statistics.median(walls):6.2f} s{target}; runs "
+                    + " ".join(f"{w:.2f}" for w in walls),
+                    flush=True,
+                )
             if args.breakdown:
                 for part, seconds in breakdown(name, out).items():
                     print(f"    {part:24} {seconds:6.3f} s", flush=True)

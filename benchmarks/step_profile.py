@@ -38,8 +38,13 @@ STAGES: dict[str, Callable[[mujoco.MjModel, mujoco.MjData], None]] = {
 }
 
 
-def _per_call_us(function: Callable[[mujoco.MjModel, mujoco.MjData], None], model: mujoco.MjModel,
-                 data: mujoco.MjData, calls: int = 2000, repeat: int = 3) -> float:
+def _per_call_us(
+    function: Callable[[mujoco.MjModel, mujoco.MjData], None],
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    calls: int = 2000,
+    repeat: int = 3,
+) -> float:
     best = float("inf")
     for _ in range(repeat):
         start = time.perf_counter()
@@ -76,20 +81,27 @@ def main() -> None:
         spec = fitted_spec(family.model_path(experiment.model))
         info = describe(spec)
         values = {c: info.coordinates[c].to_internal(v) for c, v in experiment.pose.items()}
-        ex = prepare(spec, free=experiment.free, values=values,
-                     timestep_s=experiment.timestep_s or MUSCLE_TIMESTEP_S)
+        ex = prepare(spec, free=experiment.free, values=values, timestep_s=experiment.timestep_s or MUSCLE_TIMESTEP_S)
         m = ex.model
-        print(f"{experiment.name} [{args.family}]: nv {m.nv}, equalities {m.neq}, tendons {m.ntendon} "
-              f"({m.nwrap} path elements), sites {m.nsite}, geoms {m.ngeom}, muscles {m.nu} "
-              f"({len(ex.idle_muscles)} idle ones left out)")
+        print(
+            f"{experiment.name} [{args.family}]: nv {m.nv}, equalities {m.neq}, tendons {m.ntendon} "
+            f"({m.nwrap} path elements), sites {m.nsite}, geoms {m.ngeom}, muscles {m.nu} "
+            f"({len(ex.idle_muscles)} idle ones left out)"
+        )
         for name, us in profile(ex, experiment.initial_activation).items():
             print(f"  {name:32} {us:8.2f} us")
         simulate(ex, duration_s=0.01, muscles="passive", activation=experiment.initial_activation)  # first calls
         for muscles in ("passive", "none"):
-            walls = [simulate(ex, duration_s=experiment.duration_s, muscles=muscles,
-                              activation=experiment.initial_activation).wall_s for _ in range(args.repeat)]
-            print(f"  {experiment.duration_s:g} s simulated, muscles {muscles}: best {min(walls):.3f} s wall "
-                  f"of {', '.join(f'{w:.3f}' for w in walls)}")
+            walls = [
+                simulate(
+                    ex, duration_s=experiment.duration_s, muscles=muscles, activation=experiment.initial_activation
+                ).wall_s
+                for _ in range(args.repeat)
+            ]
+            print(
+                f"  {experiment.duration_s:g} s simulated, muscles {muscles}: best {min(walls):.3f} s wall "
+                f"of {', '.join(f'{w:.3f}' for w in walls)}"
+            )
 
 
 if __name__ == "__main__":

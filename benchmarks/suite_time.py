@@ -47,8 +47,12 @@ def run_suite(cache: Path) -> SuiteRun:
     env = dict(os.environ, UPEXDYN_CACHE=str(cache), NUMBA_CACHE_DIR=str(cache / "numba"))
     junit = cache / "junit.xml"
     start = sample()
-    subprocess.run([sys.executable, "-m", "pytest", "-q", "-m", "not slow", f"--junitxml={junit}"], env=env,
-                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    subprocess.run(
+        [sys.executable, "-m", "pytest", "-q", "-m", "not slow", f"--junitxml={junit}"],
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     load = MachineLoad.between(start, sample())
     cases = etree.parse(str(junit)).getroot().iter("testcase")
     passed = failed = skipped = regression = 0
@@ -67,12 +71,16 @@ def run_suite(cache: Path) -> SuiteRun:
 
 
 def readme_block(fresh: SuiteRun, warm: SuiteRun | None) -> str:
-    lines = [f"The default suite (`make test`), as CI runs it with a fresh cache: {fresh.counts} in "
-             f"{fresh.wall_s / 60:.1f} min, of which the {fresh.regression_tests} regression checks "
-             f"{fresh.regression_s / 60:.1f} min."]
+    lines = [
+        f"The default suite (`make test`), as CI runs it with a fresh cache: {fresh.counts} in "
+        f"{fresh.wall_s / 60:.1f} min, of which the {fresh.regression_tests} regression checks "
+        f"{fresh.regression_s / 60:.1f} min."
+    ]
     if warm is not None:
-        lines.append(f"Again on the cache that run filled: {warm.wall_s / 60:.1f} min, so CI's fresh cache costs "
-                     f"{(fresh.wall_s - warm.wall_s) / 60:.1f} min.")
+        lines.append(
+            f"Again on the cache that run filled: {warm.wall_s / 60:.1f} min, so CI's fresh cache costs "
+            f"{(fresh.wall_s - warm.wall_s) / 60:.1f} min."
+        )
     busiest = max((r for r in (fresh, warm) if r is not None), key=lambda r: r.load.others_cores or 0.0)
     lines.append(measured_on(busiest.load.describe()))
     return " ".join(lines)
@@ -85,8 +93,10 @@ def main() -> None:
     args = parser.parse_args()
     with tempfile.TemporaryDirectory(prefix="suite-cache-") as tmp:
         fresh = run_suite(Path(tmp))
-        print(f"fresh cache: {fresh.counts}, {fresh.wall_s:.0f} s (regression checks {fresh.regression_s:.0f} s)",
-              flush=True)
+        print(
+            f"fresh cache: {fresh.counts}, {fresh.wall_s:.0f} s (regression checks {fresh.regression_s:.0f} s)",
+            flush=True,
+        )
         warm = run_suite(Path(tmp)) if args.warm_too else None
         if warm is not None:
             print(f"warm cache: {warm.counts}, {warm.wall_s:.0f} s", flush=True)

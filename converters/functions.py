@@ -129,15 +129,12 @@ class CubicSpline:
     x: tuple[float, ...]
     y: tuple[float, ...]
     kind: str = "SimmSpline"
-    _coefficients: tuple[NDArray[np.float64], ...] = field(
-        init=False, repr=False, compare=False
-    )
+    _coefficients: tuple[NDArray[np.float64], ...] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if len(self.x) != len(self.y) or len(self.x) < 2:
             raise ValueError(
-                f"{self.kind} needs at least 2 knots and as many x as y, got "
-                f"{len(self.x)} x and {len(self.y)} y"
+                f"{self.kind} needs at least 2 knots and as many x as y, got {len(self.x)} x and {len(self.y)} y"
             )
         object.__setattr__(self, "_coefficients", _simm_coefficients(self.x, self.y))
 
@@ -204,8 +201,10 @@ class QuinticSpline:
         from scipy.interpolate import make_interp_spline
 
         if len(self.x) != len(self.y) or len(self.x) < 6:
-            raise ValueError(f"a quintic GCV spline needs at least 6 knots and as many x as y, got {len(self.x)} x "
-                             f"and {len(self.y)} y")
+            raise ValueError(
+                f"a quintic GCV spline needs at least 6 knots and as many x as y, got {len(self.x)} x "
+                f"and {len(self.y)} y"
+            )
         if any(b <= a for a, b in zip(self.x, self.x[1:], strict=False)):
             raise ValueError("the knots of a quintic GCV spline must increase strictly")
         natural = [(3, 0.0), (4, 0.0)]
@@ -230,9 +229,7 @@ class QuinticSpline:
         return self._taylor(np.asarray(x, dtype=float), 1)
 
 
-def _simm_coefficients(
-    x_knots: tuple[float, ...], y_knots: tuple[float, ...]
-) -> tuple[NDArray[np.float64], ...]:
+def _simm_coefficients(x_knots: tuple[float, ...], y_knots: tuple[float, ...]) -> tuple[NDArray[np.float64], ...]:
     """Per-knot cubic coefficients ``b, c, d`` of SIMM's spline (OpenSim SimmSpline)."""
     x = np.asarray(x_knots, dtype=float)
     y = np.asarray(y_knots, dtype=float)
@@ -279,9 +276,7 @@ def _simm_coefficients(
     return b, c, d
 
 
-def linear_coefficients(
-    function: Function, lo: float, hi: float, *, rtol: float = 1e-12
-) -> tuple[float, float] | None:
+def linear_coefficients(function: Function, lo: float, hi: float, *, rtol: float = 1e-12) -> tuple[float, float] | None:
     """``(slope, intercept)`` if ``function`` is affine on ``[lo, hi]``, else None.
 
     Decided numerically, so a spline through collinear knots counts as affine.

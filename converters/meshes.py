@@ -26,8 +26,18 @@ from converters.stamps import code_stamp
 __all__ = ["Surface", "read_vtp", "write_stl", "find_mesh", "mujoco_mesh_file", "MUJOCO_MESH_SUFFIXES"]
 
 MUJOCO_MESH_SUFFIXES = (".stl", ".obj", ".msh")
-_VTK_TYPES = {"Float32": "<f4", "Float64": "<f8", "Int8": "<i1", "UInt8": "<u1", "Int16": "<i2", "UInt16": "<u2",
-              "Int32": "<i4", "UInt32": "<u4", "Int64": "<i8", "UInt64": "<u8"}
+_VTK_TYPES = {
+    "Float32": "<f4",
+    "Float64": "<f8",
+    "Int8": "<i1",
+    "UInt8": "<u1",
+    "Int16": "<i2",
+    "UInt16": "<u2",
+    "Int32": "<i4",
+    "UInt32": "<u4",
+    "Int64": "<i8",
+    "UInt64": "<u8",
+}
 
 
 @dataclass(frozen=True)
@@ -57,8 +67,12 @@ def mujoco_mesh_file(source: Path, cache: Path) -> Path:
     if suffix in MUJOCO_MESH_SUFFIXES:
         return source
     if suffix != ".vtp":
-        raise ParseError(source, "/", f"mesh format {suffix!r} is neither VTK PolyData (.vtp) nor one MuJoCo reads "
-                                      f"({', '.join(MUJOCO_MESH_SUFFIXES)})")
+        raise ParseError(
+            source,
+            "/",
+            f"mesh format {suffix!r} is neither VTK PolyData (.vtp) nor one MuJoCo reads "
+            f"({', '.join(MUJOCO_MESH_SUFFIXES)})",
+        )
     # keyed by this module's code too: a fix to the reader or the STL writer converts every bone again
     digest = hashlib.sha256(source.read_bytes() + code_stamp(Path(__file__).resolve()).encode()).hexdigest()[:16]
     target = Path(cache).resolve() / f"{source.stem}_{digest}.stl"
@@ -77,7 +91,7 @@ def read_vtp(path: Path) -> Surface:
     except (OSError, etree.XMLSyntaxError) as exc:
         raise ParseError(path, "/", f"not a readable VTK XML file: {exc}") from exc
     if root.tag != "VTKFile" or root.get("type") != "PolyData":
-        raise ParseError(path, "/VTKFile", "not VTK PolyData (<VTKFile type=\"PolyData\">)")
+        raise ParseError(path, "/VTKFile", 'not VTK PolyData (<VTKFile type="PolyData">)')
     points_el = root.find("PolyData/Piece/Points/DataArray")
     polys = root.find("PolyData/Piece/Polys")
     if points_el is None or polys is None:

@@ -35,8 +35,9 @@ def code_stamp(*roots: Path) -> str:
 @functools.cache
 def library_stamp(*distributions: str) -> str:
     """The installed versions of ``distributions`` (``name==version``, or ``name absent``), one per line."""
-    return "\n".join(f"{name}=={version}" if (version := _version(name)) else f"{name} absent"
-                     for name in distributions)
+    return "\n".join(
+        f"{name}=={version}" if (version := _version(name)) else f"{name} absent" for name in distributions
+    )
 
 
 def _version(distribution: str) -> str | None:

@@ -105,8 +105,7 @@ def osim():
     return _opensim
 
 
-def realize_muscle_state(osim, model, state, muscle, activation: float, fiber: float | None,
-                         excitation: float) -> None:
+def realize_muscle_state(osim, model, state, muscle, activation: float, fiber: float | None, excitation: float) -> None:
     """Put one OpenSim muscle in a state and realize the model to Acceleration.
 
     A muscle's length, velocity and dynamics infos are Position- and Velocity-stage cache entries

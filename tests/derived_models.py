@@ -27,17 +27,29 @@ from pathlib import Path
 
 from lxml import etree
 
-__all__ = ["LIGAMENTS", "CONTROLS_30000", "CONTROLS_40000", "SCALE_FACTORS", "with_ligaments", "with_control_bounds",
-           "bimanual", "scaled"]
+__all__ = [
+    "LIGAMENTS",
+    "CONTROLS_30000",
+    "CONTROLS_40000",
+    "SCALE_FACTORS",
+    "with_ligaments",
+    "with_control_bounds",
+    "bimanual",
+    "scaled",
+]
 
 _Element = etree._Element
 
 # name -> (index in the ForceSet, [(body, location)], wrap object or None, resting length [m], pcsa force [N])
 LIGAMENTS: dict[str, tuple[int, list[tuple[str, str]], str | None, float, float]] = {
-    "s_glenohum": (0, [("humerus", "0.018 0.012 -0.01"), ("scapula", "-0.016 -0.022 -0.016")], "LIGhh_s",
-                   0.045, 550.0),
-    "ant_capsule": (12, [("humerus", "0.012 0.016 0.014"), ("humerus", "0.004 0.024 0.012"),
-                         ("scapula", "-0.012 -0.012 0.004")], None, 0.04, 400.0),
+    "s_glenohum": (0, [("humerus", "0.018 0.012 -0.01"), ("scapula", "-0.016 -0.022 -0.016")], "LIGhh_s", 0.045, 550.0),
+    "ant_capsule": (
+        12,
+        [("humerus", "0.012 0.016 0.014"), ("humerus", "0.004 0.024 0.012"), ("scapula", "-0.012 -0.012 0.004")],
+        None,
+        0.04,
+        400.0,
+    ),
 }
 # A ligament force-length curve: slack below the resting length, a toe, then linear (normalized force).
 _CURVE_X = "0 0.5 1 1.02 1.05 1.1 1.2 1.5 2"
@@ -124,8 +136,7 @@ def with_control_bounds(source: Path, out: Path, bounds: dict[str, tuple[str, st
 # --- two arms ----------------------------------------------------------------
 
 # Elements whose text names coordinates or wrap objects, separated by blanks (format 40000).
-_NAME_LISTS = ("coordinates", "independent_coordinate_names", "dependent_coordinate_name", "coordinate",
-               "wrap_object")
+_NAME_LISTS = ("coordinates", "independent_coordinate_names", "dependent_coordinate_name", "coordinate", "wrap_object")
 
 
 def _objects(parent: _Element | None) -> list[_Element]:
@@ -175,8 +186,9 @@ def _shift_root(joint: _Element, offset: Iterable[float]) -> None:
     translation.text = " ".join(repr(v + d) for v, d in zip(values, offset, strict=True))
 
 
-def bimanual(source: Path, out: Path, suffix: str = "_l", offset: tuple[float, float, float] = (0.0, 0.0, -0.4)
-             ) -> Path:
+def bimanual(
+    source: Path, out: Path, suffix: str = "_l", offset: tuple[float, float, float] = (0.0, 0.0, -0.4)
+) -> Path:
     """``source`` (format 40000) with a second copy of everything but ground, names ending in ``suffix``.
 
     The copy's joints to ground are moved by ``offset`` (m, ground frame: MoBL-ARMS's z points right), so
@@ -215,8 +227,12 @@ SCALE_FACTORS: dict[str, tuple[float, float, float]] = {
 """per body (x, y, z): a taller subject's upper arm on a shorter forearm (made up for the test)"""
 
 
-def scaled(source: Path, out: Path, factors: dict[str, tuple[float, float, float]] = SCALE_FACTORS,
-           default: tuple[float, float, float] = (0.97, 0.97, 0.97)) -> Path:
+def scaled(
+    source: Path,
+    out: Path,
+    factors: dict[str, tuple[float, float, float]] = SCALE_FACTORS,
+    default: tuple[float, float, float] = (0.97, 0.97, 0.97),
+) -> Path:
     """``source`` scaled by OpenSim 4.6's ``Model::scale`` (mass distribution preserved), bodies not in
     ``factors`` by ``default``, written to ``out``."""
     import opensim

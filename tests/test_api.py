@@ -76,8 +76,8 @@ def test_mj_step_and_rollout_run_the_muscles_alike(tutorial33_dir, tmp_path):
     # not bit for bit: a relaxed fibre's root search starts from the last evaluation's root (per-data
     # scratch), which mj_setState does not reset; roots are found to 1e-14, so states agree to ~1e-12
     np.testing.assert_allclose(rolled[0, -1], stepped, rtol=1e-10, atol=1e-11)
-    assert np.abs(stepped[1:1 + model.nq] - start[1:1 + model.nq]).max() > 1e-4, "the arm moved"
-    assert np.abs(stepped[-model.na:] - start[-model.na:]).max() > 1e-3, "activations rose toward 0.5"
+    assert np.abs(stepped[1 : 1 + model.nq] - start[1 : 1 + model.nq]).max() > 1e-4, "the arm moved"
+    assert np.abs(stepped[-model.na :] - start[-model.na :]).max() > 1e-3, "activations rose toward 0.5"
 
 
 def test_two_data_installed_at_once_do_not_share_state():
@@ -112,10 +112,13 @@ def test_convert_writes_the_mjcf_in_one_pass_without_opensim(tmp_path):
     from conftest import DEMO_OSIM
 
     out = tmp_path / "demo.xml"
-    script = ("import sys, upexdyn_mj; c = upexdyn_mj.convert(sys.argv[1], sys.argv[2]); "
-              "print(c.source is not None, c.path_fit is None, 'opensim' in sys.modules)")
-    done = subprocess.run([sys.executable, "-c", script, str(DEMO_OSIM), str(out)], capture_output=True, text=True,
-                          check=True)
+    script = (
+        "import sys, upexdyn_mj; c = upexdyn_mj.convert(sys.argv[1], sys.argv[2]); "
+        "print(c.source is not None, c.path_fit is None, 'opensim' in sys.modules)"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", script, str(DEMO_OSIM), str(out)], capture_output=True, text=True, check=True
+    )
     assert done.stdout.split() == ["True", "True", "False"]
     model = upexdyn_mj.load(out)
     conversion = upexdyn_mj.convert(DEMO_OSIM)

@@ -43,13 +43,25 @@ class _Path:
 
     def exact(self, q: float, after_s: float = H) -> None:
         self.time_s += after_s
-        record_exact(self.state, self.time_s, _length(q), _force(q), self.qe, self.qp, self.Qe, self.Qp,
-                     np.array([q]), self.dof_qpos, H)
+        record_exact(
+            self.state,
+            self.time_s,
+            _length(q),
+            _force(q),
+            self.qe,
+            self.qp,
+            self.Qe,
+            self.Qp,
+            np.array([q]),
+            self.dof_qpos,
+            H,
+        )
 
     def carry(self, q: float) -> tuple[bool, float, float]:
         out = np.zeros(1)
-        done, length = carried(self.state, self.time_s + H / 2, H, out, self.qe, self.qp, self.Qe, self.Qp,
-                               np.array([q]), self.dof_qpos)
+        done, length = carried(
+            self.state, self.time_s + H / 2, H, out, self.qe, self.qp, self.Qe, self.Qp, np.array([q]), self.dof_qpos
+        )
         return done, length, float(out[0])
 
 
@@ -117,10 +129,17 @@ def elbow_experiment(release_dir):
     from converters.osim import read_osim
     from upexdyn_mj.harness.mujoco_engine import prepare
 
-    path = (release_dir / "Benchmarking Simulations" / "3.3 Model with Millard-Schutte Matched Curves"
-            / "MOBL_ARMS_module2_4_allmuscles.osim")
-    experiment = prepare(write_mjcf(read_osim(path)).spec, free=["elbow_flexion"],
-                         values={"shoulder_elv": np.radians(25.0), "elbow_flexion": np.radians(15.0)})
+    path = (
+        release_dir
+        / "Benchmarking Simulations"
+        / "3.3 Model with Millard-Schutte Matched Curves"
+        / "MOBL_ARMS_module2_4_allmuscles.osim"
+    )
+    experiment = prepare(
+        write_mjcf(read_osim(path)).spec,
+        free=["elbow_flexion"],
+        values={"shoulder_elv": np.radians(25.0), "elbow_flexion": np.radians(15.0)},
+    )
     experiment.paths = "opensim"
     return experiment
 
@@ -159,8 +178,9 @@ def _resetting_first_chunk(monkeypatch, *, every_time: bool = False) -> list[boo
     return calls
 
 
-def test_a_chunk_reset_once_per_step_is_run_again_at_every_stage_alone_and_the_run_says_so(elbow_experiment,
-                                                                                         monkeypatch):
+def test_a_chunk_reset_once_per_step_is_run_again_at_every_stage_alone_and_the_run_says_so(
+    elbow_experiment, monkeypatch
+):
     """Only the chunk MuJoCo reset is simulated again, at every stage; then the run goes on once per step
     (it is not the run at every stage), and its note says when and what was run again."""
     from upexdyn_mj.harness.chunks import CHUNK_S
@@ -262,6 +282,10 @@ def test_a_model_running_its_recorded_paths_is_known_to_run_the_engine(elbow_exp
 
     from upexdyn_mj.harness.mujoco_engine import simulate
 
-    run = simulate(replace(elbow_experiment, paths=None, path_evaluation="step"), duration_s=0.01,
-                   muscles="passive", activation=0.0)
+    run = simulate(
+        replace(elbow_experiment, paths=None, path_evaluation="step"),
+        duration_s=0.01,
+        muscles="passive",
+        activation=0.0,
+    )
     assert run.path_evaluation == "step"

@@ -77,8 +77,7 @@ def test_gravity_without_the_data_returns_2_and_says_where_it_looked(tmp_path, m
     assert not (tmp_path / "out").exists()
 
 
-def test_gravity_finds_the_data_beside_the_repository_without_any_variable(release_dir, tmp_path, monkeypatch,
-                                                                          capsys):
+def test_gravity_finds_the_data_beside_the_repository_without_any_variable(release_dir, tmp_path, monkeypatch, capsys):
     """README's first command, as a new user types it: from the repository root, nothing set."""
     if release_dir.resolve() != (REPO.parent / "shared" / "upstream" / release_dir.name).resolve():
         pytest.skip("the data are not at the default location on this machine")

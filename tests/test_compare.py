@@ -16,8 +16,15 @@ REFERENCE = REPO / "reference_results" / "opensim46" / "ms41" / "module4_elbow.s
 
 
 def _write_sto(path, time_s, columns: dict, in_degrees: bool) -> None:
-    lines = ["run", "version=1", f"nRows={len(time_s)}", f"nColumns={len(columns) + 1}",
-             f"inDegrees={'yes' if in_degrees else 'no'}", "endheader", "\t".join(["time", *columns])]
+    lines = [
+        "run",
+        "version=1",
+        f"nRows={len(time_s)}",
+        f"nColumns={len(columns) + 1}",
+        f"inDegrees={'yes' if in_degrees else 'no'}",
+        "endheader",
+        "\t".join(["time", *columns]),
+    ]
     for i, t in enumerate(time_s):
         lines.append("\t".join(f"{v:.12g}" for v in [t, *(c[i] for c in columns.values())]))
     path.write_text("\n".join(lines) + "\n")
@@ -26,9 +33,15 @@ def _write_sto(path, time_s, columns: dict, in_degrees: bool) -> None:
 def test_a_file_against_itself_in_radians_with_state_paths_is_zero(tmp_path):
     reference = read_trajectory(REFERENCE)
     elbow = reference.coordinates["elbow_flexion"]
-    _write_sto(tmp_path / "rad.sto", reference.time_s,
-               {"/jointset/elbow/elbow_flexion/value": np.radians(elbow),
-                "/jointset/elbow/elbow_flexion/speed": np.zeros_like(elbow)}, in_degrees=False)
+    _write_sto(
+        tmp_path / "rad.sto",
+        reference.time_s,
+        {
+            "/jointset/elbow/elbow_flexion/value": np.radians(elbow),
+            "/jointset/elbow/elbow_flexion/speed": np.zeros_like(elbow),
+        },
+        in_degrees=False,
+    )
     result = compare(read_trajectory(tmp_path / "rad.sto"), reference)
     assert list(result.scores) == ["elbow_flexion"]  # the speed is no coordinate
     assert result.scores["elbow_flexion"].rmse_deg < 1e-9
@@ -39,8 +52,10 @@ def test_an_offset_run_shows_its_offset_over_the_common_span(tmp_path):
     reference = read_trajectory(REFERENCE)
     t = np.linspace(1.0, 3.0, 4001)  # 0.5 ms: interpolating it back misses by (h^2/8) y'', under 1e-3 deg
     shifted = np.interp(t, reference.time_s, reference.coordinates["elbow_flexion"]) + 1.0
-    (tmp_path / "trajectory.csv").write_text("time_s,elbow_flexion_deg,elbow_flexion_deg_without_EDCM\n" + "".join(
-        f"{a},{b},{b}\n" for a, b in zip(t, shifted, strict=True)))
+    (tmp_path / "trajectory.csv").write_text(
+        "time_s,elbow_flexion_deg,elbow_flexion_deg_without_EDCM\n"
+        + "".join(f"{a},{b},{b}\n" for a, b in zip(t, shifted, strict=True))
+    )
     result = compare(read_trajectory(tmp_path / "trajectory.csv"), reference)
     s = result.scores["elbow_flexion"]
     assert result.span_s == pytest.approx((1.0, 3.0))

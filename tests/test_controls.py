@@ -50,8 +50,9 @@ def test_emg_controls_equal_opensims_control_set_from_the_storage(osim, ms41_dir
     for i in range(reference.getSize()):
         control = reference.get(i)
         ours = controls.curves[control.getName()]
-        np.testing.assert_allclose(ours.at(times), _opensim_values(control, times), rtol=0, atol=1e-12,
-                                   err_msg=control.getName())
+        np.testing.assert_allclose(
+            ours.at(times), _opensim_values(control, times), rtol=0, atol=1e-12, err_msg=control.getName()
+        )
 
 
 def test_cmc_step_controls_equal_opensims_control_set(osim, ms41_dir):
@@ -63,8 +64,9 @@ def test_cmc_step_controls_equal_opensims_control_set(osim, ms41_dir):
     for i in range(reference.getSize()):
         control = reference.get(i)
         ours = controls.curves[control.getName().removesuffix(".excitation")]
-        np.testing.assert_allclose(ours.at(times), _opensim_values(control, times), rtol=0, atol=1e-12,
-                                   err_msg=control.getName())
+        np.testing.assert_allclose(
+            ours.at(times), _opensim_values(control, times), rtol=0, atol=1e-12, err_msg=control.getName()
+        )
 
 
 def test_controls_at_fills_actuators_without_a_control_with_zero(ms41_dir):
@@ -83,21 +85,32 @@ def test_a_control_naming_no_actuator_or_a_short_span_is_refused(ms41_dir):
         controls.check(muscles, 0.0, 7.0)
 
 
-@pytest.mark.parametrize(("text", "message"), [
-    ("controls\nversion=1\nnRows=3\nnColumns=2\nendheader\ntime\tA\n0\t0\n0.2\t1\n0.1\t0\n",
-     r"time column: time is not increasing at node 2 \(0.2 s then 0.1 s\)"),
-    ("controls\nversion=1\nnRows=1\nnColumns=2\nendheader\ntime\tA\n0\tx\n", r":7: non-numeric value"),
-    ("<OpenSimDocument><ControlSet><objects><ControlLinear name='A'><x_nodes><ControlLinearNode><t>0</t>"
-     "</ControlLinearNode></x_nodes></ControlLinear></objects></ControlSet></OpenSimDocument>",
-     r"ControlLinear(\[@name='A'\])?/x_nodes: a ControlLinearNode lacks <t> or <value>"),
-    ("<OpenSimDocument><ControlSet><objects><ControlLinear name='A'><x_nodes><ControlLinearNode><t>0</t>"
-     "<value>1</value></ControlLinearNode></x_nodes><max_nodes><ControlLinearNode><t>1</t><value>x</value>"
-     "</ControlLinearNode></max_nodes></ControlLinear></objects></ControlSet></OpenSimDocument>",
-     r"ControlLinear(\[@name='A'\])?/max_nodes/ControlLinearNode/value: not a number: 'x'"),
-    ("<OpenSimDocument><ControlSet><objects><ControlSpline name='A'/></objects></ControlSet></OpenSimDocument>",
-     r"<ControlSpline> is not supported"),
-    ("<OpenSimDocument><ControlSet><objects>", r"not well-formed XML"),
-])
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        (
+            "controls\nversion=1\nnRows=3\nnColumns=2\nendheader\ntime\tA\n0\t0\n0.2\t1\n0.1\t0\n",
+            r"time column: time is not increasing at node 2 \(0.2 s then 0.1 s\)",
+        ),
+        ("controls\nversion=1\nnRows=1\nnColumns=2\nendheader\ntime\tA\n0\tx\n", r":7: non-numeric value"),
+        (
+            "<OpenSimDocument><ControlSet><objects><ControlLinear name='A'><x_nodes><ControlLinearNode><t>0</t>"
+            "</ControlLinearNode></x_nodes></ControlLinear></objects></ControlSet></OpenSimDocument>",
+            r"ControlLinear(\[@name='A'\])?/x_nodes: a ControlLinearNode lacks <t> or <value>",
+        ),
+        (
+            "<OpenSimDocument><ControlSet><objects><ControlLinear name='A'><x_nodes><ControlLinearNode><t>0</t>"
+            "<value>1</value></ControlLinearNode></x_nodes><max_nodes><ControlLinearNode><t>1</t><value>x</value>"
+            "</ControlLinearNode></max_nodes></ControlLinear></objects></ControlSet></OpenSimDocument>",
+            r"ControlLinear(\[@name='A'\])?/max_nodes/ControlLinearNode/value: not a number: 'x'",
+        ),
+        (
+            "<OpenSimDocument><ControlSet><objects><ControlSpline name='A'/></objects></ControlSet></OpenSimDocument>",
+            r"<ControlSpline> is not supported",
+        ),
+        ("<OpenSimDocument><ControlSet><objects>", r"not well-formed XML"),
+    ],
+)
 def test_bad_controls_files_name_the_file_and_what_is_wrong(tmp_path, text, message):
     path = tmp_path / ("controls.xml" if text.startswith("<") else "controls.sto")
     path.write_text(text)
@@ -132,7 +145,8 @@ def test_bound_nodes_are_read_where_present_and_labels_may_be_paths(tmp_path):
         "<ControlLinearNode><t>0</t><value>0.5</value></ControlLinearNode></x_nodes><min_nodes>"
         "<ControlLinearNode><t>0</t><value>0.1</value></ControlLinearNode><ControlLinearNode><t>1</t>"
         "<value>0.2</value></ControlLinearNode></min_nodes><max_nodes/></ControlLinear></objects></ControlSet>"
-        "</OpenSimDocument>")
+        "</OpenSimDocument>"
+    )
     curve = read_controls(path).curves["A"]  # the path and the .excitation suffix both name actuator A
     assert set(curve.bound_nodes) == {"min"}
     np.testing.assert_array_equal(curve.bound_nodes["min"][1], [0.1, 0.2])

@@ -83,8 +83,11 @@ def test_passes_from_their_heights_are_opensims():
         got = spiral_path(pt1, pt2, r1, r2, radius, far, False)
         assert got[3] == want[3]
         hundred += want[3] == MAX_ITERATIONS
-        worst_m = max(worst_m, abs(got[2] - want[2]), *(abs(a - b) for a, b in zip(got[0] + got[1], want[0] + want[1],
-                                                                                   strict=True)))
+        worst_m = max(
+            worst_m,
+            abs(got[2] - want[2]),
+            *(abs(a - b) for a, b in zip(got[0] + got[1], want[0] + want[1], strict=True)),
+        )
     assert hundred > N_CONFIGS // 2  # as on MoBL-ARMS' wraps, most take all of OpenSim's passes
     assert worst_m < PASSES_TOL_M
 

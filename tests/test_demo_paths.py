@@ -97,8 +97,9 @@ def reference(osim, poses):
 @pytest.fixture(scope="module")
 def ours(converted, poses, reference):
     _, mj_model, info = converted
-    return mujoco_paths.sample_tendons(mj_model, info, poses, tendons=reference.muscles,
-                                     coordinates=reference.coordinates)
+    return mujoco_paths.sample_tendons(
+        mj_model, info, poses, tendons=reference.muscles, coordinates=reference.coordinates
+    )
 
 
 def _column(samples, muscle: str) -> int:
@@ -128,9 +129,18 @@ def test_both_layouts_have_equal_muscle_parameters_and_opensim_lengths(osim, pos
         model = osim.Model(str(path))
         model.initSystem()  # getMuscles() aborts the process on a model that is not connected yet
         muscles = model.getMuscles()
-        parameters.append([(m.getName(), m.getMaxIsometricForce(), m.getOptimalFiberLength(),
-                            m.getTendonSlackLength(), m.getPennationAngleAtOptimalFiberLength())
-                           for m in (muscles.get(i) for i in range(muscles.getSize()))])
+        parameters.append(
+            [
+                (
+                    m.getName(),
+                    m.getMaxIsometricForce(),
+                    m.getOptimalFiberLength(),
+                    m.getTendonSlackLength(),
+                    m.getPennationAngleAtOptimalFiberLength(),
+                )
+                for m in (muscles.get(i) for i in range(muscles.getSize()))
+            ]
+        )
     assert parameters[0] == parameters[1]
     new, old = (opensim_engine.path_samples(p, poses[:10], moment_arms=False) for p in (DEMO_OSIM, DEMO_OSIM_30000))
     assert new.muscles == old.muscles == list(MUSCLES)
@@ -141,8 +151,15 @@ def test_both_layouts_read_to_the_same_paths_and_wrap_objects(model: Model):
     old = read_osim(DEMO_OSIM_30000)
 
     def bare(m: Model):
-        paths = [dataclasses.replace(p, source="", points=tuple(dataclasses.replace(q, source="") for q in p.points),
-                                     wraps=tuple(dataclasses.replace(w, source="") for w in p.wraps)) for p in m.paths]
+        paths = [
+            dataclasses.replace(
+                p,
+                source="",
+                points=tuple(dataclasses.replace(q, source="") for q in p.points),
+                wraps=tuple(dataclasses.replace(w, source="") for w in p.wraps),
+            )
+            for p in m.paths
+        ]
         return paths, [dataclasses.replace(w, source="") for w in m.wrap_objects]
 
     assert bare(model) == bare(old)
@@ -174,8 +191,11 @@ def test_moving_point_is_a_body_on_slides_tied_to_the_elbow_by_joint_equalities(
     elbow = mj_model.joint("elbow_flexion").id
     for j in joints:
         assert mj_model.jnt_type[j] == mujoco.mjtJoint.mjJNT_SLIDE
-        (eq,) = [e for e in range(mj_model.neq) if mj_model.eq_type[e] == mujoco.mjtEq.mjEQ_JOINT
-                 and mj_model.eq_obj1id[e] == j]
+        (eq,) = [
+            e
+            for e in range(mj_model.neq)
+            if mj_model.eq_type[e] == mujoco.mjtEq.mjEQ_JOINT and mj_model.eq_obj1id[e] == j
+        ]
         assert mj_model.eq_obj2id[eq] == elbow
     assert sorted(a.joint for a in conversion.moving_axes) == [f"{MOVING_BODY}/{a}" for a in "xyz"]
     # x, y are cubic, z linear in elbow_flexion: the quartic equalities are exact, so no fit is reported
@@ -208,8 +228,10 @@ def test_every_wrap_kind_appears_native_or_as_the_writers_stand_in(model: Model,
         assert notes, f"the {kind} of {muscle} is neither reported as replaced nor as left out"
         name = f"{muscle}/{wrap}"
         if name in geoms:  # a stand-in geom, reported as such
-            assert int(mj_model.geom_type[geoms[name]]) in (mujoco.mjtGeom.mjGEOM_SPHERE,
-                                                            mujoco.mjtGeom.mjGEOM_CYLINDER)
+            assert int(mj_model.geom_type[geoms[name]]) in (
+                mujoco.mjtGeom.mjGEOM_SPHERE,
+                mujoco.mjtGeom.mjGEOM_CYLINDER,
+            )
             assert any("replaced by" in w for w in notes), notes
         else:
             assert any("left out" in w for w in notes), notes
@@ -226,16 +248,18 @@ def test_length_and_moment_arms_equal_opensim(reference, ours, muscle):
     np.testing.assert_allclose(ours.length_m[:, j], reference.length_m[:, i], rtol=0, atol=LENGTH_ATOL_M)
     crossed = np.isfinite(reference.moment_arm_m[0, i])
     assert crossed.any()
-    np.testing.assert_allclose(ours.moment_arm_m[:, j][:, crossed], reference.moment_arm_m[:, i][:, crossed],
-                               rtol=0, atol=ARM_ATOL_M)
+    np.testing.assert_allclose(
+        ours.moment_arm_m[:, j][:, crossed], reference.moment_arm_m[:, i][:, crossed], rtol=0, atol=ARM_ATOL_M
+    )
     # MuJoCo's moment arms about the coordinates the path does not cross are zero
     np.testing.assert_allclose(ours.moment_arm_m[:, j][:, ~crossed], 0.0, rtol=0, atol=1e-12)
 
 
 def test_biceps_crosses_two_joints(reference):
     i = _column(reference, "DEM_BIC")
-    crossed = [c for c, arm in zip(reference.coordinates, reference.moment_arm_m[0, i], strict=True)
-               if np.isfinite(arm)]
+    crossed = [
+        c for c, arm in zip(reference.coordinates, reference.moment_arm_m[0, i], strict=True) if np.isfinite(arm)
+    ]
     assert crossed == ["shoulder_elv", "elbow_flexion"]
     assert np.all(np.abs(reference.moment_arm_m[:, i, :2]) > 0)
 
@@ -268,7 +292,7 @@ def test_moving_point_motion_is_in_the_moment_arm(converted, poses, reference, o
         mujoco.mj_comPos(mj_model, data)
         mujoco.mj_tendon(mj_model, data)
         start, count = mj_model.ten_J_rowadr[tendon], mj_model.ten_J_rownnz[tendon]
-        row = dict(zip(mj_model.ten_J_colind[start:start + count], data.ten_J[start:start + count], strict=True))
+        row = dict(zip(mj_model.ten_J_colind[start : start + count], data.ten_J[start : start + count], strict=True))
         for eq in slides:  # d slide / d elbow_flexion, through the joint equality's polynomial
             rate = (eq.value(qpos[eq.root_joint] + 1e-6) - eq.value(qpos[eq.root_joint] - 1e-6)) / 2e-6 * slope
             term[k] -= row.get(mj_model.jnt_dofadr[mj_model.joint(eq.joint).id], 0.0) * rate
@@ -277,19 +301,25 @@ def test_moving_point_motion_is_in_the_moment_arm(converted, poses, reference, o
 
 
 def test_opensim_keeps_the_moving_point_term_with_neighbours_on_other_bodies(osim, poses, reference):
-    fd = opensim_engine.path_samples(DEMO_OSIM, poses[:10], muscles=["DEM_BIC"],
-                                    moment_arms={"DEM_BIC": ["elbow_flexion"]}, method="finite_difference")
+    fd = opensim_engine.path_samples(
+        DEMO_OSIM,
+        poses[:10],
+        muscles=["DEM_BIC"],
+        moment_arms={"DEM_BIC": ["elbow_flexion"]},
+        method="finite_difference",
+    )
     c = reference.coordinates.index("elbow_flexion")
-    np.testing.assert_allclose(fd.moment_arm_m[:, 0, c], reference.moment_arm_m[:10, _column(reference, "DEM_BIC"), c],
-                               rtol=0, atol=1e-8)
+    np.testing.assert_allclose(
+        fd.moment_arm_m[:, 0, c], reference.moment_arm_m[:10, _column(reference, "DEM_BIC"), c], rtol=0, atol=1e-8
+    )
 
 
 def _tendon_wraps(mj_model, data, tendon: str, geom: str) -> np.ndarray:
     """World positions of the tangent points of ``tendon`` on ``geom`` (empty when it does not wrap)."""
     t, g = mj_model.tendon(tendon).id, mj_model.geom(geom).id
     adr, num = data.ten_wrapadr[t], data.ten_wrapnum[t]
-    objects = data.wrap_obj.reshape(-1)[adr:adr + num]
-    points = data.wrap_xpos.reshape(-1, 3)[adr:adr + num]
+    objects = data.wrap_obj.reshape(-1)[adr : adr + num]
+    points = data.wrap_xpos.reshape(-1, 3)[adr : adr + num]
     return points[objects == g]
 
 
@@ -350,8 +380,9 @@ def test_committed_mjcf_loads_with_a_tendon_per_muscle_and_exact_paths(reference
     mj_model = mujoco.MjModel.from_xml_path(str(COMMITTED_MJCF))
     assert [mj_model.tendon(i).name for i in range(mj_model.ntendon)] == list(MUSCLES)
     assert mj_model.body(MOVING_BODY).jntnum[0] == 3
-    samples = mujoco_paths.sample_tendons(compile_spec(spec), describe(spec), poses, tendons=list(EXACT),
-                                        coordinates=reference.coordinates)
+    samples = mujoco_paths.sample_tendons(
+        compile_spec(spec), describe(spec), poses, tendons=list(EXACT), coordinates=reference.coordinates
+    )
     for j, muscle in enumerate(EXACT):
         i = _column(reference, muscle)
         np.testing.assert_allclose(samples.length_m[:, j], reference.length_m[:, i], rtol=0, atol=LENGTH_ATOL_M)

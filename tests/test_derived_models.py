@@ -49,8 +49,9 @@ def controls_30000_osim(release_dir: Path, tmp_path_factory) -> Path:
 
 @pytest.fixture(scope="module")
 def controls_40000_osim(ms41_dir: Path, tmp_path_factory) -> Path:
-    return with_control_bounds(ms41_dir / CMC, tmp_path_factory.mktemp("controls") / "controls_40000.osim",
-                               CONTROLS_40000)
+    return with_control_bounds(
+        ms41_dir / CMC, tmp_path_factory.mktemp("controls") / "controls_40000.osim", CONTROLS_40000
+    )
 
 
 @pytest.fixture(scope="module")
@@ -115,8 +116,9 @@ def test_opensim_samples_the_ligament_paths_and_the_writer_matches_them(osim, li
     poses = sample_poses(model, 8, seed=5)
     names = list(LIGAMENTS)
     reference = opensim_engine.path_samples(ligament_osim, poses, muscles=names, method="finite_difference")
-    assert opensim_engine.path_samples(ligament_osim, poses[:1], moment_arms=False).muscles == \
-        [p.name for p in model.paths]
+    assert opensim_engine.path_samples(ligament_osim, poses[:1], moment_arms=False).muscles == [
+        p.name for p in model.paths
+    ]
     conversion = write_mjcf(model)
     compiled = compile_spec(conversion.spec)
     mine = mujoco_paths.sample_tendons(compiled, describe(conversion.spec), poses, names, reference.coordinates)
@@ -150,8 +152,19 @@ def test_conversion_report_lists_the_ligaments_as_omitted(osim, ligament_osim: P
 def test_fitted_convert_with_report_fits_the_ligament_paths(ligament_osim: Path, tmp_path: Path):
     """The user's failing command (``ValueError: 's_glenohum' is not in list``), now with the ligaments fitted."""
     out, report_file = tmp_path / "fitted.xml", tmp_path / "report.json"
-    argv = ["convert", str(ligament_osim), "-o", str(out), "--fit", "--report", str(report_file), "--poses", "20",
-            "--cache", str(tmp_path / "cache")]
+    argv = [
+        "convert",
+        str(ligament_osim),
+        "-o",
+        str(out),
+        "--fit",
+        "--report",
+        str(report_file),
+        "--poses",
+        "20",
+        "--cache",
+        str(tmp_path / "cache"),
+    ]
     assert main(argv) == 0
     report = json.loads(report_file.read_text())
     fitted = report["path_fit"]["muscles"]
@@ -171,8 +184,10 @@ def _opensim_controls(osim, path: Path) -> dict[str, tuple[float, float]]:
     model = osim.Model(str(path))
     model.initSystem()  # OpenSim 4.6 refuses min_control < minimum_activation here
     muscles = model.getMuscles()
-    return {muscles.get(i).getName(): (muscles.get(i).getMinControl(), muscles.get(i).getMaxControl())
-            for i in range(muscles.getSize())}
+    return {
+        muscles.get(i).getName(): (muscles.get(i).getMinControl(), muscles.get(i).getMaxControl())
+        for i in range(muscles.getSize())
+    }
 
 
 def test_3x_file_control_bounds_and_ctrlrange_equal_what_opensim_holds(osim, controls_30000_osim: Path):
@@ -204,7 +219,8 @@ def test_3x_file_muscles_pack_for_the_runtime_and_the_report(controls_30000_osim
 
 
 def test_4x_file_with_min_control_below_minimum_activation_is_refused_as_opensim_refuses_it(
-        osim, controls_40000_osim: Path):
+    osim, controls_40000_osim: Path
+):
     with pytest.raises(RuntimeError, match="Minimum control cannot be less than minimum activation"):
         _opensim_controls(osim, controls_40000_osim)
     with pytest.raises(ModelError) as info:
@@ -214,10 +230,12 @@ def test_4x_file_with_min_control_below_minimum_activation_is_refused_as_opensim
     assert "below its minimum_activation 0.01" in info.value.reason and "OpenSim 4.6 refuses" in info.value.reason
 
 
-@pytest.mark.parametrize("options", [["--no-fit"], [], ["--no-fit", "--report", "report.json"]],
-                         ids=["no-fit", "fitted", "report"])
-def test_convert_of_the_refused_4x_file_returns_2_naming_file_and_muscle(controls_40000_osim: Path, tmp_path: Path,
-                                                                        capsys, options: list[str]):
+@pytest.mark.parametrize(
+    "options", [["--no-fit"], [], ["--no-fit", "--report", "report.json"]], ids=["no-fit", "fitted", "report"]
+)
+def test_convert_of_the_refused_4x_file_returns_2_naming_file_and_muscle(
+    controls_40000_osim: Path, tmp_path: Path, capsys, options: list[str]
+):
     options = [str(tmp_path / o) if o.endswith(".json") else o for o in options]
     assert main(["convert", str(controls_40000_osim), "-o", str(tmp_path / "x.xml"), *options]) == 2
     err = capsys.readouterr().err
@@ -228,8 +246,19 @@ def test_convert_of_the_refused_4x_file_returns_2_naming_file_and_muscle(control
 @pytest.mark.slow
 def test_fitted_convert_with_report_of_the_3x_file(osim, controls_30000_osim: Path, tmp_path: Path):
     out, report_file = tmp_path / "fitted.xml", tmp_path / "report.json"
-    argv = ["convert", str(controls_30000_osim), "-o", str(out), "--fit", "--report", str(report_file), "--poses",
-            "20", "--cache", str(tmp_path / "cache")]
+    argv = [
+        "convert",
+        str(controls_30000_osim),
+        "-o",
+        str(out),
+        "--fit",
+        "--report",
+        str(report_file),
+        "--poses",
+        "20",
+        "--cache",
+        str(tmp_path / "cache"),
+    ]
     assert main(argv) == 0
     report = json.loads(report_file.read_text())
     assert report["muscles"]["timestep_s"] > 0 and report["path_fit"]["poses"] > 0
@@ -313,10 +342,14 @@ def test_bimanual_copies_have_the_originals_path_lengths_in_both_engines(osim, b
     assert len(reference.muscles) == 100 and len(names) == 50
     column = {m: k for k, m in enumerate(reference.muscles)}
     original = reference.length_m[:, [column[m] for m in names]]
-    np.testing.assert_allclose(reference.length_m[:, [column[f"{m}_l"] for m in names]], original, rtol=0,
-                               atol=1e-9)
+    np.testing.assert_allclose(reference.length_m[:, [column[f"{m}_l"] for m in names]], original, rtol=0, atol=1e-9)
     conversion = write_mjcf(model)
-    mine = mujoco_paths.sample_tendons(compile_spec(conversion.spec), describe(conversion.spec), poses,
-                                     reference.muscles, reference.coordinates)
-    np.testing.assert_allclose(mine.length_m[:, [column[f"{m}_l"] for m in names]],
-                               mine.length_m[:, [column[m] for m in names]], rtol=0, atol=1e-9)
+    mine = mujoco_paths.sample_tendons(
+        compile_spec(conversion.spec), describe(conversion.spec), poses, reference.muscles, reference.coordinates
+    )
+    np.testing.assert_allclose(
+        mine.length_m[:, [column[f"{m}_l"] for m in names]],
+        mine.length_m[:, [column[m] for m in names]],
+        rtol=0,
+        atol=1e-9,
+    )

@@ -18,8 +18,12 @@ from upexdyn_mj.harness.experiments import load_experiment, load_family, stock_e
 from upexdyn_mj.harness.run import Request
 from upexdyn_mj.harness.states import read_states
 
-MODULE2_4 = RELEASE / "Benchmarking Simulations" / "3.3 Model with Millard-Schutte Matched Curves" / \
-    "MOBL_ARMS_module2_4_allmuscles.osim"
+MODULE2_4 = (
+    RELEASE
+    / "Benchmarking Simulations"
+    / "3.3 Model with Millard-Schutte Matched Curves"
+    / "MOBL_ARMS_module2_4_allmuscles.osim"
+)
 EMG_ELBOW = MS41 / "InputFiles" / "InputFiles_module4_OSimEMGDrivenSimulation" / "controls_EMG_elbow.sto"
 ELBOW = ["--free", "elbow_flexion", "--set", "shoulder_elv=25", "--set", "elbow_flexion=15"]
 
@@ -52,8 +56,11 @@ def test_module7_inputs_resolve_in_each_family(release_dir, tutorial33_dir, fami
 
 def test_an_input_no_family_has_names_every_place_looked(release_dir, tutorial33_dir):
     family = load_family("schutte2014")
-    with pytest.raises(DataNotFound, match=r"input file '\{inputs\}/nope.sto' of family schutte2014 not found: "
-                                           r"looked for .*ModelFiles/nope.sto and .*InputFiles/nope.sto"):
+    with pytest.raises(
+        DataNotFound,
+        match=r"input file '\{inputs\}/nope.sto' of family schutte2014 not found: "
+        r"looked for .*ModelFiles/nope.sto and .*InputFiles/nope.sto",
+    ):
         family.input_path("{inputs}/nope.sto")
 
 
@@ -67,10 +74,17 @@ def test_the_reach_starts_from_the_states_file_and_equilibrates_only_what_it_lac
     request = Request(experiment=experiment, family=load_family("ms41"))
     model = read_osim(request.model_path())
     info = describe(write_mjcf(model).spec)
-    start = resolve_start(experiment=experiment, muscles=[m.name for m in model.muscles], info=info,
-                          free=experiment.free, set_values={"pro_sup": 30.0},
-                          controls_path=request.input_path("controls"), states_path=request.input_path("states"),
-                          start_s=experiment.start_s, duration_s=experiment.duration_s)
+    start = resolve_start(
+        experiment=experiment,
+        muscles=[m.name for m in model.muscles],
+        info=info,
+        free=experiment.free,
+        set_values={"pro_sup": 30.0},
+        controls_path=request.input_path("controls"),
+        states_path=request.input_path("states"),
+        start_s=experiment.start_s,
+        duration_s=experiment.duration_s,
+    )
     states = read_states(request.input_path("states"), coordinates=list(info.coordinates))
     assert start.time_s == pytest.approx(0.62)
     assert start.values["elv_angle"] == states.values["elv_angle"]  # the states file over the experiment's pose
@@ -104,8 +118,15 @@ def test_activations_follow_the_controls_as_the_activation_dynamics_say(module2_
     p = _array(table.buffer, table.rows[i, 2])
     curve = controls.curves["BIClong"]
     # solve_ivp at tight tolerance on the exact curve; the controls are linear between 5 ms nodes
-    exact = solve_ivp(lambda t, a: [millard2012.activation_derivative(p, float(curve.at(t)), a[0])],
-                      (0.0, run.time_s[-1]), [0.0], t_eval=run.time_s, rtol=1e-10, atol=1e-12, max_step=1e-3)
+    exact = solve_ivp(
+        lambda t, a: [millard2012.activation_derivative(p, float(curve.at(t)), a[0])],
+        (0.0, run.time_s[-1]),
+        [0.0],
+        t_eval=run.time_s,
+        rtol=1e-10,
+        atol=1e-12,
+        max_step=1e-3,
+    )
     ours = run.muscle_states["BIClong/activation"]
     assert ours.max() > 0.05  # the muscle is driven
     # RK4 at 1 ms with the control held at each step's middle: second order where the rate switches between
@@ -117,21 +138,55 @@ def test_activations_follow_the_controls_as_the_activation_dynamics_say(module2_
 # With the paths computed once per step, the restart's first step has no previous exact path to carry a
 # secant from (its moment arms are held for the three stages between): 4e-7 rad and 1.2e-8 m of fibre at
 # 0.4 s here.
-@pytest.mark.parametrize(("evaluation", "tolerance_rad", "fibre_tolerance_m"),
-                         [("stage", 1e-7, 1e-8), ("step", 1e-6, 1e-7)])
-def test_a_forward_run_continues_from_its_own_states_file(module2_4_mjcf, tmp_path, evaluation, tolerance_rad,
-                                                          fibre_tolerance_m):
-    base = ["forward", "--model", str(module2_4_mjcf), "--controls", str(EMG_ELBOW), *ELBOW,
-            "--path-evaluation", evaluation]
+@pytest.mark.parametrize(
+    ("evaluation", "tolerance_rad", "fibre_tolerance_m"), [("stage", 1e-7, 1e-8), ("step", 1e-6, 1e-7)]
+)
+def test_a_forward_run_continues_from_its_own_states_file(
+    module2_4_mjcf, tmp_path, evaluation, tolerance_rad, fibre_tolerance_m
+):
+    base = [
+        "forward",
+        "--model",
+        str(module2_4_mjcf),
+        "--controls",
+        str(EMG_ELBOW),
+        *ELBOW,
+        "--path-evaluation",
+        evaluation,
+    ]
     assert main([*base, "--duration", "0.4", "--out", str(tmp_path / "whole")]) == 0
     assert main([*base, "--duration", "0.2", "--out", str(tmp_path / "first")]) == 0
     first = tmp_path / "first" / "forward_module2_4" / "states.sto"
     # the second half from the first half's last row: --start picks the row, the file gives the rest
-    assert main(["forward", "--model", str(module2_4_mjcf), "--controls", str(EMG_ELBOW), "--free", "elbow_flexion",
-                 "--set", "shoulder_elv=25", "--states", str(first), "--start", "0.2", "--duration", "0.2",
-                 "--path-evaluation", evaluation, "--out", str(tmp_path / "second")]) == 0
-    whole = read_states(tmp_path / "whole" / "forward_module2_4" / "states.sto", at_s=0.4,
-                        coordinates=["elbow_flexion"])
+    assert (
+        main(
+            [
+                "forward",
+                "--model",
+                str(module2_4_mjcf),
+                "--controls",
+                str(EMG_ELBOW),
+                "--free",
+                "elbow_flexion",
+                "--set",
+                "shoulder_elv=25",
+                "--states",
+                str(first),
+                "--start",
+                "0.2",
+                "--duration",
+                "0.2",
+                "--path-evaluation",
+                evaluation,
+                "--out",
+                str(tmp_path / "second"),
+            ]
+        )
+        == 0
+    )
+    whole = read_states(
+        tmp_path / "whole" / "forward_module2_4" / "states.sto", at_s=0.4, coordinates=["elbow_flexion"]
+    )
     second_dir = tmp_path / "second" / "forward_module2_4"
     second = read_states(second_dir / "states.sto", at_s=0.4, coordinates=["elbow_flexion"])
     # the same steps and controls; only the constraint solver's warm start differs at the restart
@@ -142,18 +197,38 @@ def test_a_forward_run_continues_from_its_own_states_file(module2_4_mjcf, tmp_pa
     assert metrics["start_s"] == pytest.approx(0.2) and "states" in metrics["inputs"]
 
 
-@pytest.mark.parametrize(("change", "pattern"), [
-    ("unknown", r"control 'NOPE' names no actuator of the model"),
-    ("short", r"--duration 1: the run would end at 1 s, past the end of its controls .*controls.sto at 0.1 s; at most "
-              r"0.12 s from the start at 0 s"),
-])
+@pytest.mark.parametrize(
+    ("change", "pattern"),
+    [
+        ("unknown", r"control 'NOPE' names no actuator of the model"),
+        (
+            "short",
+            r"--duration 1: the run would end at 1 s, past the end of its controls .*controls.sto at 0.1 s; at most "
+            r"0.12 s from the start at 0 s",
+        ),
+    ],
+)
 def test_bad_controls_are_refused_with_one_line(module2_4_mjcf, tmp_path, capsys, change, pattern):
     controls = tmp_path / "controls.sto"
     label = "NOPE" if change == "unknown" else "BIClong"
-    controls.write_text(f"c\nversion=1\nnRows=2\nnColumns=2\nendheader\ntime\t{label}\n0\t0.1\n"
-                        f"{'1' if change == 'unknown' else '0.1'}\t0.2\n")
-    code = main(["forward", "--model", str(module2_4_mjcf), "--controls", str(controls), *ELBOW,
-                 "--duration", "1", "--out", str(tmp_path / "out")])
+    controls.write_text(
+        f"c\nversion=1\nnRows=2\nnColumns=2\nendheader\ntime\t{label}\n0\t0.1\n"
+        f"{'1' if change == 'unknown' else '0.1'}\t0.2\n"
+    )
+    code = main(
+        [
+            "forward",
+            "--model",
+            str(module2_4_mjcf),
+            "--controls",
+            str(controls),
+            *ELBOW,
+            "--duration",
+            "1",
+            "--out",
+            str(tmp_path / "out"),
+        ]
+    )
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1 and "Traceback" not in err[0]
     assert str(controls) in err[0] and pytest.importorskip("re").search(pattern, err[0])
@@ -161,17 +236,46 @@ def test_bad_controls_are_refused_with_one_line(module2_4_mjcf, tmp_path, capsys
 
 
 def test_opensim_cannot_run_an_mjcf(module2_4_mjcf, tmp_path, capsys):
-    code = main(["forward", "--model", str(module2_4_mjcf), "--controls", str(EMG_ELBOW), *ELBOW,
-                 "--engine", "opensim", "--out", str(tmp_path)])
+    code = main(
+        [
+            "forward",
+            "--model",
+            str(module2_4_mjcf),
+            "--controls",
+            str(EMG_ELBOW),
+            *ELBOW,
+            "--engine",
+            "opensim",
+            "--out",
+            str(tmp_path),
+        ]
+    )
     assert code == 2 and "--engine opensim runs the .osim file, not an MJCF" in capsys.readouterr().err
 
 
 def test_a_states_file_naming_another_models_muscle_is_refused(module2_4_mjcf, tmp_path, capsys):
     states = tmp_path / "states.sto"
-    states.write_text("s\nversion=1\nnRows=1\nnColumns=3\ninDegrees=no\nendheader\ntime\telbow_flexion\t"
-                      "/forceset/NOPE/activation\n0\t0.3\t0.5\n")
-    code = main(["forward", "--model", str(module2_4_mjcf), "--controls", str(EMG_ELBOW), "--states", str(states),
-                 "--free", "elbow_flexion", "--duration", "0.1", "--out", str(tmp_path / "out")])
+    states.write_text(
+        "s\nversion=1\nnRows=1\nnColumns=3\ninDegrees=no\nendheader\ntime\telbow_flexion\t"
+        "/forceset/NOPE/activation\n0\t0.3\t0.5\n"
+    )
+    code = main(
+        [
+            "forward",
+            "--model",
+            str(module2_4_mjcf),
+            "--controls",
+            str(EMG_ELBOW),
+            "--states",
+            str(states),
+            "--free",
+            "elbow_flexion",
+            "--duration",
+            "0.1",
+            "--out",
+            str(tmp_path / "out"),
+        ]
+    )
     err = capsys.readouterr().err
     assert code == 2 and f"{states}: states for 'NOPE', which is no muscle of the model" in err
 
@@ -181,12 +285,17 @@ def test_opensim_reads_the_states_file(osim, module2_4_mjcf, tmp_path):
     from upexdyn_mj.harness.outcome import Outcome
     from upexdyn_mj.harness.results import write_outputs
 
-    columns = {"/jointset/elbow/elbow_flexion/value": np.array([0.3, 0.31]),
-               "/forceset/BIClong/activation": np.array([0.1, 0.2])}
-    outcome = Outcome({"experiment": "x", "family": "f", "engine": "mujoco", "scores": {}, "opensim_without": [],
-                       "wall_s": 0.1},
-                      np.array([0.0, 0.1]), {"elbow_flexion": np.array([17.0, 18.0])}, {"elbow_flexion": {}},
-                      states_columns=columns)
+    columns = {
+        "/jointset/elbow/elbow_flexion/value": np.array([0.3, 0.31]),
+        "/forceset/BIClong/activation": np.array([0.1, 0.2]),
+    }
+    outcome = Outcome(
+        {"experiment": "x", "family": "f", "engine": "mujoco", "scores": {}, "opensim_without": [], "wall_s": 0.1},
+        np.array([0.0, 0.1]),
+        {"elbow_flexion": np.array([17.0, 18.0])},
+        {"elbow_flexion": {}},
+        states_columns=columns,
+    )
     write_outputs(outcome, tmp_path)
     storage = osim.Storage(str(tmp_path / "states.sto"))
     labels = [storage.getColumnLabels().get(i) for i in range(storage.getColumnLabels().getSize())]
@@ -206,5 +315,6 @@ def test_a_recorded_opensim_failure_is_said_instead_of_running_it(tmp_path, monk
     path.parent.mkdir(parents=True)
     path.write_text("2026-12-15: PL Fiber velocity Newton method did not converge\n")
     note = reference_runs.recorded_failure("ms41", "module4_wrist")
-    assert note == (f"no OpenSim 4.6 run, as recorded in {path}: "
-                    "2026-12-15: PL Fiber velocity Newton method did not converge")
+    assert note == (
+        f"no OpenSim 4.6 run, as recorded in {path}: 2026-12-15: PL Fiber velocity Newton method did not converge"
+    )

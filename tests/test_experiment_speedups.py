@@ -44,8 +44,11 @@ def test_merged_slides_move_every_point_as_the_full_model_does(spec):
     assert "PECM1/default_0/x" in qpos  # a point on the thorax keeps its slides (see merge_slides)
     full_model = compile_spec(spec)
     full_info = describe(spec)
-    following = [full_model.joint(j).name for j in range(full_model.njnt)
-                 if full_info.root_coordinate(full_model.joint(j).name) == "shoulder_elv"]
+    following = [
+        full_model.joint(j).name
+        for j in range(full_model.njnt)
+        if full_info.root_coordinate(full_model.joint(j).name) == "shoulder_elv"
+    ]
     replaced = [name for name in following if name.rsplit("/", 1)[0] + "/xyz" in merged]
     assert locked.nv == len(following) - len(replaced) + len(merged)
     for angle in (-0.3, 0.2, 0.5, 1.4):
@@ -91,10 +94,17 @@ def test_drop_muscles_keeps_what_a_kept_tendon_uses(spec):
         assert data.ten_length[t] == before.ten_length[model.tendon(pruned.tendon(t).name).id]
 
 
-@pytest.mark.parametrize("curve", [mc.active_force_length(), mc.force_velocity(), mc.fiber_force_length(),
-                                   mc.tendon_force_length(), force_velocity_inverse(0.125, 0.25, 5.0, 0.075, 0.15,
-                                                                                    1.4, 0.6, 0.9)],
-                         ids=lambda c: c.name)
+@pytest.mark.parametrize(
+    "curve",
+    [
+        mc.active_force_length(),
+        mc.force_velocity(),
+        mc.fiber_force_length(),
+        mc.tendon_force_length(),
+        force_velocity_inverse(0.125, 0.25, 5.0, 0.075, 0.15, 1.4, 0.6, 0.9),
+    ],
+    ids=lambda c: c.name,
+)
 def test_the_guess_table_gives_the_same_curve(curve):
     """The table only starts the search for u, which stops at the same tolerance: values agree to rounding."""
     x = np.concatenate([np.linspace(curve.x0 - 0.1, curve.x1 + 0.1, 4001), curve.points[:, :, 0].ravel()])

@@ -26,8 +26,16 @@ SLIDER = """
 """
 
 
-def _run(h: float, k: float, *, qpos: float = 0.0, qvel: float = 0.0, controls: np.ndarray | None = None,
-         seconds: float = 1.0, passive: Callable[[mujoco.MjModel, mujoco.MjData], None] | None = None) -> str:
+def _run(
+    h: float,
+    k: float,
+    *,
+    qpos: float = 0.0,
+    qvel: float = 0.0,
+    controls: np.ndarray | None = None,
+    seconds: float = 1.0,
+    passive: Callable[[mujoco.MjModel, mujoco.MjData], None] | None = None,
+) -> str:
     """The message of the run's SimulationFailed (the test fails if the run holds); ``passive``: the
     ``mjcb_passive`` while it runs (set after compiling: MuJoCo's compiler runs the callback too)."""
     model = mujoco.MjModel.from_xml_string(SLIDER.format(h=h, k=k))
@@ -47,6 +55,7 @@ def _run(h: float, k: float, *, qpos: float = 0.0, qvel: float = 0.0, controls: 
 def test_a_force_turning_nan_past_a_position_is_the_model_whatever_the_step():
     """At 1 m/s the slider passes 0.5 m at t = 0.5 s, where the passive force turns NaN: the rerun at a
     tenth of the step fails there too."""
+
     def nan_past_half_a_metre(m, d):
         if d.qpos[0] > 0.5:
             d.qfrc_passive[0] = np.nan

@@ -64,8 +64,9 @@ def _hidden(folder: Path) -> list[str]:
     return [str(p) for p in folder.rglob(".*")]
 
 
-def _interrupt(argv: list[str], ready: Callable[[], bool], number: signal.Signals, cwd: Path,
-               marker: Path | None = None) -> tuple[int, float, str]:
+def _interrupt(
+    argv: list[str], ready: Callable[[], bool], number: signal.Signals, cwd: Path, marker: Path | None = None
+) -> tuple[int, float, str]:
     """Run ``upexdyn-run argv``, send ``number`` once ``ready()``; the exit code, the seconds from the signal
     to the exit, and stderr."""
     env = dict(os.environ)
@@ -131,8 +132,9 @@ def test_a_run_interrupted_while_it_writes_its_files_leaves_the_earlier_set_whol
     assert main(argv) == 0
     earlier = _snapshot(out)
     assert {"start.png", "end.png", "metrics.json"} <= {Path(name).name for name in earlier}
-    code, elapsed, err = _interrupt(argv + ["--overwrite"], _partial_of(out, "module1_elbow_demo"), signal.SIGTERM,
-                                    tmp_path)
+    code, elapsed, err = _interrupt(
+        argv + ["--overwrite"], _partial_of(out, "module1_elbow_demo"), signal.SIGTERM, tmp_path
+    )
     assert code == 130 and elapsed < EXIT_BOUND_S
     _assert_one_line(err, interrupted_line(None))
     assert _snapshot(out) == earlier and not _hidden(out)
@@ -161,14 +163,25 @@ def test_a_report_interrupted_keeps_the_earlier_report(tmp_path):
     """SIGINT while the suite runs: 0.05-0.15 s to the exit measured here, with ``--jobs 2`` too (its
     workers are ended, and multiprocessing's resource tracker says nothing)."""
     out = tmp_path / "report"
-    argv = ["report", "--family", "demo", "--experiment", "module1_elbow", "--experiment", "module1_wrist",
-            "--no-pictures", "--out", str(out)]
+    argv = [
+        "report",
+        "--family",
+        "demo",
+        "--experiment",
+        "module1_elbow",
+        "--experiment",
+        "module1_wrist",
+        "--no-pictures",
+        "--out",
+        str(out),
+    ]
     assert main(argv) == 0
     earlier = _snapshot(out)
     assert {"index.md", "index.html"} <= set(earlier)
     for extra in ([], ["--jobs", "2"]):
-        code, elapsed, err = _interrupt(argv + ["--overwrite"] + extra, _partial_of(tmp_path, "report"),
-                                        signal.SIGINT, tmp_path)
+        code, elapsed, err = _interrupt(
+            argv + ["--overwrite"] + extra, _partial_of(tmp_path, "report"), signal.SIGINT, tmp_path
+        )
         assert code == 130 and elapsed < EXIT_BOUND_S
         assert "Traceback" not in err and len(err.splitlines()) == 1 and "; nothing written" in err
         assert _snapshot(out) == earlier and not _hidden(tmp_path)
@@ -177,8 +190,17 @@ def test_a_report_interrupted_keeps_the_earlier_report(tmp_path):
 def test_a_conversion_interrupted_keeps_the_earlier_mjcf_and_report(tmp_path):
     """SIGINT between the MJCF and its report (both written aside, renamed together): 0.02-0.1 s to the
     exit measured here."""
-    argv = ["convert", str(DEMO_OSIM), "-o", str(tmp_path / "demo.xml"), "--report", str(tmp_path / "demo.json"),
-            "--no-fit", "--poses", "10"]
+    argv = [
+        "convert",
+        str(DEMO_OSIM),
+        "-o",
+        str(tmp_path / "demo.xml"),
+        "--report",
+        str(tmp_path / "demo.json"),
+        "--no-fit",
+        "--poses",
+        "10",
+    ]
     assert main(argv) == 0
     earlier = _snapshot(tmp_path)
     assert set(earlier) == {"demo.xml", "demo.json"}
@@ -195,8 +217,18 @@ def test_a_conversion_interrupted_keeps_the_earlier_mjcf_and_report(tmp_path):
 def test_a_path_report_interrupted_keeps_the_earlier_one(tmp_path):
     """SIGTERM while OpenSim samples the paths: 0.02-0.1 s to the exit measured here."""
     out = tmp_path / "paths"
-    argv = ["paths", str(DEMO_OSIM), "--out", str(out), "--no-plots", "--no-fit", "--sweep-points", "3",
-            "--random-poses", "5"]
+    argv = [
+        "paths",
+        str(DEMO_OSIM),
+        "--out",
+        str(out),
+        "--no-plots",
+        "--no-fit",
+        "--sweep-points",
+        "3",
+        "--random-poses",
+        "5",
+    ]
     assert main(argv) == 0
     earlier = _snapshot(out)
     assert set(earlier) == {"paths.json", "paths.md"}
@@ -270,8 +302,10 @@ def test_a_set_whose_writing_fails_leaves_the_destination_as_it_was(tmp_path):
 
     mjcf, report = tmp_path / "arm.xml", tmp_path / "arm.json"
     mjcf.write_text("earlier")
-    with pytest.raises(RuntimeError, match="the report failed"), staged_files([mjcf, report], overwrite=True) as (
-            new_mjcf, new_report):
+    with (
+        pytest.raises(RuntimeError, match="the report failed"),
+        staged_files([mjcf, report], overwrite=True) as (new_mjcf, new_report),
+    ):
         new_mjcf.write_text("new")
         raise RuntimeError("the report failed")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["arm.xml"] and mjcf.read_text() == "earlier"

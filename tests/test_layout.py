@@ -8,7 +8,9 @@ from pathlib import Path
 from conftest import REPO
 
 PACKAGES = ("converters", "upexdyn_mj")
-MAX_LINES = 400
+MAX_LINES = 500
+"""400 lines of the hand layout the code had until ruff format took over, which lays the same code out in about
+13 % more lines (34,638 -> 39,069 over the tracked Python): the largest module, millard2012.py, went 375 -> 495"""
 
 
 def _modules() -> dict[str, Path]:
@@ -37,15 +39,21 @@ def _imports(path: Path, name: str) -> list[tuple[str, list[str]]]:
     return found
 
 
-def test_no_module_is_longer_than_400_lines():
+def test_no_module_is_longer_than_500_lines():
     long = {name: n for name, path in _modules().items() if (n := len(path.read_text().splitlines())) > MAX_LINES}
     assert not long
 
 
 def test_no_private_name_is_imported_from_another_module():
     modules = _modules()
-    borrowed = [(name, module, n) for name, path in modules.items() for module, names in _imports(path, name)
-                if module in modules for n in names if n.startswith("_") and not n.startswith("__")]
+    borrowed = [
+        (name, module, n)
+        for name, path in modules.items()
+        for module, names in _imports(path, name)
+        if module in modules
+        for n in names
+        if n.startswith("_") and not n.startswith("__")
+    ]
     assert not borrowed
 
 
@@ -65,7 +73,7 @@ def test_no_import_cycles():
         state[node] = 1
         for target in sorted(graph[node]):
             if state[target] == 1:
-                cycles.append(trail[trail.index(target):] + [target] if target in trail else [node, target])
+                cycles.append(trail[trail.index(target) :] + [target] if target in trail else [node, target])
             elif state[target] == 0:
                 visit(target, trail + [target])
         state[node] = 2
@@ -78,10 +86,24 @@ def test_no_import_cycles():
 
 FLOORS = {
     "converters": ("upexdyn_mj", "opensim"),
-    "upexdyn_mj.runtime": ("opensim", "upexdyn_mj.opensim_engine", "upexdyn_mj.fitting", "upexdyn_mj.checks",
-                           "upexdyn_mj.harness", "upexdyn_mj.report", "upexdyn_mj.cli", "upexdyn_mj.pictures"),
-    "upexdyn_mj.opensim_engine": ("upexdyn_mj.runtime", "upexdyn_mj.fitting", "upexdyn_mj.checks",
-                                  "upexdyn_mj.harness", "upexdyn_mj.report", "upexdyn_mj.cli"),
+    "upexdyn_mj.runtime": (
+        "opensim",
+        "upexdyn_mj.opensim_engine",
+        "upexdyn_mj.fitting",
+        "upexdyn_mj.checks",
+        "upexdyn_mj.harness",
+        "upexdyn_mj.report",
+        "upexdyn_mj.cli",
+        "upexdyn_mj.pictures",
+    ),
+    "upexdyn_mj.opensim_engine": (
+        "upexdyn_mj.runtime",
+        "upexdyn_mj.fitting",
+        "upexdyn_mj.checks",
+        "upexdyn_mj.harness",
+        "upexdyn_mj.report",
+        "upexdyn_mj.cli",
+    ),
     "upexdyn_mj.bench_inputs": ("opensim", "upexdyn_mj.runtime", "upexdyn_mj.opensim_engine", "upexdyn_mj.checks"),
     "upexdyn_mj.harness": ("upexdyn_mj.report", "upexdyn_mj.cli"),
     "upexdyn_mj.checks": ("upexdyn_mj.report", "upexdyn_mj.cli"),
@@ -94,9 +116,14 @@ def _below(module: str, prefix: str) -> bool:
 
 
 def test_each_floor_imports_only_what_it_may():
-    crossings = sorted((name, module) for name, path in _modules().items() for floor, banned in FLOORS.items()
-                       if _below(name, floor) for module, _ in _imports(path, name)
-                       if any(_below(module, b) for b in banned))
+    crossings = sorted(
+        (name, module)
+        for name, path in _modules().items()
+        for floor, banned in FLOORS.items()
+        if _below(name, floor)
+        for module, _ in _imports(path, name)
+        if any(_below(module, b) for b in banned)
+    )
     assert not crossings
 
 

@@ -46,8 +46,11 @@ def ms41(request, release_dir, tmp_path_factory):
     if request.param == "undamped":
         path = tmp_path_factory.mktemp("undamped") / MS41_CMC.name
         # the file leaves fiber_damping out (OpenSim's default 0.1): add 0 to every Millard muscle
-        text, n = re.subn(r'(<Millard2012EquilibriumMuscle name="[^"]*">)', r"\1<fiber_damping>0</fiber_damping>",
-                          MS41_CMC.read_text())
+        text, n = re.subn(
+            r'(<Millard2012EquilibriumMuscle name="[^"]*">)',
+            r"\1<fiber_damping>0</fiber_damping>",
+            MS41_CMC.read_text(),
+        )
         assert n == 50
         path.write_text(text)
     return _load(osim, path)
@@ -83,17 +86,28 @@ def test_load_time_adjustments_equal_opensims(ms41):
         assert p[mm.HEIGHT] == pytest.approx(pen.getParallelogramHeight(), rel=1e-14, abs=1e-300)
         afl, fv = m.getActiveForceLengthCurve(), m.getForceVelocityCurve()
         x = np.linspace(-0.2, 2.2, 61)
-        for packed, curve in ((ours[name][1], afl), (ours[name][2], fv), (ours[name][4], m.getFiberForceLengthCurve()),
-                              (ours[name][5], m.getTendonForceLengthCurve())):
+        for packed, curve in (
+            (ours[name][1], afl),
+            (ours[name][2], fv),
+            (ours[name][4], m.getFiberForceLengthCurve()),
+            (ours[name][5], m.getTendonForceLengthCurve()),
+        ):
             got = np.array([curve_value_derivative(packed, float(t)) for t in x])
             ref = np.array([(curve.calcValue(float(t)), curve.calcDerivative(float(t), 1)) for t in x])
             np.testing.assert_allclose(got, ref, rtol=0, atol=1e-9)
         # the inverse force-velocity curve (a private member of the muscle): OpenSim's own class
         v = m.getForceVelocityCurve()
         near_c, near_e = v.getConcentricSlopeNearVmax(), v.getEccentricSlopeNearVmax()
-        ref_inv = osim.ForceVelocityInverseCurve(0.5 * near_c, near_c, v.getIsometricSlope(), 0.5 * near_e, near_e,
-                                                 v.getMaxEccentricVelocityForceMultiplier(),
-                                                 v.getConcentricCurviness(), v.getEccentricCurviness())
+        ref_inv = osim.ForceVelocityInverseCurve(
+            0.5 * near_c,
+            near_c,
+            v.getIsometricSlope(),
+            0.5 * near_e,
+            near_e,
+            v.getMaxEccentricVelocityForceMultiplier(),
+            v.getConcentricCurviness(),
+            v.getEccentricCurviness(),
+        )
         got = np.array([curve_value_derivative(ours[name][3], float(t)) for t in x])
         ref = np.array([(ref_inv.calcValue(float(t)), ref_inv.calcDerivative(float(t), 1)) for t in x])
         np.testing.assert_allclose(got, ref, rtol=0, atol=1e-9)
@@ -118,15 +132,22 @@ def test_derivatives_and_tendon_force_equal_opensims(ms41, name):
         length, speed = muscle.getLength(state), muscle.getLengtheningSpeed(state)
         adot = mm.activation_derivative(p, excitation, activation)
         v, force, fiber_force, phi, status = mm.fiber_velocity_and_force(
-            p, afl, fv, fvi, fpe, tfl, length, speed, activation, fiber)
+            p, afl, fv, fvi, fpe, tfl, length, speed, activation, fiber
+        )
         assert muscle.getExcitation(state) == excitation  # OpenSim clamps neither excitation (nor here)
         try:
             ref_v = muscle.getStateVariableDerivativeValue(state, "fiber_length")
         except RuntimeError:
             assert status == mm.FAILED
             continue
-        ref = np.array([muscle.getStateVariableDerivativeValue(state, "activation"), ref_v,
-                        muscle.getTendonForce(state), muscle.getFiberForce(state)])
+        ref = np.array(
+            [
+                muscle.getStateVariableDerivativeValue(state, "activation"),
+                ref_v,
+                muscle.getTendonForce(state),
+                muscle.getFiberForce(state),
+            ]
+        )
         assert muscle.getActivationDerivative(state) == ref[0]
         got = np.array([adot, v, force, fiber_force])
         np.testing.assert_allclose(got, ref, rtol=RTOL, atol=1e-12)
@@ -146,12 +167,18 @@ def test_rigid_tendon_force_equals_opensims(ms41):
             _random_pose(osim, model, state, rng)
         activation, excitation = rng.uniform(0.0, 1.0), rng.uniform(0.0, 1.0)
         realize_muscle_state(osim, model, state, muscle, activation, None, excitation)
-        force, fiber, v, status = mm.rigid_tendon_force(p, afl, fv, fpe, muscle.getLength(state),
-                                                        muscle.getLengtheningSpeed(state), activation)
-        np.testing.assert_allclose([force, fiber, v], [muscle.getTendonForce(state), muscle.getFiberLength(state),
-                                                       muscle.getFiberVelocity(state)], rtol=RTOL, atol=1e-12)
+        force, fiber, v, status = mm.rigid_tendon_force(
+            p, afl, fv, fpe, muscle.getLength(state), muscle.getLengtheningSpeed(state), activation
+        )
+        np.testing.assert_allclose(
+            [force, fiber, v],
+            [muscle.getTendonForce(state), muscle.getFiberLength(state), muscle.getFiberVelocity(state)],
+            rtol=RTOL,
+            atol=1e-12,
+        )
         assert mm.activation_derivative(p, excitation, activation) == pytest.approx(
-            muscle.getStateVariableDerivativeValue(state, "activation"), rel=1e-14)
+            muscle.getStateVariableDerivativeValue(state, "activation"), rel=1e-14
+        )
 
 
 @pytest.mark.parametrize("name", ELASTIC)
@@ -168,9 +195,9 @@ def test_equilibrium_fiber_length_equals_opensims(ms41, name):
         muscle.setStateVariableValue(state, "activation", activation)
         state.invalidateAll(osim.Stage(osim.Stage.Position))
         model.realizeVelocity(state)
-        fiber, force, _, status = mm.equilibrium_fiber_length(p, afl, fv, fpe, tfl, activation,
-                                                              muscle.getLength(state),
-                                                              muscle.getLengtheningSpeed(state))
+        fiber, force, _, status = mm.equilibrium_fiber_length(
+            p, afl, fv, fpe, tfl, activation, muscle.getLength(state), muscle.getLengtheningSpeed(state)
+        )
         try:
             muscle.computeEquilibrium(state)  # what Model::equilibrateMuscles calls, for this muscle only
         except RuntimeError as error:
@@ -212,13 +239,19 @@ def test_fiber_at_minimum_length_is_clamped_as_in_opensim(short_tendons, name):
         for activation in (0.005, 0.5):
             realize_muscle_state(osim, model, state, muscle, activation, fiber, 0.2)
             v, force, fiber_force, _, status = mm.fiber_velocity_and_force(
-                p, afl, fv, fvi, fpe, tfl, muscle.getLength(state), muscle.getLengtheningSpeed(state),
-                activation, fiber)
+                p, afl, fv, fvi, fpe, tfl, muscle.getLength(state), muscle.getLengtheningSpeed(state), activation, fiber
+            )
             assert status == (mm.CLAMPED if fiber <= p[mm.LMIN] else mm.OK)
             np.testing.assert_allclose(
-                [v, force, fiber_force], [muscle.getStateVariableDerivativeValue(state, "fiber_length"),
-                                          muscle.getTendonForce(state), muscle.getFiberForce(state)],
-                rtol=RTOL, atol=1e-12)
+                [v, force, fiber_force],
+                [
+                    muscle.getStateVariableDerivativeValue(state, "fiber_length"),
+                    muscle.getTendonForce(state),
+                    muscle.getFiberForce(state),
+                ],
+                rtol=RTOL,
+                atol=1e-12,
+            )
         assert muscle.getFiberLength(state) == max(fiber, p[mm.LMIN])
     # equilibrium with a slack tendon: the fibre ends at its lower bound (converged when the damped
     # model's zero active-force-length minimum makes the error vanish there, else OpenSim warns)

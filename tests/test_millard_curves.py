@@ -16,54 +16,150 @@ MS41_CMC = MS41 / "MOBL_ARMS_module6_7_CMC.osim"
 
 # Builder name -> OpenSim class, and property names in builder-argument order.
 CURVES = {
-    "active_force_length": ("ActiveForceLengthCurve", [
-        "min_norm_active_fiber_length", "transition_norm_fiber_length", "max_norm_active_fiber_length",
-        "shallow_ascending_slope", "minimum_value"]),
-    "force_velocity": ("ForceVelocityCurve", [
-        "concentric_slope_at_vmax", "concentric_slope_near_vmax", "isometric_slope", "eccentric_slope_at_vmax",
-        "eccentric_slope_near_vmax", "max_eccentric_velocity_force_multiplier", "concentric_curviness",
-        "eccentric_curviness"]),
-    "fiber_force_length": ("FiberForceLengthCurve", [
-        "strain_at_zero_force", "strain_at_one_norm_force", "stiffness_at_low_force",
-        "stiffness_at_one_norm_force", "curviness"]),
-    "tendon_force_length": ("TendonForceLengthCurve", [
-        "strain_at_one_norm_force", "stiffness_at_one_norm_force", "norm_force_at_toe_end", "curviness"]),
+    "active_force_length": (
+        "ActiveForceLengthCurve",
+        [
+            "min_norm_active_fiber_length",
+            "transition_norm_fiber_length",
+            "max_norm_active_fiber_length",
+            "shallow_ascending_slope",
+            "minimum_value",
+        ],
+    ),
+    "force_velocity": (
+        "ForceVelocityCurve",
+        [
+            "concentric_slope_at_vmax",
+            "concentric_slope_near_vmax",
+            "isometric_slope",
+            "eccentric_slope_at_vmax",
+            "eccentric_slope_near_vmax",
+            "max_eccentric_velocity_force_multiplier",
+            "concentric_curviness",
+            "eccentric_curviness",
+        ],
+    ),
+    "fiber_force_length": (
+        "FiberForceLengthCurve",
+        [
+            "strain_at_zero_force",
+            "strain_at_one_norm_force",
+            "stiffness_at_low_force",
+            "stiffness_at_one_norm_force",
+            "curviness",
+        ],
+    ),
+    "tendon_force_length": (
+        "TendonForceLengthCurve",
+        ["strain_at_one_norm_force", "stiffness_at_one_norm_force", "norm_force_at_toe_end", "curviness"],
+    ),
 }
 
 # Non-default parameter sets (keyword arguments of the builders).
 CASES = [
     ("active_force_length", {}),
-    ("active_force_length", dict(min_norm_active_fiber_length=0.5, transition_norm_fiber_length=0.75,
-                                 max_norm_active_fiber_length=1.6, shallow_ascending_slope=0.5, minimum_value=0.0)),
-    ("active_force_length", dict(min_norm_active_fiber_length=0.4, transition_norm_fiber_length=0.7,
-                                 max_norm_active_fiber_length=2.0, shallow_ascending_slope=0.9, minimum_value=0.2)),
-    ("active_force_length", dict(min_norm_active_fiber_length=0.45, transition_norm_fiber_length=0.8,
-                                 max_norm_active_fiber_length=1.7, shallow_ascending_slope=0.2, minimum_value=0.05)),
+    (
+        "active_force_length",
+        dict(
+            min_norm_active_fiber_length=0.5,
+            transition_norm_fiber_length=0.75,
+            max_norm_active_fiber_length=1.6,
+            shallow_ascending_slope=0.5,
+            minimum_value=0.0,
+        ),
+    ),
+    (
+        "active_force_length",
+        dict(
+            min_norm_active_fiber_length=0.4,
+            transition_norm_fiber_length=0.7,
+            max_norm_active_fiber_length=2.0,
+            shallow_ascending_slope=0.9,
+            minimum_value=0.2,
+        ),
+    ),
+    (
+        "active_force_length",
+        dict(
+            min_norm_active_fiber_length=0.45,
+            transition_norm_fiber_length=0.8,
+            max_norm_active_fiber_length=1.7,
+            shallow_ascending_slope=0.2,
+            minimum_value=0.05,
+        ),
+    ),
     ("force_velocity", {}),
-    ("force_velocity", dict(concentric_slope_at_vmax=0.05, concentric_slope_near_vmax=0.3, isometric_slope=4.0,
-                            eccentric_slope_at_vmax=0.02, eccentric_slope_near_vmax=0.2,
-                            max_eccentric_velocity_force_multiplier=1.6, concentric_curviness=0.5,
-                            eccentric_curviness=0.7)),
-    ("force_velocity", dict(concentric_slope_at_vmax=0.0, concentric_slope_near_vmax=0.15, isometric_slope=6.0,
-                            eccentric_slope_at_vmax=0.0, eccentric_slope_near_vmax=0.1,
-                            max_eccentric_velocity_force_multiplier=1.8, concentric_curviness=0.9,
-                            eccentric_curviness=0.3)),
-    ("force_velocity", dict(concentric_slope_at_vmax=0.1, concentric_slope_near_vmax=0.5, isometric_slope=3.0,
-                            eccentric_slope_at_vmax=0.05, eccentric_slope_near_vmax=0.3,
-                            max_eccentric_velocity_force_multiplier=1.5, concentric_curviness=0.2,
-                            eccentric_curviness=0.5)),
+    (
+        "force_velocity",
+        dict(
+            concentric_slope_at_vmax=0.05,
+            concentric_slope_near_vmax=0.3,
+            isometric_slope=4.0,
+            eccentric_slope_at_vmax=0.02,
+            eccentric_slope_near_vmax=0.2,
+            max_eccentric_velocity_force_multiplier=1.6,
+            concentric_curviness=0.5,
+            eccentric_curviness=0.7,
+        ),
+    ),
+    (
+        "force_velocity",
+        dict(
+            concentric_slope_at_vmax=0.0,
+            concentric_slope_near_vmax=0.15,
+            isometric_slope=6.0,
+            eccentric_slope_at_vmax=0.0,
+            eccentric_slope_near_vmax=0.1,
+            max_eccentric_velocity_force_multiplier=1.8,
+            concentric_curviness=0.9,
+            eccentric_curviness=0.3,
+        ),
+    ),
+    (
+        "force_velocity",
+        dict(
+            concentric_slope_at_vmax=0.1,
+            concentric_slope_near_vmax=0.5,
+            isometric_slope=3.0,
+            eccentric_slope_at_vmax=0.05,
+            eccentric_slope_near_vmax=0.3,
+            max_eccentric_velocity_force_multiplier=1.5,
+            concentric_curviness=0.2,
+            eccentric_curviness=0.5,
+        ),
+    ),
     ("fiber_force_length", {}),
     ("fiber_force_length", dict(strain_at_zero_force=0.0, strain_at_one_norm_force=0.5)),
-    ("fiber_force_length", dict(strain_at_zero_force=0.1, strain_at_one_norm_force=0.6, stiffness_at_low_force=0.2,
-                                stiffness_at_one_norm_force=4.0, curviness=0.5)),
-    ("fiber_force_length", dict(strain_at_zero_force=-0.05, strain_at_one_norm_force=0.8,
-                                stiffness_at_low_force=0.1, stiffness_at_one_norm_force=3.0, curviness=0.9)),
+    (
+        "fiber_force_length",
+        dict(
+            strain_at_zero_force=0.1,
+            strain_at_one_norm_force=0.6,
+            stiffness_at_low_force=0.2,
+            stiffness_at_one_norm_force=4.0,
+            curviness=0.5,
+        ),
+    ),
+    (
+        "fiber_force_length",
+        dict(
+            strain_at_zero_force=-0.05,
+            strain_at_one_norm_force=0.8,
+            stiffness_at_low_force=0.1,
+            stiffness_at_one_norm_force=3.0,
+            curviness=0.9,
+        ),
+    ),
     ("tendon_force_length", {}),
     ("tendon_force_length", dict(strain_at_one_norm_force=0.04)),
-    ("tendon_force_length", dict(strain_at_one_norm_force=0.06, stiffness_at_one_norm_force=30.0,
-                                 norm_force_at_toe_end=0.5, curviness=0.7)),
-    ("tendon_force_length", dict(strain_at_one_norm_force=0.1, stiffness_at_one_norm_force=15.0,
-                                 norm_force_at_toe_end=0.8, curviness=0.2)),
+    (
+        "tendon_force_length",
+        dict(strain_at_one_norm_force=0.06, stiffness_at_one_norm_force=30.0, norm_force_at_toe_end=0.5, curviness=0.7),
+    ),
+    (
+        "tendon_force_length",
+        dict(strain_at_one_norm_force=0.1, stiffness_at_one_norm_force=15.0, norm_force_at_toe_end=0.8, curviness=0.2),
+    ),
 ]
 
 

@@ -26,11 +26,14 @@ def schutte2014(tutorial33_dir):
 
 
 @pytest.mark.requires_release
-@pytest.mark.parametrize("experiment,coordinate", [
-    ("module1_wrist", "flexion"),
-    ("module1_elbow", "elbow_flexion"),
-    ("module1_shoulder", "shoulder_elv"),
-])
+@pytest.mark.parametrize(
+    "experiment,coordinate",
+    [
+        ("module1_wrist", "flexion"),
+        ("module1_elbow", "elbow_flexion"),
+        ("module1_shoulder", "shoulder_elv"),
+    ],
+)
 def test_module1_ms41_matches_published_and_opensim_within_0_05_deg(osim, ms41, experiment, coordinate):
     outcome = run(Request(experiment=load_experiment(experiment), family=ms41))
     scores = _scores(outcome, coordinate)
@@ -50,8 +53,7 @@ def test_module1_schutte2014_elbow_matches_opensim_within_0_05_deg(osim, schutte
 
 @pytest.mark.requires_release
 def test_module1_ms41_elbow_from_70_deg_matches_live_opensim_within_0_05_deg(osim, ms41):
-    outcome = run(Request(experiment=load_experiment("module1_elbow"), family=ms41,
-                          set_values={"elbow_flexion": 70.0}))
+    outcome = run(Request(experiment=load_experiment("module1_elbow"), family=ms41, set_values={"elbow_flexion": 70.0}))
     assert outcome.metrics["stock"] is False
     assert outcome.metrics["pose"]["elbow_flexion"] == 70.0
     assert outcome.trajectory_deg["elbow_flexion"][0] == pytest.approx(70.0, abs=1e-9)
@@ -60,8 +62,9 @@ def test_module1_ms41_elbow_from_70_deg_matches_live_opensim_within_0_05_deg(osi
 
 @pytest.mark.requires_release  # about 1 s with the live OpenSim run: not "slow"
 def test_module1_ms41_shoulder_from_60_deg_matches_live_opensim_within_0_05_deg(osim, ms41):
-    outcome = run(Request(experiment=load_experiment("module1_shoulder"), family=ms41,
-                          set_values={"shoulder_elv": 60.0}))
+    outcome = run(
+        Request(experiment=load_experiment("module1_shoulder"), family=ms41, set_values={"shoulder_elv": 60.0})
+    )
     assert outcome.trajectory_deg["shoulder_elv"][0] == pytest.approx(60.0, abs=1e-9)
     assert _scores(outcome, "shoulder_elv")["opensim"]["rmse_deg"] <= RMSE_DEG
 

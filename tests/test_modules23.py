@@ -31,11 +31,16 @@ def _bound(measured_deg: float) -> float:
 
 # (RMSE, |final posture - OpenSim's|) [deg] like for like against OpenSim 4.6, measured 2026-12-22
 MEASURED_DEG = {
-    ("ms41", "module2_shoulder"): (0.0128, 0.0104), ("ms41", "module3_shoulder"): (0.0148, 0.0225),
-    ("ms41", "module3_elbow"): (0.0039, 0.00013), ("ms41", "module2_elbow"): (0.0018, 0.00006),
-    ("ms41", "module2_wrist"): (0.0001, 0.00002), ("ms41", "module3_wrist"): (0.00003, 0.00002),
-    ("schutte2014", "module2_shoulder"): (0.0158, 0.0123), ("schutte2014", "module3_shoulder"): (0.00065, 0.00045),
-    ("schutte2014", "module2_elbow"): (0.1352, 0.0414), ("schutte2014", "module3_elbow"): (0.0087, 0.00033),
+    ("ms41", "module2_shoulder"): (0.0128, 0.0104),
+    ("ms41", "module3_shoulder"): (0.0148, 0.0225),
+    ("ms41", "module3_elbow"): (0.0039, 0.00013),
+    ("ms41", "module2_elbow"): (0.0018, 0.00006),
+    ("ms41", "module2_wrist"): (0.0001, 0.00002),
+    ("ms41", "module3_wrist"): (0.00003, 0.00002),
+    ("schutte2014", "module2_shoulder"): (0.0158, 0.0123),
+    ("schutte2014", "module3_shoulder"): (0.00065, 0.00045),
+    ("schutte2014", "module2_elbow"): (0.1352, 0.0414),
+    ("schutte2014", "module3_elbow"): (0.0087, 0.00033),
 }
 
 
@@ -65,8 +70,9 @@ def test_ms41_elbow_misses_the_published_result_by_edcms_detour_alone(release_di
     assert scores["published"]["rmse_deg"] > 5.0  # EDCM's detour, in OpenSim 4.6 and in MuJoCo alike
 
 
-@pytest.mark.parametrize("experiment, rmse_deg, final_deg", [("module2_wrist", 0.0411, 0.0184),
-                                                             ("module3_wrist", 0.0485, 0.0211)])
+@pytest.mark.parametrize(
+    "experiment, rmse_deg, final_deg", [("module2_wrist", 0.0411, 0.0184), ("module3_wrist", 0.0485, 0.0211)]
+)
 def test_schutte2014_wrist_follows_opensim(tutorial33_dir, osim, experiment, rmse_deg, final_deg):
     """Like for like against OpenSim 4.6 (measured 2026-12-22; 1.2 deg when the fitted tendons ran it, issue 4)."""
     scores = _scores(experiment, "schutte2014")["opensim"]

@@ -17,11 +17,15 @@ from upexdyn_mj.harness.scoring import score
 from upexdyn_mj.harness.storage import read_storage
 
 
-@pytest.mark.parametrize(("experiment", "limit_deg"), [
-    # measured: elbow 0.062 deg RMSE (max 0.17), shoulder 0.0013 (max 0.0035); the published runs are
-    # sampled sparsely and the reference at its own steps, so the limits leave twice that
-    ("module4_elbow", 0.15), ("module4_shoulder", 0.005),
-])
+@pytest.mark.parametrize(
+    ("experiment", "limit_deg"),
+    [
+        # measured: elbow 0.062 deg RMSE (max 0.17), shoulder 0.0013 (max 0.0035); the published runs are
+        # sampled sparsely and the reference at its own steps, so the limits leave twice that
+        ("module4_elbow", 0.15),
+        ("module4_shoulder", 0.005),
+    ],
+)
 def test_opensim_without_edcm_reproduces_the_published_module4(release_dir, experiment, limit_deg):
     family = load_family("ms41")
     spec = load_experiment(experiment)
@@ -38,13 +42,17 @@ def _scores(experiment: str, family: str, paths: str) -> dict:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(("family", "experiment", "paths", "rmse_deg", "max_deg"), [
-    # the path engine: OpenSim's own paths; measured 0.018/0.045 (elbow) and 0.005/0.011 (shoulder)
-    ("ms41", "module4_elbow", "opensim", 0.05, 0.1),
-    ("ms41", "module4_shoulder", "opensim", 0.02, 0.05),
-])
-def test_module4_follows_opensim_like_for_like(release_dir, tutorial33_dir, osim, family, experiment, paths,
-                                               rmse_deg, max_deg):
+@pytest.mark.parametrize(
+    ("family", "experiment", "paths", "rmse_deg", "max_deg"),
+    [
+        # the path engine: OpenSim's own paths; measured 0.018/0.045 (elbow) and 0.005/0.011 (shoulder)
+        ("ms41", "module4_elbow", "opensim", 0.05, 0.1),
+        ("ms41", "module4_shoulder", "opensim", 0.02, 0.05),
+    ],
+)
+def test_module4_follows_opensim_like_for_like(
+    release_dir, tutorial33_dir, osim, family, experiment, paths, rmse_deg, max_deg
+):
     for coordinate, entry in _scores(experiment, family, paths).items():
         assert entry["opensim"]["rmse_deg"] < rmse_deg, coordinate
         assert entry["opensim"]["max_abs_deg"] < max_deg, coordinate

@@ -44,8 +44,11 @@ def test_load_without_slides_keeps_every_joint_but_the_moving_points(demo):
     spec = upexdyn_mj.load_spec(path)
     bodies = moving_point_bodies(spec)
     assert sorted(bodies) == ["DEM_BIC/DEM_BIC-P4", "DEM_BRA/DEM_BRA-P2"]
-    slides = [j for j in range(whole.njnt) if mujoco.mj_id2name(whole, mujoco.mjtObj.mjOBJ_BODY,
-                                                                  whole.jnt_bodyid[j]) in bodies]
+    slides = [
+        j
+        for j in range(whole.njnt)
+        if mujoco.mj_id2name(whole, mujoco.mjtObj.mjOBJ_BODY, whole.jnt_bodyid[j]) in bodies
+    ]
     assert len(slides) == 6
     assert slim.nv == whole.nv - 6 and slim.neq == whole.neq - 6
     kept = {slim.joint(j).name for j in range(slim.njnt)}
@@ -141,9 +144,11 @@ def test_an_experiment_without_slides_leaves_out_the_same_muscles(release_dir, f
     slim = prepare(spec, free=free, values=values, moving_slides=False)
     assert slim.idle_muscles == whole.idle_muscles and slim.model.nu == whole.model.nu
     moving = set(moving_point_bodies(spec))
-    joints = {whole.model.joint(j).name: whole.model.body(whole.model.jnt_bodyid[j]).name
-              for j in range(whole.model.njnt)}
+    joints = {
+        whole.model.joint(j).name: whole.model.body(whole.model.jnt_bodyid[j]).name for j in range(whole.model.njnt)
+    }
     assert {slim.model.joint(j).name for j in range(slim.model.njnt)} == {
-        name for name, body in joints.items() if body not in moving}
+        name for name, body in joints.items() if body not in moving
+    }
     if free == ["shoulder_elv"]:  # the moving points of the shoulder's muscles follow it (merged slides)
         assert slim.model.nv < whole.model.nv and slim.model.neq < whole.model.neq

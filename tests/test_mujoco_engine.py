@@ -61,5 +61,6 @@ def test_a_run_rolled_out_in_chunks_is_the_one_rollout_to_the_bit(spec, monkeypa
     assert len(whole.time_s) == 371
     np.testing.assert_array_equal(chunked.time_s, whole.time_s)
     np.testing.assert_array_equal(chunked.coordinates["elbow_flexion"], whole.coordinates["elbow_flexion"])
-    np.testing.assert_array_equal(chunked.muscle_states["BIClong/fiber_length"],
-                                  whole.muscle_states["BIClong/fiber_length"])
+    np.testing.assert_array_equal(
+        chunked.muscle_states["BIClong/fiber_length"], whole.muscle_states["BIClong/fiber_length"]
+    )

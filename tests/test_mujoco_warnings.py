@@ -97,8 +97,10 @@ def test_the_report_row_of_a_run_opensim_fails_too_says_what_is_recorded_of_it()
     known = with_recorded_failure(failure, family.name, experiment.name)
     entry = Entry("ms41", experiment, None, None, str(known), 0.0, known.summary)
     cell = fidelity_table([entry], "ms41").rows[0][2]
-    assert cell.startswith("failed: unstable at t = 1.5040 s: a singularity. OpenSim 4.6 has no run of it either, "
-                           "as recorded in reference_results/opensim46/ms41/module4_wrist.failed.txt: ")
+    assert cell.startswith(
+        "failed: unstable at t = 1.5040 s: a singularity. OpenSim 4.6 has no run of it either, "
+        "as recorded in reference_results/opensim46/ms41/module4_wrist.failed.txt: "
+    )
     assert "stops at t = 1.50099 s" in cell and "PL Fiber velocity Newton method did not converge" in cell
     assert str(known).startswith("the diagnosis with its measurements. OpenSim 4.6 has no run of it either")
     unrecorded = with_recorded_failure(failure, family.name, "module4_elbow")

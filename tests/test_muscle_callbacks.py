@@ -62,9 +62,10 @@ def test_callbacks_give_the_reference_derivatives_and_force(schutte):
         row = table.rows[i]
         arrays = [muscle_callbacks._array(table.buffer, row[2 + k]) for k in range(4)]
         adr = compiled.actuator_actadr[i]
-        expected = schutte1993.derivatives(*arrays, data.actuator_length[i], data.actuator_velocity[i],
-                                           data.ctrl[i], data.act[adr], data.act[adr + 1])
-        np.testing.assert_allclose(data.act_dot[adr:adr + 2], expected[:2], rtol=1e-12, atol=1e-12)
+        expected = schutte1993.derivatives(
+            *arrays, data.actuator_length[i], data.actuator_velocity[i], data.ctrl[i], data.act[adr], data.act[adr + 1]
+        )
+        np.testing.assert_allclose(data.act_dot[adr : adr + 2], expected[:2], rtol=1e-12, atol=1e-12)
         assert data.actuator_force[i] == pytest.approx(-expected[2], rel=1e-12, abs=1e-9)
         assert data.actuator_force[i] <= 0.0  # muscles pull
     # the tendon forces reach the joints as -ten_J^T F, through MuJoCo's own transmission
@@ -76,8 +77,7 @@ def test_relaxed_fibres_sit_at_their_backward_euler_point(schutte):
     relaxation_steps); the others are exactly the reference."""
     model, compiled = schutte
     compiled.opt.timestep = 5e-4
-    data, table = _random_muscle_state(compiled, activation=0.2, excitation=(0.0, 1.0), spread=0.02, seed=7,
-                                       relax=True)
+    data, table = _random_muscle_state(compiled, activation=0.2, excitation=(0.0, 1.0), spread=0.02, seed=7, relax=True)
     steps = muscle_callbacks.relaxation_steps(table, 5e-4)
     assert np.all(steps > 0)  # Schutte's damping of 0.017 makes every fibre stiff at 0.5 ms
     for i in range(len(model.muscles)):
@@ -86,8 +86,9 @@ def test_relaxed_fibres_sit_at_their_backward_euler_point(schutte):
         adr = compiled.actuator_actadr[i]
         rate = data.act_dot[adr + 1]
         point = data.act[adr + 1] + steps[i] * rate
-        expected = schutte1993.derivatives(*arrays, data.actuator_length[i], data.actuator_velocity[i],
-                                           data.ctrl[i], data.act[adr], point)
+        expected = schutte1993.derivatives(
+            *arrays, data.actuator_length[i], data.actuator_velocity[i], data.ctrl[i], data.act[adr], point
+        )
         assert rate == pytest.approx(expected[1], rel=1e-7, abs=1e-9)  # the solve stops at 1e-13 m
         assert data.actuator_force[i] == pytest.approx(-expected[2], rel=1e-7, abs=1e-6)
 
@@ -101,8 +102,9 @@ def test_idle_muscles_are_left_out_without_changing_the_motion(schutte):
     spec = write_mjcf(schutte[0]).spec
     forces = []
     for drop in (False, True):
-        ex = prepare(spec, free=["elbow_flexion"], values={"elbow_flexion": 0.7, "pro_sup": 0.5},
-                     drop_idle_muscles=drop)
+        ex = prepare(
+            spec, free=["elbow_flexion"], values={"elbow_flexion": 0.7, "pro_sup": 0.5}, drop_idle_muscles=drop
+        )
         data = mujoco.MjData(ex.model)
         data.qpos[:] = ex.initial_qpos
         data.qvel[:] = 1.0
@@ -141,8 +143,9 @@ def test_passive_elbow_drop_runs_and_halving_the_step_changes_little(schutte):
     pose = {"elbow_flexion": np.deg2rad(40.0), "r_z": 0.0}
     finals = {}
     for muscles, dt in (("none", 5e-4), ("passive", 5e-4), ("passive", 2.5e-4)):
-        run = simulate(prepare(spec, free=["elbow_flexion"], values=pose, timestep_s=dt), duration_s=1.0,
-                       muscles=muscles)
+        run = simulate(
+            prepare(spec, free=["elbow_flexion"], values=pose, timestep_s=dt), duration_s=1.0, muscles=muscles
+        )
         finals[(muscles, dt)] = np.rad2deg(run.coordinates["elbow_flexion"][-1])
     assert np.isfinite(list(finals.values())).all()
     assert abs(finals[("passive", 5e-4)] - finals[("none", 5e-4)]) > 1.0
@@ -168,14 +171,25 @@ def test_millard_muscles_from_the_mjcf_equal_the_reference_from_the_osim(millard
         p, afl, fv, fv_inv, fpe, tfl = millard2012.pack_muscle(muscle)
         adr = compiled.actuator_actadr[i]
         if muscle.ignore_tendon_compliance:  # PECM1: rigid tendon, the fibre state is unused
-            force, _, _, _ = millard2012.rigid_tendon_force(p, afl, fv, fpe, data.actuator_length[i],
-                                                            data.actuator_velocity[i], data.act[adr])
+            force, _, _, _ = millard2012.rigid_tendon_force(
+                p, afl, fv, fpe, data.actuator_length[i], data.actuator_velocity[i], data.act[adr]
+            )
             velocity = 0.0
         else:
             velocity, force, _, _, _ = millard2012.fiber_velocity_and_force(
-                p, afl, fv, fv_inv, fpe, tfl, data.actuator_length[i], data.actuator_velocity[i], data.act[adr],
-                data.act[adr + 1])
-        assert data.act_dot[adr] == pytest.approx(millard2012.activation_derivative(p, data.ctrl[i], data.act[adr]),
-                                                  rel=1e-12)
+                p,
+                afl,
+                fv,
+                fv_inv,
+                fpe,
+                tfl,
+                data.actuator_length[i],
+                data.actuator_velocity[i],
+                data.act[adr],
+                data.act[adr + 1],
+            )
+        assert data.act_dot[adr] == pytest.approx(
+            millard2012.activation_derivative(p, data.ctrl[i], data.act[adr]), rel=1e-12
+        )
         assert data.act_dot[adr + 1] == pytest.approx(velocity, rel=1e-10, abs=1e-12)
         assert data.actuator_force[i] == pytest.approx(-force, rel=1e-10, abs=1e-9)

@@ -23,8 +23,12 @@ ANSWERS = references_dir()
 
 def _module6_7(family: str, release_dir: Path, tutorial33_dir: Path) -> Path:
     if family == "ms41":
-        return (release_dir / "Benchmarking Simulations" / "4.1 Model with Millard-Schutte Matched Curves"
-                / "MOBL_ARMS_module6_7_CMC.osim")
+        return (
+            release_dir
+            / "Benchmarking Simulations"
+            / "4.1 Model with Millard-Schutte Matched Curves"
+            / "MOBL_ARMS_module6_7_CMC.osim"
+        )
     return tutorial33_dir / "ModelFiles" / "MoBL_ARMS_module6_7_CMC.osim"
 
 
@@ -42,8 +46,7 @@ def test_every_muscle_is_checked(checked):
     family, report = checked
     assert report["summary"]["muscles"] == 50
     kinds = {r["kind"] for r in report["muscles"].values()}
-    assert kinds == {"ms41": {"Millard2012EquilibriumMuscle"},
-                     "schutte2014": {"Schutte1993Muscle_Deprecated"}}[family]
+    assert kinds == {"ms41": {"Millard2012EquilibriumMuscle"}, "schutte2014": {"Schutte1993Muscle_Deprecated"}}[family]
 
 
 def test_static_forces_match_opensim(checked):
@@ -54,8 +57,9 @@ def test_static_forces_match_opensim(checked):
 
 def test_dynamic_forces_match_opensim(checked):
     _, report = checked
-    worst = {n: r["dynamic_rms_pct"] for n, r in report["muscles"].items()
-             if r["dynamic_rms_pct"] > DYNAMIC_RMS_GOAL_PCT}
+    worst = {
+        n: r["dynamic_rms_pct"] for n, r in report["muscles"].items() if r["dynamic_rms_pct"] > DYNAMIC_RMS_GOAL_PCT
+    }
     assert not worst
 
 
@@ -91,10 +95,21 @@ def test_explicit_integration_of_a_stiff_fibre_fails(release_dir, tutorial33_dir
 
 
 def test_cli_writes_the_report(tmp_path, release_dir):
-    model = (release_dir / "Benchmarking Simulations" / "4.1 Model with Millard-Schutte Matched Curves"
-             / "MOBL_ARMS_module6_7_CMC.osim")
-    args = ["muscles", str(model), "--out", str(tmp_path), "--answers", str(ANSWERS / "ms41" / "muscle_check.json"),
-            "--no-plots"]
+    model = (
+        release_dir
+        / "Benchmarking Simulations"
+        / "4.1 Model with Millard-Schutte Matched Curves"
+        / "MOBL_ARMS_module6_7_CMC.osim"
+    )
+    args = [
+        "muscles",
+        str(model),
+        "--out",
+        str(tmp_path),
+        "--answers",
+        str(ANSWERS / "ms41" / "muscle_check.json"),
+        "--no-plots",
+    ]
     assert main(args) == 0
     assert (tmp_path / "muscles.json").is_file() and "PECM1" in (tmp_path / "muscles.md").read_text()
     assert main(args) == 2  # nothing is overwritten without --overwrite

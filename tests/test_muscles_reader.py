@@ -18,11 +18,26 @@ from converters.osim import read_osim
 CMC = "MOBL_ARMS_module6_7_CMC.osim"
 TUTORIAL_CMC = "ModelFiles/MoBL_ARMS_module6_7_CMC.osim"
 TUTORIAL_MODULE3 = "ModelFiles/MoBL_ARMS_module3_samemuscles.osim"
-_COMMON = ("max_isometric_force", "optimal_fiber_length", "tendon_slack_length", "pennation_angle_at_optimal",
-           "max_contraction_velocity", "ignore_tendon_compliance", "ignore_activation_dynamics",
-           "min_control", "max_control")
-_MILLARD = ("default_activation", "minimum_activation", "activation_time_constant",
-            "deactivation_time_constant", "fiber_damping", "default_fiber_length", "maximum_pennation_angle")
+_COMMON = (
+    "max_isometric_force",
+    "optimal_fiber_length",
+    "tendon_slack_length",
+    "pennation_angle_at_optimal",
+    "max_contraction_velocity",
+    "ignore_tendon_compliance",
+    "ignore_activation_dynamics",
+    "min_control",
+    "max_control",
+)
+_MILLARD = (
+    "default_activation",
+    "minimum_activation",
+    "activation_time_constant",
+    "deactivation_time_constant",
+    "fiber_damping",
+    "default_fiber_length",
+    "maximum_pennation_angle",
+)
 _SCHUTTE = ("time_scale", "activation1", "activation2", "damping")
 
 
@@ -61,7 +76,8 @@ def test_defaults_recorded(ms41_model, schutte_model):
     assert delt1.curves.force_velocity.concentric_curviness == 0.6
     assert delt1.curves.force_velocity.eccentric_curviness == 0.9
     assert {"activation_time_constant", "fiber_damping", "ForceVelocityCurve.eccentric_curviness"} <= set(
-        delt1.defaulted)
+        delt1.defaulted
+    )
     assert "max_isometric_force" not in delt1.defaulted
     defaulted = {m.name for m in schutte_model.muscles if "time_scale" in m.defaulted}
     assert len(defaulted) == 2
@@ -123,8 +139,9 @@ def test_every_schutte_parameter_equals_opensim(schutte_model, tutorial33_dir: P
             xs = np.concatenate([knots, (knots[:-1] + knots[1:]) / 2, [knots[0] - 1, knots[-1] + 1]])
             xs = np.concatenate([xs, np.linspace(-0.1, 2.0, 43)])
             expected = [spline.calcValue(osim.Vector(1, float(x))) for x in xs]
-            np.testing.assert_allclose(getattr(curves, name).value(xs), expected, rtol=1e-12, atol=1e-12,
-                                       err_msg=f"{ours.name} {name}")
+            np.testing.assert_allclose(
+                getattr(curves, name).value(xs), expected, rtol=1e-12, atol=1e-12, err_msg=f"{ours.name} {name}"
+            )
 
 
 # --- hand-made files ---------------------------------------------------------
@@ -132,15 +149,16 @@ def test_every_schutte_parameter_equals_opensim(schutte_model, tutorial33_dir: P
 _MUSCLE_RE = re.compile(r'<Millard2012EquilibriumMuscle name="([^"]+)".*?</Millard2012EquilibriumMuscle>', re.S)
 
 
-@pytest.mark.parametrize(("tag", "value"), [("max_isometric_force", "-1"), ("optimal_fiber_length", "0"),
-                                            ("optimal_fiber_length", "-0.1")])
+@pytest.mark.parametrize(
+    ("tag", "value"), [("max_isometric_force", "-1"), ("optimal_fiber_length", "0"), ("optimal_fiber_length", "-0.1")]
+)
 def test_bad_values_raise_parse_error_naming_file_and_element(tmp_path: Path, tag: str, value: str):
     text = DEMO_OSIM.read_text()
     match = _MUSCLE_RE.search(text)
     muscle, count = re.subn(f"<{tag}>[^<]*</{tag}>", f"<{tag}>{value}</{tag}>", match.group(0))
     assert count == 1
     path = tmp_path / "bad.osim"
-    path.write_text(text[:match.start()] + muscle + text[match.end():])
+    path.write_text(text[: match.start()] + muscle + text[match.end() :])
     with pytest.raises(ParseError) as info:
         read_osim(path)
     assert str(path) in str(info.value)

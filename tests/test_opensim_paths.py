@@ -17,8 +17,15 @@ from upexdyn_mj.opensim_engine import paths as op
 
 SEVEN = ["elv_angle", "shoulder_elv", "shoulder_rot", "elbow_flexion", "pro_sup", "deviation", "flexion"]
 SHOULDER = SEVEN[:3]
-POSE = {"elv_angle": 0.5, "shoulder_elv": 0.8, "shoulder_rot": 0.3, "elbow_flexion": 1.2,
-        "pro_sup": 0.4, "deviation": 0.1, "flexion": 0.3}
+POSE = {
+    "elv_angle": 0.5,
+    "shoulder_elv": 0.8,
+    "shoulder_rot": 0.3,
+    "elbow_flexion": 1.2,
+    "pro_sup": 0.4,
+    "deviation": 0.1,
+    "flexion": 0.3,
+}
 
 
 @pytest.fixture(scope="module")
@@ -77,13 +84,23 @@ def test_crossed_coordinates_match_moment_arms(cmc: Path, crossed: dict[str, lis
 
 
 @pytest.mark.requires_release
-@pytest.mark.parametrize("muscle, coord", [("DELT1", "shoulder_elv"), ("CORB", "shoulder_elv"),
-                                           ("BRA", "elbow_flexion"), ("ECRB", "elbow_flexion"),
-                                           ("EDCM", "elbow_flexion")])
+@pytest.mark.parametrize(
+    "muscle, coord",
+    [
+        ("DELT1", "shoulder_elv"),
+        ("CORB", "shoulder_elv"),
+        ("BRA", "elbow_flexion"),
+        ("ECRB", "elbow_flexion"),
+        ("EDCM", "elbow_flexion"),
+    ],
+)
 def test_finite_difference_agrees_with_computeMomentArm(cmc: Path, muscle: str, coord: str) -> None:
     """Pairs without moving points beside same-body points, and without ellipsoid or torus wraps acting."""
-    poses = [POSE, {"shoulder_elv": 0.3}, {"elv_angle": 1.0, "shoulder_elv": 1.6, "shoulder_rot": 0.5,
-                                           "elbow_flexion": 0.6, "pro_sup": -0.5}]
+    poses = [
+        POSE,
+        {"shoulder_elv": 0.3},
+        {"elv_angle": 1.0, "shoulder_elv": 1.6, "shoulder_rot": 0.5, "elbow_flexion": 0.6, "pro_sup": -0.5},
+    ]
     spec = {muscle: [coord]}
     ma = op.path_samples(cmc, poses, muscles=[muscle], moment_arms=spec)
     fd = op.path_samples(cmc, poses, muscles=[muscle], moment_arms=spec, method="finite_difference")
@@ -164,8 +181,11 @@ def test_sweep_and_random_poses(cmc: Path, osim) -> None:
     for coord, pose in sweeps:
         assert all(pose[c] == 0.1 for c in SEVEN if c != coord)
     assert sweeps[30][1]["shoulder_elv"] == 0.0 and sweeps[59][1]["shoulder_elv"] == pytest.approx(np.pi)
-    assert pose_sets.sweep_poses({"a": (0.0, 1.0)}, {}, points=3) == [("a", {"a": 0.0}), ("a", {"a": 0.5}),
-                                                             ("a", {"a": 1.0})]
+    assert pose_sets.sweep_poses({"a": (0.0, 1.0)}, {}, points=3) == [
+        ("a", {"a": 0.0}),
+        ("a", {"a": 0.5}),
+        ("a", {"a": 1.0}),
+    ]
     poses = pose_sets.random_poses(ranges, 50, seed=1)
     assert poses == pose_sets.random_poses(cmc, 50, seed=1)
     for c, (lo, hi) in ranges.items():

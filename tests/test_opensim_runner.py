@@ -25,16 +25,14 @@ if not MODULE1.is_file():
 
 pytestmark = pytest.mark.requires_release  # each case runs in < 1 s: not "slow"
 
-SEVEN = ("elv_angle", "shoulder_elv", "shoulder_rot", "elbow_flexion",
-         "pro_sup", "deviation", "flexion")
+SEVEN = ("elv_angle", "shoulder_elv", "shoulder_rot", "elbow_flexion", "pro_sup", "deviation", "flexion")
 
 # joint -> (free coordinate, pose in rad, reference column stored in degrees?)
 # In the 4.1 files the wrist flexion is stored in radians, the rest in degrees.
 MODULE1_CASES = {
     "shoulder": ("shoulder_elv", {"shoulder_elv": np.radians(30.0)}, True),
     "elbow": ("elbow_flexion", {"elbow_flexion": np.radians(40.0)}, True),
-    "wrist": ("flexion", {"elbow_flexion": np.radians(90.0),
-                          "pro_sup": np.radians(90.0)}, False),
+    "wrist": ("flexion", {"elbow_flexion": np.radians(90.0), "pro_sup": np.radians(90.0)}, False),
 }
 
 

@@ -14,8 +14,12 @@ from upexdyn_mj.runtime.opensim_paths.engine import ENTRY_COLUMNS, MAX_ENTRIES, 
 from upexdyn_mj.runtime.opensim_paths.tables import path_tables
 from upexdyn_mj.runtime.wraps.common import RESULT_SIZE, fresh_previous
 
-MODULE2_4 = RELEASE / "Benchmarking Simulations" / "3.3 Model with Millard-Schutte Matched Curves" / \
-    "MOBL_ARMS_module2_4_allmuscles.osim"
+MODULE2_4 = (
+    RELEASE
+    / "Benchmarking Simulations"
+    / "3.3 Model with Millard-Schutte Matched Curves"
+    / "MOBL_ARMS_module2_4_allmuscles.osim"
+)
 DISTAL = ("elbow_flexion", "pro_sup", "deviation", "flexion")
 ARMS = ("elbow_flexion", "pro_sup", "flexion", "deviation")
 
@@ -37,11 +41,40 @@ class Engine:
     def path(self, name: str) -> tuple[float, np.ndarray]:
         """(length [m], generalized force of a unit tension, nv) of path ``name`` at the data's pose."""
         t, m, d = self.tables, self.model, self.data
-        n, length = compute_path(t.paths[t.index(name)], t.points, t.functions, t.coordinates, t.wraps, t.objects,
-                                 d.qpos, d.xpos, d.xmat, self.previous, self.wrap_length, self.entries, self.cache)
-        generalized_force(self.entries, n, t.points, t.functions, t.coordinates, d.qpos, d.xpos, d.xmat,
-                          m.body_parentid, m.body_jntadr, m.body_jntnum, m.jnt_type, m.jnt_dofadr, d.xanchor,
-                          d.xaxis, self.cache, self.q)
+        n, length = compute_path(
+            t.paths[t.index(name)],
+            t.points,
+            t.functions,
+            t.coordinates,
+            t.wraps,
+            t.objects,
+            d.qpos,
+            d.xpos,
+            d.xmat,
+            self.previous,
+            self.wrap_length,
+            self.entries,
+            self.cache,
+        )
+        generalized_force(
+            self.entries,
+            n,
+            t.points,
+            t.functions,
+            t.coordinates,
+            d.qpos,
+            d.xpos,
+            d.xmat,
+            m.body_parentid,
+            m.body_jntadr,
+            m.body_jntnum,
+            m.jnt_type,
+            m.jnt_dofadr,
+            d.xanchor,
+            d.xaxis,
+            self.cache,
+            self.q,
+        )
         return length, self.q.copy()
 
 
@@ -125,9 +158,27 @@ def test_wraps_kept_between_computations_change_no_length(module2_4):
             engine.data.qpos[adr] = 0.26 + 0.01 * step
             mujoco.mj_kinematics(engine.model, engine.data)
             t, d = engine.tables, engine.data
-            lengths.append([compute_path(t.paths[i], t.points, t.functions, t.coordinates, t.wraps, t.objects,
-                                         d.qpos, d.xpos, d.xmat, engine.previous, engine.wrap_length, engine.entries,
-                                         engine.cache, *((near,) if k else ()))[1] for i in range(len(t.paths))])
+            lengths.append(
+                [
+                    compute_path(
+                        t.paths[i],
+                        t.points,
+                        t.functions,
+                        t.coordinates,
+                        t.wraps,
+                        t.objects,
+                        d.qpos,
+                        d.xpos,
+                        d.xmat,
+                        engine.previous,
+                        engine.wrap_length,
+                        engine.entries,
+                        engine.cache,
+                        *((near,) if k else ()),
+                    )[1]
+                    for i in range(len(t.paths))
+                ]
+            )
         worst = max(worst, float(np.max(np.abs(np.subtract(*lengths)))))
     assert worst < 1e-12  # NEAR_M = 1e-13 m of reuse moves a length by about as much
 
@@ -140,8 +191,10 @@ def test_the_report_samples_the_engine_as_opensim_computes(module2_4):
 
     spec, info, (osim, model, state, couplers) = module2_4
     rng = np.random.default_rng(11)
-    poses = [{"shoulder_elv": np.radians(25.0), **{n: rng.uniform(*info.coordinates[n].range) for n in DISTAL}}
-             for _ in range(5)]
+    poses = [
+        {"shoulder_elv": np.radians(25.0), **{n: rng.uniform(*info.coordinates[n].range) for n in DISTAL}}
+        for _ in range(5)
+    ]
     samples = sample_engine(spec.compile(), info, poses, ["EDCM", "ECRL", "BRA"], list(ARMS))
     for i, pose in enumerate(poses):
         apply_pose(model, state, full_pose(osim, model, couplers, pose))

@@ -39,8 +39,7 @@ def _model(which: str, release: Path, tutorial33: Path, tmp: Path) -> Path:
 
 
 @pytest.mark.parametrize("which", ["bimanual", "scaled", "release_model_4.1", "release_model_3.3", "schutte2014"])
-def test_the_path_engine_gives_opensims_lengths_and_moment_arms(which, osim, release_dir, tutorial33_dir,
-                                                                tmp_path):
+def test_the_path_engine_gives_opensims_lengths_and_moment_arms(which, osim, release_dir, tutorial33_dir, tmp_path):
     from upexdyn_mj.opensim_engine.paths import path_samples
 
     path = _model(which, release_dir, tutorial33_dir, tmp_path)

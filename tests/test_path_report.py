@@ -40,9 +40,17 @@ RANDOM_POSES = 20
 N_CHECK = 100
 CHECK_SEED = 7  # neither the fitting seed (1000) nor the report's (0)
 SUMMARY_KEYS = {
-    "muscles", "pairs", "length_rms_median_mm", "length_rms_worst_mm", "muscles_length_rms_over_1mm",
-    "moment_arm_rms_median_mm", "moment_arm_rms_worst_mm", "pairs_moment_arm_rms_over_1mm",
-    "moment_arm_rms_median_mm_vs_dLdq", "pairs_moment_arm_rms_over_1mm_vs_dLdq", "muscles_with_jumps",
+    "muscles",
+    "pairs",
+    "length_rms_median_mm",
+    "length_rms_worst_mm",
+    "muscles_length_rms_over_1mm",
+    "moment_arm_rms_median_mm",
+    "moment_arm_rms_worst_mm",
+    "pairs_moment_arm_rms_over_1mm",
+    "moment_arm_rms_median_mm_vs_dLdq",
+    "pairs_moment_arm_rms_over_1mm_vs_dLdq",
+    "muscles_with_jumps",
 }
 ARM_KEYS = {"moment_arm_rms_mm", "moment_arm_max_mm", "moment_arm_rms_mm_vs_dLdq", "opensim_drops_moving_point"}
 
@@ -65,13 +73,15 @@ def fitted(osim, cache) -> tuple[Conversion, PathFit]:
 @pytest.fixture(scope="module")
 def report(fitted, model, cache) -> tuple[dict, dict]:
     conversion, _ = fitted
-    return path_report(DEMO_OSIM, model, conversion, cache_dir=cache, sweep_points=SWEEP_POINTS,
-                       random_poses=RANDOM_POSES)
+    return path_report(
+        DEMO_OSIM, model, conversion, cache_dir=cache, sweep_points=SWEEP_POINTS, random_poses=RANDOM_POSES
+    )
 
 
 def _length_rms_mm(conversion: Conversion, poses, reference) -> dict[str, float]:
-    mine = mujoco_paths.sample_tendons(compile_spec(conversion.spec), describe(conversion.spec), poses,
-                                     reference.muscles, reference.coordinates)
+    mine = mujoco_paths.sample_tendons(
+        compile_spec(conversion.spec), describe(conversion.spec), poses, reference.muscles, reference.coordinates
+    )
     valid = mujoco_paths.valid_reference(reference.length_m, mine.straight_m)
     error = np.where(valid, mine.length_m - reference.length_m, np.nan) * 1e3
     return {name: float(np.sqrt(np.nanmean(error[:, k] ** 2))) for k, name in enumerate(reference.muscles)}
@@ -102,8 +112,9 @@ def test_convert_with_reference_writes_one_tendon_per_muscle_and_fits_the_stand_
         assert bra["conditionals"]["DEM_BRA-P2"] == "slide"
         assert bra["error_fitted_mm"] < float(bra["chosen_over"].split()[0])
     else:  # otherwise the best choice before fitting stands
-        assert bra["length_rms_mm_by_choice"][bra["conditionals"]["DEM_BRA-P2"]] == \
-            min(bra["length_rms_mm_by_choice"].values())
+        assert bra["length_rms_mm_by_choice"][bra["conditionals"]["DEM_BRA-P2"]] == min(
+            bra["length_rms_mm_by_choice"].values()
+        )
     assert not any("invalid_reference_poses" in e for e in fit.muscles.values())  # OpenSim never fails on the demo
 
 
@@ -133,8 +144,12 @@ def test_report_has_lengths_and_moment_arms_per_muscle_and_coordinate(report):
     assert list(data["muscles"]) == list(MUSCLES)
     assert data["opensim_version"].startswith("4.6")
     n_sweeps = data["poses"]["sweeps"]
-    assert data["poses"] == {"sweeps": n_sweeps, "sweep_points": SWEEP_POINTS, "random": RANDOM_POSES,
-                             "total": n_sweeps * SWEEP_POINTS + RANDOM_POSES}
+    assert data["poses"] == {
+        "sweeps": n_sweeps,
+        "sweep_points": SWEEP_POINTS,
+        "random": RANDOM_POSES,
+        "total": n_sweeps * SWEEP_POINTS + RANDOM_POSES,
+    }
     sweeps = arrays["plan"].sweeps  # every coordinate swept at every posture of experiments/paths.toml
     coordinates = set(opensim_engine.coordinate_ranges(DEMO_OSIM))
     assert {c for _, c, _ in sweeps} == coordinates
@@ -189,6 +204,7 @@ def test_write_path_report_writes_json_markdown_and_plots_and_refuses_to_overwri
     assert "## Worst ten muscles" in markdown
     rows = [line for line in markdown.splitlines() if line.startswith("| DEM_")]
     assert len(rows) == min(10, len(MUSCLES))
+
     def worst(name: str) -> float:  # ranked by the larger of length RMS and the worst moment-arm RMS
         m = data["muscles"][name]
         return max([m["length_rms_mm"], *(a["moment_arm_rms_mm"] for a in m["coordinates"].values())])
@@ -211,8 +227,19 @@ def test_write_path_report_writes_json_markdown_and_plots_and_refuses_to_overwri
 
 def test_cli_paths_writes_the_report_and_refuses_a_second_run(osim, tmp_path, cache, capsys):
     out = tmp_path / "paths"
-    argv = ["paths", str(DEMO_OSIM), "--out", str(out), "--sweep-points", "6", "--random-poses", "10",
-            "--no-plots", "--cache", str(cache)]
+    argv = [
+        "paths",
+        str(DEMO_OSIM),
+        "--out",
+        str(out),
+        "--sweep-points",
+        "6",
+        "--random-poses",
+        "10",
+        "--no-plots",
+        "--cache",
+        str(cache),
+    ]
     assert main(argv) == 0
     assert "wrote" in capsys.readouterr().out
     data = json.loads((out / "paths.json").read_text())
@@ -234,10 +261,12 @@ def _demo_with_biceps_insertion_on_the_forearm(tmp_path: Path) -> Path:
     text = DEMO_OSIM.read_text()
     anchor = "</MovingPathPoint>"
     assert text.count(anchor) == 1
-    extra = ('\n\t\t\t\t\t\t\t\t<PathPoint name="DEM_BIC-P5">'
-             "\n\t\t\t\t\t\t\t\t\t<socket_parent_frame>/bodyset/forearm</socket_parent_frame>"
-             "\n\t\t\t\t\t\t\t\t\t<location>0.008 -0.1 0.002</location>"
-             "\n\t\t\t\t\t\t\t\t</PathPoint>")
+    extra = (
+        '\n\t\t\t\t\t\t\t\t<PathPoint name="DEM_BIC-P5">'
+        "\n\t\t\t\t\t\t\t\t\t<socket_parent_frame>/bodyset/forearm</socket_parent_frame>"
+        "\n\t\t\t\t\t\t\t\t\t<location>0.008 -0.1 0.002</location>"
+        "\n\t\t\t\t\t\t\t\t</PathPoint>"
+    )
     variant = tmp_path / "demo_arm_bic_p5.osim"
     variant.write_text(text.replace(anchor, anchor + extra))
     return variant

@@ -58,18 +58,29 @@ def test_opensim_paths_need_the_paths_of_the_engine(demo_spec):
 def test_convert_records_the_paths_option_and_a_run_takes_it(demo_osim, tmp_path, capsys):
     # the demo arm's muscles apply no force (as module 1's); a user's copy with them switched on
     source = tmp_path / "demo_muscles.osim"
-    source.write_text(demo_osim.read_text().replace("<appliesForce>false</appliesForce>",
-                                                    "<appliesForce>true</appliesForce>"))
+    source.write_text(
+        demo_osim.read_text().replace("<appliesForce>false</appliesForce>", "<appliesForce>true</appliesForce>")
+    )
     target = tmp_path / "demo.xml"
     assert main(["convert", str(source), "-o", str(target), "--no-fit", "--paths", "mujoco"]) == 0
     assert default_paths(mujoco.MjModel.from_xml_path(str(target))) == "mujoco"
     controls = tmp_path / "controls.sto"
-    controls.write_text("controls\nversion=1\nnRows=2\nnColumns=2\ninDegrees=no\nendheader\n"
-                        "time\tDEM_BIC\n0\t0.2\n1\t0.2\n")
+    controls.write_text(
+        "controls\nversion=1\nnRows=2\nnColumns=2\ninDegrees=no\nendheader\ntime\tDEM_BIC\n0\t0.2\n1\t0.2\n"
+    )
     for paths in (None, "opensim"):
         out = tmp_path / f"run_{paths}"
-        args = ["forward", "--model", str(target), "--controls", str(controls), "--duration", "0.05",
-                "--out", str(out)] + ([] if paths is None else ["--paths", paths])
+        args = [
+            "forward",
+            "--model",
+            str(target),
+            "--controls",
+            str(controls),
+            "--duration",
+            "0.05",
+            "--out",
+            str(out),
+        ] + ([] if paths is None else ["--paths", paths])
         assert main(args) == 0, capsys.readouterr().err
         metrics = json.loads(next(out.glob("*/metrics.json")).read_text())
         assert metrics["paths"] == (paths or "mujoco")

@@ -85,7 +85,10 @@ def test_ms41_conditional_point_range(ms41: Model):
     assert first.frame == Frame("humerus")
     assert first.location_m == (0.0089999999999999993, -0.053999999999999999, -0.0089999999999999993)
     assert (first.active_range.coordinate, first.active_range.lo, first.active_range.hi) == (
-        "shoulder_rot", 0.261799, 2.0943999999999998)
+        "shoulder_rot",
+        0.261799,
+        2.0943999999999998,
+    )
     assert second.active_range.coordinate == "elv_angle"
     assert (second.active_range.lo, second.active_range.hi) == (-1.6580600000000001, -0.17453299999999999)
 
@@ -105,7 +108,9 @@ def test_ms41_wrap_objects_and_path_wraps(ms41: Model):
     assert {w.quadrant for w in ms41.wrap_objects} == {"all", "+x", "-x", "+y", "-y", "+z", "-z"}
     wraps = ms41.path("DELT1").wraps
     assert [(w.wrap_object, w.method, w.point_range) for w in wraps] == [
-        ("delt2hum", "hybrid", (-1, -1)), ("DELT1hh", "hybrid", (2, 3))]
+        ("delt2hum", "hybrid", (-1, -1)),
+        ("DELT1hh", "hybrid", (2, 3)),
+    ]
 
 
 # --- every shipped file, and every point and wrap against OpenSim ------------
@@ -169,14 +174,21 @@ def test_every_point_and_wrap_equals_what_opensim_reads(path: Path, osim):
                 conditional = osim.ConditionalPathPoint.safeDownCast(other)
                 assert conditional.getCoordinate().getName() == point.active_range.coordinate
                 assert (conditional.get_range(0), conditional.get_range(1)) == (
-                    point.active_range.lo, point.active_range.hi)
+                    point.active_range.lo,
+                    point.active_range.hi,
+                )
             else:
                 location = other.getLocation(state)
                 assert tuple(location.get(k) for k in range(3)) == point.location_m
         wraps = theirs.getWrapSet()
-        assert [(wraps.get(j).getWrapObject().getName(), wraps.get(j).getMethodName(),
-                 (wraps.get(j).getStartPoint(), wraps.get(j).getEndPoint())) for j in range(wraps.getSize())] == [
-            (w.wrap_object, w.method, w.point_range) for w in gp.wraps]
+        assert [
+            (
+                wraps.get(j).getWrapObject().getName(),
+                wraps.get(j).getMethodName(),
+                (wraps.get(j).getStartPoint(), wraps.get(j).getEndPoint()),
+            )
+            for j in range(wraps.getSize())
+        ] == [(w.wrap_object, w.method, w.point_range) for w in gp.wraps]
     for wrap in ours.wrap_objects:
         frame = model.getGround() if wrap.body == ours.ground else model.getBodySet().get(wrap.body)
         other = frame.getWrapObject(wrap.name)
@@ -185,8 +197,12 @@ def test_every_point_and_wrap_equals_what_opensim_reads(path: Path, osim):
         assert tuple(other.get_xyz_body_rotation().get(k) for k in range(3)) == wrap.orientation_xyz_rad
         quadrant = other.get_quadrant().lower()
         assert (f"+{quadrant}" if quadrant in ("x", "y", "z") else quadrant) == wrap.quadrant
-        assert other.getConcreteClassName() == {"sphere": "WrapSphere", "cylinder": "WrapCylinder",
-                                                "ellipsoid": "WrapEllipsoid", "torus": "WrapTorus"}[wrap.kind]
+        assert (
+            other.getConcreteClassName()
+            == {"sphere": "WrapSphere", "cylinder": "WrapCylinder", "ellipsoid": "WrapEllipsoid", "torus": "WrapTorus"}[
+                wrap.kind
+            ]
+        )
 
 
 # --- small demo-arm fixtures, written into tmp_path ---------------------------
@@ -225,7 +241,7 @@ def _without_demo_paths(text: str) -> str:
 def _fill_objects(text: str, anchor: str, content: str) -> str:
     """Put ``content`` into the first empty ``<objects />`` after ``anchor``."""
     holder = text.index("<objects />", text.index(anchor))
-    return text[:holder] + f"<objects>{content}</objects>" + text[holder + len("<objects />"):]
+    return text[:holder] + f"<objects>{content}</objects>" + text[holder + len("<objects />") :]
 
 
 def _demo_with_muscle() -> str:
@@ -255,19 +271,33 @@ def test_demo_muscle_reads_all_three_point_types_and_both_wraps(tmp_path: Path):
     assert float(insertion.moving[2].function.value(2.5)) == pytest.approx(0.025)
     assert [(w.wrap_object, w.method, w.point_range) for w in gp.wraps] == [("elbow_cyl", "midpoint", (1, 3))]
     cylinder, ball = model.wrap_object("elbow_cyl"), model.wrap_object("ground_ball")
-    assert (cylinder.body, cylinder.quadrant, cylinder.active, cylinder.dimensions_m) == ("upper_arm", "+x", False,
-                                                                                          (0.02, 0.1))
+    assert (cylinder.body, cylinder.quadrant, cylinder.active, cylinder.dimensions_m) == (
+        "upper_arm",
+        "+x",
+        False,
+        (0.02, 0.1),
+    )
     assert (ball.body, ball.quadrant, ball.active, ball.translation_m) == ("ground", "all", True, (0.0, 0.0, 0.0))
 
 
 def test_demo_muscle_in_format_30000_reads_bare_body_and_coordinate_names(tmp_path: Path):
-    conditional = ("<ConditionalPathPoint name=\"via\"><location>0.02 0.01 0</location><body>upper_arm</body>"
-                   "<range>0.5 2.5</range><coordinate>elbow_flexion</coordinate></ConditionalPathPoint>")
-    moving = (_MOVING_40000.replace("<socket_parent_frame>/bodyset/forearm</socket_parent_frame>",
-                                    "<location>9 9 9</location><body>forearm</body>")
-              .replace("socket_", "").replace("/jointset/elbow/", ""))
-    muscle = (_MUSCLE_40000.replace(_CONDITIONAL_40000, conditional).replace(_MOVING_40000, moving)
-              .replace("<socket_parent_frame>/bodyset/upper_arm</socket_parent_frame>", "<body>upper_arm</body>"))
+    conditional = (
+        '<ConditionalPathPoint name="via"><location>0.02 0.01 0</location><body>upper_arm</body>'
+        "<range>0.5 2.5</range><coordinate>elbow_flexion</coordinate></ConditionalPathPoint>"
+    )
+    moving = (
+        _MOVING_40000.replace(
+            "<socket_parent_frame>/bodyset/forearm</socket_parent_frame>",
+            "<location>9 9 9</location><body>forearm</body>",
+        )
+        .replace("socket_", "")
+        .replace("/jointset/elbow/", "")
+    )
+    muscle = (
+        _MUSCLE_40000.replace(_CONDITIONAL_40000, conditional)
+        .replace(_MOVING_40000, moving)
+        .replace("<socket_parent_frame>/bodyset/upper_arm</socket_parent_frame>", "<body>upper_arm</body>")
+    )
     text = _fill_objects(_without_demo_paths(DEMO_OSIM_30000.read_text()), '<Body name="upper_arm">', _WRAPS_40000)
     text = text.replace("<ForceSet>\n\t\t\t<objects>", f"<ForceSet><objects>{muscle}", 1)
     assert text.count("demo_flexor") == 1
@@ -285,35 +315,65 @@ def test_demo_muscle_in_format_30000_reads_bare_body_and_coordinate_names(tmp_pa
 # name -> (substitutions on the good demo text, error class, regex the message must match after the file name)
 _MUSCLE = r"Millard2012EquilibriumMuscle\[@name='demo_flexor'\]/GeometryPath\[@name='path'\]"
 BROKEN_PATH_CASES = {
-    "missing_wrap_object": ([("<wrap_object>elbow_cyl</wrap_object>", "<wrap_object>no_such_wrap</wrap_object>")],
-                            ModelError, _MUSCLE + r"/PathWrapSet/objects/PathWrap\[@name='elbow_wrap'\]: "
-                            r"unknown wrap object 'no_such_wrap' \(valid: elbow_cyl, ground_ball\)"),
-    "unknown_point_type": ([('<PathPoint name="origin">', '<FooPathPoint name="origin">'),
-                            ("</PathPoint>", "</FooPathPoint>")],
-                           UnsupportedElement, _MUSCLE + r"/PathPointSet/objects/FooPathPoint\[@name='origin'\]"),
-    "unknown_wrap_type": ([('<WrapCylinder name="elbow_cyl">', '<WrapDoubleCylinderObst name="elbow_cyl">'),
-                           ("</WrapCylinder>", "</WrapDoubleCylinderObst>")],
-                          UnsupportedElement,
-                          r"Body\[@name='upper_arm'\].*WrapDoubleCylinderObst\[@name='elbow_cyl'\]"),
-    "unknown_body": ([("/bodyset/upper_arm</socket_parent_frame>", "/bodyset/upper_arm_typo</socket_parent_frame>")],
-                     ModelError, _MUSCLE + r".*PathPoint\[@name='origin'\].*upper_arm_typo"),
-    "duplicate_wrap_name": ([('<WrapSphere name="ground_ball">', '<WrapSphere name="elbow_cyl">')],
-                            ModelError, r"Body\[@name='upper_arm'\].*WrapCylinder\[@name='elbow_cyl'\].*'ground'"),
-    "moving_unknown_coordinate": ([("<socket_y_coordinate>/jointset/elbow/elbow_flexion",
-                                    "<socket_y_coordinate>/jointset/elbow/elbow_flex")],
-                                  ModelError,
-                                  _MUSCLE + r".*MovingPathPoint\[@name='insertion'\].*'/jointset/elbow/elbow_flex'"),
-    "conditional_unknown_coordinate": ([("<socket_coordinate>/jointset/elbow/elbow_flexion",
-                                         "<socket_coordinate>elbow_flex")],
-                                       ModelError, _MUSCLE + r".*ConditionalPathPoint\[@name='via'\].*'elbow_flex'"),
-    "one_point": ([(_CONDITIONAL_40000, ""), (_MOVING_40000, "")],
-                  ModelError, _MUSCLE + r": .*at least 2 points, got 1"),
-    "bad_quadrant": ([("<quadrant>X</quadrant>", "<quadrant>north</quadrant>")],
-                     ParseError, r"WrapCylinder\[@name='elbow_cyl'\]/quadrant.*'north'"),
-    "bad_method": ([("<method>midpoint</method>", "<method>spiral</method>")],
-                   ParseError, r"PathWrap\[@name='elbow_wrap'\]/method.*'spiral'"),
-    "negative_radius": ([("<radius>0.02</radius>", "<radius>-0.02</radius>")],
-                        ParseError, r"WrapCylinder\[@name='elbow_cyl'\]: .*positive"),
+    "missing_wrap_object": (
+        [("<wrap_object>elbow_cyl</wrap_object>", "<wrap_object>no_such_wrap</wrap_object>")],
+        ModelError,
+        _MUSCLE + r"/PathWrapSet/objects/PathWrap\[@name='elbow_wrap'\]: "
+        r"unknown wrap object 'no_such_wrap' \(valid: elbow_cyl, ground_ball\)",
+    ),
+    "unknown_point_type": (
+        [('<PathPoint name="origin">', '<FooPathPoint name="origin">'), ("</PathPoint>", "</FooPathPoint>")],
+        UnsupportedElement,
+        _MUSCLE + r"/PathPointSet/objects/FooPathPoint\[@name='origin'\]",
+    ),
+    "unknown_wrap_type": (
+        [
+            ('<WrapCylinder name="elbow_cyl">', '<WrapDoubleCylinderObst name="elbow_cyl">'),
+            ("</WrapCylinder>", "</WrapDoubleCylinderObst>"),
+        ],
+        UnsupportedElement,
+        r"Body\[@name='upper_arm'\].*WrapDoubleCylinderObst\[@name='elbow_cyl'\]",
+    ),
+    "unknown_body": (
+        [("/bodyset/upper_arm</socket_parent_frame>", "/bodyset/upper_arm_typo</socket_parent_frame>")],
+        ModelError,
+        _MUSCLE + r".*PathPoint\[@name='origin'\].*upper_arm_typo",
+    ),
+    "duplicate_wrap_name": (
+        [('<WrapSphere name="ground_ball">', '<WrapSphere name="elbow_cyl">')],
+        ModelError,
+        r"Body\[@name='upper_arm'\].*WrapCylinder\[@name='elbow_cyl'\].*'ground'",
+    ),
+    "moving_unknown_coordinate": (
+        [("<socket_y_coordinate>/jointset/elbow/elbow_flexion", "<socket_y_coordinate>/jointset/elbow/elbow_flex")],
+        ModelError,
+        _MUSCLE + r".*MovingPathPoint\[@name='insertion'\].*'/jointset/elbow/elbow_flex'",
+    ),
+    "conditional_unknown_coordinate": (
+        [("<socket_coordinate>/jointset/elbow/elbow_flexion", "<socket_coordinate>elbow_flex")],
+        ModelError,
+        _MUSCLE + r".*ConditionalPathPoint\[@name='via'\].*'elbow_flex'",
+    ),
+    "one_point": (
+        [(_CONDITIONAL_40000, ""), (_MOVING_40000, "")],
+        ModelError,
+        _MUSCLE + r": .*at least 2 points, got 1",
+    ),
+    "bad_quadrant": (
+        [("<quadrant>X</quadrant>", "<quadrant>north</quadrant>")],
+        ParseError,
+        r"WrapCylinder\[@name='elbow_cyl'\]/quadrant.*'north'",
+    ),
+    "bad_method": (
+        [("<method>midpoint</method>", "<method>spiral</method>")],
+        ParseError,
+        r"PathWrap\[@name='elbow_wrap'\]/method.*'spiral'",
+    ),
+    "negative_radius": (
+        [("<radius>0.02</radius>", "<radius>-0.02</radius>")],
+        ParseError,
+        r"WrapCylinder\[@name='elbow_cyl'\]: .*positive",
+    ),
 }
 
 

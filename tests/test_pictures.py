@@ -59,11 +59,14 @@ def test_a_vtp_is_read_and_its_polygons_fanned_into_triangles(tmp_path):
     assert surface.triangles.tolist() == [[0, 1, 2], [0, 2, 3], [0, 1, 4]]
 
 
-@pytest.mark.parametrize("edit, message", [
-    (lambda t: t.replace('format="ascii">0 1 2 3', 'format="binary">0 1 2 3'), "format 'binary' is not read"),
-    (lambda t: t.replace("0 1 2 3  0 1 4", "0 1 2 3  0 1 9"), "names a point the file does not have"),
-    (lambda t: t.replace('type="PolyData"', 'type="UnstructuredGrid"'), "not VTK PolyData"),
-])
+@pytest.mark.parametrize(
+    "edit, message",
+    [
+        (lambda t: t.replace('format="ascii">0 1 2 3', 'format="binary">0 1 2 3'), "format 'binary' is not read"),
+        (lambda t: t.replace("0 1 2 3  0 1 4", "0 1 2 3  0 1 9"), "names a point the file does not have"),
+        (lambda t: t.replace('type="PolyData"', 'type="UnstructuredGrid"'), "not VTK PolyData"),
+    ],
+)
 def test_a_bad_vtp_is_refused_naming_the_file(tmp_path, edit, message):
     path = tmp_path / "bad.vtp"
     path.write_text(edit(_VTP))
@@ -77,7 +80,7 @@ def _world_vertices(model: mujoco.MjModel, data: mujoco.MjData, geom: str) -> np
     g = model.geom(geom)
     mesh = int(g.dataid[0])
     start, count = model.mesh_vertadr[mesh], model.mesh_vertnum[mesh]
-    local = model.mesh_vert[start:start + count].astype(float)
+    local = model.mesh_vert[start : start + count].astype(float)
     return local @ data.geom_xmat[g.id].reshape(3, 3).T + data.geom_xpos[g.id]
 
 
@@ -89,7 +92,8 @@ def test_a_mesh_sits_on_its_body_frame_as_the_osim_places_it(tmp_path, layout):
     _write_vtp(tmp_path)
     if layout == "40000":
         text = DEMO_OSIM.read_text().replace(
-            '<Body name="upper_arm">\n\t\t\t\t\t<attached_geometry />', f'<Body name="upper_arm">{_MESH_4X}', 1)
+            '<Body name="upper_arm">\n\t\t\t\t\t<attached_geometry />', f'<Body name="upper_arm">{_MESH_4X}', 1
+        )
     else:
         text = DEMO_OSIM_30000.read_text().replace('<Body name="upper_arm">', _MESH_30000, 1)
     osim = tmp_path / "arm_with_bone.osim"
@@ -146,9 +150,13 @@ def test_every_release_bone_is_found_and_converted(tmp_path):
         pytest.skip(f"no MoBL-ARMS release at {RELEASE}")
     from upexdyn_mj.pictures.scene import mesh_files
 
-    for osim in (MS41 / "MOBL_ARMS_module6_7_CMC.osim",
-                 RELEASE / "Benchmarking Simulations" / "3.3 Model with Millard-Schutte Matched Curves"
-                 / "MOBL_ARMS_module6_7_CMC.osim"):
+    for osim in (
+        MS41 / "MOBL_ARMS_module6_7_CMC.osim",
+        RELEASE
+        / "Benchmarking Simulations"
+        / "3.3 Model with Millard-Schutte Matched Curves"
+        / "MOBL_ARMS_module6_7_CMC.osim",
+    ):
         model = read_osim(osim)
         files = mesh_files(model, tmp_path)
         assert len(model.meshes) == 33 and set(files) == {m.file for m in model.meshes}
@@ -163,8 +171,24 @@ def test_a_run_writes_its_start_and_end_pictures_and_a_video(tmp_path):
     from upexdyn_mj.cli import main
 
     out = tmp_path / "runs"
-    assert main(["gravity", "--joint", "elbow", "--model", "demo", "--duration", "1", "--out", str(out),
-                 "--pictures", "--video"]) == 0
+    assert (
+        main(
+            [
+                "gravity",
+                "--joint",
+                "elbow",
+                "--model",
+                "demo",
+                "--duration",
+                "1",
+                "--out",
+                str(out),
+                "--pictures",
+                "--video",
+            ]
+        )
+        == 0
+    )
     folder = out / "module1_elbow_demo"
     start, end = (matplotlib.image.imread(folder / name)[..., :3] for name in ("start.png", "end.png"))
     assert start.shape == (480, 480, 3)
@@ -173,8 +197,9 @@ def test_a_run_writes_its_start_and_end_pictures_and_a_video(tmp_path):
     assert np.abs(start - end).max() > 0.2
     frames, seconds = imageio_ffmpeg.count_frames_and_secs(str(folder / "run.mp4"))
     assert frames == 31 and seconds == pytest.approx(31 / 30, abs=0.05)  # 30 frames per simulated second
-    assert main(["gravity", "--joint", "elbow", "--model", "demo", "--duration", "1", "--out", str(out),
-                 "--video"]) == 2  # kept unless --overwrite
+    assert (
+        main(["gravity", "--joint", "elbow", "--model", "demo", "--duration", "1", "--out", str(out), "--video"]) == 2
+    )  # kept unless --overwrite
 
 
 def test_view_without_a_display_says_so(monkeypatch, capsys):
@@ -203,8 +228,7 @@ def test_a_bone_in_a_format_nothing_reads_is_drawn_as_capsules_and_says_why(tmp_
     from upexdyn_mj.pictures.bone_meshes import add_found_meshes
 
     (tmp_path / "humerus.asc").write_text("NORM_ASCII\n")  # SIMM's own polyhedron format
-    model = replace(read_osim(DEMO_OSIM), meshes=(Mesh("humerus.asc", Frame("upper_arm")),),
-                    mesh_dirs=(str(tmp_path),))
+    model = replace(read_osim(DEMO_OSIM), meshes=(Mesh("humerus.asc", Frame("upper_arm")),), mesh_dirs=(str(tmp_path),))
     spec = write_mjcf(model).spec
     found, missing = add_found_meshes(spec, model, cache=tmp_path / "cache")
     assert found == 0 and len(missing) == 1
@@ -223,7 +247,8 @@ def test_a_conversion_with_a_relative_cache_loads_from_another_folder(tmp_path, 
     stl = mujoco_mesh_file(Path("bone.vtp"), Path("cache"))
     assert stl.is_absolute()
     text = DEMO_OSIM.read_text().replace(
-        '<Body name="upper_arm">\n\t\t\t\t\t<attached_geometry />', f'<Body name="upper_arm">{_MESH_4X}', 1)
+        '<Body name="upper_arm">\n\t\t\t\t\t<attached_geometry />', f'<Body name="upper_arm">{_MESH_4X}', 1
+    )
     (tmp_path / "arm.osim").write_text(text)
     spec = write_mjcf(read_osim(tmp_path / "arm.osim"), mesh_files={"bone.vtp": stl}).spec
     (tmp_path / "elsewhere").mkdir()
@@ -234,8 +259,10 @@ def test_a_conversion_with_a_relative_cache_loads_from_another_folder(tmp_path, 
 def test_a_geometry_folder_that_does_not_exist_is_refused_before_any_work(tmp_path, capsys, demo_osim):
     from upexdyn_mj.cli import main
 
-    for args in (["gravity", "--joint", "elbow", "--model", "demo", "--out", str(tmp_path / "runs")],
-                 ["convert", str(demo_osim), "-o", str(tmp_path / "demo.xml"), "--no-fit"]):
+    for args in (
+        ["gravity", "--joint", "elbow", "--model", "demo", "--out", str(tmp_path / "runs")],
+        ["convert", str(demo_osim), "-o", str(tmp_path / "demo.xml"), "--no-fit"],
+    ):
         assert main(args + ["--geometry", str(tmp_path / "bones")]) == 2
         assert f"--geometry {tmp_path / 'bones'}: no such folder" in capsys.readouterr().err
     assert not (tmp_path / "runs").exists() and not (tmp_path / "demo.xml").exists()

@@ -50,15 +50,31 @@ def outcome() -> Outcome:
     """A one-coordinate run with a reference, and states the figure does not need."""
     t = np.linspace(0.0, 2.0, 2001)
     ours = 40.0 * np.exp(-t) * np.cos(6.0 * t)
-    metrics = {"engine": "mujoco", "experiment": "module1_elbow", "family": "demo", "wall_s": 0.25,
-               "opensim_without": [], "scores": {"elbow_flexion": {"published": {"rmse_deg": 0.0123}}}}
-    return Outcome(metrics, t, {"elbow_flexion": ours}, {"elbow_flexion": {"published": (t[::10], ours[::10] + 0.01)}},
-                   states_columns={"/forceset/BIClong/activation": np.zeros_like(t)})
+    metrics = {
+        "engine": "mujoco",
+        "experiment": "module1_elbow",
+        "family": "demo",
+        "wall_s": 0.25,
+        "opensim_without": [],
+        "scores": {"elbow_flexion": {"published": {"rmse_deg": 0.0123}}},
+    }
+    return Outcome(
+        metrics,
+        t,
+        {"elbow_flexion": ours},
+        {"elbow_flexion": {"published": (t[::10], ours[::10] + 0.01)}},
+        states_columns={"/forceset/BIClong/activation": np.zeros_like(t)},
+    )
 
 
 def test_a_figure_drawn_in_the_child_is_the_file_drawn_here_and_its_error_is_raised_here(tmp_path):
-    done = subprocess.run([sys.executable, "-c", _PROGRAM, str(tmp_path), str(Path(__file__).parent)], cwd=REPO,
-                          check=True, capture_output=True, text=True)
+    done = subprocess.run(
+        [sys.executable, "-c", _PROGRAM, str(tmp_path), str(Path(__file__).parent)],
+        cwd=REPO,
+        check=True,
+        capture_output=True,
+        text=True,
+    )
     answer = json.loads(done.stdout.strip().splitlines()[-1])
     assert (tmp_path / "child.png").read_bytes() == (tmp_path / "here.png").read_bytes()
     assert answer["error"] == "FileNotFoundError", "drawing into a folder that is not there fails as it would here"

@@ -86,8 +86,9 @@ def test_a_run_reports_its_simulated_time_after_each_chunk(demo_osim):
     from upexdyn_mj.harness.models import writer_spec
     from upexdyn_mj.harness.mujoco_engine import prepare, simulate
 
-    experiment = prepare(writer_spec(read_osim(demo_osim)), free=["elbow_flexion"], values={"elbow_flexion": 0.7},
-                         timestep_s=1e-3)
+    experiment = prepare(
+        writer_spec(read_osim(demo_osim)), free=["elbow_flexion"], values={"elbow_flexion": 0.7}, timestep_s=1e-3
+    )
     heard: list[float] = []
     simulate(experiment, duration_s=0.6, progress=heard.append)
     # 0.6 s in chunks of 0.25 s: 0.25, 0.5, then the 0.1 s left (steps of 1 ms, to round-off)

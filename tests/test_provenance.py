@@ -74,8 +74,9 @@ def test_a_demo_runs_metrics_hold_its_commit_versions_date_machine_and_load(tmp_
 
 
 def test_a_busy_process_beside_a_timed_interval_makes_it_loaded():
-    spinner = subprocess.Popen([sys.executable, "-c", "print('spinning', flush=True)\nwhile True: pass"],
-                               stdout=subprocess.PIPE, text=True)
+    spinner = subprocess.Popen(
+        [sys.executable, "-c", "print('spinning', flush=True)\nwhile True: pass"], stdout=subprocess.PIPE, text=True
+    )
     try:
         assert spinner.stdout is not None and spinner.stdout.readline().strip() == "spinning"
         began = sample()
@@ -99,7 +100,7 @@ def test_our_own_cpu_is_no_load_however_busy_we_are(monkeypatch):
     def only_us() -> str:
         own = os.times()
         idle_ticks[0] += 7
-        return (f"cpu  {int(own.user * ticks)} 0 {int(own.system * ticks)} {idle_ticks[0]} 0 0 0 0 0 0\n")
+        return f"cpu  {int(own.user * ticks)} 0 {int(own.system * ticks)} {idle_ticks[0]} 0 0 0 0 0 0\n"
 
     monkeypatch.setattr(machine_load, "read_proc_stat", only_us)
     began = sample()
@@ -162,8 +163,9 @@ def _demo_entries(loaded_experiment: str) -> list:
         outcome = run(Request(experiment=experiment, family=family))
         others = 1.2 if name == loaded_experiment else 0.01  # this machine's load now would decide neither
         measured = MachineLoad.from_dict(outcome.metrics["machine_load"])
-        outcome.metrics["machine_load"] = MachineLoad(measured.interval_s, 2, 1.0, others, 0.01, (1.0, 1.0, 1.0),
-                                                      (1.0, 1.0, 1.0), "/proc/stat").as_dict()
+        outcome.metrics["machine_load"] = MachineLoad(
+            measured.interval_s, 2, 1.0, others, 0.01, (1.0, 1.0, 1.0), (1.0, 1.0, 1.0), "/proc/stat"
+        ).as_dict()
         entries.append(Entry("demo", experiment, outcome, None, process_s=1.0))
     return entries
 
@@ -181,14 +183,16 @@ def test_the_report_shows_its_provenance_and_marks_each_timing_taken_under_load(
     (references / "demo").mkdir(parents=True)
     loaded = MachineLoad(1.0, 2, 1.0, 0.9, 0.01, None, None, "/proc/stat").as_dict()
     made = provenance().as_dict()
-    book = {"module1_elbow.sto": {"wall_s": 0.5, "date": "2026-12-19"},
-            "module1_wrist.sto": {"wall_s": 0.6, "date": "2026-12-20", "provenance": made, "machine_load": loaded}}
+    book = {
+        "module1_elbow.sto": {"wall_s": 0.5, "date": "2026-12-19"},
+        "module1_wrist.sto": {"wall_s": 0.6, "date": "2026-12-20", "provenance": made, "machine_load": loaded},
+    }
     (references / "demo" / "provenance.json").write_text(json.dumps(book))
     monkeypatch.setattr(reference_runs, "references_dir", lambda: references)
     markdown, page = write_report(entries, tmp_path / "report")
     text = markdown.read_text()
 
-    block = text[text.index("## Provenance"):text.index("## Family demo")]
+    block = text[text.index("## Provenance") : text.index("## Family demo")]
     assert f"commit {made['commit'][:12]}" in block if made["commit"] != "unknown" else "commit unknown" in block
     assert f"MuJoCo {mujoco.__version__}" in block and f"{made['cpu_model']}, {made['cores']} cores" in block
     assert "1 of 2 timings were taken on a loaded machine" in block and "module1_wrist (demo)" in block

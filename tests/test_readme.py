@@ -39,8 +39,14 @@ def beside_assets(tmp_path: Path) -> Path:
 
 def test_the_python_example_steps_the_demo_arm_with_its_muscles(beside_assets: Path):
     (example,) = _blocks("python")
-    done = subprocess.run([sys.executable, "-c", example], cwd=beside_assets, capture_output=True, text=True,
-                          check=True, env={**os.environ, "UPEXDYN_PROJECT": str(REPO)})
+    done = subprocess.run(
+        [sys.executable, "-c", example],
+        cwd=beside_assets,
+        capture_output=True,
+        text=True,
+        check=True,
+        env={**os.environ, "UPEXDYN_PROJECT": str(REPO)},
+    )
     # the flexors at half excitation lift the forearm from the demo's 0 rad against gravity
     match = re.fullmatch(r"elbow flexion after 1\.0 s: (\S+) rad\n", done.stdout)
     assert match and 1.0 < float(match[1]) < 3.0, done.stdout
@@ -56,8 +62,9 @@ def test_the_readme_names_three_kinds_of_example():
 
 def _run(command: str, cwd: Path) -> None:
     argv = shlex.split(command)
-    done = subprocess.run([str(CLI), *argv[1:]], cwd=cwd, capture_output=True, text=True,
-                          env={**os.environ, "UPEXDYN_PROJECT": str(REPO)})
+    done = subprocess.run(
+        [str(CLI), *argv[1:]], cwd=cwd, capture_output=True, text=True, env={**os.environ, "UPEXDYN_PROJECT": str(REPO)}
+    )
     assert done.returncode == 0, f"{command}: {done.stderr}"
 
 

@@ -14,8 +14,9 @@ def test_a_block_is_replaced_and_the_rest_of_the_readme_kept(tmp_path):
     readme = tmp_path / "README.md"
     readme.write_text(f"# x\n\n{start}\n\nold figure\n\n{end}\n\ntext\n\n{other_start}\nkept\n{other_end}\n")
     replace_block(readme, "startup", "startup", "new figure")
-    assert readme.read_text() == (f"# x\n\n{start}\n\nnew figure\n\n{end}\n\ntext\n\n"
-                                  f"{other_start}\nkept\n{other_end}\n")
+    assert readme.read_text() == (
+        f"# x\n\n{start}\n\nnew figure\n\n{end}\n\ntext\n\n{other_start}\nkept\n{other_end}\n"
+    )
 
 
 def test_a_readme_without_the_block_is_refused_and_left_as_it_was(tmp_path):

@@ -42,11 +42,13 @@ def _stiffer(factor: float, restraint: str):
                 numeric.data = data
                 return spec
         raise AssertionError(f"no restraint {restraint!r}")
+
     return edited
 
 
 def test_a_restraint_10_percent_stiffer_fails_the_check_naming_experiment_coordinate_and_figure(
-        monkeypatch, release_dir):
+    monkeypatch, release_dir
+):
     """Module 1's elbow falls onto its flexion restraint; 10% more stiffness moves the run beyond the
     tolerance its file gives, and the check says where and by how much."""
     from upexdyn_mj.harness import run as run_module

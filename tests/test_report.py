@@ -47,9 +47,15 @@ def test_findings_give_the_forces_left_out_once_with_every_run_they_move():
 
     def entry(name: str, as_is_deg: float) -> Entry:
         score = {"rmse_deg": 0.01, "max_abs_deg": 0.02, "final_mean_deg": 1.0, "reference_final_mean_deg": 1.0}
-        metrics = {"scores": {"elbow_flexion": {"opensim_as_is": score}},
-                   "opensim_scores": {"elbow_flexion": {"opensim_as_is_vs_published": {**score, "rmse_deg": as_is_deg},
-                                                        "opensim_vs_published": {**score, "rmse_deg": 0.05}}}}
+        metrics = {
+            "scores": {"elbow_flexion": {"opensim_as_is": score}},
+            "opensim_scores": {
+                "elbow_flexion": {
+                    "opensim_as_is_vs_published": {**score, "rmse_deg": as_is_deg},
+                    "opensim_vs_published": {**score, "rmse_deg": 0.05},
+                }
+            },
+        }
         return Entry("ms41", load_experiment(name), Outcome(metrics, np.zeros(1), {}, {}), Path("."))
 
     found = findings([entry("module2_elbow", 11.1), entry("module4_elbow", 57.8), entry("module2_shoulder", 0.1)])
@@ -79,8 +85,9 @@ def test_the_report_links_its_approximations_and_runs_in_processes_as_alone(tmp_
     assert main(["report", "--family", "demo", "--out", str(serial), "--no-pictures"]) == 0
     assert main(["report", "--family", "demo", "--out", str(parallel), "--no-pictures", "--jobs", "2"]) == 0
     for name in ("module1_elbow_demo", "module1_wrist_demo"):
-        scores = [json.loads((out / "runs" / name / "metrics.json").read_text())["scores"]
-                  for out in (serial, parallel)]
+        scores = [
+            json.loads((out / "runs" / name / "metrics.json").read_text())["scores"] for out in (serial, parallel)
+        ]
         assert scores[0] == scores[1]  # each run is its own process's, to the bit
     page = (serial / "index.html").read_text()
     assert '<a href="approximations.json">' in page
@@ -103,11 +110,20 @@ def test_wrist_findings_name_the_coupled_coordinates_and_each_runs_figure(releas
     family = load_family("ms41")
     model = str(family.model_path("module2_4"))
     score = {"rmse_deg": 0.0123, "max_abs_deg": 0.02, "final_mean_deg": 1.0, "reference_final_mean_deg": 1.0}
-    metrics = {"model": model, "scores": {"flexion": {"opensim": score}},
-               "engine_notes": ["with the path engine once per step: unstable; run again computing every stage"]}
-    entries = [Entry("ms41", load_experiment("module2_wrist").for_family(family),
-                     Outcome(metrics, np.zeros(1), {}, {}), Path(".")),
-               Entry("ms41", load_experiment("module4_wrist").for_family(family), None, None, "OpenSim 4.6 stops")]
+    metrics = {
+        "model": model,
+        "scores": {"flexion": {"opensim": score}},
+        "engine_notes": ["with the path engine once per step: unstable; run again computing every stage"],
+    }
+    entries = [
+        Entry(
+            "ms41",
+            load_experiment("module2_wrist").for_family(family),
+            Outcome(metrics, np.zeros(1), {}, {}),
+            Path("."),
+        ),
+        Entry("ms41", load_experiment("module4_wrist").for_family(family), None, None, "OpenSim 4.6 stops"),
+    ]
     found = wrist_findings(entries)
     assert len(found) == 1
     assert "flexion are coupled coordinates" in found[0] and "wrist_hand_r3 = f(flexion)" in found[0]

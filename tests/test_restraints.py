@@ -31,11 +31,23 @@ SPEEDS = (-3.0, -0.4, 0.0, 0.5, 2.5)  # rad/s or m/s
 
 def _grid(lower: float, upper: float, transition: float) -> np.ndarray:
     """Coordinate values (file units): beyond, in the transition zones of, on, and between the limits."""
-    return np.array([
-        lower - 3 * transition, lower - transition, lower - 0.5 * transition, lower - 0.1 * transition, lower,
-        lower + 0.5 * transition, 0.5 * (lower + upper), upper - 0.5 * transition, upper,
-        upper + 0.1 * transition, upper + 0.5 * transition, upper + transition, upper + 3 * transition,
-    ])
+    return np.array(
+        [
+            lower - 3 * transition,
+            lower - transition,
+            lower - 0.5 * transition,
+            lower - 0.1 * transition,
+            lower,
+            lower + 0.5 * transition,
+            0.5 * (lower + upper),
+            upper - 0.5 * transition,
+            upper,
+            upper + 0.1 * transition,
+            upper + 0.5 * transition,
+            upper + transition,
+            upper + 3 * transition,
+        ]
+    )
 
 
 def _opensim_model(osim, joint_kind: str, props):
@@ -88,8 +100,9 @@ def test_limit_force_on_a_slider_joint_matches_opensim_calcLimitForce_within_1e_
 def test_restraint_si_converts_degrees_only_for_rotational_coordinates():
     force = CoordinateLimitForce("f", "c", 2.0, 90.0, 4.0, -30.0, 0.5, 5.0)
     w = np.pi / 180.0
-    np.testing.assert_allclose(restraint_si(force, MotionType.ROTATIONAL),
-                               (90 * w, -30 * w, 2 / w, 4 / w, 0.5 / w, 5 * w), rtol=1e-15, atol=0)
+    np.testing.assert_allclose(
+        restraint_si(force, MotionType.ROTATIONAL), (90 * w, -30 * w, 2 / w, 4 / w, 0.5 / w, 5 * w), rtol=1e-15, atol=0
+    )
     for motion in (MotionType.COUPLED, MotionType.TRANSLATIONAL):
         assert restraint_si(force, motion) == (90.0, -30.0, 2.0, 4.0, 0.5, 5.0)
 

@@ -76,8 +76,9 @@ print(restraints._passive.cache_hits)
 
 def _child(osim: Path, cache: Path, program: str = _CHILD):  # type: ignore[no-untyped-def]
     env = dict(os.environ, NUMBA_CACHE_DIR=str(cache))
-    done = subprocess.run([sys.executable, "-c", program, str(osim)], env=env, cwd=REPO, check=True,
-                          capture_output=True, text=True)
+    done = subprocess.run(
+        [sys.executable, "-c", program, str(osim)], env=env, cwd=REPO, check=True, capture_output=True, text=True
+    )
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 
@@ -100,8 +101,12 @@ def test_a_process_loading_the_cache_gets_the_same_forces_as_the_one_that_filled
     assert first["data"][0] != first["data"][1], "the two MjData got their own states and forces"
     # two processes at once, both from the cache
     env = dict(os.environ, NUMBA_CACHE_DIR=str(cache))
-    both = [subprocess.Popen([sys.executable, "-c", _CHILD, str(schutte_osim)], env=env, cwd=REPO,
-                             stdout=subprocess.PIPE, text=True) for _ in range(2)]
+    both = [
+        subprocess.Popen(
+            [sys.executable, "-c", _CHILD, str(schutte_osim)], env=env, cwd=REPO, stdout=subprocess.PIPE, text=True
+        )
+        for _ in range(2)
+    ]
     for process in both:
         stdout, _ = process.communicate()
         assert process.returncode == 0
@@ -121,8 +126,11 @@ def test_two_mjdata_registered_at_once_each_get_the_restraint_forces_of_their_ow
             mujoco.mj_forward(model, data)
             alone.append(data.qfrc_passive.copy())
     assert not np.array_equal(alone[0], alone[1])
-    with installed(model, datas[0], muscles=False), installed(model, datas[1], muscles=False), \
-            installed(model, datas[2], muscles=False):
+    with (
+        installed(model, datas[0], muscles=False),
+        installed(model, datas[1], muscles=False),
+        installed(model, datas[2], muscles=False),
+    ):
         for data in reversed(datas):
             mujoco.mj_forward(model, data)
     for data, expected in zip(datas, alone, strict=True):

@@ -34,14 +34,21 @@ def tutorial_model(tutorial33_dir):
 
 def _packed(osim, muscle):
     # full precision: Property.toString() rounds to 6 digits
-    values = {name: osim.PropertyHelper.getValueDouble(muscle.getPropertyByName(name))
-              for name in schutte1993.PARAMETERS}
+    values = {
+        name: osim.PropertyHelper.getValueDouble(muscle.getPropertyByName(name)) for name in schutte1993.PARAMETERS
+    }
     passive = muscle.getPropertyByName("passive_force_length_curve")
-    packed_passive = schutte1993.NO_SPLINE if passive.getValueIsDefault() else \
-        schutte1993.pack_spline(_spline(osim, muscle, "passive_force_length_curve"))
-    return (schutte1993.pack_parameters(values),
-            schutte1993.pack_spline(_spline(osim, muscle, "tendon_force_length_curve")),
-            schutte1993.pack_spline(_spline(osim, muscle, "active_force_length_curve")), packed_passive)
+    packed_passive = (
+        schutte1993.NO_SPLINE
+        if passive.getValueIsDefault()
+        else schutte1993.pack_spline(_spline(osim, muscle, "passive_force_length_curve"))
+    )
+    return (
+        schutte1993.pack_parameters(values),
+        schutte1993.pack_spline(_spline(osim, muscle, "tendon_force_length_curve")),
+        schutte1993.pack_spline(_spline(osim, muscle, "active_force_length_curve")),
+        packed_passive,
+    )
 
 
 @pytest.mark.parametrize("name", MUSCLES)
@@ -55,11 +62,22 @@ def test_state_derivatives_and_tendon_force_equal_opensims(tutorial_model, name)
         activation, excitation = rng.uniform(0.01, 1.0, 2)
         fiber = muscle.getOptimalFiberLength() * rng.uniform(0.6, 1.4)
         realize_muscle_state(osim, model, state, muscle, activation, fiber, excitation)
-        ours = schutte1993.derivatives(p, tendon, active, passive, muscle.getLength(state),
-                                       muscle.getLengtheningSpeed(state), excitation, activation, fiber)
-        reference = (muscle.getStateVariableDerivativeValue(state, "activation"),
-                     muscle.getStateVariableDerivativeValue(state, "fiber_length"),
-                     muscle.getTendonForce(state))
+        ours = schutte1993.derivatives(
+            p,
+            tendon,
+            active,
+            passive,
+            muscle.getLength(state),
+            muscle.getLengtheningSpeed(state),
+            excitation,
+            activation,
+            fiber,
+        )
+        reference = (
+            muscle.getStateVariableDerivativeValue(state, "activation"),
+            muscle.getStateVariableDerivativeValue(state, "fiber_length"),
+            muscle.getTendonForce(state),
+        )
         np.testing.assert_allclose(ours[:3], reference, rtol=1e-7, atol=1e-9)
 
 
@@ -83,7 +101,7 @@ def test_isometric_fibre_length_equals_opensims_equilibrium(tutorial_model, name
 def _spline_value_reference(packed: np.ndarray, x: float) -> float:
     """The SimmSpline value as ``spline_value`` computed it with ``np.searchsorted`` (side left)."""
     n = int(packed[0])
-    xs, ys, b, c, d = (packed[1 + k * n:1 + (k + 1) * n] for k in range(5))
+    xs, ys, b, c, d = (packed[1 + k * n : 1 + (k + 1) * n] for k in range(5))
     if x < xs[0]:
         return ys[0] + (x - xs[0]) * b[0]
     if x > xs[n - 1]:
@@ -95,8 +113,25 @@ def _spline_value_reference(packed: np.ndarray, x: float) -> float:
 
 def test_spline_value_picks_the_knot_interval_of_numpys_searchsorted_bit_for_bit():
     # the active force-length knots of the tutorial's Schutte muscles (SimmSpline), unevenly spaced
-    knots = (-5.0, 0.0, 0.401, 0.402, 0.4035, 0.52725, 0.62875, 0.71875, 0.86125, 1.045, 1.2175, 1.43875, 1.61875,
-             1.62, 1.621, 2.2, 5.0)
+    knots = (
+        -5.0,
+        0.0,
+        0.401,
+        0.402,
+        0.4035,
+        0.52725,
+        0.62875,
+        0.71875,
+        0.86125,
+        1.045,
+        1.2175,
+        1.43875,
+        1.61875,
+        1.62,
+        1.621,
+        2.2,
+        5.0,
+    )
     values = (0.0, 0.0, 0.0, 0.0, 0.5328, 0.7272, 0.8165, 0.9615, 1.0, 0.9255, 0.7377, 0.6054, 0.5, 0.0, 0.0, 0.0, 0.0)
     packed = schutte1993.pack_spline(CubicSpline(knots, values))
     rng = np.random.default_rng(5)

@@ -157,8 +157,9 @@ def test_muscle_parameters_both_models_have_are_equal(osim_model, simm_model):
         assert mine.max_isometric_force == theirs.max_isometric_force, name
         assert mine.optimal_fiber_length == theirs.optimal_fiber_length, name
         assert mine.tendon_slack_length == theirs.tendon_slack_length, name
-        assert math.isclose(mine.pennation_angle_at_optimal, theirs.pennation_angle_at_optimal,
-                            rel_tol=PENNATION_RTOL, abs_tol=1e-300), name
+        assert math.isclose(
+            mine.pennation_angle_at_optimal, theirs.pennation_angle_at_optimal, rel_tol=PENNATION_RTOL, abs_tol=1e-300
+        ), name
         assert mine.max_contraction_velocity == theirs.max_contraction_velocity, name
 
 
@@ -169,8 +170,7 @@ def test_wrap_objects_are_the_osim_wrap_objects(osim_model, simm_model):
         assert (mine.kind, mine.body, mine.active) == (theirs.kind, theirs.body, theirs.active), theirs.name
         np.testing.assert_array_equal(mine.translation_m, theirs.translation_m, err_msg=theirs.name)
         np.testing.assert_array_equal(mine.dimensions_m, theirs.dimensions_m, err_msg=theirs.name)
-        np.testing.assert_allclose(mine.rotation, theirs.rotation, rtol=0, atol=WRAP_ROTATION_ATOL,
-                                   err_msg=theirs.name)
+        np.testing.assert_allclose(mine.rotation, theirs.rotation, rtol=0, atol=WRAP_ROTATION_ATOL, err_msg=theirs.name)
         side_mine, side_theirs = quadrant_side(mine.quadrant), quadrant_side(theirs.quadrant)
         assert (side_mine is None) == (side_theirs is None), (theirs.name, mine.quadrant, theirs.quadrant)
         if side_theirs is not None:
@@ -182,8 +182,9 @@ def test_path_points_are_the_osim_path_points(osim_model, simm_model):
     q = np.linspace(-0.5, 3.0, 351)  # elbow_flexion, past both ends of its range (the splines extrapolate)
     for name in MUSCLES:
         mine, theirs = simm_model.path(name), osim_model.path(name)
-        assert [(w.wrap_object, w.method, w.point_range) for w in mine.wraps] == \
-            [(w.wrap_object, w.method, w.point_range) for w in theirs.wraps], name
+        assert [(w.wrap_object, w.method, w.point_range) for w in mine.wraps] == [
+            (w.wrap_object, w.method, w.point_range) for w in theirs.wraps
+        ], name
         assert len(mine.points) == len(theirs.points), name
         for k, (a, b) in enumerate(zip(mine.points, theirs.points, strict=True), start=1):
             where = f"{name} point {k}"
@@ -196,14 +197,19 @@ def test_path_points_are_the_osim_path_points(osim_model, simm_model):
             else:  # x-values in degrees in the .msl: the functions agree to round-off
                 for axis, (fa, fb) in enumerate(zip(a.moving, b.moving, strict=True)):
                     assert fa.coordinate == fb.coordinate, where
-                    np.testing.assert_allclose(fa.function.value(q), fb.function.value(q), rtol=0, atol=1e-15,
-                                               err_msg=f"{where} {'xyz'[axis]}")
+                    np.testing.assert_allclose(
+                        fa.function.value(q), fb.function.value(q), rtol=0, atol=1e-15, err_msg=f"{where} {'xyz'[axis]}"
+                    )
             assert (a.active_range is None) == (b.active_range is None), where
             if b.active_range is not None:
                 assert a.active_range.coordinate == b.active_range.coordinate, where
-                np.testing.assert_allclose((a.active_range.lo, a.active_range.hi),
-                                           (b.active_range.lo, b.active_range.hi), rtol=1e-15, atol=0,
-                                           err_msg=where)
+                np.testing.assert_allclose(
+                    (a.active_range.lo, a.active_range.hi),
+                    (b.active_range.lo, b.active_range.hi),
+                    rtol=1e-15,
+                    atol=0,
+                    err_msg=where,
+                )
 
 
 # --- MuJoCo -------------------------------------------------------------------------------------------
@@ -232,8 +238,10 @@ def test_body_frames_equal_osim_forms_within_1e_9_m(osim_mj, simm_mj, poses):
 def tendons(osim_mj, simm_mj, poses):
     (_, m_o, info_o), (_, m_s, info_s) = osim_mj, simm_mj
     coordinates = list(info_o.independent)
-    return (mujoco_paths.sample_tendons(m_o, info_o, poses, MUSCLES, coordinates),
-            mujoco_paths.sample_tendons(m_s, info_s, poses, MUSCLES, coordinates))
+    return (
+        mujoco_paths.sample_tendons(m_o, info_o, poses, MUSCLES, coordinates),
+        mujoco_paths.sample_tendons(m_s, info_s, poses, MUSCLES, coordinates),
+    )
 
 
 def test_tendon_lengths_equal_osim_forms_within_1e_9_m(tendons):

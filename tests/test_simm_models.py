@@ -118,8 +118,10 @@ def test_a_zero_excitation_second_stays_finite(converted, tmp_path, capsys):
         # would find its mass matrix singular
         assert model.total_mass_kg == 0.0
         controls = tmp_path / "controls.sto"
-        controls.write_text(f"controls\nversion=1\nnRows=2\nnColumns=2\ninDegrees=no\nendheader\n"
-                            f"time\t{model.muscles[0].name}\n0\t0\n1\t0\n")
+        controls.write_text(
+            f"controls\nversion=1\nnRows=2\nnColumns=2\ninDegrees=no\nendheader\n"
+            f"time\t{model.muscles[0].name}\n0\t0\n1\t0\n"
+        )
         args = ["forward", "--model", str(jnt), "--controls", str(controls), "--out", str(tmp_path)]
         assert main(args + (["--msl", str(msl)] if msl else [])) == 2
         assert "every body has mass 0" in capsys.readouterr().err
@@ -155,8 +157,12 @@ def _zero_excitation_second(compiled: mujoco.MjModel, perturbation_rad: float = 
     of those joints [rad/s or m/s]."""
     data = mujoco.MjData(compiled)
     mujoco.mj_resetDataKeyframe(compiled, data, compiled.key("default").id)
-    joints = [j for j in range(compiled.njnt) if compiled.jnt_bodyid[j] != 1  # body 1: the root, world's child
-              and mujoco.mjtJoint(compiled.jnt_type[j]) in (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE)]
+    joints = [
+        j
+        for j in range(compiled.njnt)
+        if compiled.jnt_bodyid[j] != 1  # body 1: the root, world's child
+        and mujoco.mjtJoint(compiled.jnt_type[j]) in (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE)
+    ]
     data.qpos[compiled.jnt_qposadr[joints]] += perturbation_rad
     dofs = compiled.jnt_dofadr[joints]
     peak = 0.0
@@ -172,8 +178,10 @@ def _zero_excitation_second(compiled: mujoco.MjModel, perturbation_rad: float = 
 def test_convert_command_takes_a_joint_file_and_its_muscle_file(simm_dir, tmp_path, capsys):
     jnt, msl = _files(simm_dir, "gait2d")
     out, report_path = tmp_path / "gait2d.xml", tmp_path / "gait2d.json"
-    assert main(["convert", str(jnt), "--msl", str(msl), "-o", str(out), "--report", str(report_path),
-                 "--poses", "20"]) == 0
+    assert (
+        main(["convert", str(jnt), "--msl", str(msl), "-o", str(out), "--report", str(report_path), "--poses", "20"])
+        == 0
+    )
     report = json.loads(report_path.read_text())
     assert "no OpenSim comparison" in report["reference"]
     assert report["kinematics"]["max_position_error_mm"] <= MAX_POSITION_ERROR_MM
@@ -187,10 +195,26 @@ def test_forward_command_runs_a_joint_file_and_says_there_is_no_opensim_referenc
     jnt, _ = _files(simm_dir, "dynamic")
     muscle = read_simm(jnt).muscles[0].name
     controls = tmp_path / "controls.sto"
-    controls.write_text(f"controls\nversion=1\nnRows=2\nnColumns=2\ninDegrees=no\nendheader\ntime\t{muscle}\n"
-                        "0\t0.1\n1\t0.1\n")
-    assert main(["forward", "--model", str(jnt), "--controls", str(controls), "--duration", "0.05",
-                 "--out", str(tmp_path / "out"), "--compare"]) == 0
+    controls.write_text(
+        f"controls\nversion=1\nnRows=2\nnColumns=2\ninDegrees=no\nendheader\ntime\t{muscle}\n0\t0.1\n1\t0.1\n"
+    )
+    assert (
+        main(
+            [
+                "forward",
+                "--model",
+                str(jnt),
+                "--controls",
+                str(controls),
+                "--duration",
+                "0.05",
+                "--out",
+                str(tmp_path / "out"),
+                "--compare",
+            ]
+        )
+        == 0
+    )
     assert "a SIMM model has no OpenSim counterpart" in capsys.readouterr().out
     assert (tmp_path / "out" / "forward_dynamic" / "trajectory.csv").is_file()
 
@@ -216,8 +240,9 @@ def test_path_engine_lengths_match_simms_own_paths(simm_dir, key):
     compiled = compile_spec(conversion.spec)
     poses = sample_poses(model, 30, 1)
     names = [m.name for m in model.muscles]
-    engine = sample_engine(compiled, describe(conversion.spec), poses, names,
-                           list(model.independent_coordinates)).length_m
+    engine = sample_engine(
+        compiled, describe(conversion.spec), poses, names, list(model.independent_coordinates)
+    ).length_m
     records = read_joint_file(preprocess(jnt), str(jnt))
     muscle_file = msl or default_muscle_file(jnt)
     assert muscle_file is not None
@@ -238,16 +263,48 @@ def test_every_run_command_takes_the_muscle_file_of_a_joint_file(simm_dir, tmp_p
     lone.write_text(jnt.read_text())
     muscle = read_simm(jnt).muscles[0].name
     controls = tmp_path / "controls.sto"
-    controls.write_text(f"controls\nversion=1\nnRows=2\nnColumns=2\ninDegrees=no\nendheader\ntime\t{muscle}\n"
-                        "0\t0.1\n1\t0.1\n")
+    controls.write_text(
+        f"controls\nversion=1\nnRows=2\nnColumns=2\ninDegrees=no\nendheader\ntime\t{muscle}\n0\t0.1\n1\t0.1\n"
+    )
     out = tmp_path / "out"
-    assert main(["forward", "--model", str(lone), "--msl", str(renamed), "--controls", str(controls),
-                 "--duration", "0.02", "--pictures", "--out", str(out)]) == 0
+    assert (
+        main(
+            [
+                "forward",
+                "--model",
+                str(lone),
+                "--msl",
+                str(renamed),
+                "--controls",
+                str(controls),
+                "--duration",
+                "0.02",
+                "--pictures",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     metrics = json.loads((out / "forward_dynamic" / "metrics.json").read_text())
     assert metrics["stock"] is False and (out / "forward_dynamic" / "start.png").is_file()
     capsys.readouterr()
     assert main(["gravity", "--joint", "elbow", "--msl", str(renamed), "--out", str(out)]) == 2
     assert "goes with a SIMM joint file" in capsys.readouterr().err
-    assert main(["forward", "--model", str(lone), "--msl", str(tmp_path / "none.msl"), "--controls",
-                 str(controls), "--out", str(out)]) == 2
+    assert (
+        main(
+            [
+                "forward",
+                "--model",
+                str(lone),
+                "--msl",
+                str(tmp_path / "none.msl"),
+                "--controls",
+                str(controls),
+                "--out",
+                str(out),
+            ]
+        )
+        == 2
+    )
     assert "--msl" in capsys.readouterr().err

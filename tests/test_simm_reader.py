@@ -166,19 +166,26 @@ def test_brace_expressions_refuse_what_is_not_arithmetic():
 
 
 def test_preprocessor_expands_macros_into_braces_innermost_first(tmp_path):
-    path = _write(tmp_path, "m.jnt", """\
+    path = _write(
+        tmp_path,
+        "m.jnt",
+        """\
         #define BODY_MASS 75.0
         #define LOWER {0.0162 * BODY_MASS}
         mass {0.5 * LOWER}
         third {1 / 3}
-        """)
+        """,
+    )
     lines = [line.text for line in preprocess(path)]
     # 0.0162 * 75 = 1.215 printed "1.215000"; 0.5 * 1.215 = 0.6075; 1/3 rounded to 6 decimals as %lf prints it.
     assert lines == ["mass 0.607500", "third 0.333333"]
 
 
 def test_preprocessor_conditions_and_comments_keep_line_numbers(tmp_path):
-    path = _write(tmp_path, "m.jnt", """\
+    path = _write(
+        tmp_path,
+        "m.jnt",
+        """\
         /* a comment
            over two lines */
         #ifndef LEFT
@@ -196,7 +203,8 @@ def test_preprocessor_conditions_and_comments_keep_line_numbers(tmp_path):
         #endif
         mass \\
         2.0
-        """)
+        """,
+    )
     lines = preprocess(path)
     # backslash-newline joins lines, as in cpp; the joined line keeps the number of its first part
     assert [(line.text.split(), line.origin.line) for line in lines] == [(["left", "yes"], 7), (["mass", "2.0"], 16)]
@@ -211,7 +219,8 @@ def test_include_is_relative_to_the_including_file_and_errors_name_the_included_
     _error_at(error, tmp_path / "parts" / "inner.jnt", 3)
     _write(tmp_path, "parts/inner.jnt", "#define SIZE 2.5\nsize SIZE\n")
     assert [(line.text, line.origin.file.name, line.origin.line) for line in preprocess(outer)] == [
-        ("size 2.5", "inner.jnt", 2)]
+        ("size 2.5", "inner.jnt", 2)
+    ]
 
 
 # --- functions ---------------------------------------------------------------------------
@@ -220,8 +229,11 @@ def test_include_is_relative_to_the_including_file_and_errors_name_the_included_
 def test_function_kinds_map_to_the_converters_functions_with_units_scaled():
     knots = (0.0, 30.0, 60.0, 90.0)
     values = (0.0, 10.0, 40.0, 45.0)
-    cubic = to_model_function(SimmFunction(3, "natural_cubic", knots, values, None), x_scale=math.pi / 180,  # type: ignore[arg-type]
-                              y_scale=math.pi / 180)
+    cubic = to_model_function(
+        SimmFunction(3, "natural_cubic", knots, values, None),
+        x_scale=math.pi / 180,  # type: ignore[arg-type]
+        y_scale=math.pi / 180,
+    )
     plain = fn.CubicSpline(knots, values)
     # A spline of rescaled knots is the rescaled spline: exact to rounding (rtol 1e-12).
     xs = np.linspace(-10.0, 100.0, 23)
@@ -276,20 +288,35 @@ def test_restraint_functions_become_a_fitted_limit_force_with_its_error_measured
     # (0,0) (10,20) (30,70), applied as -f43(q - 150 deg) above the range) over 0-30 deg past the limit.
     f43 = fn.CubicSpline((0.0, 10.0, 30.0), (0.0, 20.0, 70.0), kind="NaturalCubicSpline")
     past = np.linspace(0.0, 30.0, 301)
-    applied = np.array([limit_force(np.radians(150.0 + x), 0.0, np.radians(150.0), 0.0,
-                                    np.degrees(force.upper_stiffness), np.degrees(force.lower_stiffness), 0.0,
-                                    np.radians(force.transition)) for x in past])
+    applied = np.array(
+        [
+            limit_force(
+                np.radians(150.0 + x),
+                0.0,
+                np.radians(150.0),
+                0.0,
+                np.degrees(force.upper_stiffness),
+                np.degrees(force.lower_stiffness),
+                0.0,
+                np.radians(force.transition),
+            )
+            for x in past
+        ]
+    )
     error = np.abs(applied + f43.value(past)).max()
     assert error == pytest.approx(approximation.max_error, rel=0.05)  # sampled on 200 points against 301 here
     assert 0.5 < error < 5.0  # f43 bends (slope 2 then 2.5 N m/deg): no straight force fits it exactly
 
 
-@pytest.mark.parametrize(("order", "tx", "r2", "joints"), [
-    ("t r1 r2 r3", "constant 0.0", "constant 10.0", 2),        # t first: a CustomJoint as is
-    ("r3 r1 t r2", "constant 0.01", "constant 10.0", 2),       # constant rotations before t: the parent frame
-    ("r1 r2 r3 t", "constant 0.01", "function f1(shoulder_flex)", 2),  # moving rotations, constant t: child frame
-    ("r1 t r2 r3", "function f1(shoulder_flex)", "function f1(shoulder_flex)", 3),  # else: an intermediate body
-])
+@pytest.mark.parametrize(
+    ("order", "tx", "r2", "joints"),
+    [
+        ("t r1 r2 r3", "constant 0.0", "constant 10.0", 2),  # t first: a CustomJoint as is
+        ("r3 r1 t r2", "constant 0.01", "constant 10.0", 2),  # constant rotations before t: the parent frame
+        ("r1 r2 r3 t", "constant 0.01", "function f1(shoulder_flex)", 2),  # moving rotations, constant t: child frame
+        ("r1 t r2 r3", "function f1(shoulder_flex)", "function f1(shoulder_flex)", 3),  # else: an intermediate body
+    ],
+)
 def test_every_order_of_t_and_rotations_matches_simms_joint_transform(tmp_path, order, tx, r2, joints):
     """MuJoCo's body poses against converters.simm.kinematics (SIMM's calc_joint_transform) at random poses.
 
@@ -301,8 +328,9 @@ def test_every_order_of_t_and_rotations_matches_simms_joint_transform(tmp_path, 
     conversion = write_mjcf(model)
     compiled = compile_spec(conversion.spec)
     rng = np.random.default_rng(7)
-    poses = [{"shoulder_flex": float(rng.uniform(-1.5, 2.0)), "elbow_flex": float(rng.uniform(0.0, 2.6))}
-             for _ in range(20)]
+    poses = [
+        {"shoulder_flex": float(rng.uniform(-1.5, 2.0)), "elbow_flex": float(rng.uniform(0.0, 2.6))} for _ in range(20)
+    ]
     bodies = ["upper", "lower"]
     positions, rotations = mujoco_body_frames(compiled, conversion.spec, bodies, poses)
     records = read_joint_file(preprocess(path), str(path))
@@ -372,8 +400,9 @@ def test_unbalanced_block_names_the_line_that_opens_it(tmp_path):
 
 def test_undefined_segment_names_file_and_line(tmp_path):
     jnt = _write(tmp_path, "arm.jnt", _model_text())
-    text = _MUSCLES.replace("0.0 -0.05 0.0 segment lower\nendpoints\nmax_force",
-                            "0.0 -0.05 0.0 segment forearm\nendpoints\nmax_force")
+    text = _MUSCLES.replace(
+        "0.0 -0.05 0.0 segment lower\nendpoints\nmax_force", "0.0 -0.05 0.0 segment forearm\nendpoints\nmax_force"
+    )
     msl = _write(tmp_path, "other.msl", text)
     with pytest.raises(ModelError, match="point 3 is on undefined segment 'forearm'") as error:
         read_simm(jnt, msl)
@@ -427,10 +456,12 @@ quadrant -y
 endwrapobject
 """
     jnt = _write(tmp_path, "arm.jnt", _model_text() + wrap)
-    muscles = _MUSCLES.replace("0.01 -0.2 0.0 segment upper ranges 1 elbow_flex (90.0, 150.0)",
-                               "f1(elbow_flex) -0.2 0.0 segment upper")
-    muscles = muscles.replace("damping 0.08", "damping 0.08\nwrapobject elbow_cyl midpoint range 1 3\n"
-                                              "wrapobject nowhere")
+    muscles = _MUSCLES.replace(
+        "0.01 -0.2 0.0 segment upper ranges 1 elbow_flex (90.0, 150.0)", "f1(elbow_flex) -0.2 0.0 segment upper"
+    )
+    muscles = muscles.replace(
+        "damping 0.08", "damping 0.08\nwrapobject elbow_cyl midpoint range 1 3\nwrapobject nowhere"
+    )
     model = read_simm(jnt, _write(tmp_path, "arm.msl", muscles))
     (cyl,) = model.wrap_objects
     assert cyl.kind == "cylinder" and cyl.dimensions_m == (0.02, 0.08) and cyl.quadrant == "-y"
@@ -460,8 +491,9 @@ ambient 0.1 0.1 0.1
 endmaterial
 """
     jnt = _write(tmp_path, "arm.jnt", _model_text() + constraint)
-    msl = _write(tmp_path, "arm.msl", _MUSCLES + "beginligament acl\nbeginpoints\n0 0 0 segment upper\nendpoints\n"
-                                                "endligament\n")
+    msl = _write(
+        tmp_path, "arm.msl", _MUSCLES + "beginligament acl\nbeginpoints\n0 0 0 segment upper\nendpoints\nendligament\n"
+    )
     kinds = {u.kind.split(" (")[0]: u for u in read_simm(jnt, msl).unconverted}
     assert kinds["SIMM constraintobject"].name == "scapula_glide"
     assert kinds["SIMM ligament"].name == "acl"

@@ -19,21 +19,25 @@ from converters.simm.restraints import _limit_force, fit_limit_force
 DYNAMIC = "opensim-core_simmToOpenSim_test/dynamic.jnt"
 GAIT2D = "cblair_UofI_gait2d/joints.jnt"  # its muscle_file line names muscles_c.in
 # The child prints every fitted number of the real model's 34 restraints, in full (repr).
-_CHILD = ("import json, sys; from pathlib import Path; from converters.simm import read_simm; "
-          "print(json.dumps([[repr(f.lower_stiffness), repr(f.upper_stiffness), repr(f.transition)] "
-          "for f in read_simm(Path(sys.argv[1])).limit_forces]))")
+_CHILD = (
+    "import json, sys; from pathlib import Path; from converters.simm import read_simm; "
+    "print(json.dumps([[repr(f.lower_stiffness), repr(f.upper_stiffness), repr(f.transition)] "
+    "for f in read_simm(Path(sys.argv[1])).limit_forces]))"
+)
 
 
 def _fitted_numbers(jnt) -> list[list[str]]:  # type: ignore[no-untyped-def]
-    return [[repr(f.lower_stiffness), repr(f.upper_stiffness), repr(f.transition)]
-            for f in read_simm(jnt).limit_forces]
+    return [[repr(f.lower_stiffness), repr(f.upper_stiffness), repr(f.transition)] for f in read_simm(jnt).limit_forces]
 
 
 def _openblas_with_kernels() -> bool:
     """numpy's BLAS is an x86-64 OpenBLAS built for every CPU (DYNAMIC_ARCH), so OPENBLAS_CORETYPE picks one."""
     config = np.show_config(mode="dicts")["Build Dependencies"]["blas"]
-    return (platform.machine() in ("x86_64", "AMD64") and "openblas" in config.get("name", "")
-            and "DYNAMIC_ARCH" in config.get("openblas configuration", ""))
+    return (
+        platform.machine() in ("x86_64", "AMD64")
+        and "openblas" in config.get("name", "")
+        and "DYNAMIC_ARCH" in config.get("openblas configuration", "")
+    )
 
 
 def test_a_limit_force_is_fitted_back_to_its_own_stiffnesses_and_transition():
@@ -66,6 +70,7 @@ def test_the_fit_writes_the_same_bits_with_another_blas_kernel(simm_dir):
     Haswell/Zen kernels: enough for a run of the model on the edge of stability to end otherwise.
     """
     env = {**os.environ, "OPENBLAS_CORETYPE": "Prescott"}
-    child = subprocess.run([sys.executable, "-c", _CHILD, str(simm_dir / DYNAMIC)], env=env, capture_output=True,
-                           text=True, check=True)
+    child = subprocess.run(
+        [sys.executable, "-c", _CHILD, str(simm_dir / DYNAMIC)], env=env, capture_output=True, text=True, check=True
+    )
     assert json.loads(child.stdout) == _fitted_numbers(simm_dir / DYNAMIC)

@@ -24,8 +24,10 @@ def test_every_column_of_the_reach_states_is_a_state_variable_of_the_model(osim,
     model.initSystem()
     names = model.getStateVariableNames()
     variables = {names.get(i) for i in range(names.getSize())}
-    coordinate_paths = {c.getName(): c.getAbsolutePathString() for c in
-                        (model.getCoordinateSet().get(i) for i in range(model.getCoordinateSet().getSize()))}
+    coordinate_paths = {
+        c.getName(): c.getAbsolutePathString()
+        for c in (model.getCoordinateSet().get(i) for i in range(model.getCoordinateSet().getSize()))
+    }
     ours = {f"{coordinate_paths[c]}/value" for c in states.values}
     ours |= {f"{coordinate_paths[c]}/speed" for c in states.speeds}
     ours |= {f"/forceset/{m}/activation" for m in states.activations}
@@ -36,21 +38,28 @@ def test_every_column_of_the_reach_states_is_a_state_variable_of_the_model(osim,
 
 def test_short_names_and_degrees(tmp_path):
     path = tmp_path / "states.sto"
-    path.write_text("states\nversion=1\nnRows=2\nnColumns=7\ninDegrees=yes\nendheader\n"
-                    "time\telbow_flexion\telbow_flexion_u\tflexion\tr_x\tBIC.activation\tBIC.fiber_length\n"
-                    "0\t90\t10\t0.5\t0.1\t0.2\t0.11\n1\t45\t0\t0.4\t0.1\t0.3\t0.12\n")
-    states = read_states(path, at_s=0.0, coordinates={"elbow_flexion", "flexion", "r_x"},
-                         rotational={"elbow_flexion"})
+    path.write_text(
+        "states\nversion=1\nnRows=2\nnColumns=7\ninDegrees=yes\nendheader\n"
+        "time\telbow_flexion\telbow_flexion_u\tflexion\tr_x\tBIC.activation\tBIC.fiber_length\n"
+        "0\t90\t10\t0.5\t0.1\t0.2\t0.11\n1\t45\t0\t0.4\t0.1\t0.3\t0.12\n"
+    )
+    states = read_states(path, at_s=0.0, coordinates={"elbow_flexion", "flexion", "r_x"}, rotational={"elbow_flexion"})
     assert states.values["elbow_flexion"] == pytest.approx(math.pi / 2)
     assert states.speeds["elbow_flexion"] == pytest.approx(math.radians(10))
     assert states.values["flexion"] == 0.5 and states.values["r_x"] == 0.1  # coupled and translational: as written
     assert states.activations == {"BIC": 0.2} and states.fiber_lengths_m == {"BIC": 0.11}
     assert read_states(path, at_s=1.0, coordinates={"elbow_flexion"}).values["elbow_flexion"] == 45.0  # not rotational
     given = states.not_given({"elbow_flexion", "flexion", "r_x", "pro_sup"}, {"BIC", "TRI"})
-    assert given == {"values": ["pro_sup"], "speeds": ["flexion", "pro_sup", "r_x"], "activations": ["TRI"],
-                     "fiber_lengths": ["TRI"]}
-    assert "left to the experiment or equilibration: 1 values, 3 speeds, 1 activations, 1 fiber_lengths" in \
-        describe_states(states, given)
+    assert given == {
+        "values": ["pro_sup"],
+        "speeds": ["flexion", "pro_sup", "r_x"],
+        "activations": ["TRI"],
+        "fiber_lengths": ["TRI"],
+    }
+    assert (
+        "left to the experiment or equilibration: 1 values, 3 speeds, 1 activations, 1 fiber_lengths"
+        in describe_states(states, given)
+    )
 
 
 def test_a_time_that_is_no_row_or_a_missing_file_is_refused(tmp_path):

@@ -11,13 +11,16 @@ import pytest
 from upexdyn_mj.harness.step_limit import rk4_limit_s
 
 
-@pytest.mark.parametrize(("eigenvalue", "limit"), [
-    # RK4's stability region meets the negative real axis at -2.785293563 and the imaginary axis at 2 sqrt(2)
-    # (|R(iy)|^2 = 1 - y^6/72 + y^8/576); the bisection runs to 1e-12 of |R| and 60 halvings
-    (-1.0, 2.785293563405),
-    (-100.0, 0.02785293563405),
-    (1j * -1e-12 - 10.0, 0.2785293563405),
-])
+@pytest.mark.parametrize(
+    ("eigenvalue", "limit"),
+    [
+        # RK4's stability region meets the negative real axis at -2.785293563 and the imaginary axis at 2 sqrt(2)
+        # (|R(iy)|^2 = 1 - y^6/72 + y^8/576); the bisection runs to 1e-12 of |R| and 60 halvings
+        (-1.0, 2.785293563405),
+        (-100.0, 0.02785293563405),
+        (1j * -1e-12 - 10.0, 0.2785293563405),
+    ],
+)
 def test_the_rk4_limit_on_the_negative_real_axis(eigenvalue, limit):
     assert rk4_limit_s(complex(eigenvalue)) == pytest.approx(limit, rel=1e-9)
 
@@ -25,7 +28,7 @@ def test_the_rk4_limit_on_the_negative_real_axis(eigenvalue, limit):
 def test_the_rk4_limit_of_a_lightly_damped_oscillator_is_near_the_imaginary_axis_bound():
     # omega = 100 rad/s, damping ratio 1e-6: h omega -> 2 sqrt(2) as the damping goes to 0
     omega, zeta = 100.0, 1e-6
-    root = complex(-zeta * omega, omega * math.sqrt(1 - zeta ** 2))
+    root = complex(-zeta * omega, omega * math.sqrt(1 - zeta**2))
     assert rk4_limit_s(root) == pytest.approx(2 * math.sqrt(2) / omega, rel=1e-4)
 
 
@@ -33,9 +36,15 @@ def test_a_growing_mode_sets_no_limit():
     assert rk4_limit_s(complex(3.0, 0.0)) == math.inf and rk4_limit_s(complex(0.0, 0.0)) == math.inf
 
 
-def _experiment_model(family_name: str, name: str, *, timestep_s: float | None = None,
-                      set_values: dict[str, float] | None = None, specs: dict | None = None,
-                      drop_idle_muscles: bool = True):
+def _experiment_model(
+    family_name: str,
+    name: str,
+    *,
+    timestep_s: float | None = None,
+    set_values: dict[str, float] | None = None,
+    specs: dict | None = None,
+    drop_idle_muscles: bool = True,
+):
     from upexdyn_mj.harness.experiments import load_experiment, load_family
     from upexdyn_mj.harness.inputs import resolve_start
     from upexdyn_mj.harness.models import writer_spec
@@ -52,13 +61,23 @@ def _experiment_model(family_name: str, name: str, *, timestep_s: float | None =
         model = read_subject(path)
         specs[path] = (model, writer_spec(model.osim))
     model, spec = specs[path]
-    start = resolve_start(experiment=experiment, muscles=model.muscles, info=describe(spec), free=experiment.free,
-                          set_values=set_values or {}, controls_path=request.input_path("controls"),
-                          states_path=request.input_path("states"), start_s=experiment.start_s,
-                          duration_s=experiment.duration_s)
+    start = resolve_start(
+        experiment=experiment,
+        muscles=model.muscles,
+        info=describe(spec),
+        free=experiment.free,
+        set_values=set_values or {},
+        controls_path=request.input_path("controls"),
+        states_path=request.input_path("states"),
+        start_s=experiment.start_s,
+        duration_s=experiment.duration_s,
+    )
     step = timestep_s or experiment.timestep_s or (MUSCLE_TIMESTEP_S if experiment.muscles != "none" else 1e-3)
-    return experiment, start, prepare(spec, free=experiment.free, values=start.values, timestep_s=step,
-                                      drop_idle_muscles=drop_idle_muscles)
+    return (
+        experiment,
+        start,
+        prepare(spec, free=experiment.free, values=start.values, timestep_s=step, drop_idle_muscles=drop_idle_muscles),
+    )
 
 
 def _check_stock_steps(family: str, names: list[str]) -> None:
@@ -101,8 +120,9 @@ def test_past_the_wrist_bound_rk4_gains_energy(release_dir):
     specs: dict = {}
 
     def lowest_deg(step: float | None) -> tuple[float, float]:
-        experiment, start, model = _experiment_model("ms41", "module1_wrist", timestep_s=step,
-                                                     set_values={"flexion": 1.2}, specs=specs)
+        experiment, start, model = _experiment_model(
+            "ms41", "module1_wrist", timestep_s=step, set_values={"flexion": 1.2}, specs=specs
+        )
         bound = experiment_step_limit(model, muscles=False).step_s
         run = simulate(model, duration_s=2.0, muscles="none", start=start)
         return float(np.degrees(run.coordinates["flexion"].min())), bound
@@ -125,8 +145,16 @@ def test_a_restraints_stiffness_is_the_slope_of_opensims_limit_force():
     q = np.linspace(-0.8, 0.9, 341)
     stiffness, _ = _restraint_at(row[None], q)
     e = 1e-6  # central differences of a quintic: O(e^2) error, far below the 1e-6 relative asked
-    slope = np.array([-(limit_force(x + e, 0.0, q_up, q_low, k_up, k_low, damping, width)
-                        - limit_force(x - e, 0.0, q_up, q_low, k_up, k_low, damping, width)) / (2 * e) for x in q])
+    slope = np.array(
+        [
+            -(
+                limit_force(x + e, 0.0, q_up, q_low, k_up, k_low, damping, width)
+                - limit_force(x - e, 0.0, q_up, q_low, k_up, k_low, damping, width)
+            )
+            / (2 * e)
+            for x in q
+        ]
+    )
     assert stiffness == pytest.approx(slope, rel=1e-6, abs=1e-6)
     peak, _ = _restraint_at(row[None], np.array([q_up + 2 / 3 * width]))
     assert peak[0] == pytest.approx(16 / 9 * k_up, rel=1e-12)

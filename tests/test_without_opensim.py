@@ -53,18 +53,19 @@ def test_demo_run_and_no_fit_conversion_need_no_opensim(tmp_path):
     assert run.returncode == 0, run.stderr
     metrics = json.loads((tmp_path / "module1_elbow_demo" / "metrics.json").read_text())
     assert metrics["scores"]["elbow_flexion"]["opensim"]["rmse_deg"] < 0.01  # the committed OpenSim 4.6 run
-    convert = _run(_cli("convert", str(REPO / "assets" / "osim" / "demo_arm.osim"), "--no-fit",
-                        "-o", str(tmp_path / "demo.xml")))
+    convert = _run(
+        _cli("convert", str(REPO / "assets" / "osim" / "demo_arm.osim"), "--no-fit", "-o", str(tmp_path / "demo.xml"))
+    )
     assert convert.returncode == 0, convert.stderr
     assert (tmp_path / "demo.xml").is_file()
 
 
 def test_an_opensim_run_without_opensim_is_one_clear_line(tmp_path):
-    result = _run(_cli("gravity", "--joint", "elbow", "--model", "demo", "--engine", "opensim",
-                       "--out", str(tmp_path)))
+    result = _run(_cli("gravity", "--joint", "elbow", "--model", "demo", "--engine", "opensim", "--out", str(tmp_path)))
     assert result.returncode == 2
     assert result.stderr.strip().splitlines() == [
-        "upexdyn-run: error: OpenSim 4.6 is not installed: pip install 'upexdyn-mj[opensim]' (or make setup)"]
+        "upexdyn-run: error: OpenSim 4.6 is not installed: pip install 'upexdyn-mj[opensim]' (or make setup)"
+    ]
     assert not any(tmp_path.iterdir())
 
 
@@ -78,8 +79,21 @@ def test_a_muscle_run_of_an_already_converted_model_needs_no_opensim(ms41_dir, t
 
     model_path = load_family("ms41").model_path(load_experiment("module2_elbow").model)
     save_mjcf(write_mjcf(read_osim(model_path)).spec, fitted_spec_path(model_path, tmp_path / "cache"))
-    result = _run(_cli("gravity", "--joint", "elbow", "--muscles", "passive", "--duration", "0.1",
-                       "--cache", str(tmp_path / "cache"), "--out", str(tmp_path / "out")))
+    result = _run(
+        _cli(
+            "gravity",
+            "--joint",
+            "elbow",
+            "--muscles",
+            "passive",
+            "--duration",
+            "0.1",
+            "--cache",
+            str(tmp_path / "cache"),
+            "--out",
+            str(tmp_path / "out"),
+        )
+    )
     assert result.returncode == 0, result.stderr
     assert "vs opensim: not run: OpenSim 4.6 is not installed" in result.stdout
     metrics = json.loads((tmp_path / "out" / "module2_elbow_ms41" / "metrics.json").read_text())

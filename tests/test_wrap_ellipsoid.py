@@ -202,8 +202,18 @@ def compare(osim, dims, quadrant: str, method: str, configs, posed: bool = False
     rng = np.random.default_rng(seed)
     rot = _pose_matrix(osim, ELBOW_POSE[1]) if posed else np.eye(3)
     trans = np.array(ELBOW_POSE[0]) if posed else np.zeros(3)
-    stats = {"n": 0, "wrapped": 0, "inside": 0, "no_wrap": 0, "nan": 0, "throws": 0, "shorter": 0, "max_dl": 0.0,
-             "max_dp": 0.0, "bad": []}
+    stats = {
+        "n": 0,
+        "wrapped": 0,
+        "inside": 0,
+        "no_wrap": 0,
+        "nan": 0,
+        "throws": 0,
+        "shorter": 0,
+        "max_dl": 0.0,
+        "max_dp": 0.0,
+        "bad": [],
+    }
     for q1, q2 in configs:
         if posed:  # the configurations are about the ellipsoid; move W too and put A and B where they belong
             angles = rng.uniform(-np.pi, np.pi, 3)
@@ -247,7 +257,7 @@ def compare(osim, dims, quadrant: str, method: str, configs, posed: bool = False
         straight = float(np.linalg.norm(p1 - p2))
         threw = False
         if wrapped:
-            r1, r2 = result[common.R1:common.R1 + 3].copy(), result[common.R2:common.R2 + 3].copy()
+            r1, r2 = result[common.R1 : common.R1 + 3].copy(), result[common.R2 : common.R2 + 3].copy()
             ours = float(np.linalg.norm(p1 - r1) + result[common.LENGTH] + np.linalg.norm(r2 - p2))
             threw = bool(np.isnan(result[common.LENGTH]) and np.isnan(r1).all())
             if not threw:  # where OpenSim throws, GeometryPath never gets to setPreviousWrap
@@ -279,10 +289,12 @@ def compare(osim, dims, quadrant: str, method: str, configs, posed: bool = False
 
 
 def _check(stats: dict, label: str) -> None:
-    print(f"{label}: {stats['n']} configurations, {stats['wrapped']} wrapped, {stats['no_wrap']} no wrap, "
-          f"{stats['inside']} inside; OpenSim NaN {stats['nan']} (of which singular-matrix exceptions "
-          f"{stats['throws']}), shorter than straight {stats['shorter']}; "
-          f"max |dL| {stats['max_dl']:.1e} m, max |d tangent point| {stats['max_dp']:.1e} m")
+    print(
+        f"{label}: {stats['n']} configurations, {stats['wrapped']} wrapped, {stats['no_wrap']} no wrap, "
+        f"{stats['inside']} inside; OpenSim NaN {stats['nan']} (of which singular-matrix exceptions "
+        f"{stats['throws']}), shorter than straight {stats['shorter']}; "
+        f"max |dL| {stats['max_dl']:.1e} m, max |d tangent point| {stats['max_dp']:.1e} m"
+    )
     assert not stats["bad"], f"{label}: {len(stats['bad'])} differ, first: {stats['bad'][0]}"
     assert stats["n"] >= 400
     assert stats["wrapped"] >= 100 and stats["no_wrap"] >= 50 and stats["inside"] >= 10
@@ -293,8 +305,12 @@ def _check(stats: dict, label: str) -> None:
 
 
 CASES = [(d, q, m) for d in ("Elbow_PT_ECRL", "delt3hum", "sphere") for q in QUADRANTS for m in METHODS]
-CASES += [(d, q, m) for d in ("near_sphere", "Extensor_ellipse", "Thorax", "needle")
-          for q in ("all", "x", "-y", "z") for m in METHODS]
+CASES += [
+    (d, q, m)
+    for d in ("near_sphere", "Extensor_ellipse", "Thorax", "needle")
+    for q in ("all", "x", "-y", "z")
+    for m in METHODS
+]
 
 
 @pytest.mark.parametrize(("dims", "quadrant", "method"), CASES)
@@ -308,8 +324,10 @@ def test_against_opensim(osim, dims: str, quadrant: str, method: str) -> None:
 def test_posed_on_a_moving_body(osim, method: str) -> None:
     """Elbow_PT_ECRL as in MoBL-ARMS (quadrant x, translated and rotated) on a body that moves too."""
     configs = configurations(np.random.default_rng(7), DIMS["Elbow_PT_ECRL"])
-    _check(compare(osim, DIMS["Elbow_PT_ECRL"], "x", method, configs, posed=True, seed=3),
-           f"posed Elbow_PT_ECRL x {method}")
+    _check(
+        compare(osim, DIMS["Elbow_PT_ECRL"], "x", method, configs, posed=True, seed=3),
+        f"posed Elbow_PT_ECRL x {method}",
+    )
 
 
 def test_early_returns_keep_openSim_quirks() -> None:
@@ -317,21 +335,22 @@ def test_early_returns_keep_openSim_quirks() -> None:
     dims = np.array([0.02, 0.03, 0.04])
     previous = np.empty(common.RESULT_SIZE)
     common.fresh_previous(previous)
-    previous[common.C1:common.C1 + 3] = (1.0, 2.0, 3.0)
+    previous[common.C1 : common.C1 + 3] = (1.0, 2.0, 3.0)
     result = np.full(common.RESULT_SIZE, 7.0)
     inside = wrap_ellipsoid(np.zeros(3), np.array([0.1, 0.0, 0.0]), dims, 0, 0, common.HYBRID, True, previous, result)
     assert inside == common.INSIDE_RADIUS
-    assert np.isnan(result[common.R1:common.R2 + 3]).all()
-    assert list(result[common.C1:common.C1 + 3]) == [1.0, 2.0, 3.0]
-    assert np.isneginf(result[common.SV:common.SV + 3]).all()
+    assert np.isnan(result[common.R1 : common.R2 + 3]).all()
+    assert list(result[common.C1 : common.C1 + 3]) == [1.0, 2.0, 3.0]
+    assert np.isneginf(result[common.SV : common.SV + 3]).all()
     assert result[common.FACTOR] == 3.0 / 0.09 and result[common.LENGTH] == 0.0 and result[common.FLAG] == 0.0
-    miss = wrap_ellipsoid(np.array([0.1, 0.05, 0.0]), np.array([-0.1, 0.05, 0.0]), dims, 0, 0, common.HYBRID, True,
-                          previous, result)
+    miss = wrap_ellipsoid(
+        np.array([0.1, 0.05, 0.0]), np.array([-0.1, 0.05, 0.0]), dims, 0, 0, common.HYBRID, True, previous, result
+    )
     assert miss == common.NO_WRAP
     p1, p2 = np.array([0.1, 0.01, 0.005]), np.array([-0.1, 0.005, -0.004])
     wrap = wrap_ellipsoid(p1, p2, dims, 1, 1, common.MIDPOINT, True, previous, result)
     assert wrap == common.MANDATORY_WRAP and result[common.FLAG] == 1.0
-    r1, r2 = result[common.R1:common.R1 + 3], result[common.R2:common.R2 + 3]
+    r1, r2 = result[common.R1 : common.R1 + 3], result[common.R2 : common.R2 + 3]
     for r in (r1, r2):  # on the surface (to calcTangentPoint's tolerance), on the +y side
         assert abs(np.sum((r / dims) ** 2) - 1.0) < 1e-3 and r[1] > 0.0
     assert np.linalg.norm(p1 - r1) + result[common.LENGTH] + np.linalg.norm(r2 - p2) > np.linalg.norm(p1 - p2)

@@ -142,13 +142,23 @@ def configurations(kind: str, rng: np.random.Generator, n: int) -> np.ndarray:
     return out
 
 
-def our_path(fn, p1: np.ndarray, p2: np.ndarray, dims: np.ndarray, axis: int, sign: int, method: int,
-             single: bool, previous: np.ndarray, result: np.ndarray) -> tuple[float, bool, int]:
+def our_path(
+    fn,
+    p1: np.ndarray,
+    p2: np.ndarray,
+    dims: np.ndarray,
+    axis: int,
+    sign: int,
+    method: int,
+    single: bool,
+    previous: np.ndarray,
+    result: np.ndarray,
+) -> tuple[float, bool, int]:
     """``GeometryPath::applyWrapObjects`` + ``calcLengthAfterPathComputation`` for one wrap on P1-P2:
     (length [m], wrap taken, code). A mandatory wrap is taken; a wrapped one when its length change is
     < inf (so not when NaN); ``previous`` is kept then, reset otherwise."""
     code = fn(p1, p2, dims, axis, sign, method, single, previous, result)
-    r1, r2 = result[wc.R1:wc.R1 + 3], result[wc.R2:wc.R2 + 3]
+    r1, r2 = result[wc.R1 : wc.R1 + 3], result[wc.R2 : wc.R2 + 3]
     straight = float(np.linalg.norm(p1 - p2))
     wrapped_length = float(np.linalg.norm(p1 - r1)) + result[wc.LENGTH] + float(np.linalg.norm(r2 - p2))
     taken = code == wc.MANDATORY_WRAP or (code == wc.WRAPPED and wrapped_length - straight < math.inf)
@@ -159,8 +169,7 @@ def our_path(fn, p1: np.ndarray, p2: np.ndarray, dims: np.ndarray, axis: int, si
     return straight, False, code
 
 
-def compare_case(osim, kind: str, quadrant: str, single: bool, posed: bool, n: int = N_CONFIGS,
-                 seed: int = 0) -> dict:
+def compare_case(osim, kind: str, quadrant: str, single: bool, posed: bool, n: int = N_CONFIGS, seed: int = 0) -> dict:
     """Run one case; return the statistics and the list of mismatches (empty when OpenSim is matched)."""
     method_name = METHODS[(list(QUADRANTS).index(quadrant) + single) % 3]
     model, state, path, joints, pose = build_model(osim, kind, quadrant, method_name, single, posed)
@@ -172,8 +181,19 @@ def compare_case(osim, kind: str, quadrant: str, single: bool, posed: bool, n: i
     previous = np.empty(wc.RESULT_SIZE)
     wc.fresh_previous(previous)
     result = np.empty(wc.RESULT_SIZE)
-    stats = {"n": 0, "taken": 0, "codes": [0, 0, 0, 0], "nan": 0, "shorter": 0, "shorter_rounding": 0,
-             "negative_arc": 0, "wrapped_not_taken": 0, "dlength": 0.0, "dpoint": 0.0, "mismatch": []}
+    stats = {
+        "n": 0,
+        "taken": 0,
+        "codes": [0, 0, 0, 0],
+        "nan": 0,
+        "shorter": 0,
+        "shorter_rounding": 0,
+        "negative_arc": 0,
+        "wrapped_not_taken": 0,
+        "dlength": 0.0,
+        "dpoint": 0.0,
+        "mismatch": [],
+    }
     coords = [[j.get_coordinates(3 + i) for i in range(3)] for j in joints]
     for local in configurations(kind, rng, n):
         if pose is None:
@@ -188,8 +208,9 @@ def compare_case(osim, kind: str, quadrant: str, single: bool, posed: bool, n: i
         model.realizePosition(state)
         length_os = path.getLength(state)
         current = path.getCurrentPath(state)
-        length_ours, taken, code = our_path(fn, ours_in[0].copy(), ours_in[1].copy(), dims, axis, sign, method,
-                                            single, previous, result)
+        length_ours, taken, code = our_path(
+            fn, ours_in[0].copy(), ours_in[1].copy(), dims, axis, sign, method, single, previous, result
+        )
         stats["n"] += 1
         stats["codes"][code] += 1
         straight = float(np.linalg.norm(ends[0] - ends[1]))
@@ -209,7 +230,7 @@ def compare_case(osim, kind: str, quadrant: str, single: bool, posed: bool, n: i
         elif taken:
             stats["taken"] += 1
             for k, offset in ((1, wc.R1), (2, wc.R2)):
-                point = result[offset:offset + 3]
+                point = result[offset : offset + 3]
                 if pose is not None:
                     point = from_wrap_frame(pose, point)
                 loc = current.get(k).getLocation(state)
@@ -228,8 +249,11 @@ def compare_case(osim, kind: str, quadrant: str, single: bool, posed: bool, n: i
     return stats
 
 
-@pytest.mark.parametrize(("kind", "quadrant", "single", "posed"), CASES,
-                         ids=[f"{k}-{q}-{'single' if s else 'multi'}{'-posed' if p else ''}" for k, q, s, p in CASES])
+@pytest.mark.parametrize(
+    ("kind", "quadrant", "single", "posed"),
+    CASES,
+    ids=[f"{k}-{q}-{'single' if s else 'multi'}{'-posed' if p else ''}" for k, q, s, p in CASES],
+)
 def test_matches_opensim(osim, kind: str, quadrant: str, single: bool, posed: bool) -> None:
     stats = compare_case(osim, kind, quadrant, single, posed)
     assert not stats["mismatch"], f"{len(stats['mismatch'])} of {stats['n']}: {stats['mismatch'][:3]}"
@@ -261,8 +285,9 @@ def test_quirks(osim, kind: str, quadrant: str, p1: tuple, p2: tuple, what: str)
         model.realizePosition(state)
         previous, result = np.empty(wc.RESULT_SIZE), np.empty(wc.RESULT_SIZE)
         wc.fresh_previous(previous)
-        ours, taken, code = our_path(FUNCTIONS[kind], ends[0].copy(), ends[1].copy(), DIMS[kind], axis, sign,
-                                     wc.HYBRID, single, previous, result)
+        ours, taken, code = our_path(
+            FUNCTIONS[kind], ends[0].copy(), ends[1].copy(), DIMS[kind], axis, sign, wc.HYBRID, single, previous, result
+        )
         assert abs(path.getLength(state) - ours) <= LENGTH_TOL_M, what
         if what.startswith("straight"):
             assert code == wc.WRAPPED and not taken and ours == straight
@@ -273,7 +298,7 @@ def test_quirks(osim, kind: str, quadrant: str, p1: tuple, p2: tuple, what: str)
         if what.startswith("parallel"):
             assert taken and code == wc.WRAPPED
         if what.startswith("beyond"):
-            assert code == wc.NO_WRAP and np.isfinite(result[wc.R1:wc.R2 + 3]).all()
+            assert code == wc.NO_WRAP and np.isfinite(result[wc.R1 : wc.R2 + 3]).all()
 
 
 def test_previous_is_kept_and_reset_as_geometry_path_does() -> None:
@@ -284,14 +309,17 @@ def test_previous_is_kept_and_reset_as_geometry_path_does() -> None:
     wc.fresh_previous(previous)
     result = np.empty(wc.RESULT_SIZE)
     dims = DIMS["sphere"]
-    code = wrap_sphere(np.array([0.1, 0.01, 0.0]), np.array([-0.1, 0.01, 0.0]), dims, 0, 0, wc.HYBRID, True,
-                       previous, result)
+    code = wrap_sphere(
+        np.array([0.1, 0.01, 0.0]), np.array([-0.1, 0.01, 0.0]), dims, 0, 0, wc.HYBRID, True, previous, result
+    )
     assert code == wc.WRAPPED and result[wc.FLAG] == 1.0 and result[wc.LENGTH] > 0
     wc.keep_as_previous(result, previous)
-    code = wrap_sphere(np.array([0.1, 0.0, 0.0]), np.array([-0.1, 0.0, 0.0]), dims, 0, 0, wc.HYBRID, True,
-                       previous, result)
-    assert code == wc.WRAPPED and np.isnan(result[wc.R1:wc.R2 + 3]).all()
+    code = wrap_sphere(
+        np.array([0.1, 0.0, 0.0]), np.array([-0.1, 0.0, 0.0]), dims, 0, 0, wc.HYBRID, True, previous, result
+    )
+    assert code == wc.WRAPPED and np.isnan(result[wc.R1 : wc.R2 + 3]).all()
     assert result[wc.LENGTH] == dims[0] * math.pi / 2 and np.isnan(result[wc.FACTOR])
-    code = wrap_cylinder(np.array([0.0, 0.1, 0.0]), np.array([0.0, 0.5, 0.0]), DIMS["cylinder"], 0, 0, wc.HYBRID,
-                         True, previous, result)
+    code = wrap_cylinder(
+        np.array([0.0, 0.1, 0.0]), np.array([0.0, 0.5, 0.0]), DIMS["cylinder"], 0, 0, wc.HYBRID, True, previous, result
+    )
     assert code == wc.NO_WRAP and result[wc.FLAG] == 0.0 and result[wc.LENGTH] == 0.0

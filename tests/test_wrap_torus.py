@@ -144,7 +144,7 @@ def _ours(p1, p2, dims, quadrant, method, single_wrap, previous, result):
     straight = float(np.linalg.norm(p1 - p2))
     chosen = False
     if code in (wc.WRAPPED, wc.MANDATORY_WRAP) and result[wc.FLAG] == 1.0:
-        r1, r2 = result[wc.R1:wc.R1 + 3], result[wc.R2:wc.R2 + 3]
+        r1, r2 = result[wc.R1 : wc.R1 + 3], result[wc.R2 : wc.R2 + 3]
         wrapped = float(np.linalg.norm(p1 - r1) + result[wc.LENGTH] + np.linalg.norm(r2 - p2))
         # GeometryPath picks a "wrapped" result only when its length change < inf (not NaN)
         chosen = code == wc.MANDATORY_WRAP or wrapped - straight < np.inf
@@ -162,8 +162,7 @@ def _run_case(osim, inner_m, outer_m, quadrant="all", method="hybrid", single_wr
     previous = np.empty(wc.RESULT_SIZE)
     wc.fresh_previous(previous)
     result = np.empty(wc.RESULT_SIZE)
-    stats = {"n": 0, "wrapped": 0, "max_length_diff": 0.0, "max_point_diff": 0.0, "opensim_nan": 0,
-             "opensim_short": 0}
+    stats = {"n": 0, "wrapped": 0, "max_length_diff": 0.0, "max_point_diff": 0.0, "opensim_nan": 0, "opensim_short": 0}
     for p1_set, p2_set in _configurations(rng, inner_m, outer_m, n):
         case.set_points(p1_set, p2_set)
         p1, p2 = case.torus_frame_points()
@@ -186,7 +185,7 @@ def _run_case(osim, inner_m, outer_m, quadrant="all", method="hybrid", single_wr
         if chosen:
             stats["wrapped"] += 1
             for k, off in enumerate((wc.R1, wc.R2)):
-                ours = np.array(case.pose.shiftFrameStationToBase(osim.Vec3(*result[off:off + 3])).to_numpy())
+                ours = np.array(case.pose.shiftFrameStationToBase(osim.Vec3(*result[off : off + 3])).to_numpy())
                 d = float(np.linalg.norm(ours - points_os[k]))
                 assert d <= POINT_TOL_M, (p1, p2, ours, points_os[k])
                 stats["max_point_diff"] = max(stats["max_point_diff"], d)
@@ -227,10 +226,11 @@ def test_torus_never_reads_previous_factor() -> None:
     # P1 inside the tube: the cylinder says insideRadius, the torus still returns WRAPPED with FLAG 0
     code = wrap_torus(np.array([0.05, 0.0, 0.002]), np.array([0.0, 0.0, 0.1]), dims, 0, 0, 0, True, previous, result)
     assert code == wc.WRAPPED and result[wc.FLAG] == 0.0
-    assert np.isnan(result[wc.R1:wc.R1 + 3]).all() and result[wc.LENGTH] == 0.0
+    assert np.isnan(result[wc.R1 : wc.R1 + 3]).all() and result[wc.LENGTH] == 0.0
     # a quadrant that excludes both circle points: NO_WRAP
-    code = wrap_torus(np.array([0.06, 0.01, 0.02]), np.array([0.06, -0.01, -0.02]), dims, 0, -1, 0, True, previous,
-                      result)
+    code = wrap_torus(
+        np.array([0.06, 0.01, 0.02]), np.array([0.06, -0.01, -0.02]), dims, 0, -1, 0, True, previous, result
+    )
     assert code == wc.NO_WRAP
 
 
@@ -245,8 +245,9 @@ def test_edcm_torus_in_mobl_arms(osim, release_dir) -> None:
     assert torus.getConcreteClassName() == "WrapTorus" and torus.getName() == "EDCM"
     frame = torus.getFrame()
     pose = torus.getTransform()
-    dims = np.array([osim.WrapTorus.safeDownCast(torus).get_inner_radius(),
-                     osim.WrapTorus.safeDownCast(torus).get_outer_radius()])
+    dims = np.array(
+        [osim.WrapTorus.safeDownCast(torus).get_inner_radius(), osim.WrapTorus.safeDownCast(torus).get_outer_radius()]
+    )
     points = [path.getPathPointSet().get(k) for k in range(4)]
     coords = model.getCoordinateSet()
     previous = np.empty(wc.RESULT_SIZE)
@@ -265,24 +266,32 @@ def test_edcm_torus_in_mobl_arms(osim, release_dir) -> None:
                 coords.get("elbow_flexion").setValue(state, elbow, False)
                 model.realizePosition(state)
                 active = [pt for pt in points if pt.isActive(state)]
-                local = [np.array(pose.shiftBaseStationToFrame(
-                    pt.getParentFrame().findStationLocationInAnotherFrame(state, pt.getLocation(state), frame)
-                ).to_numpy()) for pt in active]
+                local = [
+                    np.array(
+                        pose.shiftBaseStationToFrame(
+                            pt.getParentFrame().findStationLocationInAnotherFrame(state, pt.getLocation(state), frame)
+                        ).to_numpy()
+                    )
+                    for pt in active
+                ]
                 best = None
                 for j in range(len(active) - 1):
                     code = wrap_torus(local[j], local[j + 1], dims, 0, 0, wc.HYBRID, False, previous, result)
                     if code not in (wc.WRAPPED, wc.MANDATORY_WRAP) or result[wc.FLAG] != 1.0:
                         continue
-                    r1, r2 = result[wc.R1:wc.R1 + 3].copy(), result[wc.R2:wc.R2 + 3].copy()
+                    r1, r2 = result[wc.R1 : wc.R1 + 3].copy(), result[wc.R2 : wc.R2 + 3].copy()
                     straight = np.linalg.norm(local[j] - local[j + 1])
-                    change = np.linalg.norm(local[j] - r1) + result[wc.LENGTH] + np.linalg.norm(r2 - local[j + 1]) \
-                        - straight
+                    change = (
+                        np.linalg.norm(local[j] - r1) + result[wc.LENGTH] + np.linalg.norm(r2 - local[j + 1]) - straight
+                    )
                     if change < (np.inf if best is None else best[0]):
                         best = (change, j, r1, r2, result[wc.LENGTH], straight)
                 current = path.getCurrentPath(state)
-                os_wrap = [k for k in range(current.getSize())
-                           if current.get(k).getWrapObject() is not None
-                           and current.get(k).getWrapObject().getName() == "EDCM"]
+                os_wrap = [
+                    k
+                    for k in range(current.getSize())
+                    if current.get(k).getWrapObject() is not None and current.get(k).getWrapObject().getName() == "EDCM"
+                ]
                 n += 1
                 assert (best is not None) == bool(os_wrap)
                 if best is None:
@@ -297,6 +306,8 @@ def test_edcm_torus_in_mobl_arms(osim, release_dir) -> None:
                 max_len = max(max_len, abs(wrap_len - theirs_len))
                 if deviation == 0.0 and flexion == 0.0 and elbow == 1.5:
                     detour_neutral = change
-    print(f"\nEDCM: {n} poses, max wrap length diff {max_len:.3g} m, max tangent point diff {max_pt:.3g} m, "
-          f"detour at neutral {detour_neutral}")
+    print(
+        f"\nEDCM: {n} poses, max wrap length diff {max_len:.3g} m, max tangent point diff {max_pt:.3g} m, "
+        f"detour at neutral {detour_neutral}"
+    )
     assert max_len <= LENGTH_TOL_M and max_pt <= POINT_TOL_M

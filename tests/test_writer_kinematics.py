@@ -45,10 +45,7 @@ def converted(request):
 
 def _random_poses(info, n: int, seed: int = 0) -> list[dict[str, float]]:
     rng = np.random.default_rng(seed)
-    return [
-        {name: float(rng.uniform(*info.coordinates[name].range)) for name in info.independent}
-        for _ in range(n)
-    ]
+    return [{name: float(rng.uniform(*info.coordinates[name].range)) for name in info.independent} for _ in range(n)]
 
 
 def test_body_frames_equal_opensim_to_round_off_over_50_random_poses(osim, converted):
@@ -104,11 +101,13 @@ def test_mass_centre_and_inertia_about_com_equal_opensim_in_body_frame_within_1e
         r_inertia = r_inertia.reshape(3, 3)
         tensor_mj = r_inertia @ np.diag(model.body_inertia[b]) @ r_inertia.T
         tensor_osim = r_site.T @ tensor_mj @ r_site
-        np.testing.assert_allclose(tensor_osim, props["inertia_about_com"], rtol=0, atol=INERTIA_ATOL,
-                                   err_msg=f"inertia of {name}")
+        np.testing.assert_allclose(
+            tensor_osim, props["inertia_about_com"], rtol=0, atol=INERTIA_ATOL, err_msg=f"inertia of {name}"
+        )
         com_osim = r_site.T @ (model.body_ipos[b] - model.site_pos[site])
-        np.testing.assert_allclose(com_osim, props["mass_center_m"], rtol=0, atol=1e-12,
-                                   err_msg=f"mass centre of {name}")
+        np.testing.assert_allclose(
+            com_osim, props["mass_center_m"], rtol=0, atol=1e-12, err_msg=f"mass centre of {name}"
+        )
         assert model.body_mass[b] == pytest.approx(props["mass_kg"], rel=0, abs=MASS_ATOL_KG)
 
 
@@ -118,8 +117,11 @@ def test_ms41_triangle_violating_inertias_are_restored_by_compile_spec_and_repor
     assert inertia_notes, "MoBL-ARMS clavicle/scapula violate the triangle inequality"
     plain = conversion.spec.compile()
     exact = compile_spec(conversion.spec)
-    changed = [exact.body(i).name for i in range(exact.nbody)
-               if not np.allclose(plain.body_inertia[i], exact.body_inertia[i], rtol=0, atol=0)]
+    changed = [
+        exact.body(i).name
+        for i in range(exact.nbody)
+        if not np.allclose(plain.body_inertia[i], exact.body_inertia[i], rtol=0, atol=0)
+    ]
     assert changed, "compile_spec rewrites at least one body inertia"
     for body in changed:
         moments = exact.body_inertia[exact.body(body).id]

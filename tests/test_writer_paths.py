@@ -24,8 +24,26 @@ from upexdyn_mj.runtime.model_info import describe
 
 CMC = MS41 / "MOBL_ARMS_module6_7_CMC.osim"
 # The fitted tendons' muscles over 1 mm of length RMS in the path report (measured 2026-12-22, 500 random poses)
-OVER_1MM_LENGTH_RMS = {"BIClong", "DELT1", "DELT2", "DELT3", "EDCM", "FDSR", "INFSP", "LAT1", "LAT2", "LAT3",
-                       "PECM1", "PECM2", "PECM3", "PT", "SUP", "TMAJ", "TMIN", "TRIlong"}
+OVER_1MM_LENGTH_RMS = {
+    "BIClong",
+    "DELT1",
+    "DELT2",
+    "DELT3",
+    "EDCM",
+    "FDSR",
+    "INFSP",
+    "LAT1",
+    "LAT2",
+    "LAT3",
+    "PECM1",
+    "PECM2",
+    "PECM3",
+    "PT",
+    "SUP",
+    "TMAJ",
+    "TMIN",
+    "TRIlong",
+}
 
 
 @pytest.mark.parametrize("path", release_osim_files(), ids=osim_id)
@@ -68,14 +86,16 @@ def test_muscles_without_approximations_have_opensims_length_and_moment_arms(cmc
 
     sound = [k for k, m in enumerate(EXACT) if m not in moving_point_caveats(model)]
     crossed = np.isfinite(reference.moment_arm_m[:, sound])
-    np.testing.assert_allclose(mine.moment_arm_m[:, sound][crossed], reference.moment_arm_m[:, sound][crossed],
-                               atol=5e-5)
+    np.testing.assert_allclose(
+        mine.moment_arm_m[:, sound][crossed], reference.moment_arm_m[:, sound][crossed], atol=5e-5
+    )
 
 
 def test_moving_point_slides_fold_with_their_locked_coordinate(cmc):
     _, conversion, _, _ = cmc
-    experiment = prepare(conversion.spec, free=["elbow_flexion"], values={"elbow_flexion": np.deg2rad(40.0)},
-                         drop_idle_muscles=False)
+    experiment = prepare(
+        conversion.spec, free=["elbow_flexion"], values={"elbow_flexion": np.deg2rad(40.0)}, drop_idle_muscles=False
+    )
     assert experiment.model.nv == 1
     assert experiment.model.ntendon == 50
     data = mujoco.MjData(experiment.model)

@@ -41,8 +41,9 @@ class Bench:
     center_norm_fiber_length: float = 1.05
     peak_norm_fiber_length: float = 1.35
     frequency_hz: float = 1.5
-    excitation_knots: tuple[tuple[float, float], ...] = field(default=(
-        (0.0, 0.01), (0.1, 0.01), (0.12, 1.0), (0.4, 1.0), (0.42, 0.2), (0.7, 0.2), (0.75, 0.6), (1.0, 0.6)))
+    excitation_knots: tuple[tuple[float, float], ...] = field(
+        default=((0.0, 0.01), (0.1, 0.01), (0.12, 1.0), (0.4, 1.0), (0.42, 0.2), (0.7, 0.2), (0.75, 0.6), (1.0, 0.6))
+    )
 
     @property
     def omega_rad_s(self) -> float:

@@ -40,8 +40,18 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
-__all__ = ["DataNotFound", "data_root", "project_root", "experiments_dir", "references_dir", "demo_model",
-           "cache_dir", "geometry_dirs", "read_toml", "DOWNLOAD_HELP"]
+__all__ = [
+    "DataNotFound",
+    "data_root",
+    "project_root",
+    "experiments_dir",
+    "references_dir",
+    "demo_model",
+    "cache_dir",
+    "geometry_dirs",
+    "read_toml",
+    "DOWNLOAD_HELP",
+]
 
 _ROOTS = {
     "release": ("UPEXDYN_RELEASE", "--release", "MoBL-ARMS Upper Extremity Model", "Benchmarking Simulations"),
@@ -74,8 +84,10 @@ def project_root(override: str | Path | None = None) -> Path:
     for candidate in (Path.cwd(), Path(__file__).resolve().parent.parent):
         if (candidate / _MARKER).is_file():
             return candidate
-    raise DataNotFound(f"no {_MARKER} in the working directory {Path.cwd()}; run from an upexdyn-mj checkout "
-                       "or set UPEXDYN_PROJECT to one")
+    raise DataNotFound(
+        f"no {_MARKER} in the working directory {Path.cwd()}; run from an upexdyn-mj checkout "
+        "or set UPEXDYN_PROJECT to one"
+    )
 
 
 def experiments_dir() -> Path:
@@ -145,8 +157,7 @@ def data_root(kind: str, override: str | Path | None = None) -> Path:
         if (path / marker).is_dir():
             return path.resolve()
     where = " or ".join(str(p) for p in dict.fromkeys(tried))
-    raise DataNotFound(f"{var} is not set, {option} was not given, and the default {where} does not exist. "
-                       f"{help_text}")
+    raise DataNotFound(f"{var} is not set, {option} was not given, and the default {where} does not exist. {help_text}")
 
 
 def read_toml(path: Path) -> dict[str, Any]:

@@ -21,11 +21,20 @@ MODEL_SUFFIXES = (".osim", ".jnt")
 """what :func:`convert` reads: OpenSim models and SIMM joint files"""
 
 
-def convert(model_path: str | os.PathLike[str], output: str | os.PathLike[str] | None = None, *,
-            fit: bool | None = None, paths: str | None = None, msl: str | os.PathLike[str] | None = None,
-            meshes: bool = True, geometry: str | os.PathLike[str] | None = None, cache: Path | None = None,
-            overwrite: bool = False, announce: Callable[[str], None] | None = None,
-            progress: bool = False) -> Conversion:
+def convert(
+    model_path: str | os.PathLike[str],
+    output: str | os.PathLike[str] | None = None,
+    *,
+    fit: bool | None = None,
+    paths: str | None = None,
+    msl: str | os.PathLike[str] | None = None,
+    meshes: bool = True,
+    geometry: str | os.PathLike[str] | None = None,
+    cache: Path | None = None,
+    overwrite: bool = False,
+    announce: Callable[[str], None] | None = None,
+    progress: bool = False,
+) -> Conversion:
     """Convert an OpenSim ``.osim`` model (or a SIMM ``.jnt`` joint file) to MJCF.
 
     The file is read once (``Conversion.source``) and written by the MJCF writer in seconds: OpenSim's own
@@ -85,8 +94,9 @@ def _model_file(path: Path) -> Path:
     return path
 
 
-def _written(model: Model, source: Path, fit: bool, cache: Path | None, announce: Callable[[str], None] | None,
-             progress: bool) -> Conversion:
+def _written(
+    model: Model, source: Path, fit: bool, cache: Path | None, announce: Callable[[str], None] | None, progress: bool
+) -> Conversion:
     """The writer's conversion of ``model``, its tendons fitted against OpenSim 4.6 when ``fit`` (and it can be)."""
     if not fit or not model.paths or is_simm(source):
         return write_mjcf(model)
@@ -94,16 +104,20 @@ def _written(model: Model, source: Path, fit: bool, cache: Path | None, announce
     from upexdyn_mj.fitting.fit import fit_model_paths
 
     if announce is not None:
-        announce(f"fitting the MuJoCo tendons of {len(model.paths)} paths against OpenSim 4.6 "
-                 "(about 4 s per path) ...")
-    conversion, path_fit = fit_model_paths(model, source, cache_dir=cache_dir(cache) / "opensim_paths",
-                                           show_progress=progress)
+        announce(f"fitting the MuJoCo tendons of {len(model.paths)} paths against OpenSim 4.6 (about 4 s per path) ...")
+    conversion, path_fit = fit_model_paths(
+        model, source, cache_dir=cache_dir(cache) / "opensim_paths", show_progress=progress
+    )
     conversion.path_fit = path_fit
     return conversion
 
 
-def _add_meshes(conversion: Conversion, geometry: str | os.PathLike[str] | None, cache: Path | None,
-                announce: Callable[[str], None] | None) -> None:
+def _add_meshes(
+    conversion: Conversion,
+    geometry: str | os.PathLike[str] | None,
+    cache: Path | None,
+    announce: Callable[[str], None] | None,
+) -> None:
     from upexdyn_mj.pictures.bone_meshes import add_found_meshes
 
     model = conversion.source
@@ -112,5 +126,7 @@ def _add_meshes(conversion: Conversion, geometry: str | os.PathLike[str] | None,
     found, missing = add_found_meshes(conversion.spec, model, geometry, cache)
     conversion.omitted.extend(missing)
     if announce is not None and missing:
-        announce(f"bone meshes: {found} of {len({m.file for m in model.meshes})} files found; the rest are drawn "
-                 "as capsules (give geometry=DIR or --geometry DIR)")
+        announce(
+            f"bone meshes: {found} of {len({m.file for m in model.meshes})} files found; the rest are drawn "
+            "as capsules (give geometry=DIR or --geometry DIR)"
+        )

@@ -4,8 +4,19 @@ from __future__ import annotations
 
 from converters.errors import ConversionError, UpexdynError
 
-__all__ = ["UpexdynError", "ConversionError", "InputError", "ModelError", "DataNotFound", "OutputExists",
-           "OpenSimUnavailable", "OpenSimFailed", "SimulationFailed", "UnsupportedMuJoCo", "CapacityExceeded"]
+__all__ = [
+    "UpexdynError",
+    "ConversionError",
+    "InputError",
+    "ModelError",
+    "DataNotFound",
+    "OutputExists",
+    "OpenSimUnavailable",
+    "OpenSimFailed",
+    "SimulationFailed",
+    "UnsupportedMuJoCo",
+    "CapacityExceeded",
+]
 
 
 class InputError(UpexdynError, ValueError):

@@ -29,8 +29,21 @@ from pathlib import Path
 from types import FrameType
 from typing import Any, TypeVar
 
-__all__ = ["EXIT_CODE", "SIGNALS", "install", "handled", "register", "unregister", "deferred", "reached",
-           "reached_s", "written", "before_workers", "leave_to_parent", "in_child"]
+__all__ = [
+    "EXIT_CODE",
+    "SIGNALS",
+    "install",
+    "handled",
+    "register",
+    "unregister",
+    "deferred",
+    "reached",
+    "reached_s",
+    "written",
+    "before_workers",
+    "leave_to_parent",
+    "in_child",
+]
 
 EXIT_CODE = 130
 """128 + SIGINT: what a shell reports for a command ended by Ctrl-C"""
@@ -106,8 +119,9 @@ def in_child(function: Callable[..., _T], /, *args: Any, **kwargs: Any) -> _T:
         kind, value = receive.recv()
     except EOFError:
         child.join()
-        raise RuntimeError(f"the child process running {function.__name__} ended with exit code "
-                           f"{child.exitcode} and no result") from None
+        raise RuntimeError(
+            f"the child process running {function.__name__} ended with exit code {child.exitcode} and no result"
+        ) from None
     child.join()
     if kind == "error":
         raise value

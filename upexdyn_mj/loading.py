@@ -49,7 +49,9 @@ def load(path: str | os.PathLike[str], *, moving_slides: bool = True) -> mujoco.
         from upexdyn_mj.runtime.moving_slides import drop_moving_slides
 
         if schema.numerics(spec, schema.MUSCLE) and not schema.texts(spec, schema.OPENSIM_PATH):
-            raise InputError(f"{path}: moving_slides=False needs OpenSim's paths, and this conversion holds none "
-                             "(converted before they were stored): its muscles run on MuJoCo's tendons")
+            raise InputError(
+                f"{path}: moving_slides=False needs OpenSim's paths, and this conversion holds none "
+                "(converted before they were stored): its muscles run on MuJoCo's tendons"
+            )
         drop_moving_slides(spec)
     return compile_spec(spec)

@@ -28,10 +28,12 @@ def shown(requested: bool = True) -> bool:
     return requested and not _QUIET and sys.stderr.isatty()
 
 
-def bar(items: Iterable[_T], *, desc: str, unit: str, requested: bool = True, total: int | None = None,
-        leave: bool = False) -> Iterator[_T]:
+def bar(
+    items: Iterable[_T], *, desc: str, unit: str, requested: bool = True, total: int | None = None, leave: bool = False
+) -> Iterator[_T]:
     """``items``, with a bar over them where :func:`shown`."""
     from tqdm import tqdm  # here: importing it costs 0.05-0.1 s that a command without bars need not pay
 
-    return iter(tqdm(items, desc=desc, unit=unit, total=total, leave=leave, file=sys.stderr,
-                     disable=not shown(requested)))
+    return iter(
+        tqdm(items, desc=desc, unit=unit, total=total, leave=leave, file=sys.stderr, disable=not shown(requested))
+    )

@@ -23,8 +23,9 @@ __all__ = ["staged_folder", "staged_files", "write_text_whole"]
 
 
 @contextmanager
-def staged_folder(destination: Path, members: Iterable[str], *, overwrite: bool = False,
-                  result: bool = True) -> Iterator[Path]:
+def staged_folder(
+    destination: Path, members: Iterable[str], *, overwrite: bool = False, result: bool = True
+) -> Iterator[Path]:
     """A new folder to write the set of ``destination`` into; it becomes ``destination`` when the block ends.
 
     ``members``: every name the set can hold. With ``overwrite`` each of them that ``destination``

@@ -35,6 +35,7 @@ from converters.muscles import Muscle, SchutteCurves
 
 __all__ = ["add_muscles", "millard_numeric", "pack_spline"]
 
+
 def pack_spline(function: CubicSpline | Linear) -> np.ndarray:
     """``[n, x(n), y(n), b(n), c(n), d(n)]`` of a SimmSpline (a LinearFunction as two knots)."""
     if isinstance(function, Linear):
@@ -64,8 +65,9 @@ def add_muscles(model: Model, spec: mujoco.MjSpec) -> list[tuple[str, str, str]]
             omitted.append((f"{muscle.kind} (muscle dynamics not written yet)", muscle.name, muscle.source))
             continue
         if not muscle.applies_force:
-            omitted.append((f"{muscle.kind} with appliesForce false (OpenSim applies no force)", muscle.name,
-                            muscle.source))
+            omitted.append(
+                (f"{muscle.kind} with appliesForce false (OpenSim applies no force)", muscle.name, muscle.source)
+            )
             continue
         if muscle.name not in tendons:
             omitted.append((f"{muscle.kind} without a path", muscle.name, muscle.source))

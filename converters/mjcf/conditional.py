@@ -28,8 +28,12 @@ def anchor_of(path: GeometryPath, index: int, kept: set[int]) -> PathPoint | Non
     """The nearest kept neighbour on the same body and frame as point ``index`` (previous first)."""
     point = path.points[index]
     for j in (index - 1, index + 1):
-        if j in kept and 0 <= j < len(path.points) and path.points[j].frame == point.frame \
-                and path.points[j].moving is None:
+        if (
+            j in kept
+            and 0 <= j < len(path.points)
+            and path.points[j].frame == point.frame
+            and path.points[j].moving is None
+        ):
             return path.points[j]
     return None
 
@@ -54,5 +58,6 @@ def sliding_point(point: PathPoint, anchor: PathPoint, coefficients: tuple[float
         c = s * offset[k]
         c[-1] += active[k]
         functions.append(LocationFunction(point.active_range.coordinate, Polynomial(tuple(float(v) for v in c))))
-    return PathPoint(point.name, point.frame, point.location_m, (functions[0], functions[1], functions[2]), None,
-                     point.source)
+    return PathPoint(
+        point.name, point.frame, point.location_m, (functions[0], functions[1], functions[2]), None, point.source
+    )

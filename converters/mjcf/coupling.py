@@ -133,7 +133,8 @@ def plan_joints(model: Model) -> tuple[list[AxisJoint], dict[str, CoordinateJoin
         for axis in joint.axes:
             if axis.coordinate is not None and axis.coordinate not in primaries:
                 raise UnsupportedElement(
-                    model.source_file, axis.source,
+                    model.source_file,
+                    axis.source,
                     f"coordinate {axis.coordinate!r} drives no axis through an affine function",
                 )
     couplings = []
@@ -154,14 +155,19 @@ def _ends(xs: NDArray[np.float64]) -> tuple[float, float]:
 def _couple(model: Model, aj: AxisJoint, primaries: dict[str, CoordinateJoint]) -> JointCoupling:
     assert aj.axis.coordinate is not None
     root, chain = coordinate_chain(model, aj.axis.coordinate)
-    root_joint, coefficients, max_error = follow_root(model, aj.axis.coordinate, aj.axis.function, primaries,
-                                                      aj.axis.source)
+    root_joint, coefficients, max_error = follow_root(
+        model, aj.axis.coordinate, aj.axis.function, primaries, aj.axis.source
+    )
     source = chain[-1].source if chain else aj.axis.source
     return JointCoupling(aj.name, root_joint, root, coefficients, max_error, source)
 
 
 def follow_root(
-    model: Model, coordinate: str, function: Function, primaries: dict[str, CoordinateJoint], source: str = "",
+    model: Model,
+    coordinate: str,
+    function: Function,
+    primaries: dict[str, CoordinateJoint],
+    source: str = "",
     shift: float = 0.0,
 ) -> tuple[str, tuple[float, float, float, float, float], float]:
     """``function(coordinate) - shift`` as a polynomial of its root coordinate's joint qpos.
@@ -199,8 +205,9 @@ def _lowest_exact_polynomial(
     return tuple(float(c) for c in padded), 0.0 if exact else error  # type: ignore[return-value]
 
 
-def add_joint_equality(spec: mujoco.MjSpec, joint: str, root_joint: str,
-                       coefficients: tuple[float, ...], source: str) -> mujoco.MjsEquality:
+def add_joint_equality(
+    spec: mujoco.MjSpec, joint: str, root_joint: str, coefficients: tuple[float, ...], source: str
+) -> mujoco.MjsEquality:
     """Equality ``couple:<joint>``: ``qpos[joint] = sum_i coefficients[i] qpos[root_joint]**i``."""
     eq = spec.add_equality(name=f"couple:{joint}", type=mujoco.mjtEq.mjEQ_JOINT, name1=joint, name2=root_joint)
     eq.objtype = mujoco.mjtObj.mjOBJ_JOINT

@@ -105,8 +105,15 @@ def add_paths(
         kept_points.append(kept)
     for axis in moving:
         if axis.max_error_m > 0:
-            notes.append(PathNote(axis.joint.split("/")[0], f"moving point slide {axis.joint} follows "
-                                  f"{axis.coordinate} through a quartic fit", axis.source, axis.max_error_m, "m"))
+            notes.append(
+                PathNote(
+                    axis.joint.split("/")[0],
+                    f"moving point slide {axis.joint} follows {axis.coordinate} through a quartic fit",
+                    axis.source,
+                    axis.max_error_m,
+                    "m",
+                )
+            )
     compiled = spec.compile()
     data = mujoco.MjData(compiled)
     data.qpos[:] = default_qpos(compiled, moving)
@@ -117,11 +124,15 @@ def add_paths(
     return plans, moving, notes
 
 
-def _kept_points(model: Model, path: GeometryPath, options: PathOptions, notes: list[PathNote]
-                 ) -> tuple[list[int], list[PathPoint]]:
+def _kept_points(
+    model: Model, path: GeometryPath, options: PathOptions, notes: list[PathNote]
+) -> tuple[list[int], list[PathPoint]]:
     """Indices of the points that get a site, and the points as written (conditionals resolved)."""
-    choices = {p.name: options.conditionals.get((path.name, p.name), "active")
-               for p in path.points if p.active_range is not None}
+    choices = {
+        p.name: options.conditionals.get((path.name, p.name), "active")
+        for p in path.points
+        if p.active_range is not None
+    }
     kept = {i for i, p in enumerate(path.points) if choices.get(p.name, "active") != "omit"}
     points = []
     for index in sorted(kept):
@@ -141,19 +152,30 @@ def _kept_points(model: Model, path: GeometryPath, options: PathOptions, notes: 
             if key in options.locations:
                 point = replace(point, location_m=options.locations[key])
                 what += ", at a fitted location"
-        notes.append(PathNote(path.name, f"conditional point {point.name} ({r.coordinate} in "
-                              f"[{r.lo:.4g}, {r.hi:.4g}]) {what}", point.source))
+        notes.append(
+            PathNote(
+                path.name,
+                f"conditional point {point.name} ({r.coordinate} in [{r.lo:.4g}, {r.hi:.4g}]) {what}",
+                point.source,
+            )
+        )
         points.append(point)
     for point in path.points:
         if point.active_range is not None and choices[point.name] == "omit":
             r = point.active_range
-            notes.append(PathNote(path.name, f"conditional point {point.name} ({r.coordinate} in "
-                                  f"[{r.lo:.4g}, {r.hi:.4g}]) is left out", point.source))
+            notes.append(
+                PathNote(
+                    path.name,
+                    f"conditional point {point.name} ({r.coordinate} in [{r.lo:.4g}, {r.hi:.4g}]) is left out",
+                    point.source,
+                )
+            )
     return sorted(kept), points
 
 
-def _wrap_pose_in_ground(compiled: mujoco.MjModel, data: mujoco.MjData, body_frames: dict, model: Model,
-                         wrap: WrapObject) -> NDArray[np.float64]:
+def _wrap_pose_in_ground(
+    compiled: mujoco.MjModel, data: mujoco.MjData, body_frames: dict, model: Model, wrap: WrapObject
+) -> NDArray[np.float64]:
     local = frame_in_body(body_frames, Frame(wrap.body, wrap.translation_m, wrap.orientation_xyz_rad))
     body = np.eye(4)
     if wrap.body != model.ground:
@@ -162,9 +184,18 @@ def _wrap_pose_in_ground(compiled: mujoco.MjModel, data: mujoco.MjData, body_fra
     return body @ local
 
 
-def _place_wraps(model: Model, spec: mujoco.MjSpec, compiled: mujoco.MjModel, data: mujoco.MjData,
-                 body_frames: dict, path: GeometryPath, plan: TendonPlan, kept: list[int], options: PathOptions,
-                 notes: list[PathNote]) -> None:
+def _place_wraps(
+    model: Model,
+    spec: mujoco.MjSpec,
+    compiled: mujoco.MjModel,
+    data: mujoco.MjData,
+    body_frames: dict,
+    path: GeometryPath,
+    plan: TendonPlan,
+    kept: list[int],
+    options: PathOptions,
+    notes: list[PathNote],
+) -> None:
     site_xpos = np.array([data.site(s).xpos for s in plan.sites])
     taken: dict[int, str] = {}
     for wrap_use in path.wraps:
@@ -177,19 +208,22 @@ def _place_wraps(model: Model, spec: mujoco.MjSpec, compiled: mujoco.MjModel, da
             continue
         candidates = _segments_in_range(path, wrap_use, kept)
         if not candidates:
-            notes.append(PathNote(path.name, f"wrap {wrap.name} left out: no segment of its range "
-                                  f"{wrap_use.point_range} remains", wrap_use.source))
+            notes.append(
+                PathNote(
+                    path.name,
+                    f"wrap {wrap.name} left out: no segment of its range {wrap_use.point_range} remains",
+                    wrap_use.source,
+                )
+            )
             continue
         pose = _wrap_pose_in_ground(compiled, data, body_frames, model, wrap)
         if key in options.segments:
             wanted = options.segments[key]
             wanted = [wanted] if isinstance(wanted, int) else list(wanted)
             # OpenSim's segment s starts at point s; with points left out it lies in the segment spanning it
-            segments = sorted({k for k in candidates for w in wanted if kept[k] <= w < kept[k + 1]}) \
-                or candidates[:1]
+            segments = sorted({k for k in candidates for w in wanted if kept[k] <= w < kept[k + 1]}) or candidates[:1]
         else:
-            segments = [min(candidates,
-                            key=lambda k: _segment_distance(pose[:3, 3], site_xpos[k], site_xpos[k + 1]))]
+            segments = [min(candidates, key=lambda k: _segment_distance(pose[:3, 3], site_xpos[k], site_xpos[k + 1]))]
         first = segments[0]
         if key in options.constructions:
             construction = options.constructions[key]
@@ -200,8 +234,7 @@ def _place_wraps(model: Model, spec: mujoco.MjSpec, compiled: mujoco.MjModel, da
         else:
             construction = torus_stand_in(wrap)
         if construction is None:
-            notes.append(PathNote(path.name, f"{wrap.kind} {wrap.name} left out (no MuJoCo counterpart)",
-                                  wrap.source))
+            notes.append(PathNote(path.name, f"{wrap.kind} {wrap.name} left out (no MuJoCo counterpart)", wrap.source))
             continue
         if len(segments) > 1 and construction.side_m is not None:
             # A side site pulls the path round on every segment it is on. OpenSim's ellipsoid only wraps a
@@ -213,28 +246,51 @@ def _place_wraps(model: Model, spec: mujoco.MjSpec, compiled: mujoco.MjModel, da
         free = [k for k in segments if k not in taken]
         for k in segments:
             if k in taken:
-                notes.append(PathNote(path.name, f"wrap {wrap.name} left out of segment {kept[k] + 1}-"
-                                      f"{kept[k + 1] + 1}, which already wraps {taken[k]}", wrap_use.source))
+                notes.append(
+                    PathNote(
+                        path.name,
+                        f"wrap {wrap.name} left out of segment {kept[k] + 1}-"
+                        f"{kept[k + 1] + 1}, which already wraps {taken[k]}",
+                        wrap_use.source,
+                    )
+                )
         if not free:
             continue
         for k in free:
             taken[k] = wrap.name
         if wrap.kind not in ("sphere", "cylinder") or key in options.constructions:
-            notes.append(PathNote(path.name, f"{wrap.kind} {wrap.name} replaced by {construction.description}",
-                                  wrap.source))
+            notes.append(
+                PathNote(path.name, f"{wrap.kind} {wrap.name} replaced by {construction.description}", wrap.source)
+            )
         if len(free) > 1:
-            notes.append(PathNote(path.name, f"wrap {wrap.name} placed on segments "
-                                  f"{', '.join(f'{kept[k] + 1}-{kept[k + 1] + 1}' for k in free)} (OpenSim "
-                                  "picks one of them per pose)", wrap_use.source))
+            notes.append(
+                PathNote(
+                    path.name,
+                    f"wrap {wrap.name} placed on segments "
+                    f"{', '.join(f'{kept[k] + 1}-{kept[k + 1] + 1}' for k in free)} (OpenSim "
+                    "picks one of them per pose)",
+                    wrap_use.source,
+                )
+            )
         parent = spec.worldbody if wrap.body == model.ground else spec.body(wrap.body)
         local = frame_in_body(body_frames, Frame(wrap.body, wrap.translation_m, wrap.orientation_xyz_rad))
         fitted = key in options.constructions
         to_fit = not fitted and (wrap.kind in ("ellipsoid", "torus") or key in options.fit)
-        geom, side = add_wrap_geom(spec, parent, local, f"{path.name}/{wrap.name}", construction, wrap.source,
-                                   spare_side=to_fit)
-        plan.wraps.append({"wrap_object": wrap.name, "kind": wrap.kind, "geom": geom, "sidesite": side,
-                           "segments": free, "construction": construction.description,
-                           "geom_kind": construction.kind, "fit": to_fit})
+        geom, side = add_wrap_geom(
+            spec, parent, local, f"{path.name}/{wrap.name}", construction, wrap.source, spare_side=to_fit
+        )
+        plan.wraps.append(
+            {
+                "wrap_object": wrap.name,
+                "kind": wrap.kind,
+                "geom": geom,
+                "sidesite": side,
+                "segments": free,
+                "construction": construction.description,
+                "geom_kind": construction.kind,
+                "fit": to_fit,
+            }
+        )
 
 
 def _bend_normal(pose: NDArray[np.float64], a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:

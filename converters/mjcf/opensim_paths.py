@@ -67,22 +67,29 @@ def function_record(function: Function, scale: float = 1.0) -> dict:  # type: ig
         b, c, d = (np.asarray(v, dtype=float) for v in function._coefficients)
     else:
         raise TypeError(f"no path-engine form for {type(function).__name__}")
-    return {"kind": "cubic", "x": list(map(float, x)), "y": [scale * v for v in map(float, y)],
-            "b": [scale * v for v in map(float, b)], "c": [scale * v for v in map(float, c)],
-            "d": [scale * v for v in map(float, d)]}
+    return {
+        "kind": "cubic",
+        "x": list(map(float, x)),
+        "y": [scale * v for v in map(float, y)],
+        "b": [scale * v for v in map(float, b)],
+        "c": [scale * v for v in map(float, c)],
+        "d": [scale * v for v in map(float, d)],
+    }
 
 
 def _pose(body_frames: dict[str, NDArray[np.float64]], frame: Frame) -> dict:  # type: ignore[type-arg]
     pose = frame_in_body(body_frames, frame)
-    return {"body": frame.body, "rotation": [float(v) for v in pose[:3, :3].ravel()],
-            "translation": [float(v) for v in pose[:3, 3]]}
+    return {
+        "body": frame.body,
+        "rotation": [float(v) for v in pose[:3, :3].ravel()],
+        "translation": [float(v) for v in pose[:3, 3]],
+    }
 
 
 def _point(body_frames: dict[str, NDArray[np.float64]], point: PathPoint) -> dict:  # type: ignore[type-arg]
     record = {"name": point.name, **_pose(body_frames, point.frame), "location": list(point.location_m)}
     if point.moving is not None:
-        record["moving"] = [{"coordinate": f.coordinate, "function": function_record(f.function)}
-                            for f in point.moving]
+        record["moving"] = [{"coordinate": f.coordinate, "function": function_record(f.function)} for f in point.moving]
     if point.active_range is not None:
         r = point.active_range
         record["active"] = {"coordinate": r.coordinate, "lo": r.lo, "hi": r.hi}
@@ -90,24 +97,33 @@ def _point(body_frames: dict[str, NDArray[np.float64]], point: PathPoint) -> dic
 
 
 def _path(body_frames: dict[str, NDArray[np.float64]], path: GeometryPath) -> dict:  # type: ignore[type-arg]
-    return {"points": [_point(body_frames, p) for p in path.points],
-            "wraps": [{"object": w.wrap_object, "method": w.method, "range": list(w.point_range)}
-                      for w in path.wraps]}
+    return {
+        "points": [_point(body_frames, p) for p in path.points],
+        "wraps": [{"object": w.wrap_object, "method": w.method, "range": list(w.point_range)} for w in path.wraps],
+    }
 
 
 def _wrap_object(body_frames: dict[str, NDArray[np.float64]], wrap: WrapObject) -> dict:  # type: ignore[type-arg]
     frame = Frame(wrap.body, wrap.translation_m, wrap.orientation_xyz_rad)
-    return {"kind": wrap.kind, **_pose(body_frames, frame), "dimensions": list(wrap.dimensions_m),
-            "quadrant": wrap.quadrant, "active": wrap.active}
+    return {
+        "kind": wrap.kind,
+        **_pose(body_frames, frame),
+        "dimensions": list(wrap.dimensions_m),
+        "quadrant": wrap.quadrant,
+        "active": wrap.active,
+    }
 
 
-def add_opensim_paths(model: Model, spec: mujoco.MjSpec, body_frames: dict[str, NDArray[np.float64]],
-                      paths: list[GeometryPath]) -> None:
+def add_opensim_paths(
+    model: Model, spec: mujoco.MjSpec, body_frames: dict[str, NDArray[np.float64]], paths: list[GeometryPath]
+) -> None:
     """``opensim_path:`` and ``opensim_wrap:`` texts for ``paths`` and the wrap objects they use."""
     used = set()
     for path in paths:
         spec.add_text(name=schema.name_of(schema.OPENSIM_PATH, path.name), data=encode(_path(body_frames, path)))
         used.update(w.wrap_object for w in path.wraps)
     for name in sorted(used):
-        spec.add_text(name=schema.name_of(schema.OPENSIM_WRAP, name),
-                      data=encode(_wrap_object(body_frames, model.wrap_object(name))))
+        spec.add_text(
+            name=schema.name_of(schema.OPENSIM_WRAP, name),
+            data=encode(_wrap_object(body_frames, model.wrap_object(name))),
+        )

@@ -74,21 +74,22 @@ class FitResult:
     """the fitted ``extra`` parameters"""
 
 
-def tendon_lengths_and_arms(model: mujoco.MjModel, data: mujoco.MjData, tendon: int, target: FitTarget
-                            ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def tendon_lengths_and_arms(
+    model: mujoco.MjModel, data: mujoco.MjData, tendon: int, target: FitTarget
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Length (n,) and moment arms (n, n_coordinate) of ``tendon`` at the target's poses."""
     n = target.qpos.shape[0]
     lengths = np.zeros(n)
     arms = np.zeros((n, target.velocity_maps.shape[1]))
     start, count = model.ten_J_rowadr[tendon], model.ten_J_rownnz[tendon]
-    columns = model.ten_J_colind[start:start + count]
+    columns = model.ten_J_colind[start : start + count]
     for i in range(n):
         data.qpos[:] = target.qpos[i]
         mujoco.mj_kinematics(model, data)
         mujoco.mj_comPos(model, data)
         mujoco.mj_tendon(model, data)
         lengths[i] = data.ten_length[tendon]
-        row = data.ten_J[start:start + count]
+        row = data.ten_J[start : start + count]
         arms[i] = -(target.velocity_maps[i][:, columns] @ row)
     return lengths, arms
 
@@ -115,7 +116,7 @@ def residual_mm(model: mujoco.MjModel, data: mujoco.MjData, tendon: int, target:
 def _apply(model: mujoco.MjModel, geoms: list[_Geom], x: NDArray[np.float64]) -> None:
     k = 0
     for g in geoms:
-        shift = x[k:k + 3] * _SHIFT_SCALE_M
+        shift = x[k : k + 3] * _SHIFT_SCALE_M
         scale = float(np.exp(x[k + 3]))
         k += 4
         rot = g.rot0
@@ -137,9 +138,16 @@ def _cost(r: NDArray[np.float64]) -> float:
     return float(np.sum(2.0 * (np.sqrt(1.0 + r**2) - 1.0)))
 
 
-def fit_tendon(model: mujoco.MjModel, tendon: str, geoms: list[tuple[str, str | None]], target: FitTarget,
-               *, sites: list[str] = (), extra: tuple[int, Callable[[NDArray[np.float64]], None]] | None = None,
-               max_evaluations: int = 400) -> FitResult:
+def fit_tendon(
+    model: mujoco.MjModel,
+    tendon: str,
+    geoms: list[tuple[str, str | None]],
+    target: FitTarget,
+    *,
+    sites: list[str] = (),
+    extra: tuple[int, Callable[[NDArray[np.float64]], None]] | None = None,
+    max_evaluations: int = 400,
+) -> FitResult:
     """Fit ``geoms`` (geom name, side site name or None) and the positions of ``sites`` of ``tendon``.
 
     ``extra`` is ``(n, apply)``: n more parameters, which ``apply`` turns into
@@ -154,9 +162,17 @@ def fit_tendon(model: mujoco.MjModel, tendon: str, geoms: list[tuple[str, str | 
     for geom_name, side_name in geoms:
         g = model.geom(geom_name).id
         side = model.site(side_name).id if side_name else None
-        state.append(_Geom(g, model.geom_pos[g].copy(), matrix_from_quat(model.geom_quat[g]),
-                           float(model.geom_size[g, 0]), int(model.geom_type[g]) == int(mujoco.mjtGeom.mjGEOM_CYLINDER),
-                           side, None if side is None else model.site_pos[side] - model.geom_pos[g]))
+        state.append(
+            _Geom(
+                g,
+                model.geom_pos[g].copy(),
+                matrix_from_quat(model.geom_quat[g]),
+                float(model.geom_size[g, 0]),
+                int(model.geom_type[g]) == int(mujoco.mjtGeom.mjGEOM_CYLINDER),
+                side,
+                None if side is None else model.site_pos[side] - model.geom_pos[g],
+            )
+        )
     site_ids = [model.site(name).id for name in sites]
     site_pos0 = model.site_pos[site_ids].copy()
     n_geom = sum(6 if g.cylinder else 4 for g in state)
@@ -168,9 +184,9 @@ def fit_tendon(model: mujoco.MjModel, tendon: str, geoms: list[tuple[str, str | 
     def apply(x: NDArray[np.float64]) -> None:
         _apply(model, state, x[:n_geom])
         if site_ids:
-            model.site_pos[site_ids] = site_pos0 + x[n_geom:n_geom + n_sites].reshape(-1, 3) * _SHIFT_SCALE_M
+            model.site_pos[site_ids] = site_pos0 + x[n_geom : n_geom + n_sites].reshape(-1, 3) * _SHIFT_SCALE_M
         if apply_extra is not None:
-            apply_extra(x[n_geom + n_sites:])
+            apply_extra(x[n_geom + n_sites :])
 
     def fun(x: NDArray[np.float64]) -> NDArray[np.float64]:
         apply(x)
@@ -179,18 +195,27 @@ def fit_tendon(model: mujoco.MjModel, tendon: str, geoms: list[tuple[str, str | 
     from scipy.optimize import least_squares  # here: importing this module (a model run does) needs no scipy
 
     x0 = np.zeros(n_params)
-    solution = least_squares(fun, x0, method="trf", diff_step=1e-3, max_nfev=max_evaluations, x_scale=1.0,
-                             loss="soft_l1", f_scale=1.0)
+    solution = least_squares(
+        fun, x0, method="trf", diff_step=1e-3, max_nfev=max_evaluations, x_scale=1.0, loss="soft_l1", f_scale=1.0
+    )
     best = solution.x if _cost(fun(solution.x)) < _cost(fun(x0)) else x0
     apply(best)
     after = residual_mm(model, data, t_id, target)
     out: dict[str, dict[str, list[float]]] = {}
     for (geom_name, side_name), g in zip(geoms, state, strict=True):
-        out[geom_name] = {"pos": model.geom_pos[g.id].tolist(), "quat": model.geom_quat[g.id].tolist(),
-                          "size": model.geom_size[g.id].tolist()}
+        out[geom_name] = {
+            "pos": model.geom_pos[g.id].tolist(),
+            "quat": model.geom_quat[g.id].tolist(),
+            "size": model.geom_size[g.id].tolist(),
+        }
         if side_name and g.side is not None:
             out[f"site:{side_name}"] = {"pos": model.site_pos[g.side].tolist()}
     for name, i, p0 in zip(sites, site_ids, site_pos0, strict=True):
         out[f"site:{name}"] = {"pos": model.site_pos[i].tolist(), "offset": (model.site_pos[i] - p0).tolist()}
-    return FitResult(out, float(np.sqrt(np.mean(before**2))), float(np.sqrt(np.mean(after**2))), solution.nfev,
-                     tuple(float(v) for v in best[n_geom + n_sites:]))
+    return FitResult(
+        out,
+        float(np.sqrt(np.mean(before**2))),
+        float(np.sqrt(np.mean(after**2))),
+        solution.nfev,
+        tuple(float(v) for v in best[n_geom + n_sites :]),
+    )

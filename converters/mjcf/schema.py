@@ -37,11 +37,34 @@ from collections.abc import Iterator
 import mujoco
 import numpy as np
 
-__all__ = ["COORDINATE", "RESTRAINT", "INERTIA", "MUSCLE", "OPENSIM_PATH", "OPENSIM_WRAP", "LOCKED", "PATHS",
-           "PATHS_DEFAULT", "PATHS_CHOICES",
-           "COORDINATE_FIELDS", "MOTION_CODES", "MOTION_NAMES",
-           "RESTRAINT_FIELDS", "INERTIA_FIELDS", "MUSCLE_KINDS", "SCHUTTE", "MILLARD", "SCHUTTE_PARAMETERS",
-           "SCHUTTE_CURVES", "MILLARD_FIELDS", "MILLARD_CURVE_FIELDS", "name_of", "split", "numerics", "texts"]
+__all__ = [
+    "COORDINATE",
+    "RESTRAINT",
+    "INERTIA",
+    "MUSCLE",
+    "OPENSIM_PATH",
+    "OPENSIM_WRAP",
+    "LOCKED",
+    "PATHS",
+    "PATHS_DEFAULT",
+    "PATHS_CHOICES",
+    "COORDINATE_FIELDS",
+    "MOTION_CODES",
+    "MOTION_NAMES",
+    "RESTRAINT_FIELDS",
+    "INERTIA_FIELDS",
+    "MUSCLE_KINDS",
+    "SCHUTTE",
+    "MILLARD",
+    "SCHUTTE_PARAMETERS",
+    "SCHUTTE_CURVES",
+    "MILLARD_FIELDS",
+    "MILLARD_CURVE_FIELDS",
+    "name_of",
+    "split",
+    "numerics",
+    "texts",
+]
 
 COORDINATE, RESTRAINT, INERTIA, MUSCLE = "coordinate", "restraint", "inertia", "muscle"
 OPENSIM_PATH, OPENSIM_WRAP, LOCKED = "opensim_path", "opensim_wrap", "locked"
@@ -56,24 +79,65 @@ INERTIA_FIELDS = ("xx", "yy", "zz", "xy", "xz", "yz")
 
 MUSCLE_KINDS = {"Schutte1993Muscle_Deprecated": 1, "Millard2012EquilibriumMuscle": 2}
 SCHUTTE, MILLARD = MUSCLE_KINDS["Schutte1993Muscle_Deprecated"], MUSCLE_KINDS["Millard2012EquilibriumMuscle"]
-SCHUTTE_PARAMETERS = ("max_isometric_force", "optimal_fiber_length", "tendon_slack_length",
-                      "pennation_angle_at_optimal", "time_scale", "activation1", "activation2", "damping")
+SCHUTTE_PARAMETERS = (
+    "max_isometric_force",
+    "optimal_fiber_length",
+    "tendon_slack_length",
+    "pennation_angle_at_optimal",
+    "time_scale",
+    "activation1",
+    "activation2",
+    "damping",
+)
 SCHUTTE_CURVES = ("tendon_force_length_curve", "active_force_length_curve", "passive_force_length_curve")
-MILLARD_FIELDS = ("max_isometric_force", "optimal_fiber_length", "tendon_slack_length", "pennation_angle_at_optimal",
-                  "max_contraction_velocity", "fiber_damping", "activation_time_constant",
-                  "deactivation_time_constant", "minimum_activation", "default_activation",
-                  "maximum_pennation_angle", "ignore_tendon_compliance", "ignore_activation_dynamics",
-                  "min_control", "max_control")
+MILLARD_FIELDS = (
+    "max_isometric_force",
+    "optimal_fiber_length",
+    "tendon_slack_length",
+    "pennation_angle_at_optimal",
+    "max_contraction_velocity",
+    "fiber_damping",
+    "activation_time_constant",
+    "deactivation_time_constant",
+    "minimum_activation",
+    "default_activation",
+    "maximum_pennation_angle",
+    "ignore_tendon_compliance",
+    "ignore_activation_dynamics",
+    "min_control",
+    "max_control",
+)
 MILLARD_CURVE_FIELDS = {
-    "active_force_length": ("min_norm_active_fiber_length", "transition_norm_fiber_length",
-                            "max_norm_active_fiber_length", "shallow_ascending_slope", "minimum_value"),
-    "force_velocity": ("concentric_slope_at_vmax", "concentric_slope_near_vmax", "isometric_slope",
-                       "eccentric_slope_at_vmax", "eccentric_slope_near_vmax",
-                       "max_eccentric_velocity_force_multiplier", "concentric_curviness", "eccentric_curviness"),
-    "fiber_force_length": ("strain_at_zero_force", "strain_at_one_norm_force", "stiffness_at_low_force",
-                           "stiffness_at_one_norm_force", "curviness"),
-    "tendon_force_length": ("strain_at_one_norm_force", "stiffness_at_one_norm_force", "norm_force_at_toe_end",
-                            "curviness"),
+    "active_force_length": (
+        "min_norm_active_fiber_length",
+        "transition_norm_fiber_length",
+        "max_norm_active_fiber_length",
+        "shallow_ascending_slope",
+        "minimum_value",
+    ),
+    "force_velocity": (
+        "concentric_slope_at_vmax",
+        "concentric_slope_near_vmax",
+        "isometric_slope",
+        "eccentric_slope_at_vmax",
+        "eccentric_slope_near_vmax",
+        "max_eccentric_velocity_force_multiplier",
+        "concentric_curviness",
+        "eccentric_curviness",
+    ),
+    "fiber_force_length": (
+        "strain_at_zero_force",
+        "strain_at_one_norm_force",
+        "stiffness_at_low_force",
+        "stiffness_at_one_norm_force",
+        "curviness",
+    ),
+    "tendon_force_length": (
+        "strain_at_one_norm_force",
+        "stiffness_at_one_norm_force",
+        "norm_force_at_toe_end",
+        "curviness",
+    ),
 }
 
 
@@ -100,7 +164,7 @@ def _items(source: mujoco.MjSpec | mujoco.MjModel, what: str) -> Iterator[tuple[
     raw = bytes(source.text_data)
     for i in range(source.ntext):  # MjModel has no text(i) accessor: read text_data by text_adr/text_size
         start = int(source.text_adr[i])
-        data = raw[start:start + int(source.text_size[i])].rstrip(b"\0").decode()
+        data = raw[start : start + int(source.text_size[i])].rstrip(b"\0").decode()
         yield mujoco.mj_id2name(source, mujoco.mjtObj.mjOBJ_TEXT, i), data
 
 

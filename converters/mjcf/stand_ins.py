@@ -41,18 +41,38 @@ def candidates(wrap: WrapObject, current: Construction) -> list[Construction]:
     side = quadrant_side(wrap.quadrant)
     eye = np.eye(3)
     out = []
-    for radius, label in ((float(dims.mean()), "mean"), (float(dims.min()), "smallest"),
-                          (float(dims.max()), "largest")):
+    for radius, label in (
+        (float(dims.mean()), "mean"),
+        (float(dims.min()), "smallest"),
+        (float(dims.max()), "largest"),
+    ):
         rotation = tuple(tuple(r) for r in eye)
-        out.append(Construction("sphere", (0.0, 0.0, 0.0), rotation, radius, 0.0, None,
-                                f"sphere of the {label} semi-axis for an ellipsoid"))
+        out.append(
+            Construction(
+                "sphere",
+                (0.0, 0.0, 0.0),
+                rotation,
+                radius,
+                0.0,
+                None,
+                f"sphere of the {label} semi-axis for an ellipsoid",
+            )
+        )
     for axis in range(3):
         frame = np.column_stack([eye[(axis + 1) % 3], eye[(axis + 2) % 3], eye[axis]])
         others = np.delete(dims, axis)
         for radius, label in ((float(others.mean()), "mean"), (float(others.max()), "larger")):
-            out.append(Construction("cylinder", (0.0, 0.0, 0.0), tuple(tuple(r) for r in frame), radius,
-                                    float(dims[axis]), None,
-                                    f"cylinder along ellipsoid axis {'xyz'[axis]}, radius the {label} of the others"))
+            out.append(
+                Construction(
+                    "cylinder",
+                    (0.0, 0.0, 0.0),
+                    tuple(tuple(r) for r in frame),
+                    radius,
+                    float(dims[axis]),
+                    None,
+                    f"cylinder along ellipsoid axis {'xyz'[axis]}, radius the {label} of the others",
+                )
+            )
     if side is None:
         return out
     with_side = []
@@ -61,8 +81,13 @@ def candidates(wrap: WrapObject, current: Construction) -> list[Construction]:
         if c.kind == "cylinder" and abs(float(side @ axis)) > 0.99:
             continue
         offset = side * c.radius_m * SIDE_DISTANCE
-        with_side.append(replace(c, side_m=(float(offset[0]), float(offset[1]), float(offset[2])),
-                                 description=f"{c.description}, side site on the {wrap.quadrant} side"))
+        with_side.append(
+            replace(
+                c,
+                side_m=(float(offset[0]), float(offset[1]), float(offset[2])),
+                description=f"{c.description}, side site on the {wrap.quadrant} side",
+            )
+        )
     return out + with_side
 
 
@@ -102,9 +127,15 @@ def _as_construction(model: mujoco.MjModel, slot: _Slot, kind: str, description:
     side = None
     if model.wrap_prm[slot.entries[0]] >= 0 and slot.side_site is not None:
         side = tuple(float(v) for v in rotation_t @ (model.site_pos[slot.side_site] - origin) - center)
-    return Construction(kind, tuple(float(v) for v in center), tuple(tuple(float(v) for v in r) for r in rotation),
-                        float(model.geom_size[slot.geom, 0]), float(model.geom_size[slot.geom, 1]), side,
-                        f"{description}; fitted to OpenSim 4.6")
+    return Construction(
+        kind,
+        tuple(float(v) for v in center),
+        tuple(tuple(float(v) for v in r) for r in rotation),
+        float(model.geom_size[slot.geom, 0]),
+        float(model.geom_size[slot.geom, 1]),
+        side,
+        f"{description}; fitted to OpenSim 4.6",
+    )
 
 
 def _error(model: mujoco.MjModel, data: mujoco.MjData, tendon: int, target: FitTarget) -> float:
@@ -129,8 +160,9 @@ class _Slide:
     """(axis k, qpos address, dof address, shift) per slide joint"""
 
     @staticmethod
-    def of(model: Model, mj_model: mujoco.MjModel, path, plan: TendonPlan, point, options: PathOptions,
-           target: FitTarget) -> _Slide:
+    def of(
+        model: Model, mj_model: mujoco.MjModel, path, plan: TendonPlan, point, options: PathOptions, target: FitTarget
+    ) -> _Slide:
         index = [p.name for p in path.points].index(point.name)
         kept = {[p.name for p in path.points].index(n) for n in plan.points}
         anchor = anchor_of(path, index, kept)
@@ -153,20 +185,28 @@ class _Slide:
 
 def _slides_hook(mj_model: mujoco.MjModel, slides: list[_Slide], target: FitTarget):
     """``extra`` for fit_tendon: 5 polynomial coefficients per sliding point update the target's poses."""
+
     def apply(x: NDArray[np.float64]) -> None:
         for n, slide in enumerate(slides):
-            s = slide.s0 + x[5 * n:5 * n + 5] * _SLIDE_SCALE
+            s = slide.s0 + x[5 * n : 5 * n + 5] * _SLIDE_SCALE
             q = target.coordinate_values[slide.coordinate]
             column = target.coordinates.index(slide.coordinate)
             value, slope = np.polyval(s, q), np.polyval(np.polyder(s), q)
             for k, adr, dof, shift in slide.joints:
                 target.qpos[:, adr] = value * slide.offset[k] + slide.active[k] - shift
                 target.velocity_maps[:, column, dof] = slope * slide.offset[k]
+
     return 5 * len(slides), apply
 
 
-def _recall(model: mujoco.MjModel, data: mujoco.MjData, tendon: int, geom: int, target: FitTarget,
-            opensim: NDArray[np.bool_] | None) -> float:
+def _recall(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    tendon: int,
+    geom: int,
+    target: FitTarget,
+    opensim: NDArray[np.bool_] | None,
+) -> float:
     """Share of the poses where OpenSim wraps the object at which MuJoCo wraps ``geom`` (1 if none)."""
     if opensim is None or opensim.sum() < max(2, 0.05 * len(opensim)):
         return 1.0
@@ -177,13 +217,19 @@ def _recall(model: mujoco.MjModel, data: mujoco.MjData, tendon: int, geom: int, 
         mujoco.mj_comPos(model, data)
         mujoco.mj_tendon(model, data)
         adr, num = data.ten_wrapadr[tendon], data.ten_wrapnum[tendon]
-        hits += bool(np.any(data.wrap_obj.ravel()[adr:adr + num] == geom))
+        hits += bool(np.any(data.wrap_obj.ravel()[adr : adr + num] == geom))
     return hits / int(opensim.sum())
 
 
-def fit_stand_ins(model: Model, body_frames: dict, mj_model: mujoco.MjModel, plan: TendonPlan,
-                  target: FitTarget, options: PathOptions,
-                  opensim_wraps: dict[str, NDArray[np.bool_]] | None = None) -> dict:
+def fit_stand_ins(
+    model: Model,
+    body_frames: dict,
+    mj_model: mujoco.MjModel,
+    plan: TendonPlan,
+    target: FitTarget,
+    options: PathOptions,
+    opensim_wraps: dict[str, NDArray[np.bool_]] | None = None,
+) -> dict:
     """Choose and fit the stand-ins and kept conditional points of ``plan``; returns a report entry.
 
     The fitted constructions and locations go into ``options`` for the writer.
@@ -204,12 +250,19 @@ def fit_stand_ins(model: Model, body_frames: dict, mj_model: mujoco.MjModel, pla
         wrap = model.wrap_object(wrap_plan["wrap_object"])
         geom = mj_model.geom(wrap_plan["geom"]).id
         side_name = f"{wrap_plan['geom']}/side"
-        side = mj_model.site(side_name).id if mujoco.mj_name2id(mj_model, mujoco.mjtObj.mjOBJ_SITE, side_name) >= 0 \
+        side = (
+            mj_model.site(side_name).id
+            if mujoco.mj_name2id(mj_model, mujoco.mjtObj.mjOBJ_SITE, side_name) >= 0
             else None
+        )
         local = frame_in_body(body_frames, Frame(wrap.body, wrap.translation_m, wrap.orientation_xyz_rad))
         slot = _Slot(wrap, geom, side if len(entries_of[geom]) == 1 else None, entries_of[geom], local)
-        current = _as_construction(mj_model, slot, "cylinder" if int(mj_model.geom_type[geom]) ==
-                                   int(mujoco.mjtGeom.mjGEOM_CYLINDER) else "sphere", wrap_plan["construction"])
+        current = _as_construction(
+            mj_model,
+            slot,
+            "cylinder" if int(mj_model.geom_type[geom]) == int(mujoco.mjtGeom.mjGEOM_CYLINDER) else "sphere",
+            wrap_plan["construction"],
+        )
         trials = [current] + [c for c in candidates(wrap, current) if c.side_m is None or slot.side_site is not None]
         scored = []
         wraps_in_opensim = opensim_wraps.get(wrap.name)
@@ -224,8 +277,15 @@ def fit_stand_ins(model: Model, body_frames: dict, mj_model: mujoco.MjModel, pla
         _apply(mj_model, slot, best)
         slots.append(slot)
         chosen.append(best)
-    geoms = [(mj_model.geom(s.geom).name, mj_model.site(s.side_site).name
-              if s.side_site is not None and mj_model.wrap_prm[s.entries[0]] >= 0 else None) for s in slots]
+    geoms = [
+        (
+            mj_model.geom(s.geom).name,
+            mj_model.site(s.side_site).name
+            if s.side_site is not None and mj_model.wrap_prm[s.entries[0]] >= 0
+            else None,
+        )
+        for s in slots
+    ]
     path = model.path(plan.tendon)
     conditional, sliding = [], []
     for point_name, site in zip(plan.points, plan.sites, strict=True):
@@ -239,11 +299,12 @@ def fit_stand_ins(model: Model, body_frames: dict, mj_model: mujoco.MjModel, pla
     extra = _slides_hook(mj_model, sliding, target) if sliding else None
     result = fit_tendon(mj_model, plan.tendon, geoms, target, sites=[site for _, site in conditional], extra=extra)
     for k, slide in enumerate(sliding):
-        coefficients = slide.s0 + np.asarray(result.extra[5 * k:5 * k + 5]) * _SLIDE_SCALE
+        coefficients = slide.s0 + np.asarray(result.extra[5 * k : 5 * k + 5]) * _SLIDE_SCALE
         options.slides[(plan.tendon, slide.point.name)] = tuple(float(c) for c in coefficients)
     for slot, c in zip(slots, chosen, strict=True):
-        options.constructions[(plan.tendon, slot.wrap.name)] = _as_construction(mj_model, slot, c.kind,
-                                                                                c.description.split("; fitted")[0])
+        options.constructions[(plan.tendon, slot.wrap.name)] = _as_construction(
+            mj_model, slot, c.kind, c.description.split("; fitted")[0]
+        )
     moved = {}
     for point_name, site in conditional:
         point = next(p for p in path.points if p.name == point_name)
@@ -252,9 +313,14 @@ def fit_stand_ins(model: Model, body_frames: dict, mj_model: mujoco.MjModel, pla
         location = np.asarray(point.location_m) + rotation.T @ offset
         options.locations[(plan.tendon, point_name)] = (float(location[0]), float(location[1]), float(location[2]))
         moved[point_name] = round(float(np.linalg.norm(offset)) * _MM, 2)
-    return {"stand_ins": {s.wrap.name: c.description for s, c in zip(slots, chosen, strict=True)},
-            "conditional_points_moved_mm": moved,
-            "sliding_points": {sl.point.name: [round(c, 4) for c in options.slides[(plan.tendon, sl.point.name)]]
-                               for sl in sliding},
-            "error_writer_mm": round(start_error, 3), "error_chosen_mm": round(result.rms_before_mm, 3),
-            "error_fitted_mm": round(result.rms_after_mm, 3), "evaluations": result.evaluations}
+    return {
+        "stand_ins": {s.wrap.name: c.description for s, c in zip(slots, chosen, strict=True)},
+        "conditional_points_moved_mm": moved,
+        "sliding_points": {
+            sl.point.name: [round(c, 4) for c in options.slides[(plan.tendon, sl.point.name)]] for sl in sliding
+        },
+        "error_writer_mm": round(start_error, 3),
+        "error_chosen_mm": round(result.rms_before_mm, 3),
+        "error_fitted_mm": round(result.rms_after_mm, 3),
+        "evaluations": result.evaluations,
+    }

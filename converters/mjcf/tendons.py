@@ -149,11 +149,13 @@ def _add_moving_point(
         joint.armature = MOVING_ARMATURE
         joint.limited = mujoco.mjtLimited.mjLIMITED_FALSE
         joint.info = point.source
-        root_joint, coefficients, max_error = follow_root(model, location.coordinate, location.function, primaries,
-                                                          point.source, shift)
+        root_joint, coefficients, max_error = follow_root(
+            model, location.coordinate, location.function, primaries, point.source, shift
+        )
         add_joint_equality(spec, joint_name, root_joint, coefficients, point.source)
-        moving_axes.append(MovingAxis(joint_name, location.coordinate, location.function, shift, max_error,
-                                      point.source))
+        moving_axes.append(
+            MovingAxis(joint_name, location.coordinate, location.function, shift, max_error, point.source)
+        )
     return body.add_site(name=name, pos=[0.0, 0.0, 0.0])
 
 
@@ -162,4 +164,3 @@ def constant_location(point: PathPoint) -> PathPoint:
     if point.moving is None:
         return point
     return PathPoint(point.name, point.frame, point.location_m, None, point.active_range, point.source)
-

@@ -30,8 +30,12 @@ _RADIUS_M = (0.004, 0.015)
 _MIN_SEGMENT_M = 1e-3
 
 
-def add_visuals(model: Model, spec: mujoco.MjSpec, body_frames: Mapping[str, NDArray[np.float64]],
-                mesh_files: Mapping[str, str | Path] | None) -> list[tuple[str, str, str]]:
+def add_visuals(
+    model: Model,
+    spec: mujoco.MjSpec,
+    body_frames: Mapping[str, NDArray[np.float64]],
+    mesh_files: Mapping[str, str | Path] | None,
+) -> list[tuple[str, str, str]]:
     """A capsule skeleton, then the meshes ``mesh_files`` has (by ``Mesh.file``) in place of a body's capsules.
 
     ``body_frames`` is the writer's pose of each model body frame in its MuJoCo
@@ -45,8 +49,9 @@ def add_visuals(model: Model, spec: mujoco.MjSpec, body_frames: Mapping[str, NDA
     return add_meshes(spec, model.meshes, mesh_files, model.ground)
 
 
-def add_meshes(spec: mujoco.MjSpec, meshes: Iterable[Mesh], mesh_files: Mapping[str, str | Path],
-               ground: str) -> list[tuple[str, str, str]]:
+def add_meshes(
+    spec: mujoco.MjSpec, meshes: Iterable[Mesh], mesh_files: Mapping[str, str | Path], ground: str
+) -> list[tuple[str, str, str]]:
     """Add each of ``meshes`` that ``mesh_files`` has to the MuJoCo body of its model body; returns the rest.
 
     A mesh is placed through the site the writer puts at each model body's
@@ -77,8 +82,13 @@ def add_meshes(spec: mujoco.MjSpec, meshes: Iterable[Mesh], mesh_files: Mapping[
             if geom.name.startswith(f"visual:{mesh.body}:capsule:"):
                 spec.delete(geom)
         pose = frame @ mesh.frame.matrix
-        geom = holder.add_geom(name=f"visual:{mesh.body}:{k}", type=mujoco.mjtGeom.mjGEOM_MESH,
-                               meshname=assets[key], pos=pose[:3, 3], quat=quat_from_matrix(pose[:3, :3]))
+        geom = holder.add_geom(
+            name=f"visual:{mesh.body}:{k}",
+            type=mujoco.mjtGeom.mjGEOM_MESH,
+            meshname=assets[key],
+            pos=pose[:3, 3],
+            quat=quat_from_matrix(pose[:3, :3]),
+        )
         _display_only(geom, MESH_GROUP, BONE_RGBA)
         geom.info = mesh.source
     return missing
@@ -96,8 +106,12 @@ def _add_capsules(model: Model, name: str, mj_body: mujoco.MjsBody, body_frame: 
         if length < _MIN_SEGMENT_M:
             continue
         radius = float(np.clip(_RADIUS_SHARE * length, *_RADIUS_M))
-        geom = mj_body.add_geom(name=f"visual:{name}:capsule:{k}", type=mujoco.mjtGeom.mjGEOM_CAPSULE,
-                                fromto=np.concatenate([start_mj, end_mj]), size=[radius, 0, 0])
+        geom = mj_body.add_geom(
+            name=f"visual:{name}:capsule:{k}",
+            type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+            fromto=np.concatenate([start_mj, end_mj]),
+            size=[radius, 0, 0],
+        )
         _display_only(geom, CAPSULE_GROUP, _CAPSULE_RGBA)
 
 

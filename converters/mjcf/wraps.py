@@ -31,8 +31,15 @@ from numpy.typing import NDArray
 from converters.mjcf.transforms import quat_from_matrix
 from converters.model import WrapObject
 
-__all__ = ["Construction", "SIDE_DISTANCE", "quadrant_side", "native_construction", "ellipsoid_stand_in",
-           "torus_stand_in", "add_wrap_geom"]
+__all__ = [
+    "Construction",
+    "SIDE_DISTANCE",
+    "quadrant_side",
+    "native_construction",
+    "ellipsoid_stand_in",
+    "torus_stand_in",
+    "add_wrap_geom",
+]
 
 SIDE_DISTANCE = 2.0
 """side sites sit at this many radii from the centre, outside the geom"""
@@ -70,8 +77,9 @@ def quadrant_side(quadrant: str) -> NDArray[np.float64] | None:
     return out
 
 
-def _side(direction: NDArray[np.float64] | None, radius: float, cylinder_axis: NDArray[np.float64] | None
-          ) -> tuple[float, float, float] | None:
+def _side(
+    direction: NDArray[np.float64] | None, radius: float, cylinder_axis: NDArray[np.float64] | None
+) -> tuple[float, float, float] | None:
     if direction is None:
         return None
     if cylinder_axis is not None and abs(float(direction @ cylinder_axis)) > 0.99:
@@ -89,12 +97,18 @@ def native_construction(wrap: WrapObject) -> Construction:
     side = quadrant_side(wrap.quadrant)
     if wrap.kind == "sphere":
         r = wrap.dimensions_m[0]
-        return Construction("sphere", (0.0, 0.0, 0.0), _as_tuple(np.eye(3)), r, 0.0, _side(side, r, None),
-                            "sphere")
+        return Construction("sphere", (0.0, 0.0, 0.0), _as_tuple(np.eye(3)), r, 0.0, _side(side, r, None), "sphere")
     if wrap.kind == "cylinder":
         r, length = wrap.dimensions_m[0], wrap.dimensions_m[1]
-        return Construction("cylinder", (0.0, 0.0, 0.0), _as_tuple(np.eye(3)), r, length / 2.0,
-                            _side(side, r, np.array([0.0, 0.0, 1.0])), "cylinder (MuJoCo's is infinite)")
+        return Construction(
+            "cylinder",
+            (0.0, 0.0, 0.0),
+            _as_tuple(np.eye(3)),
+            r,
+            length / 2.0,
+            _side(side, r, np.array([0.0, 0.0, 1.0])),
+            "cylinder (MuJoCo's is infinite)",
+        )
     raise ValueError(f"{wrap.kind} has no native MuJoCo wrap geom")
 
 
@@ -115,25 +129,45 @@ def ellipsoid_stand_in(wrap: WrapObject, bend_normal: NDArray[np.float64] | None
     side = quadrant_side(wrap.quadrant)
     if dims.max() < _ROUND * dims.min():
         radius = float(dims.mean())
-        return Construction("sphere", (0.0, 0.0, 0.0), _as_tuple(np.eye(3)), radius, 0.0,
-                            _side(side, radius, None), "sphere of the mean semi-axis for an ellipsoid")
+        return Construction(
+            "sphere",
+            (0.0, 0.0, 0.0),
+            _as_tuple(np.eye(3)),
+            radius,
+            0.0,
+            _side(side, radius, None),
+            "sphere of the mean semi-axis for an ellipsoid",
+        )
     if bend_normal is not None and np.linalg.norm(bend_normal) > 0:
         axis, why = int(np.argmax(np.abs(bend_normal))), "normal to the path's bend"
     else:
         axis, why = int(np.argmax(dims)), "longest"
     radius = float(np.delete(dims, axis).mean())
     rotation = _axis_frame(axis)
-    return Construction("cylinder", (0.0, 0.0, 0.0), _as_tuple(rotation), radius, float(dims[axis]),
-                        _side(side, radius, rotation[:, 2]),
-                        f"cylinder along ellipsoid axis {'xyz'[axis]} ({why}), radius the mean of the others")
+    return Construction(
+        "cylinder",
+        (0.0, 0.0, 0.0),
+        _as_tuple(rotation),
+        radius,
+        float(dims[axis]),
+        _side(side, radius, rotation[:, 2]),
+        f"cylinder along ellipsoid axis {'xyz'[axis]} ({why}), radius the mean of the others",
+    )
 
 
 def torus_stand_in(wrap: WrapObject) -> Construction:
     """Sphere of the torus hole's radius with its side site at the centre: the path must pass through it."""
     inner, outer = wrap.dimensions_m[0], wrap.dimensions_m[1]
     radius = max(outer - inner, 0.1 * outer)
-    return Construction("sphere", (0.0, 0.0, 0.0), _as_tuple(np.eye(3)), float(radius), 0.0, (0.0, 0.0, 0.0),
-                        "sphere of the hole's radius (outer - inner) that the path must pass through (inside wrap)")
+    return Construction(
+        "sphere",
+        (0.0, 0.0, 0.0),
+        _as_tuple(np.eye(3)),
+        float(radius),
+        0.0,
+        (0.0, 0.0, 0.0),
+        "sphere of the hole's radius (outer - inner) that the path must pass through (inside wrap)",
+    )
 
 
 def _axis_frame(axis: int) -> NDArray[np.float64]:
@@ -143,8 +177,13 @@ def _axis_frame(axis: int) -> NDArray[np.float64]:
 
 
 def add_wrap_geom(
-    spec: mujoco.MjSpec, body: mujoco.MjsBody, wrap_pose: NDArray[np.float64], name: str,
-    construction: Construction, source: str, spare_side: bool = False,
+    spec: mujoco.MjSpec,
+    body: mujoco.MjsBody,
+    wrap_pose: NDArray[np.float64],
+    name: str,
+    construction: Construction,
+    source: str,
+    spare_side: bool = False,
 ) -> tuple[str, str | None]:
     """Add ``construction`` (in the wrap frame, itself at ``wrap_pose`` in ``body``): geom and side site names.
 
@@ -156,8 +195,9 @@ def add_wrap_geom(
     center = wrap_pose[:3, :3] @ np.asarray(construction.center_m) + wrap_pose[:3, 3]
     kind = mujoco.mjtGeom.mjGEOM_SPHERE if construction.kind == "sphere" else mujoco.mjtGeom.mjGEOM_CYLINDER
     size = [construction.radius_m, max(construction.half_length_m, construction.radius_m), 0.0]
-    geom = body.add_geom(name=name, type=kind, size=size, pos=center,
-                         quat=quat_from_matrix(rotation @ construction.rotation_matrix))
+    geom = body.add_geom(
+        name=name, type=kind, size=size, pos=center, quat=quat_from_matrix(rotation @ construction.rotation_matrix)
+    )
     geom.contype = 0
     geom.conaffinity = 0
     geom.group = 3

@@ -116,8 +116,14 @@ def restraint_si(force: CoordinateLimitForce, motion: MotionType) -> tuple[float
     )
 
 
-def write_mjcf(model: Model, *, timestep_s: float = 0.001, paths: PathOptions | None = None,
-               default_paths: str = "opensim", mesh_files: Mapping[str, str | Path] | None = None) -> Conversion:
+def write_mjcf(
+    model: Model,
+    *,
+    timestep_s: float = 0.001,
+    paths: PathOptions | None = None,
+    default_paths: str = "opensim",
+    mesh_files: Mapping[str, str | Path] | None = None,
+) -> Conversion:
     """Build an MjSpec of ``model``: skeleton, coordinate couplings, restraints and muscle paths.
 
     ``default_paths`` (:data:`schema.PATHS_CHOICES`) is recorded as ``paths:default``: the paths the
@@ -153,7 +159,8 @@ def write_mjcf(model: Model, *, timestep_s: float = 0.001, paths: PathOptions | 
         return _default_qpos(model, compiled, axis_joints, moving)
 
     conversion.tendons, conversion.moving_axes, conversion.path_notes = add_paths(
-        model, spec, conversion.body_frames, coordinates, default_qpos, paths)
+        model, spec, conversion.body_frames, coordinates, default_qpos, paths
+    )
     add_opensim_paths(model, spec, conversion.body_frames, list(model.paths))
     spec.add_text(name=schema.PATHS_DEFAULT, data=default_paths if model.paths else "mujoco")
     conversion.omitted.extend(add_muscles(model, spec))
@@ -213,8 +220,9 @@ def _add_bodies(
             approximation = _set_inertia(spec, mj_body, body, body_in_mj[body.name])
             if approximation is not None:
                 approximations.append(approximation)
-            site = mj_body.add_site(name=body.name, pos=body_in_mj[body.name][:3, 3],
-                                    quat=quat_from_matrix(body_in_mj[body.name][:3, :3]))
+            site = mj_body.add_site(
+                name=body.name, pos=body_in_mj[body.name][:3, 3], quat=quat_from_matrix(body_in_mj[body.name][:3, :3])
+            )
             site.info = body.source
             mj_bodies[body.name] = mj_body
             queue.append(body.name)
@@ -277,8 +285,13 @@ def _set_inertia(
         # OpenSim 4.6 reports zero inertia for a massless body, whatever the file says.
         moments = np.linalg.eigvalsh(inertia) if body.mass_kg > 0 else np.zeros(3)
         mj_body.inertia = np.maximum(moments, _MIN_INERTIA)
-        return Approximation(f"body {body.name} has (nearly) no mass or inertia; MJCF gives it "
-                             f"{_MIN_MASS_KG} kg and {_MIN_INERTIA} kg m^2", body.source, _MIN_MASS_KG, "kg")
+        return Approximation(
+            f"body {body.name} has (nearly) no mass or inertia; MJCF gives it "
+            f"{_MIN_MASS_KG} kg and {_MIN_INERTIA} kg m^2",
+            body.source,
+            _MIN_MASS_KG,
+            "kg",
+        )
     mj_body.ipos = origin + rotation @ np.asarray(body.mass_center_m)
     moments, axes = np.linalg.eigh(inertia)
     deficit = moments[2] - moments[0] - moments[1]
@@ -291,12 +304,16 @@ def _set_inertia(
     valid[0] += deficit * (1.0 + 1e-9)
     mj_body.inertia = valid
     mj_body.iquat = quat_from_matrix(axes)
-    spec.add_numeric(name=schema.name_of(schema.INERTIA, body.name),
-                     data=[inertia[0, 0], inertia[1, 1], inertia[2, 2], inertia[0, 1], inertia[0, 2], inertia[1, 2]])
+    spec.add_numeric(
+        name=schema.name_of(schema.INERTIA, body.name),
+        data=[inertia[0, 0], inertia[1, 1], inertia[2, 2], inertia[0, 1], inertia[0, 2], inertia[1, 2]],
+    )
     return Approximation(
         f"inertia of {body.name} violates the triangle inequality; the MJCF <inertial> raises its smallest "
         "principal moment, compile_spec restores the exact tensor",
-        body.source, float(valid[0] - moments[0]), "kg m^2 (in the MJCF only; 0 after compile_spec)",
+        body.source,
+        float(valid[0] - moments[0]),
+        "kg m^2 (in the MJCF only; 0 after compile_spec)",
     )
 
 
@@ -307,7 +324,9 @@ def _add_couplings(model: Model, spec: mujoco.MjSpec, conversion: Conversion) ->
             conversion.approximations.append(
                 Approximation(
                     f"joint {coupling.joint} follows {coupling.root_coordinate} through a quartic fit",
-                    coupling.source, coupling.max_error, "rad" if "rotation" in coupling.joint else "m",
+                    coupling.source,
+                    coupling.max_error,
+                    "rad" if "rotation" in coupling.joint else "m",
                 )
             )
 
@@ -318,8 +337,15 @@ def _add_coordinate_data(model: Model, spec: mujoco.MjSpec, coordinates: dict[st
         lo, hi = coordinate.range
         spec.add_numeric(
             name=schema.name_of(schema.COORDINATE, name),
-            data=[cj.slope, cj.offset, MOTION_CODES[coordinate.motion_type], lo, hi, coordinate.default_value,
-                  1.0 if name in model.dependent_coordinates else 0.0],
+            data=[
+                cj.slope,
+                cj.offset,
+                MOTION_CODES[coordinate.motion_type],
+                lo,
+                hi,
+                coordinate.default_value,
+                1.0 if name in model.dependent_coordinates else 0.0,
+            ],
         )
 
 
@@ -330,8 +356,9 @@ def _add_restraints(model: Model, spec: mujoco.MjSpec) -> None:
         spec.add_text(name=schema.name_of(schema.RESTRAINT, force.name), data=force.coordinate)
 
 
-def _default_qpos(model: Model, compiled: mujoco.MjModel, axis_joints: list[AxisJoint],
-                  moving: list[MovingAxis]) -> NDArray[np.float64]:
+def _default_qpos(
+    model: Model, compiled: mujoco.MjModel, axis_joints: list[AxisJoint], moving: list[MovingAxis]
+) -> NDArray[np.float64]:
     """OpenSim's default pose, every axis and moving point computed exactly from its functions."""
     qpos = compiled.qpos0.copy()
     for aj in axis_joints:

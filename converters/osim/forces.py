@@ -28,15 +28,17 @@ def read_constraints_and_forces(
     couplers, limits, muscles, unconverted = [], [], [], []
     for el in set_objects(model_el, "ConstraintSet"):
         if el.tag != "CoordinateCouplerConstraint":
-            raise UnsupportedElement(src.file, element_path(el), f"constraint type <{el.tag}>",
-                                     ("CoordinateCouplerConstraint",))
+            raise UnsupportedElement(
+                src.file, element_path(el), f"constraint type <{el.tag}>", ("CoordinateCouplerConstraint",)
+            )
         if not _enabled(src, el, "isEnforced"):
             unconverted.append(_raw(el, "not enforced"))
             continue
         independents = src.text(el, "independent_coordinate_names").split()
         if len(independents) != 1:
-            raise src.error(el, f"coupler of {len(independents)} independent coordinates is not supported",
-                            UnsupportedElement)
+            raise src.error(
+                el, f"coupler of {len(independents)} independent coordinates is not supported", UnsupportedElement
+            )
         couplers.append(
             CoordinateCoupler(
                 name=el.get("name", ""),
@@ -76,5 +78,6 @@ def _read_limit_force(src: Source, el: _Element) -> CoordinateLimitForce:
 
 def _raw(element: _Element, note: str = "") -> RawComponent:
     kind = element.tag if not note else f"{element.tag} ({note})"
-    return RawComponent(kind, element.get("name", ""), etree.tostring(element, encoding="unicode"),
-                        element_path(element))
+    return RawComponent(
+        kind, element.get("name", ""), etree.tostring(element, encoding="unicode"), element_path(element)
+    )

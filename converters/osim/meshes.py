@@ -32,8 +32,9 @@ def mesh_dirs(model_file: Path) -> tuple[str, ...]:
     return tuple(str(d) for d in (folder, folder / "Geometry", folder.parent / "Geometry"))
 
 
-def read_meshes(src: Source, model_el: _Element, ground: str,
-                bodies: set[str]) -> tuple[list[Mesh], list[RawComponent]]:
+def read_meshes(
+    src: Source, model_el: _Element, ground: str, bodies: set[str]
+) -> tuple[list[Mesh], list[RawComponent]]:
     """Every mesh of the model placed on its body, and the other display shapes as unconverted."""
     meshes: list[Mesh] = []
     others: list[RawComponent] = []
@@ -42,8 +43,14 @@ def read_meshes(src: Source, model_el: _Element, ground: str,
         frame = _owner_frame(src, holder.getparent(), frames)
         for shape in (e for e in holder if isinstance(e.tag, str)):
             if shape.tag != "Mesh":
-                others.append(RawComponent(f"display geometry <{shape.tag}>", shape.get("name", ""),
-                                           etree.tostring(shape, encoding="unicode"), element_path(shape)))
+                others.append(
+                    RawComponent(
+                        f"display geometry <{shape.tag}>",
+                        shape.get("name", ""),
+                        etree.tostring(shape, encoding="unicode"),
+                        element_path(shape),
+                    )
+                )
                 continue
             scale = src.floats(shape, "scale_factors", 3, (1.0, 1.0, 1.0))
             meshes.append(Mesh(src.text(shape, "mesh_file"), frame, _vec3(scale), element_path(shape)))
@@ -66,10 +73,14 @@ def _owner_frame(src: Source, owner: _Element, frames: set[str]) -> Frame:
         body_el = owner.getparent().getparent()
         name = body_el.get("name", "ground" if body_el.tag == "Ground" else "")
     if name not in frames:
-        raise src.error(owner, f"geometry on a frame whose parent {parent!r} is not a body (offsets of offsets "
-                               "are not read)")
-    return Frame(name, _vec3(src.floats(owner, "translation", 3, (0.0, 0.0, 0.0))),
-                 _vec3(src.floats(owner, "orientation", 3, (0.0, 0.0, 0.0))))
+        raise src.error(
+            owner, f"geometry on a frame whose parent {parent!r} is not a body (offsets of offsets are not read)"
+        )
+    return Frame(
+        name,
+        _vec3(src.floats(owner, "translation", 3, (0.0, 0.0, 0.0))),
+        _vec3(src.floats(owner, "orientation", 3, (0.0, 0.0, 0.0))),
+    )
 
 
 def _visible_object_meshes(src: Source, body_el: _Element) -> list[Mesh]:
@@ -93,8 +104,14 @@ def _visible_object_meshes(src: Source, body_el: _Element) -> list[Mesh]:
         r = src.floats(display, "transform", 6, (0.0,) * 6)
         scale = src.floats(display, "scale_factors", 3, (1.0, 1.0, 1.0))
         frame = Frame(body, (r[3] + outer[3], r[4] + outer[4], r[5] + outer[5]), (r[0], r[1], r[2]))
-        meshes.append(Mesh(src.text(display, "geometry_file"), frame,
-                           _vec3(tuple(a * b for a, b in zip(scale, outer_scale, strict=True))), element_path(display)))
+        meshes.append(
+            Mesh(
+                src.text(display, "geometry_file"),
+                frame,
+                _vec3(tuple(a * b for a, b in zip(scale, outer_scale, strict=True))),
+                element_path(display),
+            )
+        )
     files = visible.find("geometry_files")
     if files is not None and files.text:
         frame = Frame(body, (outer[3], outer[4], outer[5]))

@@ -55,7 +55,7 @@ _SCHUTTE_CURVES = ("tendon_force_length_curve", "active_force_length_curve", "pa
 # Muscle::updateFromXMLNode (OpenSim 4.6): before this format, min_control 0 and max_control 1 are dropped.
 _CONTROLS_UPGRADED_BELOW = 30513
 _DROPPED_CONTROLS = {"min_control": 0.0, "max_control": 1.0}
-_SIGNIFICANT = 2.220446049250313e-16 ** 0.875  # SimTK::SignificantReal, isNumericallyEqual's tolerance
+_SIGNIFICANT = 2.220446049250313e-16**0.875  # SimTK::SignificantReal, isNumericallyEqual's tolerance
 _MIN_DAMPING = 0.001  # MIN_NONZERO_DAMPING_COEFFICIENT of Millard2012EquilibriumMuscle.cpp
 
 
@@ -89,8 +89,10 @@ class _Reader:
             return float(self.defaults[tag])
         value, dropped = self.src.number(self.element, tag), _DROPPED_CONTROLS[tag]
         # SimTK::isNumericallyEqual, as Muscle::updateFromXMLNode compares
-        if version < _CONTROLS_UPGRADED_BELOW and abs(value - dropped) <= max(abs(value), abs(dropped), 1.0) \
-                * _SIGNIFICANT:
+        if (
+            version < _CONTROLS_UPGRADED_BELOW
+            and abs(value - dropped) <= max(abs(value), abs(dropped), 1.0) * _SIGNIFICANT
+        ):
             self.defaulted.append(tag)  # OpenSim removed it from the document: the class default applies
             return float(self.defaults[tag])
         return value
@@ -139,8 +141,14 @@ def read_muscle(src: Source, el: _Element, version: int = 40000) -> Muscle:
             "damping": r.number("damping"),
             "curves": _schutte_curves(src, el, r.defaulted),
         }
-    return Muscle(name=el.get("name", ""), kind=SCHUTTE if not millard else MILLARD, **common, **specific,
-                  defaulted=tuple(r.defaulted), source=element_path(el))
+    return Muscle(
+        name=el.get("name", ""),
+        kind=SCHUTTE if not millard else MILLARD,
+        **common,
+        **specific,
+        defaulted=tuple(r.defaulted),
+        source=element_path(el),
+    )
 
 
 def _applies_force(src: Source, el: _Element, r: _Reader) -> bool:
@@ -176,20 +184,26 @@ def _check_activation_floor(src: Source, el: _Element, common: dict, millard: di
     classic = not common["ignore_tendon_compliance"] and millard["fiber_damping"] < _MIN_DAMPING
     where = el.find("minimum_activation") if el.find("minimum_activation") is not None else el
     if classic and floor < 0.01:
-        raise ModelError(src.file, element_path(where),
-                         f"minimum_activation {floor} of {name} is below 0.01, which OpenSim 4.6 refuses for the "
-                         "classic Hill model (elastic tendon, fiber_damping below 0.001)")
+        raise ModelError(
+            src.file,
+            element_path(where),
+            f"minimum_activation {floor} of {name} is below 0.01, which OpenSim 4.6 refuses for the "
+            "classic Hill model (elastic tendon, fiber_damping below 0.001)",
+        )
     if not classic:
         floor = min(floor, 1.0)
         if floor < 0.0:
             raise ModelError(src.file, element_path(where), f"minimum_activation {floor} of {name} is negative")
     if common["min_control"] < floor:
         where = el.find("min_control") if el.find("min_control") is not None else el
-        raise ModelError(src.file, element_path(where),
-                         f"min_control {common['min_control']} of {name} is below its minimum_activation {floor}: "
-                         "OpenSim 4.6 refuses the model ('Minimum control cannot be less than minimum activation', "
-                         "Millard2012EquilibriumMuscle::extendFinalizeFromProperties) rather than raising it; "
-                         f"set min_control to at least {floor}")
+        raise ModelError(
+            src.file,
+            element_path(where),
+            f"min_control {common['min_control']} of {name} is below its minimum_activation {floor}: "
+            "OpenSim 4.6 refuses the model ('Minimum control cannot be less than minimum activation', "
+            "Millard2012EquilibriumMuscle::extendFinalizeFromProperties) rather than raising it; "
+            f"set min_control to at least {floor}",
+        )
 
 
 def _curve_reader(src: Source, el: _Element, tag: str, defaulted: list[str]) -> _Reader:
@@ -212,15 +226,23 @@ def _millard_curves(src: Source, el: _Element, defaulted: list[str]) -> MillardC
     if e1 <= e0:
         raise src.error(f.element, f"strain_at_one_norm_force ({e1}) must exceed strain_at_zero_force ({e0})")
     # OpenSim fits the optional properties (stiffness, curviness) when they are left out.
-    fiber = FiberForceLengthCurve(e0, e1, f.number("stiffness_at_low_force", 0.2),
-                                  f.number("stiffness_at_one_norm_force", 2.0 / (e1 - e0)),
-                                  f.number("curviness", 0.75))
+    fiber = FiberForceLengthCurve(
+        e0,
+        e1,
+        f.number("stiffness_at_low_force", 0.2),
+        f.number("stiffness_at_one_norm_force", 2.0 / (e1 - e0)),
+        f.number("curviness", 0.75),
+    )
     t = _curve_reader(src, el, "TendonForceLengthCurve", defaulted)
     et = t.number("strain_at_one_norm_force")
     if et <= 0:
         raise src.error(t.element, f"strain_at_one_norm_force must be positive, got {et}")
-    tendon = TendonForceLengthCurve(et, t.number("stiffness_at_one_norm_force", 1.375 / et),
-                                    t.number("norm_force_at_toe_end", 2.0 / 3.0), t.number("curviness", 0.5))
+    tendon = TendonForceLengthCurve(
+        et,
+        t.number("stiffness_at_one_norm_force", 1.375 / et),
+        t.number("norm_force_at_toe_end", 2.0 / 3.0),
+        t.number("curviness", 0.5),
+    )
     return MillardCurves(active, velocity, fiber, tendon)
 
 

@@ -56,8 +56,9 @@ def read_wrap_objects(src: Source, model_el: _Element, body_names: Collection[st
             continue
         if owner.tag not in ("Body", "Ground"):
             # A PhysicalOffsetFrame can hold wrap objects in 4.x, but WrapObject is placed in a body frame only.
-            raise UnsupportedElement(src.file, element_path(set_el), f"wrap objects on a <{owner.tag}>",
-                                     ("Body", "Ground"))
+            raise UnsupportedElement(
+                src.file, element_path(set_el), f"wrap objects on a <{owner.tag}>", ("Body", "Ground")
+            )
         body = owner.get("name") or ground
         if body not in owners:
             raise ModelError(src.file, element_path(owner), f"wrap objects on unknown body {body!r}", sorted(owners))
@@ -65,8 +66,11 @@ def read_wrap_objects(src: Source, model_el: _Element, body_names: Collection[st
             wrap = _read_wrap_object(src, el, body)
             if wrap.name in first_owner:
                 # PathWraps refer to wrap objects by name alone, so a second one would be ambiguous.
-                raise ModelError(src.file, wrap.source,
-                                 f"wrap object name {wrap.name!r} is already used on body {first_owner[wrap.name]!r}")
+                raise ModelError(
+                    src.file,
+                    wrap.source,
+                    f"wrap object name {wrap.name!r} is already used on body {first_owner[wrap.name]!r}",
+                )
             first_owner[wrap.name] = body
             wraps.append(wrap)
     return wraps
@@ -160,8 +164,9 @@ def read_paths(
         ModelError: a point on an unknown frame or coordinate, a wrap of an unknown wrap object,
             or a path of fewer than 2 points.
     """
-    names = _Names(src, frozenset(body_names) | {ground}, _offset_frames(model_el), coordinate_defaults,
-                   frozenset(wrap_names))
+    names = _Names(
+        src, frozenset(body_names) | {ground}, _offset_frames(model_el), coordinate_defaults, frozenset(wrap_names)
+    )
     paths = []
     for force in _children(model_el, "ForceSet/objects"):
         path_el = force.find("GeometryPath")
@@ -182,14 +187,16 @@ def _read_point(names: _Names, el: _Element) -> PathPoint:
     frame = _point_frame(names, el)
     if el.tag == "MovingPathPoint":
         moving = tuple(
-            LocationFunction(_coordinate(names, el, f"{axis}_coordinate"),
-                             find_function(src, src.child(el, f"{axis}_location")))
+            LocationFunction(
+                _coordinate(names, el, f"{axis}_coordinate"), find_function(src, src.child(el, f"{axis}_location"))
+            )
             for axis in "xyz"
         )
         # A 3.x file also stores a <location>, but it is only a cache of the functions; recompute it.
         location = _vec3(tuple(float(f.function.value(names.coordinate_defaults[f.coordinate])) for f in moving))
-        return PathPoint(el.get("name", ""), frame, location, moving=(moving[0], moving[1], moving[2]),
-                         source=element_path(el))
+        return PathPoint(
+            el.get("name", ""), frame, location, moving=(moving[0], moving[1], moving[2]), source=element_path(el)
+        )
     location = _vec3(src.floats(el, "location", 3))
     active_range = None
     if el.tag == "ConditionalPathPoint":
@@ -234,8 +241,9 @@ def _coordinate(names: _Names, el: _Element, name: str) -> str:
     # A 4.x socket holds a path such as /jointset/shoulder2/shoulder_rot; coordinate names are unique in a model.
     coordinate = target.rstrip("/").split("/")[-1]
     if coordinate not in names.coordinate_defaults:
-        raise ModelError(names.src.file, element_path(el), f"unknown coordinate {target!r}",
-                         sorted(names.coordinate_defaults))
+        raise ModelError(
+            names.src.file, element_path(el), f"unknown coordinate {target!r}", sorted(names.coordinate_defaults)
+        )
     return coordinate
 
 
@@ -253,15 +261,19 @@ def _point_frame(names: _Names, el: _Element) -> Frame:
     if offset is None:
         if name in names.bodies:
             return Frame(name)
-        raise ModelError(src.file, element_path(el), f"frame {target!r} is neither a body nor an offset frame",
-                         sorted(names.bodies))
+        raise ModelError(
+            src.file, element_path(el), f"frame {target!r} is neither a body nor an offset frame", sorted(names.bodies)
+        )
     parent = _reference(offset, "parent") or ""
     parent_name = parent.rstrip("/").split("/")[-1]
     if parent_name not in names.bodies:
         # Frame holds one offset from a body; a chain of offset frames would need composing.
         raise UnsupportedElement(src.file, element_path(offset), f"offset frame on {parent!r}, which is not a body")
-    return Frame(parent_name, _vec3(src.floats(offset, "translation", 3, _ZERO3)),
-                 _vec3(src.floats(offset, "orientation", 3, _ZERO3)))
+    return Frame(
+        parent_name,
+        _vec3(src.floats(offset, "translation", 3, _ZERO3)),
+        _vec3(src.floats(offset, "orientation", 3, _ZERO3)),
+    )
 
 
 def _offset_frames(model_el: _Element) -> dict[str, _Element]:

@@ -83,8 +83,14 @@ def read_osim(path: str | Path) -> Model:
     # Millard and Schutte muscles are read into ``muscles``; other muscles (and ligaments) stay raw.
     body_names = [b.name for b in bodies]
     wrap_objects = read_wrap_objects(src, model_el, body_names, ground)
-    paths = read_paths(src, model_el, body_names, ground, {c.name: c.default_value for c in coordinates},
-                       [w.name for w in wrap_objects])
+    paths = read_paths(
+        src,
+        model_el,
+        body_names,
+        ground,
+        {c.name: c.default_value for c in coordinates},
+        [w.name for w in wrap_objects],
+    )
     meshes, display_only = read_meshes(src, model_el, ground, set(body_names))
     gravity = src.floats(model_el, "gravity", 3, default=(0.0, -9.80665, 0.0))
     model = Model(
@@ -172,7 +178,9 @@ def _body_of_path(src: Source, element: _Element, path: str, names: set[str]) ->
     name = path.rstrip("/").split("/")[-1]
     if name not in names:
         raise ModelError(
-            src.file, element_path(element), f"frame {path!r} is neither a body nor one of this joint's frames",
+            src.file,
+            element_path(element),
+            f"frame {path!r} is neither a body nor one of this joint's frames",
             sorted(names),
         )
     return name
@@ -209,8 +217,10 @@ def _read_body(src: Source, body_el: _Element, inertia: Callable[[Source, _Eleme
         raise src.error(body_el.find("mass"), f"mass of body {name!r} must be a finite number >= 0, got {mass}")
     center = src.floats(body_el, "mass_center", 3)
     inertia_tags = ("inertia",) if body_el.find("inertia") is not None else _INERTIA_30000
-    for what, tags, values in (("inertia", inertia_tags, (xx, yy, zz, xy, xz, yz)),
-                               ("mass_center", ("mass_center",), center)):
+    for what, tags, values in (
+        ("inertia", inertia_tags, (xx, yy, zz, xy, xz, yz)),
+        ("mass_center", ("mass_center",), center),
+    ):
         if not all(math.isfinite(v) for v in values):
             shown = " ".join(repr(v) for v in values)
             raise src.error(body_el.find(tags[0]), f"{what} of body {name!r} must be finite, got {shown}")
@@ -266,8 +276,13 @@ def _custom_axes(src: Source, joint_el: _Element) -> tuple[TransformAxis, ...]:
             raise src.error(axis_el, "a transform axis of several coordinates is not supported", UnsupportedElement)
         function = _axis_function(src, axis_el)
         axes.append(
-            TransformAxis(kind, _vec3(src.floats(axis_el, "axis", 3)), names[0] if names else None,
-                          function, element_path(axis_el))
+            TransformAxis(
+                kind,
+                _vec3(src.floats(axis_el, "axis", 3)),
+                names[0] if names else None,
+                function,
+                element_path(axis_el),
+            )
         )
     if len(axes) != 6:
         raise src.error(joint_el, f"SpatialTransform needs 6 TransformAxis, got {len(axes)}")
@@ -338,9 +353,12 @@ def _check_references(src: Source, model: Model) -> None:
             if frame.body not in bodies:
                 raise ModelError(src.file, joint.source, f"unknown body {frame.body!r}", sorted(bodies))
         if joint.child.body in children:
-            raise UnsupportedElement(src.file, joint.source,
-                                     f"body {joint.child.body!r} already has joint {children[joint.child.body]!r}:"
-                                     " closed loops are not supported")
+            raise UnsupportedElement(
+                src.file,
+                joint.source,
+                f"body {joint.child.body!r} already has joint {children[joint.child.body]!r}:"
+                " closed loops are not supported",
+            )
         children[joint.child.body] = joint.name
     for body in model.bodies:
         if body.name not in children:
@@ -349,5 +367,3 @@ def _check_references(src: Source, model: Model) -> None:
 
 def _vec3(values: tuple[float, ...]) -> tuple[float, float, float]:
     return (values[0], values[1], values[2])
-
-

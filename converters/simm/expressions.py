@@ -67,8 +67,14 @@ def _tokenize(text: str, conditional: bool) -> list[str]:
 class _Parser:
     """Precedence climbing over C's binary operators (lowest first)."""
 
-    _LEVELS: tuple[tuple[str, ...], ...] = (("||",), ("&&",), ("==", "!="), ("<", ">", "<=", ">="), ("+", "-"),
-                                            ("*", "/", "%"))
+    _LEVELS: tuple[tuple[str, ...], ...] = (
+        ("||",),
+        ("&&",),
+        ("==", "!="),
+        ("<", ">", "<=", ">="),
+        ("+", "-"),
+        ("*", "/", "%"),
+    )
 
     def __init__(self, tokens: list[str], text: str) -> None:
         self.tokens, self.text, self.position = tokens, text, 0
@@ -119,11 +125,18 @@ def _apply(operator: str, left: float, right: float, text: str) -> float:
     if operator in ("/", "%") and right == 0.0:
         raise ExpressionError(f"division by zero in {text.strip()!r}")
     table = {
-        "+": lambda: left + right, "-": lambda: left - right, "*": lambda: left * right,
-        "/": lambda: left / right, "%": lambda: float(int(left) % int(right)),
-        "==": lambda: float(left == right), "!=": lambda: float(left != right),
-        "<": lambda: float(left < right), ">": lambda: float(left > right),
-        "<=": lambda: float(left <= right), ">=": lambda: float(left >= right),
-        "&&": lambda: float(left != 0.0 and right != 0.0), "||": lambda: float(left != 0.0 or right != 0.0),
+        "+": lambda: left + right,
+        "-": lambda: left - right,
+        "*": lambda: left * right,
+        "/": lambda: left / right,
+        "%": lambda: float(int(left) % int(right)),
+        "==": lambda: float(left == right),
+        "!=": lambda: float(left != right),
+        "<": lambda: float(left < right),
+        ">": lambda: float(left > right),
+        "<=": lambda: float(left <= right),
+        ">=": lambda: float(left >= right),
+        "&&": lambda: float(left != 0.0 and right != 0.0),
+        "||": lambda: float(left != 0.0 or right != 0.0),
     }
     return table[operator]()

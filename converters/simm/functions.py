@@ -22,8 +22,15 @@ from converters.errors import ModelError, ParseError
 from converters.simm.preprocess import Origin
 from converters.simm.tokens import Token, Tokens
 
-__all__ = ["SimmFunction", "FUNCTION_TAGS", "read_function", "read_pairs", "to_model_function", "function_number",
-           "resolve"]
+__all__ = [
+    "SimmFunction",
+    "FUNCTION_TAGS",
+    "read_function",
+    "read_pairs",
+    "to_model_function",
+    "function_number",
+    "resolve",
+]
 
 # begin tag -> (kind, end tag). "beginfunction" is the old style, read as a natural cubic spline ([FN]).
 FUNCTION_TAGS = {
@@ -121,7 +128,10 @@ def resolve(functions: dict[int, SimmFunction], number: int, origin: Origin) -> 
     """Function ``number``, used at ``origin``; ModelError if neither file defines it."""
     if number not in functions:
         defined = ", ".join(f"f{n}" for n in sorted(functions)[:20]) + (", ..." if len(functions) > 20 else "")
-        raise ModelError(origin.file, origin.element,
-                         f"function f{number} is used but defined in neither the joint nor the muscle file"
-                         + (f" (defined: {defined})" if functions else ""))
+        raise ModelError(
+            origin.file,
+            origin.element,
+            f"function f{number} is used but defined in neither the joint nor the muscle file"
+            + (f" (defined: {defined})" if functions else ""),
+        )
     return functions[number]

@@ -33,33 +33,109 @@ __all__ = ["read_joint_file", "VISUAL_KEYWORDS", "SKIPPED_BLOCKS"]
 # Display, GUI and solver settings with no bearing on the model's mechanics: ignored, each with the rest of
 # its line. Display-only keywords inside segments, gencoords and wrap objects are in the _*_VISUAL tuples.
 VISUAL_KEYWORDS = (
-    "marker_visibility", "marker_radius", "masscenter_visibility", "inertia_visibility", "MV_gear",
-    "motion_speed", "background_color", "rotation_axes_color", "segment_axes_color", "vertex_label_color",
-    "crosshairs_color", "window_position", "window_size", "no_trackball", "read_script_file",
-    "write_script_file", "crosshair_visibility", "muscle_point_visibility", "shadow_visibility",
-    "solver_accuracy", "solver_max_iterations", "solver_method", "solver_joint_limits", "solver_orient_body",
-    "solver_fg_contact", "IK_solver", "inverse_kinematics_solver", "loop_tolerance", "loop_weight",
-    "constraint_tolerance", "force_units", "length_units", "translation_units", "HTR_translation_units",
+    "marker_visibility",
+    "marker_radius",
+    "masscenter_visibility",
+    "inertia_visibility",
+    "MV_gear",
+    "motion_speed",
+    "background_color",
+    "rotation_axes_color",
+    "segment_axes_color",
+    "vertex_label_color",
+    "crosshairs_color",
+    "window_position",
+    "window_size",
+    "no_trackball",
+    "read_script_file",
+    "write_script_file",
+    "crosshair_visibility",
+    "muscle_point_visibility",
+    "shadow_visibility",
+    "solver_accuracy",
+    "solver_max_iterations",
+    "solver_method",
+    "solver_joint_limits",
+    "solver_orient_body",
+    "solver_fg_contact",
+    "IK_solver",
+    "inverse_kinematics_solver",
+    "loop_tolerance",
+    "loop_weight",
+    "constraint_tolerance",
+    "force_units",
+    "length_units",
+    "translation_units",
+    "HTR_translation_units",
     "motion_file",
 )
 # Blocks read past as a whole. Display blocks are ignored; the others are listed as not converted.
-_DISPLAY_BLOCKS = {"beginmaterial": "endmaterial", "beginview": "endview", "begincamera": "endcamera",
-                   "beginworldobject": "endworldobject", "beginmotionobject": "endmotionobject",
-                   "beginpose": "endpose"}
+_DISPLAY_BLOCKS = {
+    "beginmaterial": "endmaterial",
+    "beginview": "endview",
+    "begincamera": "endcamera",
+    "beginworldobject": "endworldobject",
+    "beginmotionobject": "endmotionobject",
+    "beginpose": "endpose",
+}
 SKIPPED_BLOCKS = {
     "beginconstraintobject": ("endconstraintobject", "an IK-solver constraint surface, not a dynamics constraint"),
     "begincontact": ("endcontact", "contact and spring elements are not converted"),
     "begindeformity": ("enddeformity", "deformities (bone shape changes) are not converted"),
 }
-_SEGMENT_VISUAL = ("material", "drawmode", "shadow", "shadowcolor", "axes", "axes_length", "show_axes",
-                   "show_masscenter", "show_inertia")
-_SEGMENT_SKIPPED = ("marker", "htr_o", "htr_x", "htr_y", "gait_scale", "mocap_segment", "mocap_scale_to_segment",
-                    "mocap_adjustment_xform", "lengthstart", "lengthend", "force_matte", "pts_file",
-                    "inherit_scale", "scale_one_to_one", "scale_chain", "deform")
+_SEGMENT_VISUAL = (
+    "material",
+    "drawmode",
+    "shadow",
+    "shadowcolor",
+    "axes",
+    "axes_length",
+    "show_axes",
+    "show_masscenter",
+    "show_inertia",
+)
+_SEGMENT_SKIPPED = (
+    "marker",
+    "htr_o",
+    "htr_x",
+    "htr_y",
+    "gait_scale",
+    "mocap_segment",
+    "mocap_scale_to_segment",
+    "mocap_adjustment_xform",
+    "lengthstart",
+    "lengthend",
+    "force_matte",
+    "pts_file",
+    "inherit_scale",
+    "scale_one_to_one",
+    "scale_chain",
+    "deform",
+)
 # GUI keys and visibility, motion-capture mapping, and the IK solver's tolerance: no bearing on dynamics.
 _GENCOORD_IGNORED = ("keys", "visible", "mocap_value", "mocap_adjust", "tolerance")
-_GRAVITY = ("X", "+X", "-X", "Y", "+Y", "-Y", "Z", "+Z", "-Z", "x", "+x", "-x", "y", "+y", "-y", "z", "+z", "-z",
-            "zero", "none")
+_GRAVITY = (
+    "X",
+    "+X",
+    "-X",
+    "Y",
+    "+Y",
+    "-Y",
+    "Z",
+    "+Z",
+    "-Z",
+    "x",
+    "+x",
+    "-x",
+    "y",
+    "+y",
+    "-y",
+    "z",
+    "+z",
+    "-z",
+    "zero",
+    "none",
+)
 
 
 def read_joint_file(lines: list[Line], file: str) -> JointFile:
@@ -80,8 +156,9 @@ def read_joint_file(lines: list[Line], file: str) -> JointFile:
         elif word == "gravity":
             value = tokens.next("a gravity axis", token)
             if value.text not in _GRAVITY:
-                raise tokens.error(value, f"gravity must be an axis or zero/none, got {value.text!r}",
-                                   alternatives=_GRAVITY)
+                raise tokens.error(
+                    value, f"gravity must be an axis or zero/none, got {value.text!r}", alternatives=_GRAVITY
+                )
             out.gravity = value.text
         elif word == "bone_path":
             out.bone_path = tokens.rest_of_line(token)
@@ -97,8 +174,11 @@ def read_joint_file(lines: list[Line], file: str) -> JointFile:
         elif word == "begingencoord":
             gencoord = _gencoord(tokens, token, out)
             if gencoord.name in out.gencoords:
-                raise tokens.error(token, f"gencoord {gencoord.name!r} is defined twice (first at line "
-                                          f"{out.gencoords[gencoord.name].origin.line})")
+                raise tokens.error(
+                    token,
+                    f"gencoord {gencoord.name!r} is defined twice (first at line "
+                    f"{out.gencoords[gencoord.name].origin.line})",
+                )
             out.gencoords[gencoord.name] = gencoord
         elif word in FUNCTION_TAGS:
             function = read_function(tokens, token)
@@ -111,7 +191,7 @@ def read_joint_file(lines: list[Line], file: str) -> JointFile:
         elif word in SKIPPED_BLOCKS:
             end, why = SKIPPED_BLOCKS[word]
             body = tokens.until(end, token, "block")
-            out.skipped.append(Skipped(word[len("begin"):], body[0].text if body else "", why, token.origin))
+            out.skipped.append(Skipped(word[len("begin") :], body[0].text if body else "", why, token.origin))
         else:
             raise tokens.error(token, f"unknown keyword {word!r} in a joint file")
     return out
@@ -159,8 +239,9 @@ def _segment(tokens: Tokens, begin: Token, out: JointFile) -> SimmSegment:
             rest = tokens.rest_of_line(token)
             # A marker's name ends at a TAB ([RM] read_marker), so it may hold spaces.
             label = f"{rest.split(chr(9))[0].strip()} on {name}" if word == "marker" else name
-            out.skipped.append(Skipped(word, label, _SEGMENT_WHY.get(word, "mocap and scaling data are not converted"),
-                                       token.origin))
+            out.skipped.append(
+                Skipped(word, label, _SEGMENT_WHY.get(word, "mocap and scaling data are not converted"), token.origin)
+            )
         else:
             raise tokens.error(token, f"unknown keyword {word!r} in segment {name!r}")
     return SimmSegment(name, mass, center, inertia, tuple(bones), scale, begin.origin)
@@ -184,8 +265,9 @@ def _joint(tokens: Tokens, begin: Token) -> SimmJoint:
             # SIMM ignores unknown tokens here ([RM] read_order); a converter must not guess, so it refuses them.
             order = tuple(tokens.rest_of_line(token).split())
             if sorted(order) != ["r1", "r2", "r3", "t"]:
-                raise tokens.error(token, f"order of joint {name!r} must be a permutation of t r1 r2 r3, got "
-                                          f"{' '.join(order)!r}")
+                raise tokens.error(
+                    token, f"order of joint {name!r} must be a permutation of t r1 r2 r3, got {' '.join(order)!r}"
+                )
         elif word in ("axis1", "axis2", "axis3"):
             axis = _vector(tokens, token, word)
             norm = math.sqrt(sum(v * v for v in axis))
@@ -236,8 +318,16 @@ def _restraint(tokens: Tokens, token: Token) -> tuple[int, object]:
 
 def _gencoord(tokens: Tokens, begin: Token, out: JointFile) -> SimmGencoord:
     name = tokens.next("a gencoord name", begin).text
-    values: dict = {"range": None, "default_value": None, "clamped": True, "locked": False, "restraint": None,
-                    "min_restraint": None, "max_restraint": None, "active": None}
+    values: dict = {
+        "range": None,
+        "default_value": None,
+        "clamped": True,
+        "locked": False,
+        "restraint": None,
+        "min_restraint": None,
+        "max_restraint": None,
+        "active": None,
+    }
     while (token := tokens.next("endgencoord", begin)).text != "endgencoord":
         word = token.text
         if word == "range":
@@ -255,8 +345,9 @@ def _gencoord(tokens: Tokens, begin: Token, out: JointFile) -> SimmGencoord:
         elif word in ("pd_stiffness", "PD_stiffness"):
             # The Dynamics Pipeline's gain for tracking a prescribed gencoord; 0 (the usual value) does nothing.
             if tokens.number(word, token) != 0.0:
-                out.skipped.append(Skipped("pd_stiffness", name, "the Pipeline's PD tracking gain is not converted",
-                                           token.origin))
+                out.skipped.append(
+                    Skipped("pd_stiffness", name, "the Pipeline's PD tracking gain is not converted", token.origin)
+                )
         elif word == "wrap":
             pass  # the value wraps around 360 deg in SIMM's GUI; a simulation's angle is not wrapped
         elif word == "begingroups":
@@ -269,8 +360,18 @@ def _gencoord(tokens: Tokens, begin: Token, out: JointFile) -> SimmGencoord:
         raise tokens.error(begin, f"gencoord {name!r} has no range (SIMM requires one)")
     # "active" is forced to no without a whole-range restraint function ([RM] read_gencoord).
     active = bool(values["active"]) if values["restraint"] is not None else False
-    return SimmGencoord(name, values["range"], values["default_value"], values["clamped"], values["locked"],
-                        values["restraint"], values["min_restraint"], values["max_restraint"], active, begin.origin)
+    return SimmGencoord(
+        name,
+        values["range"],
+        values["default_value"],
+        values["clamped"],
+        values["locked"],
+        values["restraint"],
+        values["min_restraint"],
+        values["max_restraint"],
+        active,
+        begin.origin,
+    )
 
 
 _WRAP_TYPES = ("sphere", "cylinder", "ellipsoid", "torus")
@@ -280,9 +381,20 @@ _QUADRANTS = ("none", "full", "all", "x", "+x", "-x", "y", "+y", "-y", "z", "+z"
 
 def _wrap_object(tokens: Tokens, begin: Token) -> SimmWrapObject:
     name = tokens.next("a wrap object name", begin).text
-    v: dict = {"kind": "sphere", "method": "hybrid", "segment": "", "body": None, "space": None, "axis": None,
-               "angle": None, "translation": (0.0, 0.0, 0.0), "radius": (0.05,), "height": 0.1, "quadrant": "all",
-               "active": True}
+    v: dict = {
+        "kind": "sphere",
+        "method": "hybrid",
+        "segment": "",
+        "body": None,
+        "space": None,
+        "axis": None,
+        "angle": None,
+        "translation": (0.0, 0.0, 0.0),
+        "radius": (0.05,),
+        "height": 0.1,
+        "quadrant": "all",
+        "active": True,
+    }
     while (token := tokens.next("endwrapobject", begin)).text != "endwrapobject":
         word = token.text
         if word in ("wraptype", "wrapmethod", "quadrant"):
@@ -294,8 +406,9 @@ def _wrap_object(tokens: Tokens, begin: Token) -> SimmWrapObject:
         elif word == "segment":
             v["segment"] = tokens.next("a segment name", token).text
         elif word in ("xyz_body_rotation", "xyz_space_rotation", "rotationaxis"):
-            v[{"xyz_body_rotation": "body", "xyz_space_rotation": "space", "rotationaxis": "axis"}[word]] = \
-                _vector(tokens, token, word)
+            v[{"xyz_body_rotation": "body", "xyz_space_rotation": "space", "rotationaxis": "axis"}[word]] = _vector(
+                tokens, token, word
+            )
         elif word == "rotationangle":
             v["angle"] = tokens.number(word, token)
         elif word in ("translation", "translate"):
@@ -314,11 +427,26 @@ def _wrap_object(tokens: Tokens, begin: Token) -> SimmWrapObject:
         elif word in ("visible", "show_wrap_pts"):
             tokens.next(word, token)
         elif word == "rotation":
-            raise tokens.error(token, "the old wrap-object keyword 'rotation' is refused by SIMM too; use "
-                                      "xyz_body_rotation")
+            raise tokens.error(
+                token, "the old wrap-object keyword 'rotation' is refused by SIMM too; use xyz_body_rotation"
+            )
         else:
             raise tokens.error(token, f"unknown keyword {word!r} in wrap object {name!r}")
     if not v["segment"]:
         raise ParseError(begin.origin.file, begin.origin.element, f"wrap object {name!r} has no segment")
-    return SimmWrapObject(name, v["kind"], v["method"], v["segment"], v["body"], v["space"], v["axis"], v["angle"],
-                          v["translation"], v["radius"], v["height"], v["quadrant"], v["active"], begin.origin)
+    return SimmWrapObject(
+        name,
+        v["kind"],
+        v["method"],
+        v["segment"],
+        v["body"],
+        v["space"],
+        v["axis"],
+        v["angle"],
+        v["translation"],
+        v["radius"],
+        v["height"],
+        v["quadrant"],
+        v["active"],
+        begin.origin,
+    )

@@ -100,9 +100,13 @@ def convert_skeleton(jf: JointFile) -> Skeleton:
     for joint in jf.joints:
         for dof in joint.dofs.values():
             if dof.gencoord is not None and dof.gencoord not in jf.gencoords:
-                raise ModelError(dof.origin.file, dof.origin.element,
-                                 f"joint {joint.name!r}: {dof.name} uses gencoord {dof.gencoord!r}, which has no "
-                                 "begingencoord block", sorted(jf.gencoords))
+                raise ModelError(
+                    dof.origin.file,
+                    dof.origin.element,
+                    f"joint {joint.name!r}: {dof.name} uses gencoord {dof.gencoord!r}, which has no "
+                    "begingencoord block",
+                    sorted(jf.gencoords),
+                )
     skipped: list[Skipped] = []
     bodies: list[Body] = []
     joints: list[Joint] = []
@@ -115,13 +119,22 @@ def convert_skeleton(jf: JointFile) -> Skeleton:
         for joint in ready:
             pending.remove(joint)
             if joint.parent in in_tree and joint.child in in_tree:
-                skipped.append(Skipped("joint", joint.name, "closes a kinematic loop (MuJoCo bodies form a tree; "
-                                       "a loop needs a constraint, not converted)", joint.origin))
+                skipped.append(
+                    Skipped(
+                        "joint",
+                        joint.name,
+                        "closes a kinematic loop (MuJoCo bodies form a tree; a loop needs a constraint, not converted)",
+                        joint.origin,
+                    )
+                )
                 continue
             if joint.parent not in in_tree:
-                raise UnsupportedElement(joint.origin.file, joint.origin.element,
-                                         f"joint {joint.name!r} is reached from its child {joint.child!r}: reversed "
-                                         "joints (SIMM inverts their transform) are not converted")
+                raise UnsupportedElement(
+                    joint.origin.file,
+                    joint.origin.element,
+                    f"joint {joint.name!r} is reached from its child {joint.child!r}: reversed "
+                    "joints (SIMM inverts their transform) are not converted",
+                )
             new_joints, new_bodies = _convert_joint(jf, joint, motion)
             joints.extend(new_joints)
             bodies.extend(new_bodies)
@@ -132,8 +145,11 @@ def convert_skeleton(jf: JointFile) -> Skeleton:
     for name, segment in jf.segments.items():
         if name not in in_tree:
             skipped.append(Skipped("segment", name, "no joint connects it to ground", segment.origin))
-    ranges = {n: (gc.range[0] * coordinate_scale(motion[n]), gc.range[1] * coordinate_scale(motion[n]))
-              for n, gc in jf.gencoords.items() if n in motion}
+    ranges = {
+        n: (gc.range[0] * coordinate_scale(motion[n]), gc.range[1] * coordinate_scale(motion[n]))
+        for n, gc in jf.gencoords.items()
+        if n in motion
+    }
     joints, remaps = reparametrize(joints, ranges, str(jf.joints[0].origin.file) if jf.joints else "")
     remaps = {n: replace(r, file_scale=coordinate_scale(motion[n])) for n, r in remaps.items()}
     coordinates = _coordinates(jf, joints, motion, skipped, remaps)
@@ -149,8 +165,13 @@ def _body(jf: JointFile, name: str, joint: SimmJoint) -> Body:
     # Row-major 3x3 about the mass centre ([EX] copies it to OpenSim's inertia_xx..yz as is).
     if max(abs(i[1] - i[3]), abs(i[2] - i[6]), abs(i[5] - i[7])) > 1e-9 * max(1.0, max(abs(v) for v in i)):
         raise ModelError(segment.origin.file, segment.origin.element, f"inertia of segment {name!r} is not symmetric")
-    return Body(name, segment.mass_kg, segment.masscenter_m, (i[0], i[4], i[8], i[1], i[2], i[5]),
-                f"{segment.origin} (segment {name})")
+    return Body(
+        name,
+        segment.mass_kg,
+        segment.masscenter_m,
+        (i[0], i[4], i[8], i[1], i[2], i[5]),
+        f"{segment.origin} (segment {name})",
+    )
 
 
 def _axis_function(jf: JointFile, dof: Dof, motion: dict[str, MotionType]) -> tuple[str | None, fn.Function]:
@@ -164,8 +185,9 @@ def _axis_function(jf: JointFile, dof: Dof, motion: dict[str, MotionType]) -> tu
     return dof.gencoord, to_model_function(simm, x_scale=coordinate_scale(motion[dof.gencoord]), y_scale=y_scale)
 
 
-def _rotations(jf: JointFile, joint: SimmJoint, names: tuple[str, ...], motion: dict[str, MotionType],
-               source: str) -> list[TransformAxis]:
+def _rotations(
+    jf: JointFile, joint: SimmJoint, names: tuple[str, ...], motion: dict[str, MotionType], source: str
+) -> list[TransformAxis]:
     axes = []
     for name in names:
         coordinate, function = _axis_function(jf, joint.dofs[name], motion)
@@ -175,8 +197,9 @@ def _rotations(jf: JointFile, joint: SimmJoint, names: tuple[str, ...], motion: 
     return axes
 
 
-def _translations(jf: JointFile, joint: SimmJoint, motion: dict[str, MotionType], source: str,
-                  zero: bool = False) -> list[TransformAxis]:
+def _translations(
+    jf: JointFile, joint: SimmJoint, motion: dict[str, MotionType], source: str, zero: bool = False
+) -> list[TransformAxis]:
     axes = []
     for k, name in enumerate(("tx", "ty", "tz")):
         coordinate, function = (None, fn.Constant(0.0)) if zero else _axis_function(jf, joint.dofs[name], motion)
@@ -201,7 +224,7 @@ def _coordinate_names(axes: list[TransformAxis]) -> tuple[str, ...]:
 def _convert_joint(jf: JointFile, joint: SimmJoint, motion: dict[str, MotionType]) -> tuple[list[Joint], list[Body]]:
     source = f"{joint.origin} (joint {joint.name})"
     k = joint.order.index("t")
-    before, after = joint.order[:k], joint.order[k + 1:]
+    before, after = joint.order[:k], joint.order[k + 1 :]
 
     def moving(names: tuple[str, ...]) -> bool:
         return any(joint.dofs[n].is_function for n in names)
@@ -209,32 +232,55 @@ def _convert_joint(jf: JointFile, joint: SimmJoint, motion: dict[str, MotionType
     if not moving(before):
         parent = Frame(joint.parent, (0.0, 0.0, 0.0), xyz_from_matrix(_constant_rotation(joint, before)))
         axes = _rotations(jf, joint, after, motion, source) + _translations(jf, joint, motion, source)
-        return [Joint(joint.name, "CustomJoint", parent, Frame(joint.child), tuple(axes), _coordinate_names(axes),
-                      source)], []
+        return [
+            Joint(joint.name, "CustomJoint", parent, Frame(joint.child), tuple(axes), _coordinate_names(axes), source)
+        ], []
     if not moving(("tx", "ty", "tz")) and not moving(after):
         t = np.array([joint.dofs[n].value for n in ("tx", "ty", "tz")], dtype=float)
         after_rotation = _constant_rotation(joint, after)
         # X = Rb * T(t) * Ra: the joint is Rb and the child-side frame F sits at inverse(T(t) Ra) in the child.
-        child = Frame(joint.child, tuple(float(v) for v in -after_rotation.T @ t),  # type: ignore[arg-type]
-                      xyz_from_matrix(after_rotation.T))
+        child = Frame(
+            joint.child,
+            tuple(float(v) for v in -after_rotation.T @ t),  # type: ignore[arg-type]
+            xyz_from_matrix(after_rotation.T),
+        )
         axes = _rotations(jf, joint, before, motion, source) + _translations(jf, joint, motion, source, zero=True)
-        return [Joint(joint.name, "CustomJoint", Frame(joint.parent), child, tuple(axes), _coordinate_names(axes),
-                      source)], []
+        return [
+            Joint(joint.name, "CustomJoint", Frame(joint.parent), child, tuple(axes), _coordinate_names(axes), source)
+        ], []
     middle = f"{joint.name}_rotations"
     if middle in jf.segments:
-        raise ModelError(joint.origin.file, joint.origin.element, f"joint {joint.name!r} needs an intermediate "
-                         f"body {middle!r}, but a segment of that name exists")
+        raise ModelError(
+            joint.origin.file,
+            joint.origin.element,
+            f"joint {joint.name!r} needs an intermediate body {middle!r}, but a segment of that name exists",
+        )
     first = _rotations(jf, joint, before, motion, source) + _translations(jf, joint, motion, source, zero=True)
     second = _rotations(jf, joint, after, motion, source) + _translations(jf, joint, motion, source)
     body = Body(middle, 0.0, (0.0, 0.0, 0.0), (0.0,) * 6, f"{source}: rotations before t")
-    return [Joint(middle, "CustomJoint", Frame(joint.parent), Frame(middle), tuple(first), _coordinate_names(first),
-                  source),
-            Joint(joint.name, "CustomJoint", Frame(middle), Frame(joint.child), tuple(second),
-                  _coordinate_names(second), source)], [body]
+    return [
+        Joint(
+            middle, "CustomJoint", Frame(joint.parent), Frame(middle), tuple(first), _coordinate_names(first), source
+        ),
+        Joint(
+            joint.name,
+            "CustomJoint",
+            Frame(middle),
+            Frame(joint.child),
+            tuple(second),
+            _coordinate_names(second),
+            source,
+        ),
+    ], [body]
 
 
-def _coordinates(jf: JointFile, joints: list[Joint], motion: dict[str, MotionType], skipped: list[Skipped],
-                 remaps: dict[str, Reparametrization]) -> list[Coordinate]:
+def _coordinates(
+    jf: JointFile,
+    joints: list[Joint],
+    motion: dict[str, MotionType],
+    skipped: list[Skipped],
+    remaps: dict[str, Reparametrization],
+) -> list[Coordinate]:
     owner: dict[str, str] = {name: r.joint for name, r in remaps.items()}
     for joint in joints:
         for name in joint.coordinates:
@@ -257,10 +303,26 @@ def _coordinates(jf: JointFile, joints: list[Joint], motion: dict[str, MotionTyp
             ends = sorted((r.to_u(limits[0]), r.to_u(limits[1])))
             kind = MotionType.ROTATIONAL if r.axis_kind == "rotation" else MotionType.TRANSLATIONAL
             value, limits = r.to_u(value), (ends[0], ends[1])
-            skipped.append(Skipped("gencoord", name, "no DOF is an affine function of it: its coordinate is the "
-                                   f"{r.axis_kind} of joint {r.joint} (a function of the gencoord), and its other "
-                                   f"DOFs are splines of that (resampling error up to {r.max_error:.2e} rad or m)",
-                                   gc.origin))
-        out.append(Coordinate(name, owner[name], kind, value, limits, locked=gc.locked, clamped=gc.clamped,
-                              source=f"{gc.origin} (gencoord {name})"))
+            skipped.append(
+                Skipped(
+                    "gencoord",
+                    name,
+                    "no DOF is an affine function of it: its coordinate is the "
+                    f"{r.axis_kind} of joint {r.joint} (a function of the gencoord), and its other "
+                    f"DOFs are splines of that (resampling error up to {r.max_error:.2e} rad or m)",
+                    gc.origin,
+                )
+            )
+        out.append(
+            Coordinate(
+                name,
+                owner[name],
+                kind,
+                value,
+                limits,
+                locked=gc.locked,
+                clamped=gc.clamped,
+                source=f"{gc.origin} (gencoord {name})",
+            )
+        )
     return out

@@ -17,11 +17,15 @@ from converters.simm.preprocess import Line, Origin
 from converters.simm.records import Skipped
 from converters.simm.tokens import Token, Tokens
 
-__all__ = ["SimmPoint", "SimmWrapUse", "SimmMuscle", "MuscleFile", "read_muscle_file", "MUSCLE_NUMBERS",
-           "CURVES"]
+__all__ = ["SimmPoint", "SimmWrapUse", "SimmMuscle", "MuscleFile", "read_muscle_file", "MUSCLE_NUMBERS", "CURVES"]
 
-MUSCLE_NUMBERS = ("max_force", "optimal_fiber_length", "tendon_slack_length", "pennation_angle",
-                  "max_contraction_velocity")
+MUSCLE_NUMBERS = (
+    "max_force",
+    "optimal_fiber_length",
+    "tendon_slack_length",
+    "pennation_angle",
+    "max_contraction_velocity",
+)
 # begin tag -> (curve name, end tag); also "<curve name> fN" points at a numbered function.
 CURVES = {
     "begintendonforcelengthcurve": ("tendon_force_length_curve", "endtendonforcelengthcurve"),
@@ -31,8 +35,16 @@ CURVES = {
 }
 _CURVE_NAMES = tuple(name for name, _ in CURVES.values())
 # Display and Pipeline-input settings of a muscle, read and not converted (excitations are a run's input).
-_MUSCLE_IGNORED_1 = ("min_thickness", "max_thickness", "min_material", "max_material", "activation", "visible",
-                     "output", "excitation_format")
+_MUSCLE_IGNORED_1 = (
+    "min_thickness",
+    "max_thickness",
+    "min_material",
+    "max_material",
+    "activation",
+    "visible",
+    "output",
+    "excitation_format",
+)
 _MOVING = re.compile(r"f(\d+)\(([^()\s]+)\)$")
 _RANGE = re.compile(r"\(\s*([^,()]+?)\s*,\s*([^,()]+?)\s*\)")
 
@@ -104,8 +116,14 @@ def read_muscle_file(lines: list[Line], file: str) -> MuscleFile:
         elif word in ("beginligament", "beginmusclesurface"):
             end = "endligament" if word == "beginligament" else "endmusclesurface"
             body = tokens.until(end, token, "block")
-            out.skipped.append(Skipped(word[len("begin"):], body[0].text if body else "",
-                                       "SIMM ligaments and muscle surfaces are not converted", token.origin))
+            out.skipped.append(
+                Skipped(
+                    word[len("begin") :],
+                    body[0].text if body else "",
+                    "SIMM ligaments and muscle surfaces are not converted",
+                    token.origin,
+                )
+            )
         elif word in FUNCTION_TAGS:
             function = read_function(tokens, token)
             out.functions[function.number] = function
@@ -145,8 +163,9 @@ def _muscle(tokens: Tokens, begin: Token, name: str, declared: list[str], defaul
         elif word == "wrapobject":
             wraps.append(_wrap_use(tokens, token))
         elif word == "wrapobjects":
-            raise tokens.error(token, "the old keyword 'wrapobjects' is refused by SIMM too; use one 'wrapobject' "
-                                      "line per object")
+            raise tokens.error(
+                token, "the old keyword 'wrapobjects' is refused by SIMM too; use one 'wrapobject' line per object"
+            )
         elif word == "beginexcitation":
             tokens.until("endexcitation", token, "block")
         elif word == "excitation":
@@ -172,8 +191,11 @@ def _wrap_use(tokens: Tokens, token: Token) -> SimmWrapUse:
         method, rest = rest[0], rest[1:]
     if rest:
         if rest[0] != "range" or len(rest) != 3:
-            raise tokens.error(token, f"wrapobject {words[0]}: expected [hybrid|midpoint|axial] [range START END], "
-                                      f"got {' '.join(words[1:])!r}")
+            raise tokens.error(
+                token,
+                f"wrapobject {words[0]}: expected [hybrid|midpoint|axial] [range START END], "
+                f"got {' '.join(words[1:])!r}",
+            )
         try:
             start, end = int(rest[1]), int(rest[2])
         except ValueError:
@@ -200,24 +222,30 @@ def _points(tokens: Tokens, begin: Token) -> list[SimmPoint]:
         rest = tokens.rest_of_line(token)
         words = rest.split()
         if len(words) < 4 or words[2] != "segment":
-            raise tokens.error(token, f"a path point is 'X Y Z segment NAME [range GC (a, b)]', got "
-                                      f"{(token.text + ' ' + rest).strip()!r}")
-        xyz = (_coordinate(tokens, token),
-               *(_coordinate(tokens, Token(w, token.origin, token.line_index, token.end)) for w in words[:2]))
+            raise tokens.error(
+                token,
+                f"a path point is 'X Y Z segment NAME [range GC (a, b)]', got {(token.text + ' ' + rest).strip()!r}",
+            )
+        xyz = (
+            _coordinate(tokens, token),
+            *(_coordinate(tokens, Token(w, token.origin, token.line_index, token.end)) for w in words[:2]),
+        )
         active = None
         extra = words[4:]
         if extra:
             if extra[0] == "ranges":
                 if len(extra) < 2 or extra[1] != "1":
-                    raise tokens.error(token, "'ranges' with a count other than 1 (SIMM: multiple ranges are no "
-                                              "longer supported)")
+                    raise tokens.error(
+                        token, "'ranges' with a count other than 1 (SIMM: multiple ranges are no longer supported)"
+                    )
                 extra = extra[1:]
                 extra[0] = "range"
             text = " ".join(extra[2:])
             match = _RANGE.fullmatch(text)
             if extra[0] != "range" or len(extra) < 3 or match is None:
-                raise tokens.error(token, f"after the segment a point takes only 'range GC (a, b)', got "
-                                          f"{' '.join(words[4:])!r}")
+                raise tokens.error(
+                    token, f"after the segment a point takes only 'range GC (a, b)', got {' '.join(words[4:])!r}"
+                )
             a = tokens.to_number(Token(match.group(1), token.origin, 0, 0), "a range value")
             b = tokens.to_number(Token(match.group(2), token.origin, 0, 0), "a range value")
             active = (extra[1], min(a, b), max(a, b))

@@ -144,8 +144,11 @@ def _logical_lines(text: str) -> list[tuple[int, str]]:
 def _process_file(path: Path, state: _State, included_from: Origin | None) -> None:
     if state.depth > _MAX_INCLUDE_DEPTH:
         assert included_from is not None
-        raise ParseError(included_from.file, included_from.element, f"#include nested deeper than "
-                         f"{_MAX_INCLUDE_DEPTH} files (an include cycle?)")
+        raise ParseError(
+            included_from.file,
+            included_from.element,
+            f"#include nested deeper than {_MAX_INCLUDE_DEPTH} files (an include cycle?)",
+        )
     text = _strip_comments(_read(path, included_from), path)
     branches: list[_Branch] = []
     for number, line in _logical_lines(text):
@@ -183,8 +186,9 @@ def _directive(name: str, rest: str, origin: Origin, state: _State, branches: li
         if name == "endif":
             branches.pop()
         elif branch.seen_else:
-            raise ParseError(origin.file, origin.element, f"#{name} after #else (the #if is at line "
-                             f"{branch.origin.line})")
+            raise ParseError(
+                origin.file, origin.element, f"#{name} after #else (the #if is at line {branch.origin.line})"
+            )
         elif name == "else":
             branch.seen_else = True
             branch.live = branch.parent_live and not branch.taken
@@ -205,8 +209,12 @@ def _directive(name: str, rest: str, origin: Origin, state: _State, branches: li
     elif name == "":
         return  # a line holding only '#' is blank in cpp
     else:
-        raise UnsupportedElement(origin.file, origin.element, f"preprocessor directive #{name}",
-                                 ("define", "undef", "if", "ifdef", "ifndef", "elif", "else", "endif", "include"))
+        raise UnsupportedElement(
+            origin.file,
+            origin.element,
+            f"preprocessor directive #{name}",
+            ("define", "undef", "if", "ifdef", "ifndef", "elif", "else", "endif", "include"),
+        )
 
 
 def _macro_name(rest: str, directive: str, origin: Origin) -> str:
@@ -218,7 +226,7 @@ def _macro_name(rest: str, directive: str, origin: Origin) -> str:
 
 def _define(rest: str, origin: Origin, macros: dict[str, str]) -> None:
     name = _macro_name(rest, "define", origin)
-    body = rest[len(name):]
+    body = rest[len(name) :]
     if body.startswith("("):
         raise UnsupportedElement(origin.file, origin.element, f"function-like macro {name}(...)")
     macros[name] = body.strip()
@@ -247,7 +255,7 @@ def _expand(text: str, macros: Mapping[str, str], origin: Origin, active: frozen
         if word in macros and word not in active:
             if len(active) > _MAX_EXPANSIONS:
                 raise ParseError(origin.file, origin.element, f"macro {word} expands without end")
-            out.append(text[position:match.start()])
+            out.append(text[position : match.start()])
             out.append(_expand(macros[word], macros, origin, active | {word}))
             position = match.end()
     out.append(text[position:])
@@ -273,10 +281,10 @@ def _braces(text: str, origin: Origin) -> str:
         if close < 0 or open_ < 0:
             brace = "{" if close < 0 else "}"
             raise ParseError(origin.file, origin.element, f"unbalanced '{brace}' in {text.strip()!r}")
-        inner = text[open_ + 1:close]
+        inner = text[open_ + 1 : close]
         try:
             value = evaluate(inner)
         except ExpressionError as exc:
             raise ParseError(origin.file, origin.element, f"bad expression {{{inner.strip()}}}: {exc}") from None
-        text = text[:open_] + format_lf(value) + text[close + 1:]
+        text = text[:open_] + format_lf(value) + text[close + 1 :]
     return text

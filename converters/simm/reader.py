@@ -29,6 +29,7 @@ _NAMES_SHOWN = 12  # names listed per kind of omission; the count says how many 
 GRAVITY_M_S2 = 9.80665  # the file gives only the axis; [EX] writes this magnitude to OpenSim
 _AXES = {"X": 0, "Y": 1, "Z": 2}
 
+
 def default_muscle_file(jnt_path: str | Path, named: str | None = None) -> Path | None:
     """The ``.msl`` of the same stem beside ``jnt_path`` if there is one, else the file the joint file's
     ``muscle_file`` line names (``named``, or read from the file), relative to it, as SIMM loads it."""
@@ -61,8 +62,9 @@ def read_simm(jnt_path: str | Path, msl_path: str | Path | None = None) -> Model
     skeleton = convert_skeleton(jf)
     skipped: list[Skipped] = [*jf.skipped, *mf.skipped, *skeleton.skipped]
     coordinates = {c.name: c for c in skeleton.coordinates}
-    restraints, not_restraints = convert_restraints(jf.gencoords, coordinates, jf.functions,
-                                                    frozenset(skeleton.reparametrized))
+    restraints, not_restraints = convert_restraints(
+        jf.gencoords, coordinates, jf.functions, frozenset(skeleton.reparametrized)
+    )
     skipped += not_restraints
     bodies = {GROUND} | {b.name for b in skeleton.bodies}
     wraps = [convert_wrap_object(w, bodies) for w in jf.wrap_objects.values()]
@@ -70,8 +72,9 @@ def read_simm(jnt_path: str | Path, msl_path: str | Path | None = None) -> Model
     methods = {w.name: w.method for w in jf.wrap_objects.values()}
     paths, muscles, raw = [], [], []
     for simm_muscle in mf.muscles:
-        path, muscle, left_out, more = convert_muscle(simm_muscle, jf.functions, coordinates, bodies, by_name, methods,
-                                                  skeleton.reparametrized)
+        path, muscle, left_out, more = convert_muscle(
+            simm_muscle, jf.functions, coordinates, bodies, by_name, methods, skeleton.reparametrized
+        )
         paths.append(path)
         if muscle is not None:
             muscles.append(muscle)
@@ -113,18 +116,29 @@ def _summarise(skipped: list[Skipped]) -> tuple[RawComponent, ...]:
     out = []
     for (keyword, why), items in groups.items():
         shown = list(dict.fromkeys(i.name for i in items))
-        names = ", ".join(shown[:_NAMES_SHOWN]) + (f", ... ({len(shown) - _NAMES_SHOWN} more)"
-                                                  if len(shown) > _NAMES_SHOWN else "")
+        names = ", ".join(shown[:_NAMES_SHOWN]) + (
+            f", ... ({len(shown) - _NAMES_SHOWN} more)" if len(shown) > _NAMES_SHOWN else ""
+        )
         count = f"{len(items)} x " if len(items) > 1 else ""
-        out.append(RawComponent(f"SIMM {keyword} ({why})", f"{count}{names}", "",
-                                f"{items[0].origin}" + (f" and {len(items) - 1} more" if len(items) > 1 else "")))
+        out.append(
+            RawComponent(
+                f"SIMM {keyword} ({why})",
+                f"{count}{names}",
+                "",
+                f"{items[0].origin}" + (f" and {len(items) - 1} more" if len(items) > 1 else ""),
+            )
+        )
     return tuple(out)
 
 
 def _meshes(jf: JointFile, bodies: set[str]) -> tuple[Mesh, ...]:
     """Bones of the converted segments (and ground); a skipped segment's bones go with it."""
-    return tuple(Mesh(bone, Frame(name), segment.scale, f"{segment.origin} (segment {name})")
-                 for name, segment in jf.segments.items() if name in bodies for bone in segment.bones)
+    return tuple(
+        Mesh(bone, Frame(name), segment.scale, f"{segment.origin} (segment {name})")
+        for name, segment in jf.segments.items()
+        if name in bodies
+        for bone in segment.bones
+    )
 
 
 def _mesh_dirs(jf: JointFile, jnt_path: Path) -> tuple[str, ...]:

@@ -13,8 +13,17 @@ from dataclasses import dataclass, field
 from converters.simm.functions import SimmFunction
 from converters.simm.preprocess import Origin
 
-__all__ = ["Dof", "SimmSegment", "SimmJoint", "SimmGencoord", "SimmWrapObject", "Skipped", "JointFile",
-           "DOF_NAMES", "ROTATIONS"]
+__all__ = [
+    "Dof",
+    "SimmSegment",
+    "SimmJoint",
+    "SimmGencoord",
+    "SimmWrapObject",
+    "Skipped",
+    "JointFile",
+    "DOF_NAMES",
+    "ROTATIONS",
+]
 
 DOF_NAMES = ("tx", "ty", "tz", "r1", "r2", "r3")
 ROTATIONS = ("r1", "r2", "r3")

@@ -68,8 +68,9 @@ def _monotonic(function: fn.Function, lo: float, hi: float) -> bool:
     return bool(np.all(steps > 0) or np.all(steps < 0))
 
 
-def reparametrize(joints: list[Joint], ranges: dict[str, tuple[float, float]], source_file: str
-                  ) -> tuple[list[Joint], dict[str, Reparametrization]]:
+def reparametrize(
+    joints: list[Joint], ranges: dict[str, tuple[float, float]], source_file: str
+) -> tuple[list[Joint], dict[str, Reparametrization]]:
     """``joints`` with every gencoord that drives no affine DOF re-expressed (module docstring).
 
     ``ranges`` are the gencoords' ranges in model units (rad or m).
@@ -90,8 +91,12 @@ def reparametrize(joints: list[Joint], ranges: dict[str, tuple[float, float]], s
             continue
         carriers = sorted((a for a in axes if _monotonic(a.function, lo, hi)), key=lambda a: a.kind != "rotation")
         if not carriers:
-            raise UnsupportedElement(source_file, axes[0].source, f"gencoord {name!r}: no DOF is an affine or a "
-                                     "strictly monotonic function of it, so no MuJoCo joint can carry it")
+            raise UnsupportedElement(
+                source_file,
+                axes[0].source,
+                f"gencoord {name!r}: no DOF is an affine or a "
+                "strictly monotonic function of it, so no MuJoCo joint can carry it",
+            )
         carrier = carriers[0]
         q = np.linspace(lo, hi, SAMPLES)
         u = carrier.function.value(q)
@@ -103,8 +108,9 @@ def reparametrize(joints: list[Joint], ranges: dict[str, tuple[float, float]], s
             if axis is carrier:
                 function: fn.Function = fn.Linear(1.0)
             else:
-                function = fn.CubicSpline(tuple(u[order]), tuple(axis.function.value(q)[order]),
-                                          kind="NaturalCubicSpline")
+                function = fn.CubicSpline(
+                    tuple(u[order]), tuple(axis.function.value(q)[order]), kind="NaturalCubicSpline"
+                )
                 worst = max(worst, float(np.max(np.abs(function.value(u_check) - axis.function.value(q_check)))))
             replacements[id(axis)] = replace(axis, function=function)
         joint_name = next(j.name for j in joints if any(a is carrier for a in j.axes))

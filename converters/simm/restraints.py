@@ -40,8 +40,10 @@ _SMALLEST_TRANSITION = 1e-6  # of the span (the former least-squares bound)
 _SMALLEST_STIFFNESS = 1e-9  # [N m/deg or N/m]: a CoordinateLimitForce needs both stiffnesses positive
 _WHOLE_RANGE = "a torque f(q) over the whole range has no CoordinateLimitForce form; not applied"
 _REPARAMETRIZED = "its coordinate is carried by one of its DOFs' angles, which its range does not bound; not applied"
-_ONE_SIDED = ("a restraint on one side only: a CoordinateLimitForce needs a stiffness on both sides "
-              "(OpenSim divides by each in its damping term); not applied")
+_ONE_SIDED = (
+    "a restraint on one side only: a CoordinateLimitForce needs a stiffness on both sides "
+    "(OpenSim divides by each in its damping term); not applied"
+)
 
 
 @dataclass(frozen=True)
@@ -50,9 +52,12 @@ class RestraintFit:
     approximation: Approximation
 
 
-def convert_restraints(gencoords: dict[str, SimmGencoord], coordinates: dict[str, Coordinate],
-                       functions: dict[int, SimmFunction],
-                       reparametrized: frozenset[str] = frozenset()) -> tuple[list[RestraintFit], list[Skipped]]:
+def convert_restraints(
+    gencoords: dict[str, SimmGencoord],
+    coordinates: dict[str, Coordinate],
+    functions: dict[int, SimmFunction],
+    reparametrized: frozenset[str] = frozenset(),
+) -> tuple[list[RestraintFit], list[Skipped]]:
     """A fitted CoordinateLimitForce per gencoord with both restraint functions; what cannot be one, skipped.
 
     ``reparametrized``: gencoords whose coordinate carries another value (one of their DOFs' angles,
@@ -69,8 +74,11 @@ def convert_restraints(gencoords: dict[str, SimmGencoord], coordinates: dict[str
         if gc.restraint is not None and gc.restraint_active:
             skipped.append(Skipped("restraint", f"{name} (f{gc.restraint[0]})", _WHOLE_RANGE, gc.restraint[1]))
             continue
-        given = [(label, r) for label, r in (("minrestraint", gc.min_restraint), ("maxrestraint", gc.max_restraint))
-                 if r is not None]
+        given = [
+            (label, r)
+            for label, r in (("minrestraint", gc.min_restraint), ("maxrestraint", gc.max_restraint))
+            if r is not None
+        ]
         if len(given) == 1:
             label, (number, origin) = given[0]
             skipped.append(Skipped(label, f"{name} (f{number})", _ONE_SIDED, origin))
@@ -90,22 +98,37 @@ def _fit(gc: SimmGencoord, coordinate: Coordinate, functions: dict[int, SimmFunc
     x_high, f_high = _samples(high)
     span = max(x_low[-1], x_high[-1])
     if span <= 0.0:
-        raise ModelError(gc.origin.file, gc.origin.element, f"gencoord {gc.name}: its restraint functions "
-                         f"f{low.number} and f{high.number} end at x <= 0, so they give no torque past its range")
+        raise ModelError(
+            gc.origin.file,
+            gc.origin.element,
+            f"gencoord {gc.name}: its restraint functions "
+            f"f{low.number} and f{high.number} end at x <= 0, so they give no torque past its range",
+        )
     k_low, k_high, transition, error = fit_limit_force(x_low, f_low, x_high, f_high)
     lo, hi = gc.range
     source = f"{gc.origin.file}: {gc.origin.element} (gencoord {gc.name}: f{low.number}, f{high.number})"
-    force = CoordinateLimitForce(f"{gc.name}_restraint", gc.name, upper_stiffness=k_high, upper_limit=hi,
-                                 lower_stiffness=k_low, lower_limit=lo, damping=0.0, transition=transition,
-                                 source=source)
-    what = (f"SIMM restraint functions of {gc.name} (f{low.number} below its range, f{high.number} above) as a "
-            f"CoordinateLimitForce: stiffness {k_low:.4g} / {k_high:.4g} {unit}/{per}, transition "
-            f"{transition:.4g} {per}; error over the functions' span, 0-{span:g} {per} past the range")
+    force = CoordinateLimitForce(
+        f"{gc.name}_restraint",
+        gc.name,
+        upper_stiffness=k_high,
+        upper_limit=hi,
+        lower_stiffness=k_low,
+        lower_limit=lo,
+        damping=0.0,
+        transition=transition,
+        source=source,
+    )
+    what = (
+        f"SIMM restraint functions of {gc.name} (f{low.number} below its range, f{high.number} above) as a "
+        f"CoordinateLimitForce: stiffness {k_low:.4g} / {k_high:.4g} {unit}/{per}, transition "
+        f"{transition:.4g} {per}; error over the functions' span, 0-{span:g} {per} past the range"
+    )
     return RestraintFit(force, Approximation(what, source, error, unit))
 
 
-def fit_limit_force(x_low: np.ndarray, f_low: np.ndarray, x_high: np.ndarray,
-                    f_high: np.ndarray) -> tuple[float, float, float, float]:
+def fit_limit_force(
+    x_low: np.ndarray, f_low: np.ndarray, x_high: np.ndarray, f_high: np.ndarray
+) -> tuple[float, float, float, float]:
     """``(k_low, k_high, transition, max error)`` of the CoordinateLimitForce closest to the torques
     ``f_low`` [N m or N] at excursions ``x_low`` [deg or m] past the lower limit, and ``f_high`` at
     ``x_high`` past the upper, in the least-squares sense.
@@ -133,8 +156,10 @@ def fit_limit_force(x_low: np.ndarray, f_low: np.ndarray, x_high: np.ndarray,
     transition = float(found.x) if found.fun < costs[best] else grid[best]
     k_low = _side(x_low, f_low, transition)[0]
     k_high = _side(x_high, f_high, transition)[0]
-    error = max(float(np.abs(_limit_force(x, k, transition) - f).max())
-                for x, f, k in ((x_low, f_low, k_low), (x_high, f_high, k_high)))
+    error = max(
+        float(np.abs(_limit_force(x, k, transition) - f).max())
+        for x, f, k in ((x_low, f_low, k_low), (x_high, f_high, k_high))
+    )
     return k_low, k_high, transition, error
 
 

@@ -62,8 +62,11 @@ class Tokens:
         token = self.peek()
         if token is None:
             if after is not None:  # name the line that opened what is unfinished, as a block's end is missing
-                raise ParseError(after.origin.file, after.origin.element,
-                                 f"{after.text!r} is unfinished: the file ends where {what} was expected")
+                raise ParseError(
+                    after.origin.file,
+                    after.origin.element,
+                    f"{after.text!r} is unfinished: the file ends where {what} was expected",
+                )
             where = self._last_origin()
             raise ParseError(where.file, where.element, f"file ends where {what} was expected")
         self._position += 1
@@ -99,8 +102,11 @@ class Tokens:
     def flag(self, what: str, after: Token | None = None) -> bool:
         token = self.next(what, after)
         if token.text not in BOOLEAN_WORDS:
-            raise self.error(token, f"{what} must be yes/no, on/off or true/false, got {token.text!r}",
-                             alternatives=tuple(BOOLEAN_WORDS))
+            raise self.error(
+                token,
+                f"{what} must be yes/no, on/off or true/false, got {token.text!r}",
+                alternatives=tuple(BOOLEAN_WORDS),
+            )
         return BOOLEAN_WORDS[token.text]
 
     def rest_of_line(self, token: Token) -> str:
@@ -108,7 +114,7 @@ class Tokens:
         line = self.lines[token.line_index]
         while (following := self.peek()) is not None and following.line_index == token.line_index:
             self._position += 1
-        return line.text[token.end:].strip()
+        return line.text[token.end :].strip()
 
     def until(self, end: str, opened: Token, what: str) -> list[Token]:
         """Tokens up to (not including) the token ``end``, which is consumed.
@@ -125,8 +131,9 @@ class Tokens:
 
     # --- errors --------------------------------------------------------------
 
-    def error(self, token: Token, reason: str, cls: type[ConversionError] = ParseError,
-              alternatives: tuple[str, ...] = ()) -> ConversionError:
+    def error(
+        self, token: Token, reason: str, cls: type[ConversionError] = ParseError, alternatives: tuple[str, ...] = ()
+    ) -> ConversionError:
         return cls(token.origin.file, token.origin.element, reason, alternatives)
 
     def _last_origin(self) -> Origin:

@@ -14,8 +14,14 @@ from upexdyn_mj import opensim_engine
 from upexdyn_mj.errors import OpenSimUnavailable
 from upexdyn_mj.runtime.model_info import describe
 
-__all__ = ["conversion_report", "sample_poses", "mujoco_body_frames", "path_approximations", "muscle_approximations",
-           "measure_muscles"]
+__all__ = [
+    "conversion_report",
+    "sample_poses",
+    "mujoco_body_frames",
+    "path_approximations",
+    "muscle_approximations",
+    "measure_muscles",
+]
 
 
 def sample_poses(model: Model, n: int, seed: int) -> list[dict[str, float]]:
@@ -28,8 +34,9 @@ def sample_poses(model: Model, n: int, seed: int) -> list[dict[str, float]]:
     return [dict(zip(names, row, strict=True)) for row in values]
 
 
-def mujoco_body_frames(mj_model: mujoco.MjModel, spec: mujoco.MjSpec, bodies: list[str],
-                       poses: list[dict[str, float]]) -> tuple[np.ndarray, np.ndarray]:
+def mujoco_body_frames(
+    mj_model: mujoco.MjModel, spec: mujoco.MjSpec, bodies: list[str], poses: list[dict[str, float]]
+) -> tuple[np.ndarray, np.ndarray]:
     """Positions (n, b, 3) [m] and rotations (n, b, 3, 3) of OpenSim body frames (sites) in MuJoCo."""
     info = describe(spec)
     data = mujoco.MjData(mj_model)
@@ -57,8 +64,9 @@ def _angle_deg(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
 
 
-def conversion_report(osim_path: Path, mjcf_path: Path, conversion: Conversion, *, poses: int = 500,
-                      seed: int = 0) -> dict:
+def conversion_report(
+    osim_path: Path, mjcf_path: Path, conversion: Conversion, *, poses: int = 500, seed: int = 0
+) -> dict:
     """Kinematics at ``poses`` random poses, mass properties, approximations and omissions.
 
     A SIMM model has no OpenSim counterpart: :func:`upexdyn_mj.checks.simm_conversion.simm_conversion_report`.
@@ -85,8 +93,10 @@ def conversion_report(osim_path: Path, mjcf_path: Path, conversion: Conversion, 
         "max_orientation_error_deg": float(rot_err_deg.max()),
         "rms_orientation_error_deg": float(np.sqrt(np.mean(rot_err_deg**2))),
         "per_body": {
-            b: {"max_position_error_mm": float(pos_err_mm[:, j].max()),
-                "max_orientation_error_deg": float(rot_err_deg[:, j].max())}
+            b: {
+                "max_position_error_mm": float(pos_err_mm[:, j].max()),
+                "max_orientation_error_deg": float(rot_err_deg[:, j].max()),
+            }
             for j, b in enumerate(bodies)
         },
     }
@@ -96,8 +106,9 @@ def conversion_report(osim_path: Path, mjcf_path: Path, conversion: Conversion, 
         for a in conversion.approximations
     ]
     report["omitted"] = [{"kind": k, "name": n, "source": s} for k, n, s in conversion.omitted]
-    report["not_converted_by_design"] = ["contacts: disabled, as in the benchmark (bone meshes and capsules are "
-                                         "drawn only: no mass, no contact)"]
+    report["not_converted_by_design"] = [
+        "contacts: disabled, as in the benchmark (bone meshes and capsules are drawn only: no mass, no contact)"
+    ]
     return report
 
 
@@ -132,24 +143,38 @@ def path_approximations(model_path: Path, conversion: Conversion, cache: Path | 
     """Each path's approximations with their measured effect (a short path check: 10-point sweeps, 100 poses)."""
     from upexdyn_mj.checks.paths import path_report
 
-    report, _ = path_report(model_path, conversion.source or read_osim(model_path), conversion, cache_dir=cache,
-                            sweep_points=10,
-                            random_poses=100)
+    report, _ = path_report(
+        model_path,
+        conversion.source or read_osim(model_path),
+        conversion,
+        cache_dir=cache,
+        sweep_points=10,
+        random_poses=100,
+    )
     muscles = {}
     for name, m in report["muscles"].items():
         if not m["causes"]:
             continue
         worst = max(m["coordinates"].items(), key=lambda kv: kv[1]["moment_arm_rms_mm"], default=(None, {}))
-        muscles[name] = {"approximations": m["causes"], "length_rms_mm": m["length_rms_mm"],
-                         "length_max_mm": m["length_max_mm"], "worst_moment_arm": worst[0],
-                         "moment_arm_rms_mm": worst[1].get("moment_arm_rms_mm"),
-                         "invalid_reference_poses": m["invalid_reference_poses"]}
-    return {"check": "upexdyn-run paths for the full report", "poses": report["poses"],
-            "summary": report["summary"], "muscles": muscles}
+        muscles[name] = {
+            "approximations": m["causes"],
+            "length_rms_mm": m["length_rms_mm"],
+            "length_max_mm": m["length_max_mm"],
+            "worst_moment_arm": worst[0],
+            "moment_arm_rms_mm": worst[1].get("moment_arm_rms_mm"),
+            "invalid_reference_poses": m["invalid_reference_poses"],
+        }
+    return {
+        "check": "upexdyn-run paths for the full report",
+        "poses": report["poses"],
+        "summary": report["summary"],
+        "muscles": muscles,
+    }
 
 
-def measure_muscles(compiled: mujoco.MjModel, model_path: Path, model: Model | None, cache: Path | None,
-                    timestep_s: float) -> tuple[list[str], dict | None] | None:
+def measure_muscles(
+    compiled: mujoco.MjModel, model_path: Path, model: Model | None, cache: Path | None, timestep_s: float
+) -> tuple[list[str], dict | None] | None:
     """(the muscles the runtime relaxes at ``timestep_s``, the muscle check of ``model_path`` against OpenSim's
     stored answers (``cache``'s, else the committed ones; None where none were made from the file)); None for
     a model without muscles. ``model``: the file as read already (None: read here)."""
@@ -171,8 +196,9 @@ def measure_muscles(compiled: mujoco.MjModel, model_path: Path, model: Model | N
     return relaxed, report
 
 
-def muscle_approximations(mjcf: Path, model_path: Path, cache: Path | None, timestep_s: float,
-                          model: Model | None = None) -> dict | None:
+def muscle_approximations(
+    mjcf: Path, model_path: Path, cache: Path | None, timestep_s: float, model: Model | None = None
+) -> dict | None:
     """The muscles the runtime relaxes at ``timestep_s``, with their measured force errors when
     OpenSim's muscle-check answers for ``model_path`` are at hand (``cache`` or the committed ones);
     ``model``: the file as read already (None: read here)."""
@@ -180,15 +206,22 @@ def muscle_approximations(mjcf: Path, model_path: Path, cache: Path | None, time
     if measured is None:
         return None
     relaxed, report = measured
-    section = {"timestep_s": timestep_s, "integrator": "RK4", "relaxed_fibers": relaxed,
-               "approximation": "stiff fibres are taken at their backward-Euler point "
-                                "(upexdyn_mj.runtime.muscles, relaxed fibres)",
-               "check": "upexdyn-run muscles MODEL --out DIR measures every muscle's force error against OpenSim 4.6"}
+    section = {
+        "timestep_s": timestep_s,
+        "integrator": "RK4",
+        "relaxed_fibers": relaxed,
+        "approximation": "stiff fibres are taken at their backward-Euler point "
+        "(upexdyn_mj.runtime.muscles, relaxed fibres)",
+        "check": "upexdyn-run muscles MODEL --out DIR measures every muscle's force error against OpenSim 4.6",
+    }
     if report is None:
         section["measured"] = "not measured: no OpenSim answers for this file (upexdyn-run muscles ... --cache DIR)"
         return section
-    section["measured"] = {"summary": report["summary"],
-                           "relaxed_muscles": {n: {k: report["muscles"][n][k] for k in
-                                                   ("static_max_pct", "dynamic_rms_pct", "dynamic_max_pct")}
-                                               for n in relaxed}}
+    section["measured"] = {
+        "summary": report["summary"],
+        "relaxed_muscles": {
+            n: {k: report["muscles"][n][k] for k in ("static_max_pct", "dynamic_rms_pct", "dynamic_max_pct")}
+            for n in relaxed
+        },
+    }
     return section

@@ -69,8 +69,9 @@ def mujoco_equilibrium(mj_model: mujoco.MjModel, muscles: list[Muscle], bench: B
     return forces
 
 
-def mujoco_trajectory(mj_model: mujoco.MjModel, muscles: list[Muscle], bench: Bench = BENCH, *,
-                      relax: bool = True) -> np.ndarray:
+def mujoco_trajectory(
+    mj_model: mujoco.MjModel, muscles: list[Muscle], bench: Bench = BENCH, *, relax: bool = True
+) -> np.ndarray:
     """Tendon force [N] at ``bench.times_s``, shape (times, muscles), along the prescribed trajectory
     (``relax``: :func:`upexdyn_mj.runtime.muscles.register`)."""
     mj_model.opt.timestep = bench.timestep_s

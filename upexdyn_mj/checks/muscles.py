@@ -25,8 +25,18 @@ from upexdyn_mj.bench_inputs import BENCH, Bench
 from upexdyn_mj.checks import muscle_bench
 from upexdyn_mj.staging import write_text_whole
 
-__all__ = ["OpenSimAnswers", "opensim_answers", "load_answers", "save_answers", "cached_answers_path", "muscle_check",
-           "write_muscle_check", "MUSCLE_CHECK_FILES", "STATIC_GOAL_PCT", "DYNAMIC_RMS_GOAL_PCT"]
+__all__ = [
+    "OpenSimAnswers",
+    "opensim_answers",
+    "load_answers",
+    "save_answers",
+    "cached_answers_path",
+    "muscle_check",
+    "write_muscle_check",
+    "MUSCLE_CHECK_FILES",
+    "STATIC_GOAL_PCT",
+    "DYNAMIC_RMS_GOAL_PCT",
+]
 
 STATIC_GOAL_PCT = 0.5
 DYNAMIC_RMS_GOAL_PCT = 1.0
@@ -60,8 +70,14 @@ def opensim_answers(osim_path: Path, model: Model, bench: Bench = BENCH) -> Open
     start = time.perf_counter()
     equilibrium = opensim_equilibrium(osim_path, muscles, bench)
     trajectory = opensim_trajectory(osim_path, muscles, bench)
-    return OpenSimAnswers(_sha256(osim_path), _bench_key(bench), [m.name for m in muscles], equilibrium,
-                          trajectory, time.perf_counter() - start)
+    return OpenSimAnswers(
+        _sha256(osim_path),
+        _bench_key(bench),
+        [m.name for m in muscles],
+        equilibrium,
+        trajectory,
+        time.perf_counter() - start,
+    )
 
 
 def cached_answers_path(cache_dir: Path, osim_path: Path) -> Path:
@@ -76,11 +92,15 @@ def save_answers(answers: OpenSimAnswers, path: Path, overwrite: bool = False) -
     if path.exists() and not overwrite:
         raise FileExistsError(f"{path} exists (pass --overwrite to replace it)")
     path.parent.mkdir(parents=True, exist_ok=True)
-    payload = {"generated_by": "OpenSim 4.6 via upexdyn_mj.opensim_engine.muscle_bench",
-               "model_sha256": answers.model_sha256, "bench": answers.bench, "muscles": answers.muscles,
-               "wall_s": round(answers.wall_s, 2),
-               "equilibrium_N": np.round(answers.equilibrium_N, 9).tolist(),
-               "trajectory_N": np.round(answers.trajectory_N, 9).tolist()}
+    payload = {
+        "generated_by": "OpenSim 4.6 via upexdyn_mj.opensim_engine.muscle_bench",
+        "model_sha256": answers.model_sha256,
+        "bench": answers.bench,
+        "muscles": answers.muscles,
+        "wall_s": round(answers.wall_s, 2),
+        "equilibrium_N": np.round(answers.equilibrium_N, 9).tolist(),
+        "trajectory_N": np.round(answers.trajectory_N, 9).tolist(),
+    }
     write_text_whole(path, json.dumps(payload, separators=(",", ":")) + "\n", result=False)  # never half a file
 
 
@@ -91,16 +111,23 @@ def load_answers(path: Path, osim_path: Path, bench: Bench = BENCH) -> OpenSimAn
     payload = json.loads(path.read_text())
     if payload["model_sha256"] != _sha256(osim_path) or payload["bench"] != _bench_key(bench):
         return None
-    return OpenSimAnswers(payload["model_sha256"], payload["bench"], payload["muscles"],
-                          np.array(payload["equilibrium_N"]), np.array(payload["trajectory_N"]), payload["wall_s"])
+    return OpenSimAnswers(
+        payload["model_sha256"],
+        payload["bench"],
+        payload["muscles"],
+        np.array(payload["equilibrium_N"]),
+        np.array(payload["trajectory_N"]),
+        payload["wall_s"],
+    )
 
 
 def muscle_check(model: Model, answers: OpenSimAnswers, bench: Bench = BENCH) -> tuple[dict, dict]:
     """(report, arrays): per muscle the static and dynamic errors in % of max isometric force."""
     muscles = muscle_bench.checked_muscles(model)
     if [m.name for m in muscles] != answers.muscles:
-        raise ValueError(f"OpenSim answers are for muscles {answers.muscles}, the model has "
-                         f"{[m.name for m in muscles]}")
+        raise ValueError(
+            f"OpenSim answers are for muscles {answers.muscles}, the model has {[m.name for m in muscles]}"
+        )
     mj_model = muscle_bench.mujoco_bench(dataclasses.replace(model, muscles=muscles))
     start = time.perf_counter()
     equilibrium = muscle_bench.mujoco_equilibrium(mj_model, muscles, bench)
@@ -116,12 +143,12 @@ def muscle_check(model: Model, answers: OpenSimAnswers, bench: Bench = BENCH) ->
     for k, muscle in enumerate(muscles):
         i, j = np.unravel_index(np.argmax(static[:, :, k]), static.shape[:2])
         rows[muscle.name] = {
-            "kind": muscle.kind, "max_isometric_force_N": muscle.max_isometric_force,
+            "kind": muscle.kind,
+            "max_isometric_force_N": muscle.max_isometric_force,
             "tendon_slack_per_optimal_fiber_length": muscle.tendon_slack_length / muscle.optimal_fiber_length,
             "relaxed_fiber": bool(relaxed[k]),
             "static_max_pct": float(static[i, j, k]),
-            "static_worst_at": {"norm_fiber_length": bench.norm_fiber_lengths[i],
-                                "activation": bench.activations[j]},
+            "static_worst_at": {"norm_fiber_length": bench.norm_fiber_lengths[i], "activation": bench.activations[j]},
             "dynamic_rms_pct": float(np.sqrt(np.mean(dynamic[:, k] ** 2))),
             "dynamic_max_pct": float(np.max(np.abs(dynamic[:, k]))),
             "dynamic_worst_at_s": float(bench.times_s[np.argmax(np.abs(dynamic[:, k]))]),
@@ -135,35 +162,51 @@ def muscle_check(model: Model, answers: OpenSimAnswers, bench: Bench = BENCH) ->
         "muscles_dynamic_rms_over_goal": sum(r["dynamic_rms_pct"] > DYNAMIC_RMS_GOAL_PCT for r in rows.values()),
         "dynamic_max_worst_pct": max(r["dynamic_max_pct"] for r in rows.values()),
         "relaxed_fibers": int(relaxed.sum()),
-        "mujoco_wall_s": mujoco_wall_s, "opensim_wall_s": answers.wall_s,
+        "mujoco_wall_s": mujoco_wall_s,
+        "opensim_wall_s": answers.wall_s,
         "goals": {"static_max_pct": STATIC_GOAL_PCT, "dynamic_rms_pct": DYNAMIC_RMS_GOAL_PCT},
     }
-    report = {"bench": _bench_key(bench), "integrator": f"classical RK4, {bench.timestep_s * 1e3:g} ms",
-              "summary": summary, "muscles": rows}
-    arrays = {"times_s": bench.times_s, "mujoco_N": trajectory, "opensim_N": answers.trajectory_N,
-              "names": [m.name for m in muscles]}
+    report = {
+        "bench": _bench_key(bench),
+        "integrator": f"classical RK4, {bench.timestep_s * 1e3:g} ms",
+        "summary": summary,
+        "muscles": rows,
+    }
+    arrays = {
+        "times_s": bench.times_s,
+        "mujoco_N": trajectory,
+        "opensim_N": answers.trajectory_N,
+        "names": [m.name for m in muscles],
+    }
     return report, arrays
 
 
 def _markdown(report: dict) -> str:
     s = report["summary"]
-    lines = ["# Muscle check: MuJoCo vs OpenSim 4.6", "",
-             f"{s['muscles']} muscles; {report['integrator']} in MuJoCo; errors in % of max isometric force.", "",
-             "| figure | value | goal |", "|---|---|---|",
-             f"| static error, worst grid point of any muscle | {s['static_max_pct']:.4f} % | "
-             f"{STATIC_GOAL_PCT} % |",
-             f"| dynamic force RMS, worst muscle | {s['dynamic_rms_worst_pct']:.3f} % | {DYNAMIC_RMS_GOAL_PCT} % |",
-             f"| dynamic force RMS, median | {s['dynamic_rms_median_pct']:.4f} % | |",
-             f"| dynamic maximum error, worst muscle | {s['dynamic_max_worst_pct']:.3f} % | |",
-             f"| muscles with relaxed stiff fibres | {s['relaxed_fibers']} | |",
-             f"| wall time, MuJoCo / OpenSim | {s['mujoco_wall_s']:.2f} s / {s['opensim_wall_s']:.1f} s | |", "",
-             "| muscle | kind | slack/optimal | relaxed | static max % | dynamic RMS % | dynamic max % (at s) |",
-             "|---|---|---|---|---|---|---|"]
+    lines = [
+        "# Muscle check: MuJoCo vs OpenSim 4.6",
+        "",
+        f"{s['muscles']} muscles; {report['integrator']} in MuJoCo; errors in % of max isometric force.",
+        "",
+        "| figure | value | goal |",
+        "|---|---|---|",
+        f"| static error, worst grid point of any muscle | {s['static_max_pct']:.4f} % | {STATIC_GOAL_PCT} % |",
+        f"| dynamic force RMS, worst muscle | {s['dynamic_rms_worst_pct']:.3f} % | {DYNAMIC_RMS_GOAL_PCT} % |",
+        f"| dynamic force RMS, median | {s['dynamic_rms_median_pct']:.4f} % | |",
+        f"| dynamic maximum error, worst muscle | {s['dynamic_max_worst_pct']:.3f} % | |",
+        f"| muscles with relaxed stiff fibres | {s['relaxed_fibers']} | |",
+        f"| wall time, MuJoCo / OpenSim | {s['mujoco_wall_s']:.2f} s / {s['opensim_wall_s']:.1f} s | |",
+        "",
+        "| muscle | kind | slack/optimal | relaxed | static max % | dynamic RMS % | dynamic max % (at s) |",
+        "|---|---|---|---|---|---|---|",
+    ]
     worst = sorted(report["muscles"].items(), key=lambda kv: -kv[1]["dynamic_rms_pct"])
     for name, r in worst:
-        lines.append(f"| {name} | {r['kind'].split('Muscle')[0]} | {r['tendon_slack_per_optimal_fiber_length']:.2f} "
-                     f"| {'yes' if r['relaxed_fiber'] else 'no'} | {r['static_max_pct']:.4f} | "
-                     f"{r['dynamic_rms_pct']:.4f} | {r['dynamic_max_pct']:.3f} ({r['dynamic_worst_at_s']:.3f}) |")
+        lines.append(
+            f"| {name} | {r['kind'].split('Muscle')[0]} | {r['tendon_slack_per_optimal_fiber_length']:.2f} "
+            f"| {'yes' if r['relaxed_fiber'] else 'no'} | {r['static_max_pct']:.4f} | "
+            f"{r['dynamic_rms_pct']:.4f} | {r['dynamic_max_pct']:.3f} ({r['dynamic_worst_at_s']:.3f}) |"
+        )
     return "\n".join(lines) + "\n"
 
 
@@ -171,8 +214,9 @@ MUSCLE_CHECK_FILES = ("muscles.json", "muscles.md", "muscles_worst.png")
 """what :func:`write_muscle_check` writes"""
 
 
-def write_muscle_check(report: dict, arrays: dict, out: Path, *, plots: bool = True,
-                       overwrite: bool = False) -> list[Path]:
+def write_muscle_check(
+    report: dict, arrays: dict, out: Path, *, plots: bool = True, overwrite: bool = False
+) -> list[Path]:
     targets = [out / "muscles.json", out / "muscles.md"]
     for target in targets:
         if target.exists() and not overwrite:

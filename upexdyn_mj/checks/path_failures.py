@@ -32,8 +32,9 @@ def classify(reference: PathSamples, straight_m: np.ndarray) -> dict[str, np.nda
     kind at most (the first that applies, in that order)."""
     length = reference.length_m
     nan = ~np.isfinite(length)
-    shorter = ~nan & (length < reference.chord_m - CHORD_TOLERANCE_M) if reference.chord_m is not None \
-        else np.zeros_like(nan)
+    shorter = (
+        ~nan & (length < reference.chord_m - CHORD_TOLERANCE_M) if reference.chord_m is not None else np.zeros_like(nan)
+    )
     arms = reference.moment_arm_m
     long_arm = (np.isfinite(arms) & (np.abs(arms) > SUSPECT_ARM_M)).any(axis=2)
     suspect = reference.suspect if reference.suspect is not None else np.zeros_like(nan)
@@ -42,8 +43,13 @@ def classify(reference: PathSamples, straight_m: np.ndarray) -> dict[str, np.nda
     beyond = suspect & ~nan & ~shorter & ~arm
     failed = nan | shorter | beyond | arm
     detour = ~failed & (length > straight_m + MAX_DETOUR_M)
-    return {"nan": nan, "shorter_than_its_points": shorter, "moment_arm_over_100_mm": arm,
-            "beyond_the_muscle_or_moment_arm_nan": beyond, "detour_over_70_mm": detour}
+    return {
+        "nan": nan,
+        "shorter_than_its_points": shorter,
+        "moment_arm_over_100_mm": arm,
+        "beyond_the_muscle_or_moment_arm_nan": beyond,
+        "detour_over_70_mm": detour,
+    }
 
 
 def counts(kinds: dict[str, np.ndarray], column: int) -> dict[str, int]:

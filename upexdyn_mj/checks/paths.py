@@ -46,8 +46,14 @@ class PathPoses:
     random: slice
 
 
-def load_poses(model: Model, info, *, experiment: Path | None = None,  # type: ignore[no-untyped-def]
-               sweep_points: int | None = None, random_poses: int | None = None) -> PathPoses:
+def load_poses(
+    model: Model,
+    info,
+    *,
+    experiment: Path | None = None,  # type: ignore[no-untyped-def]
+    sweep_points: int | None = None,
+    random_poses: int | None = None,
+) -> PathPoses:
     """The poses of ``experiments/paths.toml`` (or ``experiment``): sweeps at each posture, then random ones."""
     spec = read_toml(experiment or experiments_dir() / "paths.toml")
     points = sweep_points or int(spec["sweep_points"])
@@ -86,8 +92,15 @@ def _causes(conversion: Conversion, name: str) -> list[str]:
     return [n.what for n in conversion.path_notes if n.path == name]
 
 
-def path_report(osim_path: Path, model: Model, conversion: Conversion, *, cache_dir: Path | None = None,
-                sweep_points: int | None = None, random_poses: int | None = None) -> tuple[dict, dict]:
+def path_report(
+    osim_path: Path,
+    model: Model,
+    conversion: Conversion,
+    *,
+    cache_dir: Path | None = None,
+    sweep_points: int | None = None,
+    random_poses: int | None = None,
+) -> tuple[dict, dict]:
     """The JSON report and the arrays behind it (for plots)."""
     info = describe(conversion.spec)
     mj_model = compile_spec(conversion.spec)
@@ -107,8 +120,10 @@ def path_report(osim_path: Path, model: Model, conversion: Conversion, *, cache_
     muscles = {}
     for k, name in enumerate(reference.muscles):
         entry: dict = {
-            "length_rms_mm": _rms(length_error[:, k]), "length_max_mm": _max(length_error[:, k]),
-            "invalid_reference_poses": int((~valid[:, k]).sum()), "coordinates": {},
+            "length_rms_mm": _rms(length_error[:, k]),
+            "length_max_mm": _max(length_error[:, k]),
+            "invalid_reference_poses": int((~valid[:, k]).sum()),
+            "coordinates": {},
             "opensim_samples_left_out": path_failures.counts(kinds, k),
             "jumps": _jumps(mine.length_m[:, k], reference.length_m[:, k], valid[:, k], plan),
             "causes": _causes(conversion, name),
@@ -122,16 +137,24 @@ def path_report(osim_path: Path, model: Model, conversion: Conversion, *, cache_
             if not np.isfinite(reference.moment_arm_m[:, k, j]).any():
                 continue
             entry["coordinates"][coordinate] = {
-                "moment_arm_rms_mm": _rms(arm_error[:, k, j]), "moment_arm_max_mm": _max(arm_error[:, k, j]),
+                "moment_arm_rms_mm": _rms(arm_error[:, k, j]),
+                "moment_arm_max_mm": _max(arm_error[:, k, j]),
                 "moment_arm_rms_mm_vs_dLdq": _rms(arm_error_dl[:, k, j]),
                 "opensim_drops_moving_point": coordinate in caveats.get(name, []),
             }
         muscles[name] = entry
-    report = {"model": str(osim_path), "opensim_version": reference.opensim_version,
-              "poses": {"sweeps": len(plan.sweeps), "sweep_points": plan.sweeps[0][2].stop - plan.sweeps[0][2].start
-                        if plan.sweeps else 0, "random": plan.random.stop - plan.random.start,
-                        "total": len(plan.poses)},
-              "summary": _summary(muscles), "muscles": muscles}
+    report = {
+        "model": str(osim_path),
+        "opensim_version": reference.opensim_version,
+        "poses": {
+            "sweeps": len(plan.sweeps),
+            "sweep_points": plan.sweeps[0][2].stop - plan.sweeps[0][2].start if plan.sweeps else 0,
+            "random": plan.random.stop - plan.random.start,
+            "total": len(plan.poses),
+        },
+        "summary": _summary(muscles),
+        "muscles": muscles,
+    }
     if engine is not None:
         report["opensim_paths_summary"] = _engine_summary(muscles)
     arrays = {"plan": plan, "reference": reference, "mine": mine, "valid": valid}
@@ -164,14 +187,19 @@ def _engine_entry(engine, k: int, coordinates: list[str], kinds: dict) -> dict: 
     length, arm_dl, arm, at_failures = engine
     failures = at_failures[path_failures.failed(kinds)[:, k], k]
     detours = kinds["detour_over_70_mm"][:, k]
-    return {"length_rms_mm": _rms(length[:, k]), "length_max_mm": _max(length[:, k]),
-            "length_rms_mm_at_detours": _rms(length[detours, k]) if detours.any() else None,
-            "moment_arm_rms_mm_vs_dLdq": {c: _rms(arm_dl[:, k, j]) for j, c in enumerate(coordinates)
-                                          if np.isfinite(arm_dl[:, k, j]).any()},
-            "moment_arm_rms_mm_vs_computeMomentArm": {c: _rms(arm[:, k, j]) for j, c in enumerate(coordinates)
-                                                      if np.isfinite(arm[:, k, j]).any()},
-            "failures": int(len(failures)),
-            "failures_reproduced_to_1e-3_mm": int((np.nan_to_num(failures, nan=np.inf) <= 1e-3).sum())}
+    return {
+        "length_rms_mm": _rms(length[:, k]),
+        "length_max_mm": _max(length[:, k]),
+        "length_rms_mm_at_detours": _rms(length[detours, k]) if detours.any() else None,
+        "moment_arm_rms_mm_vs_dLdq": {
+            c: _rms(arm_dl[:, k, j]) for j, c in enumerate(coordinates) if np.isfinite(arm_dl[:, k, j]).any()
+        },
+        "moment_arm_rms_mm_vs_computeMomentArm": {
+            c: _rms(arm[:, k, j]) for j, c in enumerate(coordinates) if np.isfinite(arm[:, k, j]).any()
+        },
+        "failures": int(len(failures)),
+        "failures_reproduced_to_1e-3_mm": int((np.nan_to_num(failures, nan=np.inf) <= 1e-3).sum()),
+    }
 
 
 def _engine_summary(muscles: dict) -> dict:
@@ -179,23 +207,27 @@ def _engine_summary(muscles: dict) -> dict:
     lengths = [e["length_rms_mm"] for e in engine.values()]
     maxima = [e["length_max_mm"] for e in engine.values()]
     worst_dl = {n: max(e["moment_arm_rms_mm_vs_dLdq"].values(), default=float("nan")) for n, e in engine.items()}
-    worst_arm = {n: max(e["moment_arm_rms_mm_vs_computeMomentArm"].values(), default=float("nan"))
-                 for n, e in engine.items()}
+    worst_arm = {
+        n: max(e["moment_arm_rms_mm_vs_computeMomentArm"].values(), default=float("nan")) for n, e in engine.items()
+    }
     finite = [v for v in lengths if np.isfinite(v)]
     left_out: dict[str, int] = {}
     for m in muscles.values():
         for kind, n in m["opensim_samples_left_out"].items():
             left_out[kind] = left_out.get(kind, 0) + n
-    return {"length_rms_mm_median": float(np.median(finite)) if finite else float("nan"),
-            "length_rms_mm_worst": float(np.nanmax(lengths)), "length_max_mm_worst": float(np.nanmax(maxima)),
-            "moment_arm_rms_mm_vs_dLdq_worst": float(np.nanmax(list(worst_dl.values()))),
-            "moment_arm_rms_mm_vs_computeMomentArm_worst": float(np.nanmax(list(worst_arm.values()))),
-            "muscles_over_0.1_mm": sorted(n for n, e in engine.items() if e["length_rms_mm"] > 0.1),
-            "muscles_max_over_0.5_mm": sorted(n for n, e in engine.items() if e["length_max_mm"] > 0.5),
-            "muscles_moment_arm_vs_dLdq_over_0.1_mm": sorted(n for n, v in worst_dl.items() if v > 0.1),
-            "opensim_samples_left_out": left_out,
-            "failures": sum(e["failures"] for e in engine.values()),
-            "failures_reproduced_to_1e-3_mm": sum(e["failures_reproduced_to_1e-3_mm"] for e in engine.values())}
+    return {
+        "length_rms_mm_median": float(np.median(finite)) if finite else float("nan"),
+        "length_rms_mm_worst": float(np.nanmax(lengths)),
+        "length_max_mm_worst": float(np.nanmax(maxima)),
+        "moment_arm_rms_mm_vs_dLdq_worst": float(np.nanmax(list(worst_dl.values()))),
+        "moment_arm_rms_mm_vs_computeMomentArm_worst": float(np.nanmax(list(worst_arm.values()))),
+        "muscles_over_0.1_mm": sorted(n for n, e in engine.items() if e["length_rms_mm"] > 0.1),
+        "muscles_max_over_0.5_mm": sorted(n for n, e in engine.items() if e["length_max_mm"] > 0.5),
+        "muscles_moment_arm_vs_dLdq_over_0.1_mm": sorted(n for n, v in worst_dl.items() if v > 0.1),
+        "opensim_samples_left_out": left_out,
+        "failures": sum(e["failures"] for e in engine.values()),
+        "failures_reproduced_to_1e-3_mm": sum(e["failures_reproduced_to_1e-3_mm"] for e in engine.values()),
+    }
 
 
 def _by_wrap(error_mm: np.ndarray, wrapping: list | None, column: int) -> dict[str, dict]:
@@ -211,9 +243,14 @@ def _by_wrap(error_mm: np.ndarray, wrapping: list | None, column: int) -> dict[s
         for w in names:
             active.setdefault(w, []).append(i)
     rest = {w: np.setdiff1d(np.arange(len(wrapping)), ix) for w, ix in active.items()}
-    out = {w: {"poses": len(ix), "length_rms_mm": _rms(error_mm[ix]),
-               "length_rms_mm_elsewhere": _rms(error_mm[rest[w]]) if len(rest[w]) else float("nan")}
-           for w, ix in sorted(active.items())}
+    out = {
+        w: {
+            "poses": len(ix),
+            "length_rms_mm": _rms(error_mm[ix]),
+            "length_rms_mm_elsewhere": _rms(error_mm[rest[w]]) if len(rest[w]) else float("nan"),
+        }
+        for w, ix in sorted(active.items())
+    }
     out["(none)"] = {"poses": len(bare), "length_rms_mm": _rms(error_mm[bare]) if bare else float("nan")}
     return out
 
@@ -227,8 +264,11 @@ def _by_conditional(model: Model, name: str, error_mm: np.ndarray, reference) ->
             continue
         q = reference.poses[:, reference.coordinates.index(r.coordinate)]
         active = (q >= r.lo - 1e-5) & (q <= r.hi + 1e-5)
-        out[point.name] = {"active_poses": int(active.sum()), "length_rms_mm_active": _rms(error_mm[active]),
-                           "length_rms_mm_inactive": _rms(error_mm[~active])}
+        out[point.name] = {
+            "active_poses": int(active.sum()),
+            "length_rms_mm_active": _rms(error_mm[active]),
+            "length_rms_mm_inactive": _rms(error_mm[~active]),
+        }
     return out
 
 
@@ -243,14 +283,17 @@ def _located_errors(entry: dict) -> list[str]:
         # a wrap acting at every pose can only be blamed when it is the muscle's only wrap
         alone = not np.isfinite(elsewhere) and len(wraps) == 1
         if e["length_rms_mm"] > 1.0 and (e["length_rms_mm"] > 2.0 * elsewhere or alone):
-            out.append(f"error gathers where OpenSim wraps {wrap}: {e['length_rms_mm']:.1f} mm RMS at "
-                       f"{e['poses']} poses")
+            out.append(
+                f"error gathers where OpenSim wraps {wrap}: {e['length_rms_mm']:.1f} mm RMS at {e['poses']} poses"
+            )
     for point, e in entry["length_rms_mm_by_conditional_point"].items():
         on, off = e["length_rms_mm_active"], e["length_rms_mm_inactive"]
         if max(on, off) > 1.0 and not (min(on, off) * 2.0 >= max(on, off)):
             state = "active" if on > off else "inactive"
-            out.append(f"error gathers where conditional point {point} is {state} in OpenSim: "
-                       f"{max(on, off):.1f} vs {min(on, off):.1f} mm RMS")
+            out.append(
+                f"error gathers where conditional point {point} is {state} in OpenSim: "
+                f"{max(on, off):.1f} vs {min(on, off):.1f} mm RMS"
+            )
     return out
 
 
@@ -275,9 +318,15 @@ def _jumps(mine: np.ndarray, reference: np.ndarray, valid: np.ndarray, plan: Pat
         # a jump also shows, halved, in its neighbours' anomalies: keep the peak only
         peak = np.abs(jm) >= np.maximum(np.abs(np.roll(jm, 1)), np.abs(np.roll(jm, -1)))
         for i in np.flatnonzero(ok & peak & (np.abs(jm) > _JUMP_MM) & (np.abs(jr) <= _JUMP_MM)):
-            out.append({"posture": posture, "coordinate": coordinate, "step": int(i),
-                        "mujoco_mm": round(float(np.diff(mine[s])[i] * _MM), 3),
-                        "opensim_mm": round(float(np.diff(reference[s])[i] * _MM), 3)})
+            out.append(
+                {
+                    "posture": posture,
+                    "coordinate": coordinate,
+                    "step": int(i),
+                    "mujoco_mm": round(float(np.diff(mine[s])[i] * _MM), 3),
+                    "opensim_mm": round(float(np.diff(reference[s])[i] * _MM), 3),
+                }
+            )
     return out
 
 
@@ -295,10 +344,13 @@ def _summary(muscles: dict) -> dict:
     arms_dl = np.array([v["moment_arm_rms_mm_vs_dLdq"] for _, _, v in pairs])
     sound = np.array([not v["opensim_drops_moving_point"] for _, _, v in pairs], dtype=bool)
     return {
-        "muscles": len(muscles), "pairs": len(pairs),
-        "length_rms_median_mm": float(np.nanmedian(lengths)), "length_rms_worst_mm": float(np.nanmax(lengths)),
+        "muscles": len(muscles),
+        "pairs": len(pairs),
+        "length_rms_median_mm": float(np.nanmedian(lengths)),
+        "length_rms_worst_mm": float(np.nanmax(lengths)),
         "muscles_length_rms_over_1mm": int((lengths > 1).sum()),
-        "moment_arm_rms_median_mm": float(np.nanmedian(arms)), "moment_arm_rms_worst_mm": float(np.nanmax(arms)),
+        "moment_arm_rms_median_mm": float(np.nanmedian(arms)),
+        "moment_arm_rms_worst_mm": float(np.nanmax(arms)),
         "pairs_moment_arm_rms_over_1mm": int((arms > 1).sum()),
         "pairs_where_opensim_drops_moving_point": int((~sound).sum()),
         "moment_arm_rms_median_mm_other_pairs": float(np.nanmedian(arms[sound])) if sound.any() else float("nan"),
@@ -310,23 +362,29 @@ def _summary(muscles: dict) -> dict:
 
 def _markdown(report: dict) -> str:
     s = report["summary"]
-    lines = [f"# Muscle paths: MuJoCo vs OpenSim {report['opensim_version']}", "",
-             f"Model `{report['model']}`; {report['poses']['sweeps']} sweeps of {report['poses']['sweep_points']} "
-             f"points and {report['poses']['random']} random poses.", "",
-             f"- length RMS: median {s['length_rms_median_mm']:.3f} mm, worst {s['length_rms_worst_mm']:.2f} mm, "
-             f"{s['muscles_length_rms_over_1mm']} of {s['muscles']} muscles over 1 mm",
-             f"- moment-arm RMS vs computeMomentArm: median {s['moment_arm_rms_median_mm']:.3f} mm, worst "
-             f"{s['moment_arm_rms_worst_mm']:.2f} mm, {s['pairs_moment_arm_rms_over_1mm']} of {s['pairs']} pairs "
-             "over 1 mm",
-             f"- the same without the {s['pairs_where_opensim_drops_moving_point']} pairs where computeMomentArm drops "
-             f"a moving point's motion: median {s['moment_arm_rms_median_mm_other_pairs']:.3f} mm",
-             f"- moment-arm RMS vs OpenSim's -dL/dq (random poses): median {s['moment_arm_rms_median_mm_vs_dLdq']:.3f}"
-             f" mm, {s['pairs_moment_arm_rms_over_1mm_vs_dLdq']} pairs over 1 mm",
-             f"- muscles with length jumps OpenSim does not have: {', '.join(s['muscles_with_jumps']) or 'none'}",
-             *_engine_markdown(report),
-             "", "## Worst ten muscles (fitted tendons)", "",
-             "| muscle | length RMS / max [mm] | worst moment arm RMS [mm] | invalid OpenSim poses | causes |",
-             "|---|---|---|---|---|"]
+    lines = [
+        f"# Muscle paths: MuJoCo vs OpenSim {report['opensim_version']}",
+        "",
+        f"Model `{report['model']}`; {report['poses']['sweeps']} sweeps of {report['poses']['sweep_points']} "
+        f"points and {report['poses']['random']} random poses.",
+        "",
+        f"- length RMS: median {s['length_rms_median_mm']:.3f} mm, worst {s['length_rms_worst_mm']:.2f} mm, "
+        f"{s['muscles_length_rms_over_1mm']} of {s['muscles']} muscles over 1 mm",
+        f"- moment-arm RMS vs computeMomentArm: median {s['moment_arm_rms_median_mm']:.3f} mm, worst "
+        f"{s['moment_arm_rms_worst_mm']:.2f} mm, {s['pairs_moment_arm_rms_over_1mm']} of {s['pairs']} pairs "
+        "over 1 mm",
+        f"- the same without the {s['pairs_where_opensim_drops_moving_point']} pairs where computeMomentArm drops "
+        f"a moving point's motion: median {s['moment_arm_rms_median_mm_other_pairs']:.3f} mm",
+        f"- moment-arm RMS vs OpenSim's -dL/dq (random poses): median {s['moment_arm_rms_median_mm_vs_dLdq']:.3f}"
+        f" mm, {s['pairs_moment_arm_rms_over_1mm_vs_dLdq']} pairs over 1 mm",
+        f"- muscles with length jumps OpenSim does not have: {', '.join(s['muscles_with_jumps']) or 'none'}",
+        *_engine_markdown(report),
+        "",
+        "## Worst ten muscles (fitted tendons)",
+        "",
+        "| muscle | length RMS / max [mm] | worst moment arm RMS [mm] | invalid OpenSim poses | causes |",
+        "|---|---|---|---|---|",
+    ]
     ranked = sorted(report["muscles"].items(), key=lambda kv: -_worst(kv[1]))
     for name, m in ranked[:10]:
         worst = max(m["coordinates"].items(), key=lambda kv: kv[1]["moment_arm_rms_mm"], default=(None, None))
@@ -334,8 +392,10 @@ def _markdown(report: dict) -> str:
         if worst[0] and worst[1]["opensim_drops_moving_point"]:
             arm += f"; vs -dL/dq {worst[1]['moment_arm_rms_mm_vs_dLdq']:.2f}"
         causes = "; ".join(m["causes"]) or "-"
-        lines.append(f"| {name} | {m['length_rms_mm']:.2f} / {m['length_max_mm']:.2f} | {arm} | "
-                     f"{m['invalid_reference_poses']} | {causes} |")
+        lines.append(
+            f"| {name} | {m['length_rms_mm']:.2f} / {m['length_max_mm']:.2f} | {arm} | "
+            f"{m['invalid_reference_poses']} | {causes} |"
+        )
     return "\n".join(lines) + "\n"
 
 
@@ -344,17 +404,22 @@ def _engine_markdown(report: dict) -> list[str]:
         return []
     e = report["opensim_paths_summary"]
     left_out = ", ".join(f"{n} {kind.replace('_', ' ')}" for kind, n in e["opensim_samples_left_out"].items())
-    return ["", "## The path engine (`--paths opensim`)", "",
-            "OpenSim's samples other than its failures, its detours (EDCM's torus) included:", "",
-            f"- length RMS: median {e['length_rms_mm_median']:.1e} mm, worst {e['length_rms_mm_worst']:.2e} mm "
-            f"({', '.join(e['muscles_over_0.1_mm']) or 'no muscle'} over 0.1 mm); worst maximum "
-            f"{e['length_max_mm_worst']:.2e} mm ({', '.join(e['muscles_max_over_0.5_mm']) or 'none'} over 0.5 mm)",
-            f"- moment arm vs OpenSim's computeMomentArm (the force OpenSim applies): worst RMS "
-            f"{e['moment_arm_rms_mm_vs_computeMomentArm_worst']:.2e} mm",
-            f"- moment arm vs OpenSim's -dL/dq: worst RMS {e['moment_arm_rms_mm_vs_dLdq_worst']:.3f} mm "
-            f"({', '.join(e['muscles_moment_arm_vs_dLdq_over_0.1_mm']) or 'no muscle'} over 0.1 mm)",
-            f"- OpenSim samples left out of every figure: {left_out or 'none'}; the engine reproduces "
-            f"{e['failures_reproduced_to_1e-3_mm']} of the {e['failures']} failures to 1e-3 mm"]
+    return [
+        "",
+        "## The path engine (`--paths opensim`)",
+        "",
+        "OpenSim's samples other than its failures, its detours (EDCM's torus) included:",
+        "",
+        f"- length RMS: median {e['length_rms_mm_median']:.1e} mm, worst {e['length_rms_mm_worst']:.2e} mm "
+        f"({', '.join(e['muscles_over_0.1_mm']) or 'no muscle'} over 0.1 mm); worst maximum "
+        f"{e['length_max_mm_worst']:.2e} mm ({', '.join(e['muscles_max_over_0.5_mm']) or 'none'} over 0.5 mm)",
+        f"- moment arm vs OpenSim's computeMomentArm (the force OpenSim applies): worst RMS "
+        f"{e['moment_arm_rms_mm_vs_computeMomentArm_worst']:.2e} mm",
+        f"- moment arm vs OpenSim's -dL/dq: worst RMS {e['moment_arm_rms_mm_vs_dLdq_worst']:.3f} mm "
+        f"({', '.join(e['muscles_moment_arm_vs_dLdq_over_0.1_mm']) or 'no muscle'} over 0.1 mm)",
+        f"- OpenSim samples left out of every figure: {left_out or 'none'}; the engine reproduces "
+        f"{e['failures_reproduced_to_1e-3_mm']} of the {e['failures']} failures to 1e-3 mm",
+    ]
 
 
 def _worst(m: dict) -> float:
@@ -375,4 +440,3 @@ def write_path_report(report: dict, arrays: dict, out: Path, *, plots: bool = Tr
 
         for k, name in enumerate(arrays["reference"].muscles):
             plot_paths(name, k, arrays, out / "plots" / f"{name}.png")
-

@@ -16,8 +16,9 @@ __all__ = ["plot_paths"]
 def plot_paths(muscle: str, column: int, arrays: dict, path: Path) -> None:
     """Length and moment arm of ``muscle`` along every sweep of a coordinate it crosses, both engines."""
     plan, reference, mine = arrays["plan"], arrays["reference"], arrays["mine"]
-    crossed = [j for j, c in enumerate(reference.coordinates)
-               if np.isfinite(reference.moment_arm_m[:, column, j]).any()]
+    crossed = [
+        j for j, c in enumerate(reference.coordinates) if np.isfinite(reference.moment_arm_m[:, column, j]).any()
+    ]
     if not crossed:
         return
     fig, axes = plt.subplots(len(crossed), 2, figsize=(9, 2.2 * len(crossed)), squeeze=False)

@@ -26,8 +26,10 @@ def regressions(metrics: dict, experiment: Experiment, family: str) -> list[str]
         if score is None:
             out.append(f"{where} {coordinate}: no OpenSim 4.6 figure to check ({metrics.get('opensim_reference', '')})")
         elif not score["rmse_deg"] <= limit:  # NaN fails too
-            out.append(f"{where} {coordinate}: RMSE {score['rmse_deg']:.4f} deg against OpenSim 4.6 (max "
-                       f"{score['max_abs_deg']:.4f}, final {score['final_mean_deg']:.3f} vs "
-                       f"{score['reference_final_mean_deg']:.3f} deg) exceeds its tolerance {limit:g} deg "
-                       f"({experiment.regression_why})")
+            out.append(
+                f"{where} {coordinate}: RMSE {score['rmse_deg']:.4f} deg against OpenSim 4.6 (max "
+                f"{score['max_abs_deg']:.4f}, final {score['final_mean_deg']:.3f} vs "
+                f"{score['reference_final_mean_deg']:.3f} deg) exceeds its tolerance {limit:g} deg "
+                f"({experiment.regression_why})"
+            )
     return out

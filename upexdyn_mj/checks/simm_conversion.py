@@ -28,12 +28,20 @@ from upexdyn_mj.runtime.model_info import describe
 
 __all__ = ["simm_conversion_report", "REFERENCE"]
 
-REFERENCE = ("SIMM's joint transform evaluated from the .jnt records (converters.simm.kinematics), and the "
-             "segments' mass properties as read; no OpenSim comparison: a SIMM model has no .osim")
+REFERENCE = (
+    "SIMM's joint transform evaluated from the .jnt records (converters.simm.kinematics), and the "
+    "segments' mass properties as read; no OpenSim comparison: a SIMM model has no .osim"
+)
 
 
-def _path_check(mj_model: mujoco.MjModel, spec: mujoco.MjSpec, coordinates: tuple[str, ...], records: JointFile,
-                msl: Path | None, poses: list[dict[str, float]]) -> dict:
+def _path_check(
+    mj_model: mujoco.MjModel,
+    spec: mujoco.MjSpec,
+    coordinates: tuple[str, ...],
+    records: JointFile,
+    msl: Path | None,
+    poses: list[dict[str, float]],
+) -> dict:
     """Path lengths of the path engine and of the spatial tendons against SIMM's straight-line paths."""
     if msl is None:
         return {"note": "no muscle file"}
@@ -43,27 +51,35 @@ def _path_check(mj_model: mujoco.MjModel, spec: mujoco.MjSpec, coordinates: tupl
     if not names or not poses:
         return {"note": "no muscle paths"}
     info = describe(spec)
-    reference = np.array([[lengths.get(n, np.nan) for n in names] for lengths in
-                          (path_lengths_m(records, muscles, pose) for pose in poses)])
-    out: dict = {"reference": "SIMM's straight lines through the active points (converters.simm.kinematics)",
-                 "poses": len(poses)}
+    reference = np.array(
+        [
+            [lengths.get(n, np.nan) for n in names]
+            for lengths in (path_lengths_m(records, muscles, pose) for pose in poses)
+        ]
+    )
+    out: dict = {
+        "reference": "SIMM's straight lines through the active points (converters.simm.kinematics)",
+        "poses": len(poses),
+    }
     for label, sample in (("path_engine", sample_engine), ("mujoco_tendons", sample_tendons)):
         error_mm = 1e3 * np.abs(sample(mj_model, info, poses, names, list(coordinates)).length_m - reference)
-        out[label] = {"max_length_error_mm": float(np.nanmax(error_mm)),
-                      "median_length_error_mm": float(np.nanmedian(error_mm))}
+        out[label] = {
+            "max_length_error_mm": float(np.nanmax(error_mm)),
+            "median_length_error_mm": float(np.nanmedian(error_mm)),
+        }
     return out
 
 
-def simm_conversion_report(jnt_path: Path, mjcf_path: Path, conversion: Conversion, *, msl: Path | None = None,
-                           poses: int = 500, seed: int = 0) -> dict:
+def simm_conversion_report(
+    jnt_path: Path, mjcf_path: Path, conversion: Conversion, *, msl: Path | None = None, poses: int = 500, seed: int = 0
+) -> dict:
     """Kinematics at ``poses`` random poses against SIMM's transform, mass properties, approximations, omissions."""
     model = read_simm(jnt_path, msl)
     spec = mujoco.MjSpec.from_file(str(mjcf_path))  # the file as written, not the in-memory spec
     mj_model = compile_spec(spec)
     records = read_joint_file(preprocess(jnt_path), str(jnt_path))
     samples = sample_poses(model, poses, seed)
-    bodies = [b.name for b in model.bodies if b.name in records.segments or b.name in
-              {j.child for j in records.joints}]
+    bodies = [b.name for b in model.bodies if b.name in records.segments or b.name in {j.child for j in records.joints}]
     positions, rotations = mujoco_body_frames(mj_model, spec, bodies, samples)
     reference_p = np.zeros_like(positions)
     reference_r = np.zeros_like(rotations)
@@ -75,26 +91,47 @@ def simm_conversion_report(jnt_path: Path, mjcf_path: Path, conversion: Conversi
     relative = np.einsum("...ji,...jk->...ik", rotations, reference_r)
     cos = (np.trace(relative, axis1=-2, axis2=-1) - 1.0) / 2.0
     rot_err_deg = np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
-    report: dict = {"model": str(jnt_path), "muscle_file": str(msl) if msl else None, "mjcf": str(mjcf_path),
-                    "seed": seed, "reference": REFERENCE}
+    report: dict = {
+        "model": str(jnt_path),
+        "muscle_file": str(msl) if msl else None,
+        "mjcf": str(mjcf_path),
+        "seed": seed,
+        "reference": REFERENCE,
+    }
     report["kinematics"] = {
         "poses": poses,
         "max_position_error_mm": float(pos_err_mm.max(initial=0.0)),
         "rms_position_error_mm": float(np.sqrt(np.mean(pos_err_mm**2))) if pos_err_mm.size else 0.0,
         "max_orientation_error_deg": float(rot_err_deg.max(initial=0.0)),
         "rms_orientation_error_deg": float(np.sqrt(np.mean(rot_err_deg**2))) if rot_err_deg.size else 0.0,
-        "per_body": {b: {"max_position_error_mm": float(pos_err_mm[:, j].max()),
-                         "max_orientation_error_deg": float(rot_err_deg[:, j].max())}
-                     for j, b in enumerate(bodies)},
+        "per_body": {
+            b: {
+                "max_position_error_mm": float(pos_err_mm[:, j].max()),
+                "max_orientation_error_deg": float(rot_err_deg[:, j].max()),
+            }
+            for j, b in enumerate(bodies)
+        },
     }
     file_mass = float(sum(s.mass_kg for name, s in records.segments.items() if name in set(bodies)))
-    report["mass"] = {"total_mass_kg": {"simm": file_mass, "mujoco": float(mj_model.body_mass.sum())},
-                      "total_mass_difference_kg": abs(file_mass - float(mj_model.body_mass.sum()))}
-    report["paths"] = _path_check(mj_model, spec, model.independent_coordinates, records, msl or
-                                  default_muscle_file(jnt_path, records.muscle_file), samples[:50])
-    report["approximations"] = [{"what": a.what, "source": a.source, "max_error": a.max_error, "unit": a.unit}
-                                for a in conversion.approximations]
+    report["mass"] = {
+        "total_mass_kg": {"simm": file_mass, "mujoco": float(mj_model.body_mass.sum())},
+        "total_mass_difference_kg": abs(file_mass - float(mj_model.body_mass.sum())),
+    }
+    report["paths"] = _path_check(
+        mj_model,
+        spec,
+        model.independent_coordinates,
+        records,
+        msl or default_muscle_file(jnt_path, records.muscle_file),
+        samples[:50],
+    )
+    report["approximations"] = [
+        {"what": a.what, "source": a.source, "max_error": a.max_error, "unit": a.unit}
+        for a in conversion.approximations
+    ]
     report["omitted"] = [{"kind": k, "name": n, "source": s} for k, n, s in conversion.omitted]
-    report["not_converted_by_design"] = ["SIMM display settings (colours, materials, cameras, drawmodes, views): "
-                                         "converters.simm.jointfile.VISUAL_KEYWORDS"]
+    report["not_converted_by_design"] = [
+        "SIMM display settings (colours, materials, cameras, drawmodes, views): "
+        "converters.simm.jointfile.VISUAL_KEYWORDS"
+    ]
     return report

@@ -30,10 +30,12 @@ class OneLineParser(argparse.ArgumentParser):
 def build_parser() -> argparse.ArgumentParser:
     from upexdyn_mj.cli import compare, driven, forward, gravity, models, report, view
 
-    parser = OneLineParser(prog=PROG, description=__doc__.split("\n")[0],
-                           formatter_class=argparse.ArgumentDefaultsHelpFormatter)
-    parser.add_argument("--quiet", action="store_true",
-                        help="no progress bars (they are drawn only when stderr is a terminal anyway)")
+    parser = OneLineParser(
+        prog=PROG, description=__doc__.split("\n")[0], formatter_class=argparse.ArgumentDefaultsHelpFormatter
+    )
+    parser.add_argument(
+        "--quiet", action="store_true", help="no progress bars (they are drawn only when stderr is a terminal anyway)"
+    )
     commands = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
     gravity.add_command(commands)
     driven.add_commands(commands)

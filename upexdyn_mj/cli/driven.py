@@ -17,31 +17,45 @@ _OUTPUTS = "Writes trajectory.csv, metrics.json, plot.png and states.sto to OUT/
 
 def add_commands(commands: argparse._SubParsersAction) -> None:
     emg = commands.add_parser(
-        "emg", help="module 4: EMG-driven simulation of one joint", formatter_class=HELP_FORMAT,
+        "emg",
+        help="module 4: EMG-driven simulation of one joint",
+        formatter_class=HELP_FORMAT,
         description="All 50 muscles excited by the release's recorded EMG (controls_EMG_<joint>.sto) for 6.52 s, "
-                    "fibres equilibrated, the other coordinates locked (BENCHMARK.md, module 4), scored against "
-                    f"the published CompareResults and OpenSim 4.6. {_OUTPUTS}")
-    emg.add_argument("--joint", choices=("shoulder", "elbow", "wrist"), required=True,
-                     help="the free joint (wrist: deviation and flexion)")
+        "fibres equilibrated, the other coordinates locked (BENCHMARK.md, module 4), scored against "
+        f"the published CompareResults and OpenSim 4.6. {_OUTPUTS}",
+    )
+    emg.add_argument(
+        "--joint",
+        choices=("shoulder", "elbow", "wrist"),
+        required=True,
+        help="the free joint (wrist: deviation and flexion)",
+    )
     _common(emg, duration="simulated time [s] (default: the experiment's, 6.52)")
     emg.set_defaults(handler=run_emg)
 
     reach = commands.add_parser(
-        "reach", help="module 7: CMC-driven forward reach", formatter_class=HELP_FORMAT,
+        "reach",
+        help="module 7: CMC-driven forward reach",
+        formatter_class=HELP_FORMAT,
         description="The module 6 CMC controls drive all 50 muscles from 0.62 to 3.99 s, from the states CMC "
-                    "reached at 0.62 s, five arm coordinates free (BENCHMARK.md, module 7); scored against the "
-                    f"kinematics CMC tracked (ikfiltered.sto) and OpenSim 4.6. {_OUTPUTS}")
+        "reached at 0.62 s, five arm coordinates free (BENCHMARK.md, module 7); scored against the "
+        f"kinematics CMC tracked (ikfiltered.sto) and OpenSim 4.6. {_OUTPUTS}",
+    )
     _common(reach, duration="simulated time [s] (default: the experiment's, 3.37)")
     reach.set_defaults(handler=run_reach)
 
 
 def _common(parser: argparse.ArgumentParser, *, duration: str) -> None:
     parser.add_argument("--family", default="ms41", choices=FAMILIES, help="model family (BENCHMARK.md)")
-    parser.add_argument("--model", metavar="FILE",
-                        help="run this .osim file, SIMM joint file (.jnt, see --msl) or converted MJCF instead of "
-                             "the family's, with the family's inputs; results go to OUT/<experiment>_<file name>/")
-    add_run_options(parser, duration=duration,
-                    free="unlocked coordinate, repeatable or comma-separated (default: the experiment's)")
+    parser.add_argument(
+        "--model",
+        metavar="FILE",
+        help="run this .osim file, SIMM joint file (.jnt, see --msl) or converted MJCF instead of "
+        "the family's, with the family's inputs; results go to OUT/<experiment>_<file name>/",
+    )
+    add_run_options(
+        parser, duration=duration, free="unlocked coordinate, repeatable or comma-separated (default: the experiment's)"
+    )
 
 
 def _run(name: str, args: argparse.Namespace) -> int:

@@ -15,28 +15,48 @@ __all__ = ["add_command"]
 
 def add_command(commands: argparse._SubParsersAction) -> None:
     forward = commands.add_parser(
-        "forward", help="a forward simulation of any model driven by a controls file", formatter_class=HELP_FORMAT,
+        "forward",
+        help="a forward simulation of any model driven by a controls file",
+        formatter_class=HELP_FORMAT,
         description="Drive an .osim model (its muscle paths fitted against OpenSim 4.6 once, cached) or a "
-                    "converted MJCF with OpenSim controls (.sto/.mot, a column per actuator, or ControlSet XML), "
-                    "from the model's default pose, --set values and/or a states file. Coordinates locked in the "
-                    "file stay locked unless --free names them. Writes trajectory.csv, metrics.json, plot.png and "
-                    "states.sto (OpenSim state names) to OUT/forward_<model file name>/; --engine opensim runs "
-                    "the same inputs in OpenSim 4.6, --compare scores a MuJoCo run against it.")
-    forward.add_argument("--model", required=True, metavar="FILE",
-                         help="an .osim file, a SIMM joint file (.jnt; see --msl) or a converted MJCF")
-    forward.add_argument("--controls", required=True, metavar="FILE",
-                         help="controls: a storage file (.sto/.mot) or a ControlSet XML")
-    forward.add_argument("--states", metavar="FILE",
-                         help="initial states (.sto): coordinate values and speeds, activations and fibre lengths, "
-                              "OpenSim 4 paths or 3.x names; what it leaves out is equilibrated")
-    forward.add_argument("--start", type=float, metavar="S",
-                         help="start time [s] (default: the states file's first row, else 0); a states file must "
-                              "have a row there")
-    forward.add_argument("--compare", action="store_true",
-                         help="also run OpenSim 4.6 on the same inputs and score the MuJoCo run against it")
-    add_run_options(forward, duration="simulated time [s] (default: to the end of the controls)",
-                    free="unlocked coordinate, repeatable or comma-separated (default: every independent "
-                         "coordinate the file does not lock)")
+        "converted MJCF with OpenSim controls (.sto/.mot, a column per actuator, or ControlSet XML), "
+        "from the model's default pose, --set values and/or a states file. Coordinates locked in the "
+        "file stay locked unless --free names them. Writes trajectory.csv, metrics.json, plot.png and "
+        "states.sto (OpenSim state names) to OUT/forward_<model file name>/; --engine opensim runs "
+        "the same inputs in OpenSim 4.6, --compare scores a MuJoCo run against it.",
+    )
+    forward.add_argument(
+        "--model",
+        required=True,
+        metavar="FILE",
+        help="an .osim file, a SIMM joint file (.jnt; see --msl) or a converted MJCF",
+    )
+    forward.add_argument(
+        "--controls", required=True, metavar="FILE", help="controls: a storage file (.sto/.mot) or a ControlSet XML"
+    )
+    forward.add_argument(
+        "--states",
+        metavar="FILE",
+        help="initial states (.sto): coordinate values and speeds, activations and fibre lengths, "
+        "OpenSim 4 paths or 3.x names; what it leaves out is equilibrated",
+    )
+    forward.add_argument(
+        "--start",
+        type=float,
+        metavar="S",
+        help="start time [s] (default: the states file's first row, else 0); a states file must have a row there",
+    )
+    forward.add_argument(
+        "--compare",
+        action="store_true",
+        help="also run OpenSim 4.6 on the same inputs and score the MuJoCo run against it",
+    )
+    add_run_options(
+        forward,
+        duration="simulated time [s] (default: to the end of the controls)",
+        free="unlocked coordinate, repeatable or comma-separated (default: every independent "
+        "coordinate the file does not lock)",
+    )
     forward.set_defaults(handler=run_forward)
 
 
@@ -70,20 +90,46 @@ def run_forward(args: argparse.Namespace) -> int:
     if duration is None:
         duration = read_controls(controls_file).span_s[1] - start
         if duration <= 0:
-            raise InputError(f"--controls {controls_file}: the controls end before the start ({start:g} s); "
-                             "give --duration")
+            raise InputError(
+                f"--controls {controls_file}: the controls end before the start ({start:g} s); give --duration"
+            )
     free = parse_free(args.free)
     if free is None:
         free = tuple(n for n in model.independent if not model.coordinates[n].locked)
     pose = {n: model.coordinates[n].display(model.coordinates[n].default_value) for n in model.independent}
-    experiment = Experiment(name="forward", module=0, description=f"{model_file.name} driven by {controls_file.name}",
-                            model="", free=free, pose=pose, duration_s=duration, muscles="driven", published="",
-                            source=controls_file, initial_activation=None, start_s=start)
+    experiment = Experiment(
+        name="forward",
+        module=0,
+        description=f"{model_file.name} driven by {controls_file.name}",
+        model="",
+        free=free,
+        pose=pose,
+        duration_s=duration,
+        muscles="driven",
+        published="",
+        source=controls_file,
+        initial_activation=None,
+        start_s=start,
+    )
     family = Family("user", "repo", ".", "", False, {})
-    request = Request(experiment=experiment, family=family, engine=args.engine, set_values=parse_set(args.set),
-                      model_file=model_file, release=args.release, tutorial33=args.tutorial33,
-                      timestep_s=args.timestep, cache=Path(args.cache) if args.cache else None,
-                      controls_file=controls_file, states_file=states_file, start_s=start, compare=args.compare,
-                      paths=args.paths, path_evaluation=args.path_evaluation, muscle_file=muscle_file,
-                      duration_s=args.duration, long=args.long)
+    request = Request(
+        experiment=experiment,
+        family=family,
+        engine=args.engine,
+        set_values=parse_set(args.set),
+        model_file=model_file,
+        release=args.release,
+        tutorial33=args.tutorial33,
+        timestep_s=args.timestep,
+        cache=Path(args.cache) if args.cache else None,
+        controls_file=controls_file,
+        states_file=states_file,
+        start_s=start,
+        compare=args.compare,
+        paths=args.paths,
+        path_evaluation=args.path_evaluation,
+        muscle_file=muscle_file,
+        duration_s=args.duration,
+        long=args.long,
+    )
     return execute(request, args, model)

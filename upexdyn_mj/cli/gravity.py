@@ -20,23 +20,35 @@ FAMILIES = ("ms41", "ms33", "millard41", "schutte2014")  # experiments/families.
 
 def add_command(commands: argparse._SubParsersAction) -> None:
     gravity = commands.add_parser(
-        "gravity", help="modules 1-3: gravity-driven simulation of one joint", formatter_class=HELP_FORMAT,
+        "gravity",
+        help="modules 1-3: gravity-driven simulation of one joint",
+        formatter_class=HELP_FORMAT,
         description="A gravity-driven simulation of one joint from rest, all other coordinates locked "
-                    "(BENCHMARK.md, modules 1-3), scored against the published CompareResults and OpenSim 4.6. "
-                    "Writes trajectory.csv, metrics.json, plot.png and states.sto to "
-                    "OUT/<experiment>_<family or model>/.")
-    gravity.add_argument("--joint", choices=("shoulder", "elbow", "wrist"), required=True,
-                         help="the free joint")
+        "(BENCHMARK.md, modules 1-3), scored against the published CompareResults and OpenSim 4.6. "
+        "Writes trajectory.csv, metrics.json, plot.png and states.sto to "
+        "OUT/<experiment>_<family or model>/.",
+    )
+    gravity.add_argument("--joint", choices=("shoulder", "elbow", "wrist"), required=True, help="the free joint")
     gravity.add_argument("--family", default="ms41", choices=FAMILIES, help="model family (BENCHMARK.md)")
-    gravity.add_argument("--muscles", default="none", choices=("none", "passive", "identical"),
-                         help="none: module 1 (no muscles); passive: module 2 (all 50 muscles, excitation 0); "
-                              "identical: module 3 (the 47 muscles SIMM and OpenSim share)")
-    gravity.add_argument("--model", metavar="demo|FILE",
-                         help="run this model instead of the family's: 'demo' for the committed demo arm, an "
-                              ".osim file, a SIMM joint file (.jnt, see --msl) or a converted MJCF; results go to "
-                              "OUT/<experiment>_<file name>/")
-    add_run_options(gravity, duration="simulated time [s] (default: the experiment's, 5)",
-                    free="unlocked coordinate, repeatable or comma-separated (default: the experiment's)")
+    gravity.add_argument(
+        "--muscles",
+        default="none",
+        choices=("none", "passive", "identical"),
+        help="none: module 1 (no muscles); passive: module 2 (all 50 muscles, excitation 0); "
+        "identical: module 3 (the 47 muscles SIMM and OpenSim share)",
+    )
+    gravity.add_argument(
+        "--model",
+        metavar="demo|FILE",
+        help="run this model instead of the family's: 'demo' for the committed demo arm, an "
+        ".osim file, a SIMM joint file (.jnt, see --msl) or a converted MJCF; results go to "
+        "OUT/<experiment>_<file name>/",
+    )
+    add_run_options(
+        gravity,
+        duration="simulated time [s] (default: the experiment's, 5)",
+        free="unlocked coordinate, repeatable or comma-separated (default: the experiment's)",
+    )
     gravity.set_defaults(handler=run_gravity)
 
 
@@ -63,9 +75,19 @@ def request_of(args: argparse.Namespace, experiment, family, model_file: Path | 
     from upexdyn_mj.harness.run import Request
 
     return Request(
-        experiment=experiment, family=family, engine=args.engine, set_values=parse_set(args.set),
-        free=parse_free(args.free), duration_s=args.duration, model_file=model_file, release=args.release,
-        tutorial33=args.tutorial33, timestep_s=args.timestep, cache=Path(args.cache) if args.cache else None,
-        paths=args.paths, path_evaluation=args.path_evaluation, muscle_file=Path(args.msl) if args.msl else None,
+        experiment=experiment,
+        family=family,
+        engine=args.engine,
+        set_values=parse_set(args.set),
+        free=parse_free(args.free),
+        duration_s=args.duration,
+        model_file=model_file,
+        release=args.release,
+        tutorial33=args.tutorial33,
+        timestep_s=args.timestep,
+        cache=Path(args.cache) if args.cache else None,
+        paths=args.paths,
+        path_evaluation=args.path_evaluation,
+        muscle_file=Path(args.msl) if args.msl else None,
         long=args.long,
     )

@@ -20,46 +20,67 @@ __all__ = ["add_commands"]
 
 def add_commands(commands: argparse._SubParsersAction) -> None:
     convert = commands.add_parser(
-        "convert", help="convert an .osim (or SIMM .jnt) model to MJCF", formatter_class=HELP_FORMAT,
+        "convert",
+        help="convert an .osim (or SIMM .jnt) model to MJCF",
+        formatter_class=HELP_FORMAT,
         description="Convert an OpenSim .osim model (or a SIMM joint file) to MJCF, in seconds: OpenSim's own muscle "
-                    "paths for the runtime's path engine, and MuJoCo tendons as the writer places them. --fit "
-                    "also fits those tendons against OpenSim 4.6 (minutes; only plain-MuJoCo runs use them); "
-                    "--report writes what was converted and how, measured against OpenSim.")
+        "paths for the runtime's path engine, and MuJoCo tendons as the writer places them. --fit "
+        "also fits those tendons against OpenSim 4.6 (minutes; only plain-MuJoCo runs use them); "
+        "--report writes what was converted and how, measured against OpenSim.",
+    )
     convert.add_argument("model", help="the .osim file, or a SIMM joint file (.jnt)")
-    convert.add_argument("--msl", metavar="FILE.msl",
-                         help="the muscle file of a SIMM joint file (default: the .msl of the same stem beside it, "
-                              "else the file its muscle_file line names); a SIMM model's paths are not fitted (it "
-                              "has no OpenSim counterpart) and its --report measures the MJCF against SIMM's own "
-                              "joint transform")
+    convert.add_argument(
+        "--msl",
+        metavar="FILE.msl",
+        help="the muscle file of a SIMM joint file (default: the .msl of the same stem beside it, "
+        "else the file its muscle_file line names); a SIMM model's paths are not fitted (it "
+        "has no OpenSim counterpart) and its --report measures the MJCF against SIMM's own "
+        "joint transform",
+    )
     convert.add_argument("-o", "--output", required=True, metavar="FILE.xml", help="the MJCF to write")
-    convert.add_argument("--report", metavar="FILE.json",
-                         help="also write a conversion report (JSON): kinematics, mass, approximations with their "
-                              "measured errors, omissions (needs OpenSim 4.6)")
+    convert.add_argument(
+        "--report",
+        metavar="FILE.json",
+        help="also write a conversion report (JSON): kinematics, mass, approximations with their "
+        "measured errors, omissions (needs OpenSim 4.6)",
+    )
     convert.add_argument("--poses", type=int, default=500, help="random poses of the report's kinematics check")
     convert.add_argument("--seed", type=int, default=0, help="seed of those poses")
     convert.add_argument("--overwrite", action="store_true", help="replace existing output files")
-    convert.add_argument("--geometry", metavar="DIR",
-                         help="a folder of bone meshes (.vtp, .stl, .obj) to look in after the model's own folder, "
-                              "its Geometry/ and ../Geometry, and before UPEXDYN_GEOMETRY; .vtp files are converted "
-                              "to STL into the cache's meshes/ and the MJCF names them there")
-    convert.add_argument("--paths", choices=("opensim", "mujoco"),
-                         help="the muscle paths the MJCF runs by default (recorded as its paths:default text): "
-                              "opensim (OpenSim's own paths, computed by the runtime's path engine) or mujoco (the "
-                              "fitted spatial tendons: plain MuJoCo, e.g. for MJX); default: opensim where the model "
-                              "has muscle paths, else mujoco; the tendons are in the file either way, and a run's "
-                              "--paths overrides; mujoco implies --fit")
+    convert.add_argument(
+        "--geometry",
+        metavar="DIR",
+        help="a folder of bone meshes (.vtp, .stl, .obj) to look in after the model's own folder, "
+        "its Geometry/ and ../Geometry, and before UPEXDYN_GEOMETRY; .vtp files are converted "
+        "to STL into the cache's meshes/ and the MJCF names them there",
+    )
+    convert.add_argument(
+        "--paths",
+        choices=("opensim", "mujoco"),
+        help="the muscle paths the MJCF runs by default (recorded as its paths:default text): "
+        "opensim (OpenSim's own paths, computed by the runtime's path engine) or mujoco (the "
+        "fitted spatial tendons: plain MuJoCo, e.g. for MJX); default: opensim where the model "
+        "has muscle paths, else mujoco; the tendons are in the file either way, and a run's "
+        "--paths overrides; mujoco implies --fit",
+    )
     fitting = convert.add_mutually_exclusive_group()
-    fitting.add_argument("--fit", action="store_true",
-                         help="fit the MuJoCo tendons (segments, conditional points, stand-in wraps) against OpenSim "
-                              "4.6's paths: about 4 s per muscle path (3.5 min for MoBL-ARMS's 50 here)")
+    fitting.add_argument(
+        "--fit",
+        action="store_true",
+        help="fit the MuJoCo tendons (segments, conditional points, stand-in wraps) against OpenSim "
+        "4.6's paths: about 4 s per muscle path (3.5 min for MoBL-ARMS's 50 here)",
+    )
     fitting.add_argument("--no-fit", action="store_true", help="the default, kept for older scripts")
     convert.add_argument("--cache", metavar="DIR", help="the cache folder (default: UPEXDYN_CACHE or the user's)")
     convert.set_defaults(handler=run_convert)
 
     paths = commands.add_parser(
-        "paths", help="muscle-path fidelity report: MuJoCo vs OpenSim 4.6", formatter_class=HELP_FORMAT,
+        "paths",
+        help="muscle-path fidelity report: MuJoCo vs OpenSim 4.6",
+        formatter_class=HELP_FORMAT,
         description="Every muscle's length and moment arms, MuJoCo against OpenSim 4.6, over 1-D sweeps and "
-                    "random poses (experiments/paths.toml). Writes paths.json, paths.md and plots/.")
+        "random poses (experiments/paths.toml). Writes paths.json, paths.md and plots/.",
+    )
     paths.add_argument("model", help="the .osim file")
     paths.add_argument("--out", required=True, metavar="DIR", help="folder for paths.json, paths.md and plots/")
     paths.add_argument("--sweep-points", type=int, help="points per sweep (default: experiments/paths.toml)")
@@ -70,13 +91,17 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
     paths.set_defaults(handler=run_paths)
 
     muscles = commands.add_parser(
-        "muscles", help="muscle check: tendon forces, MuJoCo vs OpenSim 4.6", formatter_class=HELP_FORMAT,
+        "muscles",
+        help="muscle check: tendon forces, MuJoCo vs OpenSim 4.6",
+        formatter_class=HELP_FORMAT,
         description="Every muscle on a slider in both engines: equilibrium tendon forces over a grid of fibre "
-                    "lengths and activations, and a 1 s trajectory. Writes muscles.json, muscles.md and a plot.")
+        "lengths and activations, and a 1 s trajectory. Writes muscles.json, muscles.md and a plot.",
+    )
     muscles.add_argument("model", help="the .osim file")
     muscles.add_argument("--out", required=True, metavar="DIR", help="folder for muscles.json, muscles.md, a plot")
-    muscles.add_argument("--answers", metavar="FILE.json",
-                         help="OpenSim answers to reuse if made from this file (else written there)")
+    muscles.add_argument(
+        "--answers", metavar="FILE.json", help="OpenSim answers to reuse if made from this file (else written there)"
+    )
     muscles.add_argument("--cache", metavar="DIR", help="folder to keep OpenSim answers in, by model file hash")
     muscles.add_argument("--no-plots", action="store_true", help="write no plot")
     muscles.add_argument("--overwrite", action="store_true", help="replace an existing report")
@@ -84,8 +109,9 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
 
 
 def _conversion_options(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--no-fit", action="store_true",
-                        help="write paths without OpenSim: no segment choices, no fitted stand-ins")
+    parser.add_argument(
+        "--no-fit", action="store_true", help="write paths without OpenSim: no segment choices, no fitted stand-ins"
+    )
     parser.add_argument("--cache", metavar="DIR", help="folder to keep OpenSim path samples in (default: none)")
     parser.add_argument("--verbose", action="store_true", help="print each muscle's fit")
 
@@ -107,11 +133,17 @@ def _conversion(args: argparse.Namespace):
     cache = Path(args.cache) if args.cache else None
     msl = _muscle_file(args)
     if not args.no_fit and not is_simm(args.model):
-        print("fitting muscle paths against OpenSim 4.6 (about a minute per 50 muscles) ...", file=sys.stderr,
-              flush=True)
-    return fit_paths(_model_file(args), cache_dir=cache, fit=not args.no_fit,
-                                  progress=(lambda line: print(f"  {line}")) if args.verbose else None,
-                                  show_progress=not args.no_fit and not is_simm(args.model), msl=msl)
+        print(
+            "fitting muscle paths against OpenSim 4.6 (about a minute per 50 muscles) ...", file=sys.stderr, flush=True
+        )
+    return fit_paths(
+        _model_file(args),
+        cache_dir=cache,
+        fit=not args.no_fit,
+        progress=(lambda line: print(f"  {line}")) if args.verbose else None,
+        show_progress=not args.no_fit and not is_simm(args.model),
+        msl=msl,
+    )
 
 
 def _at_least(option: str, value: int, least: int) -> None:
@@ -149,9 +181,16 @@ def run_convert(args: argparse.Namespace) -> int:
     geometry_dirs(args.geometry)  # a bad --geometry is refused before the conversion, not after it
     fit = args.fit or (args.paths == "mujoco" and not args.no_fit)  # an explicit --no-fit wins over the implied one
     try:
-        conversion = convert(args.model, fit=fit, paths=args.paths, msl=args.msl, geometry=args.geometry,
-                             cache=Path(args.cache) if args.cache else None, progress=fit,
-                             announce=lambda line: print(line, file=sys.stderr, flush=True))
+        conversion = convert(
+            args.model,
+            fit=fit,
+            paths=args.paths,
+            msl=args.msl,
+            geometry=args.geometry,
+            cache=Path(args.cache) if args.cache else None,
+            progress=fit,
+            announce=lambda line: print(line, file=sys.stderr, flush=True),
+        )
     except InputError as error:  # named as the user typed it
         raise InputError(str(error).replace(f"paths={args.paths!r}", f"--paths {args.paths}")) from None
     report_path = Path(args.report) if args.report else None
@@ -163,15 +202,23 @@ def run_convert(args: argparse.Namespace) -> int:
             report["mjcf"] = str(out)
             partial[1].write_text(json.dumps(report, indent=2) + "\n")
     path_fit = conversion.path_fit
-    fitted = (f"{len(path_fit.muscles)} muscles with choices or fits, OpenSim {path_fit.opensim_s:.0f} s, fitting "
-              f"{path_fit.fit_s:.0f} s" if path_fit else "not fitted: --fit fits them against OpenSim 4.6")
-    print(f"wrote {out}: {len(conversion.coordinates)} coordinates, {len(conversion.couplings)} couplings, "
-          f"{len(conversion.tendons)} tendons ({fitted})")
+    fitted = (
+        f"{len(path_fit.muscles)} muscles with choices or fits, OpenSim {path_fit.opensim_s:.0f} s, fitting "
+        f"{path_fit.fit_s:.0f} s"
+        if path_fit
+        else "not fitted: --fit fits them against OpenSim 4.6"
+    )
+    print(
+        f"wrote {out}: {len(conversion.coordinates)} coordinates, {len(conversion.couplings)} couplings, "
+        f"{len(conversion.tendons)} tendons ({fitted})"
+    )
     if report_path is not None:
         k = report["kinematics"]
         if k["poses"]:
-            print(f"wrote {report_path}: {k['poses']} poses, max position error {k['max_position_error_mm']:.2e} mm, "
-                  f"max orientation error {k['max_orientation_error_deg']:.2e} deg")
+            print(
+                f"wrote {report_path}: {k['poses']} poses, max position error {k['max_position_error_mm']:.2e} mm, "
+                f"max orientation error {k['max_orientation_error_deg']:.2e} deg"
+            )
         else:
             print(f"wrote {report_path}: kinematics {k['note']}")
     return 0
@@ -189,13 +236,18 @@ def _conversion_check(args: argparse.Namespace, mjcf: Path, conversion: Conversi
     if simm:  # no OpenSim counterpart: measured against SIMM's own joint transform
         from upexdyn_mj.checks.simm_conversion import simm_conversion_report
 
-        report = simm_conversion_report(model_path, mjcf, conversion, poses=args.poses, seed=args.seed,
-                                        msl=Path(args.msl) if getattr(args, "msl", None) else None)
+        report = simm_conversion_report(
+            model_path,
+            mjcf,
+            conversion,
+            poses=args.poses,
+            seed=args.seed,
+            msl=Path(args.msl) if getattr(args, "msl", None) else None,
+        )
     else:
         report = conversion_report(model_path, mjcf, conversion, poses=args.poses, seed=args.seed)
     fit = conversion.path_fit or PathFit()
-    report["path_fit"] = {"poses": fit.poses, "opensim_s": fit.opensim_s, "fit_s": fit.fit_s,
-                          "muscles": fit.muscles}
+    report["path_fit"] = {"poses": fit.poses, "opensim_s": fit.opensim_s, "fit_s": fit.fit_s, "muscles": fit.muscles}
     if simm:  # its "paths" section compares with SIMM's own paths, not OpenSim's
         report["path_fit"]["note"] = "not fitted: a SIMM model has no OpenSim counterpart to fit against"
     elif conversion.path_fit is None:
@@ -212,9 +264,11 @@ def _refuse_simm(args: argparse.Namespace, command: str) -> None:
 
     _model_file(args)
     if is_simm(args.model):
-        raise InputError(f"{args.model}: 'upexdyn-run {command}' compares with OpenSim 4.6, which cannot read a SIMM "
-                         "model; 'upexdyn-run convert MODEL.jnt --report FILE.json' measures it against SIMM's own "
-                         "joint transform")
+        raise InputError(
+            f"{args.model}: 'upexdyn-run {command}' compares with OpenSim 4.6, which cannot read a SIMM "
+            "model; 'upexdyn-run convert MODEL.jnt --report FILE.json' measures it against SIMM's own "
+            "joint transform"
+        )
 
 
 def run_paths(args: argparse.Namespace) -> int:
@@ -231,15 +285,22 @@ def run_paths(args: argparse.Namespace) -> int:
     refuse_overwrite([out / name for name in PATH_REPORT_FILES], args.overwrite)
     with staged_folder(out, PATH_REPORT_FILES, overwrite=args.overwrite) as work:  # into place when complete
         conversion, _ = _conversion(args)
-        report, arrays = path_report(Path(args.model), read_osim(args.model), conversion,
-                                     cache_dir=Path(args.cache) if args.cache else None,
-                                     sweep_points=args.sweep_points, random_poses=args.random_poses)
+        report, arrays = path_report(
+            Path(args.model),
+            read_osim(args.model),
+            conversion,
+            cache_dir=Path(args.cache) if args.cache else None,
+            sweep_points=args.sweep_points,
+            random_poses=args.random_poses,
+        )
         write_path_report(report, arrays, work, plots=not args.no_plots)
     s = report["summary"]
-    print(f"wrote {out}/paths.json, paths.md: length RMS median {s['length_rms_median_mm']:.3f} mm "
-          f"(worst {s['length_rms_worst_mm']:.2f}), moment arm RMS median {s['moment_arm_rms_median_mm']:.3f} mm "
-          f"(worst {s['moment_arm_rms_worst_mm']:.2f}); {s['muscles_length_rms_over_1mm']} muscles and "
-          f"{s['pairs_moment_arm_rms_over_1mm']} pairs over 1 mm")
+    print(
+        f"wrote {out}/paths.json, paths.md: length RMS median {s['length_rms_median_mm']:.3f} mm "
+        f"(worst {s['length_rms_worst_mm']:.2f}), moment arm RMS median {s['moment_arm_rms_median_mm']:.3f} mm "
+        f"(worst {s['moment_arm_rms_worst_mm']:.2f}); {s['muscles_length_rms_over_1mm']} muscles and "
+        f"{s['pairs_moment_arm_rms_over_1mm']} pairs over 1 mm"
+    )
     return 0
 
 
@@ -273,7 +334,9 @@ def run_muscles(args: argparse.Namespace) -> int:
     with staged_folder(out, MUSCLE_CHECK_FILES, overwrite=args.overwrite) as work:  # into place when complete
         write_muscle_check(report, arrays, work, plots=not args.no_plots)
     s = report["summary"]
-    print(f"wrote {out}/muscles.json, muscles.md: static worst {s['static_max_pct']:.4f} % of max isometric "
-          f"force (goal {s['goals']['static_max_pct']}), dynamic RMS worst {s['dynamic_rms_worst_pct']:.3f} % "
-          f"(goal {s['goals']['dynamic_rms_pct']}), median {s['dynamic_rms_median_pct']:.4f} %")
+    print(
+        f"wrote {out}/muscles.json, muscles.md: static worst {s['static_max_pct']:.4f} % of max isometric "
+        f"force (goal {s['goals']['static_max_pct']}), dynamic RMS worst {s['dynamic_rms_worst_pct']:.3f} % "
+        f"(goal {s['goals']['dynamic_rms_pct']}), median {s['dynamic_rms_median_pct']:.4f} %"
+    )
     return 0

@@ -14,17 +14,26 @@ HELP_FORMAT = argparse.ArgumentDefaultsHelpFormatter
 
 
 def data_options(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--release", metavar="DIR",
-                        help="folder 'MoBL-ARMS Upper Extremity Model' (else $UPEXDYN_RELEASE, else "
-                             "../shared/upstream/MoBL-ARMS Upper Extremity Model)")
-    parser.add_argument("--tutorial33", metavar="DIR",
-                        help="folder holding ModelFiles/ of the 2014 tutorial (else $UPEXDYN_TUTORIAL33, else "
-                             "../shared/upstream/MoBL_ARMS_OpenSim_tutorial_33)")
+    parser.add_argument(
+        "--release",
+        metavar="DIR",
+        help="folder 'MoBL-ARMS Upper Extremity Model' (else $UPEXDYN_RELEASE, else "
+        "../shared/upstream/MoBL-ARMS Upper Extremity Model)",
+    )
+    parser.add_argument(
+        "--tutorial33",
+        metavar="DIR",
+        help="folder holding ModelFiles/ of the 2014 tutorial (else $UPEXDYN_TUTORIAL33, else "
+        "../shared/upstream/MoBL_ARMS_OpenSim_tutorial_33)",
+    )
 
 
 def cache_option(parser: argparse.ArgumentParser, what: str) -> None:
-    parser.add_argument("--cache", metavar="DIR",
-                        help=f"folder to keep {what} in between runs (else $UPEXDYN_CACHE, else ~/.cache/upexdyn-mj)")
+    parser.add_argument(
+        "--cache",
+        metavar="DIR",
+        help=f"folder to keep {what} in between runs (else $UPEXDYN_CACHE, else ~/.cache/upexdyn-mj)",
+    )
 
 
 def writable_folder(option: str, path: Path) -> Path:

@@ -21,40 +21,73 @@ __all__ = ["add_run_options", "parse_set", "parse_free", "execute"]
 def add_run_options(parser: argparse.ArgumentParser, *, duration: str, free: str) -> None:
     """--engine, --set, --free, --duration, --long, --timestep, --paths, --out, --overwrite, --pictures, --video,
     --geometry, the data folders and --cache."""
-    parser.add_argument("--engine", default="mujoco", choices=("mujoco", "opensim"),
-                        help="mujoco, or the same run in OpenSim 4.6 (slow)")
-    parser.add_argument("--set", action="append", default=[], metavar="COORD=VALUE",
-                        help="initial value, repeatable: degrees for rotational coordinates, else the "
-                             "coordinate's own unit (rad for the coupled wrist coordinates, m); must lie in the "
-                             "coordinate's range")
+    parser.add_argument(
+        "--engine",
+        default="mujoco",
+        choices=("mujoco", "opensim"),
+        help="mujoco, or the same run in OpenSim 4.6 (slow)",
+    )
+    parser.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="COORD=VALUE",
+        help="initial value, repeatable: degrees for rotational coordinates, else the "
+        "coordinate's own unit (rad for the coupled wrist coordinates, m); must lie in the "
+        "coordinate's range",
+    )
     parser.add_argument("--free", action="append", metavar="COORD", help=free)
     parser.add_argument("--duration", type=float, metavar="S", help=duration)
-    parser.add_argument("--long", action="store_true",
-                        help="allow a run without controls longer than 60 s simulated, and any run of more than "
-                             "a million steps (a driven run never goes past its controls)")
-    parser.add_argument("--timestep", type=float, metavar="S",
-                        help="MuJoCo RK4 step [s] (default: the experiment's; 1 ms without muscles, 0.5 ms for "
-                             "muscle runs that state none)")
-    parser.add_argument("--paths", choices=("opensim", "mujoco"),
-                        help="muscle paths in MuJoCo: opensim (OpenSim 4.6's own paths, computed by the path engine; "
-                             "exact, slower) or mujoco (the converter's fitted spatial tendons); default: the model's "
-                             "recorded choice (opensim for conversions by this version, mujoco for older ones)")
-    parser.add_argument("--path-evaluation", choices=("step", "stage"), default="step",
-                        help="with --paths opensim: compute each path once per RK4 step and carry it over to the "
-                             "step's other three evaluations (step), or at every evaluation (stage, 3-4 times slower)")
+    parser.add_argument(
+        "--long",
+        action="store_true",
+        help="allow a run without controls longer than 60 s simulated, and any run of more than "
+        "a million steps (a driven run never goes past its controls)",
+    )
+    parser.add_argument(
+        "--timestep",
+        type=float,
+        metavar="S",
+        help="MuJoCo RK4 step [s] (default: the experiment's; 1 ms without muscles, 0.5 ms for "
+        "muscle runs that state none)",
+    )
+    parser.add_argument(
+        "--paths",
+        choices=("opensim", "mujoco"),
+        help="muscle paths in MuJoCo: opensim (OpenSim 4.6's own paths, computed by the path engine; "
+        "exact, slower) or mujoco (the converter's fitted spatial tendons); default: the model's "
+        "recorded choice (opensim for conversions by this version, mujoco for older ones)",
+    )
+    parser.add_argument(
+        "--path-evaluation",
+        choices=("step", "stage"),
+        default="step",
+        help="with --paths opensim: compute each path once per RK4 step and carry it over to the "
+        "step's other three evaluations (step), or at every evaluation (stage, 3-4 times slower)",
+    )
     parser.add_argument("--out", default="results", metavar="DIR", help="results folder")
     parser.add_argument("--overwrite", action="store_true", help="replace the results of an earlier run")
-    parser.add_argument("--msl", metavar="FILE.msl",
-                        help="with a SIMM joint file as --model: its muscle file (default: the .msl of the same "
-                             "stem beside it, else the one its muscle_file line names)")
-    parser.add_argument("--pictures", action="store_true",
-                        help="also write start.png and end.png: the model at the run's first and last pose "
-                             "(made ready while the simulation runs; about 0.75 s more for a short run)")
-    parser.add_argument("--video", action="store_true",
-                        help="also write run.mp4: the run in real time, 30 frames per simulated second")
-    parser.add_argument("--geometry", metavar="DIR",
-                        help="a folder of bone meshes (.vtp, .stl, .obj) to look in before the model's own and "
-                             "UPEXDYN_GEOMETRY, for start.png, end.png and the video")
+    parser.add_argument(
+        "--msl",
+        metavar="FILE.msl",
+        help="with a SIMM joint file as --model: its muscle file (default: the .msl of the same "
+        "stem beside it, else the one its muscle_file line names)",
+    )
+    parser.add_argument(
+        "--pictures",
+        action="store_true",
+        help="also write start.png and end.png: the model at the run's first and last pose "
+        "(made ready while the simulation runs; about 0.75 s more for a short run)",
+    )
+    parser.add_argument(
+        "--video", action="store_true", help="also write run.mp4: the run in real time, 30 frames per simulated second"
+    )
+    parser.add_argument(
+        "--geometry",
+        metavar="DIR",
+        help="a folder of bone meshes (.vtp, .stl, .obj) to look in before the model's own and "
+        "UPEXDYN_GEOMETRY, for start.png, end.png and the video",
+    )
     data_options(parser)
     cache_option(parser, "fitted muscle-path conversions")
 
@@ -132,32 +165,48 @@ def _execute(request: Request, args: argparse.Namespace, model: Subject | None, 
         if drawn:
             painter.prepare(request.model_path(), request.muscle_file)
 
-    outcome = run(request, announce=lambda line: print(line, file=sys.stderr, flush=True), model=model,
-                  meanwhile=meanwhile)
-    write_outputs(outcome, directory, overwrite=args.overwrite, painter=painter, pictures=args.pictures,
-                  video=args.video, plotter=plotter)
+    outcome = run(
+        request, announce=lambda line: print(line, file=sys.stderr, flush=True), model=model, meanwhile=meanwhile
+    )
+    write_outputs(
+        outcome,
+        directory,
+        overwrite=args.overwrite,
+        painter=painter,
+        pictures=args.pictures,
+        video=args.video,
+        plotter=plotter,
+    )
     summarise(outcome.metrics, directory)
     return 0
 
 
 def summarise(metrics: dict, directory: Path) -> None:
-    print(f"{metrics['experiment']} [{metrics['family']}, {metrics['engine']}]: "
-          f"{metrics['sim_time_s']:g} s simulated in {metrics['wall_s']:.3f} s wall -> {directory}")
+    print(
+        f"{metrics['experiment']} [{metrics['family']}, {metrics['engine']}]: "
+        f"{metrics['sim_time_s']:g} s simulated in {metrics['wall_s']:.3f} s wall -> {directory}"
+    )
     if (load := metrics.get("machine_load")) and load["loaded"]:
-        print(f"  timed on a loaded machine: other processes used {load['others_cores']:.2f} of {load['cores']} "
-              "cores on average")
+        print(
+            f"  timed on a loaded machine: other processes used {load['others_cores']:.2f} of {load['cores']} "
+            "cores on average"
+        )
     for engine_note in metrics.get("engine_notes", []):
         print(f"  note: {engine_note}")
     note = metrics.get("opensim_reference", "")
     for name, scores in metrics["scores"].items():
         for key, s in scores.items():
             if s is not None:
-                print(f"  {name} vs {key}: RMSE {s['rmse_deg']:.4f} deg, max {s['max_abs_deg']:.4f} deg, "
-                      f"final {s['final_mean_deg']:.3f} vs {s['reference_final_mean_deg']:.3f} deg")
+                print(
+                    f"  {name} vs {key}: RMSE {s['rmse_deg']:.4f} deg, max {s['max_abs_deg']:.4f} deg, "
+                    f"final {s['final_mean_deg']:.3f} vs {s['reference_final_mean_deg']:.3f} deg"
+                )
             elif key == "opensim" and note.startswith("not run"):
                 print(f"  {name} vs {key}: {note}")
             else:
                 print(f"  {name} vs {key}: no reference")
         for key, s in metrics.get("opensim_scores", {}).get(name, {}).items():
-            print(f"  ({name}, {key.replace('_vs_', ' vs ')}: RMSE {s['rmse_deg']:.4f} deg, "
-                  f"max {s['max_abs_deg']:.4f} deg)")
+            print(
+                f"  ({name}, {key.replace('_vs_', ' vs ')}: RMSE {s['rmse_deg']:.4f} deg, "
+                f"max {s['max_abs_deg']:.4f} deg)"
+            )

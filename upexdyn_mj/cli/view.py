@@ -13,15 +13,19 @@ __all__ = ["add_command", "run_view"]
 
 def add_command(commands: argparse._SubParsersAction) -> None:
     view = commands.add_parser(
-        "view", help="open a model in MuJoCo's interactive viewer", formatter_class=HELP_FORMAT,
+        "view",
+        help="open a model in MuJoCo's interactive viewer",
+        formatter_class=HELP_FORMAT,
         description="Open an .osim file (converted on the fly, bone meshes where found) or a converted MJCF in "
-                    "MuJoCo's viewer, its restraints and muscles running (excitations from the viewer's control "
-                    "panel). Needs a display; without one, a run's --video or the report's pictures show the model.")
+        "MuJoCo's viewer, its restraints and muscles running (excitations from the viewer's control "
+        "panel). Needs a display; without one, a run's --video or the report's pictures show the model.",
+    )
     view.add_argument("model", help="an .osim file, a SIMM joint file (.jnt), a converted MJCF, or 'demo'")
     view.add_argument("--msl", metavar="FILE.msl", help="a SIMM joint file's muscle file (default: the one beside it)")
     view.add_argument("--geometry", metavar="DIR", help="a folder of bone meshes to look in first")
-    view.add_argument("--paths", choices=("opensim", "mujoco"),
-                      help="muscle paths (default: the model's recorded choice)")
+    view.add_argument(
+        "--paths", choices=("opensim", "mujoco"), help="muscle paths (default: the model's recorded choice)"
+    )
     view.set_defaults(handler=run_view)
 
 
@@ -37,8 +41,9 @@ def check_view_inputs(args: argparse.Namespace) -> None:
         if not path.is_file():
             raise InputError(f"{path}: no such model file")
         if path.suffix.lower() not in _VIEWABLE:
-            raise InputError(f"{path}: unknown model file type {path.suffix!r} (valid: {', '.join(_VIEWABLE)}, "
-                             "or 'demo')")
+            raise InputError(
+                f"{path}: unknown model file type {path.suffix!r} (valid: {', '.join(_VIEWABLE)}, or 'demo')"
+            )
     if args.msl:
         if not Path(args.msl).is_file():
             raise InputError(f"--msl {args.msl}: no such muscle file")
@@ -52,8 +57,10 @@ def run_view(args: argparse.Namespace) -> int:
 
     check_view_inputs(args)
     if not has_display():
-        raise InputError("no display to open the viewer on (DISPLAY and WAYLAND_DISPLAY are unset); on this "
-                         "machine use a run's --video, or the start and end pictures of a run or the report")
+        raise InputError(
+            "no display to open the viewer on (DISPLAY and WAYLAND_DISPLAY are unset); on this "
+            "machine use a run's --video, or the start and end pictures of a run or the report"
+        )
     import mujoco
     import mujoco.viewer
 

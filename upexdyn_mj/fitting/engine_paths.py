@@ -23,8 +23,13 @@ from upexdyn_mj.runtime.wraps.common import RESULT_SIZE, fresh_previous
 __all__ = ["sample_engine"]
 
 
-def sample_engine(model: mujoco.MjModel, info: ModelInfo, poses: Sequence[Mapping[str, float]],
-                  muscles: Sequence[str], coordinates: Sequence[str]) -> TendonSamples:
+def sample_engine(
+    model: mujoco.MjModel,
+    info: ModelInfo,
+    poses: Sequence[Mapping[str, float]],
+    muscles: Sequence[str],
+    coordinates: Sequence[str],
+) -> TendonSamples:
     """Lengths and moment arms at ``poses`` (independent values, rad or m; others 0) for ``muscles``."""
     tables = path_tables(model, list(muscles))
     n = max(len(tables.wraps), 1)
@@ -41,13 +46,40 @@ def sample_engine(model: mujoco.MjModel, info: ModelInfo, poses: Sequence[Mappin
         data.qpos[:] = qpos
         mujoco.mj_kinematics(model, data)
         for k in range(len(muscles)):
-            count, lengths[i, k] = compute_path(tables.paths[k], tables.points, tables.functions,
-                                                tables.coordinates, tables.wraps, tables.objects, data.qpos,
-                                                data.xpos, data.xmat, previous, wrap_length, entries, cache)
-            generalized_force(entries, count, tables.points, tables.functions, tables.coordinates, data.qpos,
-                              data.xpos, data.xmat, model.body_parentid, model.body_jntadr, model.body_jntnum,
-                              model.jnt_type, model.jnt_dofadr, data.xanchor, data.xaxis, cache, q)
+            count, lengths[i, k] = compute_path(
+                tables.paths[k],
+                tables.points,
+                tables.functions,
+                tables.coordinates,
+                tables.wraps,
+                tables.objects,
+                data.qpos,
+                data.xpos,
+                data.xmat,
+                previous,
+                wrap_length,
+                entries,
+                cache,
+            )
+            generalized_force(
+                entries,
+                count,
+                tables.points,
+                tables.functions,
+                tables.coordinates,
+                data.qpos,
+                data.xpos,
+                data.xmat,
+                model.body_parentid,
+                model.body_jntadr,
+                model.body_jntnum,
+                model.jnt_type,
+                model.jnt_dofadr,
+                data.xanchor,
+                data.xaxis,
+                cache,
+                q,
+            )
             arms[i, k] = maps @ q  # the power of a unit tension per unit coordinate speed: -dL/dc
     # no polyline of its own: the report judges OpenSim's samples by the MuJoCo tendon's (same points)
     return TendonSamples(list(muscles), list(coordinates), lengths, arms, np.full(lengths.shape, np.nan))
-

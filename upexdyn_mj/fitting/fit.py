@@ -54,8 +54,9 @@ _MAX_MOMENT_ARM_M = 0.08
 _MIN_SHARE = 0.1  # a wrap goes on every segment that gets at least this share of its wraps in OpenSim
 
 
-def fitting_poses(osim_path: Path, model: Model, n_random: int = 150, sweep_points: int = 15,
-                  seed: int = FIT_SEED) -> list[dict[str, float]]:
+def fitting_poses(
+    osim_path: Path, model: Model, n_random: int = 150, sweep_points: int = 15, seed: int = FIT_SEED
+) -> list[dict[str, float]]:
     """Random poses plus a sweep of every coordinate about the default pose [rad or m]."""
     base = {c: model.coordinate(c).default_value for c in model.independent_coordinates}
     poses = random_poses(model, n_random, seed)
@@ -86,9 +87,11 @@ def _choose_segments(model: Model, reference: opensim_engine.PathSamples) -> Pat
             elif not mine:
                 segment, hits = counter.most_common(1)[0]
                 other = owner.get(segment, (0, "nothing"))[1]
-                options.leave_out[(name, wrap)] = (f"wraps segment {segment + 1}-{segment + 2} at {hits} of {n} "
-                                                   f"poses, where {other} wraps more often; {other}'s fitted "
-                                                   "stand-in absorbs it")
+                options.leave_out[(name, wrap)] = (
+                    f"wraps segment {segment + 1}-{segment + 2} at {hits} of {n} "
+                    f"poses, where {other} wraps more often; {other}'s fitted "
+                    "stand-in absorbs it"
+                )
                 if other != "nothing":
                     options.fit.add((name, other))
             else:
@@ -96,14 +99,19 @@ def _choose_segments(model: Model, reference: opensim_engine.PathSamples) -> Pat
     return options
 
 
-def _targets(conversion: Conversion, mj_model: mujoco.MjModel, poses: list[dict[str, float]],
-             reference: opensim_engine.PathSamples) -> tuple[np.ndarray, np.ndarray]:
+def _targets(
+    conversion: Conversion,
+    mj_model: mujoco.MjModel,
+    poses: list[dict[str, float]],
+    reference: opensim_engine.PathSamples,
+) -> tuple[np.ndarray, np.ndarray]:
     """qpos (n, nq) and velocity maps (n, n_coordinate, nv) of the poses in the MuJoCo model."""
     return mujoco_paths.pose_arrays(mj_model, describe(conversion.spec), poses, reference.coordinates)
 
 
-def _length_errors_mm(conversion: Conversion, poses: list[dict[str, float]],
-                      reference: opensim_engine.PathSamples) -> dict[str, float]:
+def _length_errors_mm(
+    conversion: Conversion, poses: list[dict[str, float]], reference: opensim_engine.PathSamples
+) -> dict[str, float]:
     mj_model = compile_spec(conversion.spec)
     qpos, maps = _targets(conversion, mj_model, poses, reference)
     data = mujoco.MjData(mj_model)
@@ -115,18 +123,19 @@ def _length_errors_mm(conversion: Conversion, poses: list[dict[str, float]],
     return out
 
 
-def _choose_conditionals(model: Model, options: PathOptions, poses: list[dict[str, float]],
-                         reference: opensim_engine.PathSamples) -> dict[str, dict]:
+def _choose_conditionals(
+    model: Model, options: PathOptions, poses: list[dict[str, float]], reference: opensim_engine.PathSamples
+) -> dict[str, dict]:
     """Per muscle, keep, omit or slide each conditional point: every combination is built, the best kept."""
-    conditional = {p.name: [pt.name for pt in p.points if pt.active_range is not None]
-                   for p in _sampled(model, reference)}
+    conditional = {
+        p.name: [pt.name for pt in p.points if pt.active_range is not None] for p in _sampled(model, reference)
+    }
     most = max((len(v) for v in conditional.values()), default=0)
     if most == 0:
         return {}
     errors: dict[tuple[str, ...], dict[str, float]] = {}
     for combo in itertools.product(("active", "omit", "slide"), repeat=most):
-        trial = PathOptions(options.segments, options.constructions, dict(options.conditionals),
-                            options.leave_out)
+        trial = PathOptions(options.segments, options.constructions, dict(options.conditionals), options.leave_out)
         for path, points in conditional.items():
             for j, point in enumerate(points):
                 trial.conditionals[(path, point)] = combo[j]
@@ -135,19 +144,27 @@ def _choose_conditionals(model: Model, options: PathOptions, poses: list[dict[st
     for path, points in conditional.items():
         if not points:
             continue
-        combos = {c[:len(points)]: e[path] for c, e in errors.items()}
+        combos = {c[: len(points)]: e[path] for c, e in errors.items()}
         best = min(combos, key=combos.__getitem__)
         for point, choice in zip(points, best, strict=True):
             options.conditionals[(path, point)] = choice
-        chosen[path] = {"conditionals": dict(zip(points, best, strict=True)),
-                        "length_rms_mm_by_choice": {"/".join(c): round(v, 3) for c, v in combos.items()}}
+        chosen[path] = {
+            "conditionals": dict(zip(points, best, strict=True)),
+            "length_rms_mm_by_choice": {"/".join(c): round(v, 3) for c, v in combos.items()},
+        }
     return chosen
 
 
-def _fit(model: Model, conversion: Conversion, poses: list[dict[str, float]],
-         reference: opensim_engine.PathSamples, options: PathOptions,
-         progress: Callable[[str], None] | None, only: set[str] | None = None, bar: bool = False
-         ) -> dict[str, dict]:
+def _fit(
+    model: Model,
+    conversion: Conversion,
+    poses: list[dict[str, float]],
+    reference: opensim_engine.PathSamples,
+    options: PathOptions,
+    progress: Callable[[str], None] | None,
+    only: set[str] | None = None,
+    bar: bool = False,
+) -> dict[str, dict]:
     """Choose and fit every stand-in and kept conditional point; the results go into ``options``."""
     mj_model = compile_spec(conversion.spec)
     qpos, maps = _targets(conversion, mj_model, poses, reference)
@@ -160,23 +177,34 @@ def _fit(model: Model, conversion: Conversion, poses: list[dict[str, float]],
         if not any(w["fit"] for w in plan.wraps) and not conditional:
             continue
         k = reference.muscles.index(plan.tendon)
-        target = FitTarget(qpos.copy(), maps.copy(), reference.length_m[:, k], reference.moment_arm_m[:, k],
-                           {c: reference.poses[:, j] for j, c in enumerate(reference.coordinates)},
-                           tuple(reference.coordinates))
+        target = FitTarget(
+            qpos.copy(),
+            maps.copy(),
+            reference.length_m[:, k],
+            reference.moment_arm_m[:, k],
+            {c: reference.poses[:, j] for j, c in enumerate(reference.coordinates)},
+            tuple(reference.coordinates),
+        )
         assert reference.wrapping is not None
-        wraps = {w.wrap_object: np.array([any(o == w.wrap_object for o, _ in pose[k]) for pose in reference.wrapping])
-                 for w in path.wraps}
-        out[plan.tendon] = fit_stand_ins(model, conversion.body_frames, _only_tendon(conversion.spec, plan.tendon),
-                                         plan, target, options, wraps)
+        wraps = {
+            w.wrap_object: np.array([any(o == w.wrap_object for o, _ in pose[k]) for pose in reference.wrapping])
+            for w in path.wraps
+        }
+        out[plan.tendon] = fit_stand_ins(
+            model, conversion.body_frames, _only_tendon(conversion.spec, plan.tendon), plan, target, options, wraps
+        )
         if progress:
             e = out[plan.tendon]
-            progress(f"{plan.tendon}: {e['error_writer_mm']:.2f} -> {e['error_chosen_mm']:.2f} -> "
-                     f"{e['error_fitted_mm']:.2f} mm")
+            progress(
+                f"{plan.tendon}: {e['error_writer_mm']:.2f} -> {e['error_chosen_mm']:.2f} -> "
+                f"{e['error_fitted_mm']:.2f} mm"
+            )
     return out
 
 
-def _fit_native_where_needed(model: Model, options: PathOptions, poses: list[dict[str, float]],
-                             reference: opensim_engine.PathSamples) -> None:
+def _fit_native_where_needed(
+    model: Model, options: PathOptions, poses: list[dict[str, float]], reference: opensim_engine.PathSamples
+) -> None:
     """Also fit the native wraps of muscles the writer leaves more than 0.5 mm off.
 
     Their geometry is exact, but OpenSim wraps several objects on one segment,
@@ -192,14 +220,26 @@ def _fit_native_where_needed(model: Model, options: PathOptions, poses: list[dic
 
 
 def _copy(options: PathOptions) -> PathOptions:
-    return PathOptions(segments=dict(options.segments), constructions=dict(options.constructions),
-                       conditionals=dict(options.conditionals), leave_out=dict(options.leave_out),
-                       fit=set(options.fit), locations=dict(options.locations), slides=dict(options.slides))
+    return PathOptions(
+        segments=dict(options.segments),
+        constructions=dict(options.constructions),
+        conditionals=dict(options.conditionals),
+        leave_out=dict(options.leave_out),
+        fit=set(options.fit),
+        locations=dict(options.locations),
+        slides=dict(options.slides),
+    )
 
 
-def _try_sliding(model: Model, options: PathOptions, poses: list[dict[str, float]],
-                 reference: opensim_engine.PathSamples, fitted: dict[str, dict], chosen: dict[str, dict],
-                 progress: Callable[[str], None] | None) -> None:
+def _try_sliding(
+    model: Model,
+    options: PathOptions,
+    poses: list[dict[str, float]],
+    reference: opensim_engine.PathSamples,
+    fitted: dict[str, dict],
+    chosen: dict[str, dict],
+    progress: Callable[[str], None] | None,
+) -> None:
     """Refit every muscle with conditional points as sliding points; keep that where it fits better.
 
     The choice among keep/omit/slide is made before fitting, when a slide is
@@ -213,15 +253,24 @@ def _try_sliding(model: Model, options: PathOptions, poses: list[dict[str, float
             if point.active_range is not None:
                 trial.conditionals[(path.name, point.name)] = "slide"
                 muscles.add(path.name)
-    kept = _keep_if_better(model, options, trial, muscles, poses, reference, fitted, "sliding conditional points",
-                           progress)
+    kept = _keep_if_better(
+        model, options, trial, muscles, poses, reference, fitted, "sliding conditional points", progress
+    )
     for name in kept:
         chosen.setdefault(name, {})["conditionals"] = {k[1]: v for k, v in trial.conditionals.items() if k[0] == name}
 
 
-def _keep_if_better(model: Model, options: PathOptions, trial: PathOptions, muscles: set[str],
-                    poses: list[dict[str, float]], reference: opensim_engine.PathSamples, fitted: dict[str, dict],
-                    label: str, progress: Callable[[str], None] | None) -> list[str]:
+def _keep_if_better(
+    model: Model,
+    options: PathOptions,
+    trial: PathOptions,
+    muscles: set[str],
+    poses: list[dict[str, float]],
+    reference: opensim_engine.PathSamples,
+    fitted: dict[str, dict],
+    label: str,
+    progress: Callable[[str], None] | None,
+) -> list[str]:
     """Fit ``muscles`` under ``trial``; copy a muscle's choices into ``options`` where they fit better."""
     if not muscles:
         return []
@@ -262,12 +311,14 @@ def _only_tendon(spec: mujoco.MjSpec, tendon: str) -> mujoco.MjModel:
     return compile_spec(single)
 
 
-def _mask_invalid(conversion: Conversion, poses: list[dict[str, float]], reference: opensim_engine.PathSamples
-                  ) -> dict[str, int]:
+def _mask_invalid(
+    conversion: Conversion, poses: list[dict[str, float]], reference: opensim_engine.PathSamples
+) -> dict[str, int]:
     """Set reference samples OpenSim got wrong to NaN (see :func:`valid_reference`); counts per muscle."""
     mj_model = compile_spec(conversion.spec)
-    mine = mujoco_paths.sample_tendons(mj_model, describe(conversion.spec), poses, reference.muscles,
-                                     reference.coordinates)
+    mine = mujoco_paths.sample_tendons(
+        mj_model, describe(conversion.spec), poses, reference.muscles, reference.coordinates
+    )
     valid = valid_reference(reference.length_m, mine.straight_m, reference.suspect)
     reference.length_m[~valid] = np.nan
     reference.moment_arm_m[~valid] = np.nan
@@ -277,17 +328,35 @@ def _mask_invalid(conversion: Conversion, poses: list[dict[str, float]], referen
     return {name: int((~valid[:, k]).sum()) for k, name in enumerate(reference.muscles) if (~valid[:, k]).any()}
 
 
-def fit_paths(osim_path: Path, *, cache_dir: Path | None = None, fit: bool = True,
-              progress: Callable[[str], None] | None = None,
-              show_progress: bool = False, msl: Path | None = None) -> tuple[Conversion, PathFit]:
+def fit_paths(
+    osim_path: Path,
+    *,
+    cache_dir: Path | None = None,
+    fit: bool = True,
+    progress: Callable[[str], None] | None = None,
+    show_progress: bool = False,
+    msl: Path | None = None,
+) -> tuple[Conversion, PathFit]:
     """Read ``osim_path`` and write its MJCF, paths chosen and fitted against OpenSim 4.6 (:func:`fit_model_paths`)."""
-    return fit_model_paths(read_model(osim_path, msl=msl), osim_path, cache_dir=cache_dir, fit=fit, progress=progress,
-                           show_progress=show_progress)
+    return fit_model_paths(
+        read_model(osim_path, msl=msl),
+        osim_path,
+        cache_dir=cache_dir,
+        fit=fit,
+        progress=progress,
+        show_progress=show_progress,
+    )
 
 
-def fit_model_paths(model: Model, osim_path: Path, *, cache_dir: Path | None = None, fit: bool = True,
-                    progress: Callable[[str], None] | None = None,
-                    show_progress: bool = False) -> tuple[Conversion, PathFit]:
+def fit_model_paths(
+    model: Model,
+    osim_path: Path,
+    *,
+    cache_dir: Path | None = None,
+    fit: bool = True,
+    progress: Callable[[str], None] | None = None,
+    show_progress: bool = False,
+) -> tuple[Conversion, PathFit]:
     """Write ``model`` (read from ``osim_path``, which OpenSim 4.6 loads for the reference) as MJCF, its paths
     chosen and fitted against OpenSim 4.6.
 
@@ -302,8 +371,9 @@ def fit_model_paths(model: Model, osim_path: Path, *, cache_dir: Path | None = N
         return write_mjcf(model), report
     start = time.perf_counter()
     poses = fitting_poses(osim_path, model)
-    reference = opensim_engine.path_samples(osim_path, poses, wrapping=True, method="finite_difference",
-                                           cache_dir=cache_dir, progress=show_progress)
+    reference = opensim_engine.path_samples(
+        osim_path, poses, wrapping=True, method="finite_difference", cache_dir=cache_dir, progress=show_progress
+    )
     report.poses, report.opensim_s = len(poses), time.perf_counter() - start
     start = time.perf_counter()
     options = _choose_segments(model, reference)
@@ -318,8 +388,10 @@ def fit_model_paths(model: Model, osim_path: Path, *, cache_dir: Path | None = N
     conversion = write_mjcf(model, paths=options)
     for path in model.paths:
         if path.name not in reference.muscles:
-            report.muscles[path.name] = {"not_fitted": f"OpenSim 4.6 returned no samples of this {path.owner_kind}'s "
-                                                       "path; its tendon is as the writer places it"}
+            report.muscles[path.name] = {
+                "not_fitted": f"OpenSim 4.6 returned no samples of this {path.owner_kind}'s "
+                "path; its tendon is as the writer places it"
+            }
     for name in reference.muscles:
         entry = {**chosen.get(name, {}), **fitted.get(name, {})}
         if name in invalid:

@@ -36,8 +36,9 @@ class TendonSamples:
     """(n_pose, n_tendon) length of the polyline through the tendon's sites, wraps ignored"""
 
 
-def joint_velocity_maps(model: mujoco.MjModel, info: ModelInfo, qpos: Mapping[str, float],
-                         coordinates: Sequence[str]) -> np.ndarray:
+def joint_velocity_maps(
+    model: mujoco.MjModel, info: ModelInfo, qpos: Mapping[str, float], coordinates: Sequence[str]
+) -> np.ndarray:
     """(n_coordinate, nv): d qvel / d coordinate at the pose ``qpos`` (by joint name)."""
     out = np.zeros((len(coordinates), model.nv))
     column = {name: k for k, name in enumerate(coordinates)}
@@ -60,12 +61,13 @@ def _dense_tendon_jacobian(model: mujoco.MjModel, data: mujoco.MjData) -> np.nda
     dense = np.zeros((model.ntendon, model.nv))
     for t in range(model.ntendon):
         start, count = model.ten_J_rowadr[t], model.ten_J_rownnz[t]
-        dense[t, model.ten_J_colind[start:start + count]] = data.ten_J[start:start + count]
+        dense[t, model.ten_J_colind[start : start + count]] = data.ten_J[start : start + count]
     return dense
 
 
-def pose_arrays(model: mujoco.MjModel, info: ModelInfo, poses: Sequence[Mapping[str, float]],
-                coordinates: Sequence[str]) -> tuple[np.ndarray, np.ndarray]:
+def pose_arrays(
+    model: mujoco.MjModel, info: ModelInfo, poses: Sequence[Mapping[str, float]], coordinates: Sequence[str]
+) -> tuple[np.ndarray, np.ndarray]:
     """qpos (n, nq) of ``poses`` (independent values, rad or m; others 0) and the velocity maps
     (n, n_coordinate, nv) of :func:`joint_velocity_maps` there."""
     qpos = np.zeros((len(poses), model.nq))
@@ -78,8 +80,13 @@ def pose_arrays(model: mujoco.MjModel, info: ModelInfo, poses: Sequence[Mapping[
     return qpos, maps
 
 
-def sample_tendons(model: mujoco.MjModel, info: ModelInfo, poses: Sequence[Mapping[str, float]],
-                   tendons: Sequence[str] | None = None, coordinates: Sequence[str] | None = None) -> TendonSamples:
+def sample_tendons(
+    model: mujoco.MjModel,
+    info: ModelInfo,
+    poses: Sequence[Mapping[str, float]],
+    tendons: Sequence[str] | None = None,
+    coordinates: Sequence[str] | None = None,
+) -> TendonSamples:
     """Lengths and moment arms at ``poses`` (independent coordinate values, rad or m; others 0)."""
     names = list(tendons) if tendons is not None else [model.tendon(i).name for i in range(model.ntendon)]
     coords = list(coordinates) if coordinates is not None else list(info.independent)
@@ -115,8 +122,9 @@ def _tendon_sites(model: mujoco.MjModel, tendon: int) -> list[int]:
 MAX_DETOUR_M = 0.07
 
 
-def valid_reference(reference_length_m: np.ndarray, straight_m: np.ndarray,
-                    suspect: np.ndarray | None = None) -> np.ndarray:
+def valid_reference(
+    reference_length_m: np.ndarray, straight_m: np.ndarray, suspect: np.ndarray | None = None
+) -> np.ndarray:
     """Where a reference length is believable: finite and at most 7 cm longer than the straight path.
 
     OpenSim 4.6's wrapping sometimes fails: an ellipsoid returns wrap points

@@ -20,8 +20,9 @@ Ranges = Mapping[str, tuple[float, float]]
 Source = Model | str | os.PathLike[str] | Ranges
 
 
-def coordinate_ranges(model: Model | str | os.PathLike[str], *, include_locked: bool = False
-                      ) -> dict[str, tuple[float, float]]:
+def coordinate_ranges(
+    model: Model | str | os.PathLike[str], *, include_locked: bool = False
+) -> dict[str, tuple[float, float]]:
     """Independent coordinate -> (min, max), rad or m, clipped to +-pi; the coordinates the file locks
     (MoBL-ARMS: r_z) are left out unless asked for. Order: the file's coordinate order."""
     if not isinstance(model, Model):
@@ -29,8 +30,11 @@ def coordinate_ranges(model: Model | str | os.PathLike[str], *, include_locked: 
 
         model = read_model(model)
     independent = set(model.independent_coordinates)
-    return {c.name: (max(c.range[0], -np.pi), min(c.range[1], np.pi)) for c in model.coordinates
-            if c.name in independent and (include_locked or not c.locked)}
+    return {
+        c.name: (max(c.range[0], -np.pi), min(c.range[1], np.pi))
+        for c in model.coordinates
+        if c.name in independent and (include_locked or not c.locked)
+    }
 
 
 def _ranges(source: Source) -> dict[str, tuple[float, float]]:
@@ -39,13 +43,15 @@ def _ranges(source: Source) -> dict[str, tuple[float, float]]:
     return coordinate_ranges(source)
 
 
-def sweep_poses(source: Source, base_pose: Mapping[str, float], points: int = 30
-                ) -> list[tuple[str, dict[str, float]]]:
+def sweep_poses(source: Source, base_pose: Mapping[str, float], points: int = 30) -> list[tuple[str, dict[str, float]]]:
     """1-D sweeps: for each coordinate of ``source`` (a model or its file, through
     :func:`coordinate_ranges`, or name -> (min, max)), ``points`` evenly spaced
     values over its range, the others at ``base_pose``."""
-    return [(name, {**base_pose, name: float(v)})
-            for name, (lo, hi) in _ranges(source).items() for v in np.linspace(lo, hi, points)]
+    return [
+        (name, {**base_pose, name: float(v)})
+        for name, (lo, hi) in _ranges(source).items()
+        for v in np.linspace(lo, hi, points)
+    ]
 
 
 def random_poses(source: Source, n: int, seed: int) -> list[dict[str, float]]:

@@ -30,9 +30,14 @@ CHUNK_S = 0.25
 """simulated time per rollout call: a failed run is found within this much of its failure"""
 
 
-def rollout_in_chunks(model: mujoco.MjModel, data: mujoco.MjData, state0: np.ndarray,
-                       controls: np.ndarray | None, nstep: int,
-                       progress: Callable[[float], None] | None = None) -> tuple[np.ndarray, tuple[str, ...]]:
+def rollout_in_chunks(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    state0: np.ndarray,
+    controls: np.ndarray | None,
+    nstep: int,
+    progress: Callable[[float], None] | None = None,
+) -> tuple[np.ndarray, tuple[str, ...]]:
     """``state0`` and the ``nstep`` states after it, rolled out :data:`CHUNK_S` of simulated time at a time,
     so that a run MuJoCo resets is given up soon after, not at its end, with what went wrong
     (:func:`upexdyn_mj.harness.instability.diagnose`) in its :class:`SimulationFailed`; and a note for each
@@ -50,7 +55,7 @@ def rollout_in_chunks(model: mujoco.MjModel, data: mujoco.MjData, state0: np.nda
     interrupts.reached(state0[0])  # where an interrupted run says it stopped
     for first in range(0, nstep, per_chunk):
         steps = min(per_chunk, nstep - first)
-        chunk_controls = None if controls is None else controls[None, first:first + steps]
+        chunk_controls = None if controls is None else controls[None, first : first + steps]
         states, reset_at = _chunk(model, data, start, chunk_controls, steps, warmstart)
         at_every_stage: Callable[[], AbstractContextManager[None]] = nullcontext
         if reset_at is not None and _engine_once_per_step(data):
@@ -62,9 +67,11 @@ def rollout_in_chunks(model: mujoco.MjModel, data: mujoco.MjData, state0: np.nda
             with at_every_stage():
                 states, reset_at = _chunk(model, data, start, chunk_controls, steps, warmstart)
             if reset_at is None:
-                notes.append(f"with the path engine once per step MuJoCo reset the run after t = {failed_s:.4f} s; "
-                             f"the {steps * model.opt.timestep:g} s from t = {start[0]:.4f} s were run again "
-                             "computing every stage, then once per step again")
+                notes.append(
+                    f"with the path engine once per step MuJoCo reset the run after t = {failed_s:.4f} s; "
+                    f"the {steps * model.opt.timestep:g} s from t = {start[0]:.4f} s were run again "
+                    "computing every stage, then once per step again"
+                )
         parts.append(states)
         if reset_at is not None:
             ran = np.vstack(parts)
@@ -81,8 +88,14 @@ def rollout_in_chunks(model: mujoco.MjModel, data: mujoco.MjData, state0: np.nda
     return np.vstack(parts), tuple(notes)
 
 
-def _chunk(model: mujoco.MjModel, data: mujoco.MjData, start: np.ndarray, controls: np.ndarray | None,
-           steps: int, warmstart: np.ndarray | None) -> tuple[np.ndarray, int | None]:
+def _chunk(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    start: np.ndarray,
+    controls: np.ndarray | None,
+    steps: int,
+    warmstart: np.ndarray | None,
+) -> tuple[np.ndarray, int | None]:
     """The ``steps`` states after ``start``, and the index among them of the first after a reset (``steps``:
     a bad control in the last step), or None where MuJoCo reset nothing."""
     states, _ = rollout.rollout(model, data, start, controls, nstep=steps, initial_warmstart=warmstart)

@@ -90,8 +90,9 @@ def _read_csv(path: Path) -> Trajectory:
         raise InputError(f"{path}: non-numeric value ({error})") from None
     if data.ndim != 2 or data.shape[1] != len(rows[0]):
         raise InputError(f"{path}: rows do not match the {len(rows[0])} header columns")
-    coordinates = {label[:-len(_CSV_SUFFIX)]: data[:, j] for j, label in enumerate(rows[0])
-                   if j and label.endswith(_CSV_SUFFIX)}
+    coordinates = {
+        label[: -len(_CSV_SUFFIX)]: data[:, j] for j, label in enumerate(rows[0]) if j and label.endswith(_CSV_SUFFIX)
+    }
     return Trajectory(path, data[:, 0], coordinates)
 
 
@@ -103,15 +104,24 @@ def compare(first: Trajectory, second: Trajectory) -> Comparison:
     """
     common = [c for c in second.coordinates if c in first.coordinates]
     if not common:
-        raise InputError(f"{first.source} and {second.source} have no coordinate in common "
-                         f"({sorted(first.coordinates)} vs {sorted(second.coordinates)})")
+        raise InputError(
+            f"{first.source} and {second.source} have no coordinate in common "
+            f"({sorted(first.coordinates)} vs {sorted(second.coordinates)})"
+        )
     start = max(first.time_s[0], second.time_s[0])
     end = min(first.time_s[-1], second.time_s[-1])
     if not end > start:
-        raise InputError(f"{first.source} ({first.time_s[0]:g}-{first.time_s[-1]:g} s) and {second.source} "
-                         f"({second.time_s[0]:g}-{second.time_s[-1]:g} s) share no time span")
+        raise InputError(
+            f"{first.source} ({first.time_s[0]:g}-{first.time_s[-1]:g} s) and {second.source} "
+            f"({second.time_s[0]:g}-{second.time_s[-1]:g} s) share no time span"
+        )
     keep = (second.time_s >= start - 1e-9) & (second.time_s <= end + 1e-9)
-    scores = {c: score(first.time_s, first.coordinates[c], second.time_s[keep], second.coordinates[c][keep])
-              for c in common}
-    return Comparison((float(start), float(end)), scores,
-                      sorted(set(first.coordinates) - set(common)), sorted(set(second.coordinates) - set(common)))
+    scores = {
+        c: score(first.time_s, first.coordinates[c], second.time_s[keep], second.coordinates[c][keep]) for c in common
+    }
+    return Comparison(
+        (float(start), float(end)),
+        scores,
+        sorted(set(first.coordinates) - set(common)),
+        sorted(set(second.coordinates) - set(common)),
+    )

@@ -82,8 +82,10 @@ class Controls:
     @property
     def span_s(self) -> tuple[float, float]:
         """The earliest and latest node time of any curve [s]."""
-        return (min(float(c.time_s[0]) for c in self.curves.values()),
-                max(float(c.time_s[-1]) for c in self.curves.values()))
+        return (
+            min(float(c.time_s[0]) for c in self.curves.values()),
+            max(float(c.time_s[-1]) for c in self.curves.values()),
+        )
 
     def at(self, t_s: float | np.ndarray, actuators: Sequence[str]) -> np.ndarray:
         """Controls of ``actuators`` at times ``t_s``: shape ``(len(t_s), len(actuators))``; an actuator
@@ -95,8 +97,7 @@ class Controls:
                 out[:, k] = self.curves[name].at(t)
         return out
 
-    def check(self, actuators: Iterable[str], start_s: float, end_s: float, *,
-              beyond_s: float = 0.02) -> None:
+    def check(self, actuators: Iterable[str], start_s: float, end_s: float, *, beyond_s: float = 0.02) -> None:
         """:class:`InputError` for a control that names no actuator, or a run outside the controls' span.
 
         OpenSim ignores a control that matches no actuator; here it is an error, since a
@@ -106,12 +107,15 @@ class Controls:
         """
         known = set(actuators)
         if unknown := sorted(set(self.curves) - known):
-            raise InputError(f"{self.source}: control {unknown[0]!r} names no actuator of the model; "
-                             f"actuators: {', '.join(sorted(known))}")
+            raise InputError(
+                f"{self.source}: control {unknown[0]!r} names no actuator of the model; "
+                f"actuators: {', '.join(sorted(known))}"
+            )
         first, last = self.span_s
         if start_s < first - beyond_s or end_s > last + beyond_s:
-            raise InputError(f"{self.source}: the controls span {first:g}-{last:g} s, shorter than the run "
-                             f"({start_s:g}-{end_s:g} s)")
+            raise InputError(
+                f"{self.source}: the controls span {first:g}-{last:g} s, shorter than the run ({start_s:g}-{end_s:g} s)"
+            )
 
 
 _READ: dict[tuple[Path, int, int], Controls] = {}
@@ -151,8 +155,9 @@ def _increasing(path: Path, where: str, time_s: np.ndarray) -> None:
         raise InputError(f"{path}: {where}: no nodes")
     if np.any(np.diff(time_s) <= 0):
         k = int(np.argmax(np.diff(time_s) <= 0)) + 1
-        raise InputError(f"{path}: {where}: time is not increasing at node {k} "
-                         f"({time_s[k - 1]:g} s then {time_s[k]:g} s)")
+        raise InputError(
+            f"{path}: {where}: time is not increasing at node {k} ({time_s[k - 1]:g} s then {time_s[k]:g} s)"
+        )
 
 
 def _from_storage(path: Path) -> dict[str, ControlCurve]:
@@ -189,8 +194,9 @@ def _number(path: Path, element: etree._Element, tag: str, default: float) -> fl
     except ValueError as exc:
         raise InputError(f"{path}: {element.getroottree().getpath(found)}: not a number: {found.text!r}") from exc
     if not math.isfinite(value):
-        raise InputError(f"{path}: {element.getroottree().getpath(found)}: {found.text.strip()!r} is not a finite "
-                         "number")
+        raise InputError(
+            f"{path}: {element.getroottree().getpath(found)}: {found.text.strip()!r} is not a finite number"
+        )
     return value
 
 
@@ -228,9 +234,16 @@ def _from_xml(path: Path) -> dict[str, ControlCurve]:
             for kind in ("min", "max"):
                 if len((bound := _nodes(path, control, f"{kind}_nodes", where))[0]):
                     bounds[kind] = bound
-            curve = ControlCurve(name, time_s, value, _flag(control, "use_steps", False),
-                                 _flag(control, "extrapolate", True), _number(path, control, "default_min", 0.0),
-                                 _number(path, control, "default_max", 1.0), bounds)
+            curve = ControlCurve(
+                name,
+                time_s,
+                value,
+                _flag(control, "use_steps", False),
+                _flag(control, "extrapolate", True),
+                _number(path, control, "default_min", 0.0),
+                _number(path, control, "default_max", 1.0),
+                bounds,
+            )
         else:
             raise InputError(f"{path}: {where}: <{control.tag}> is not supported (ControlLinear, ControlConstant)")
         curves[_actuator(name)] = curve

@@ -31,8 +31,16 @@ BEYOND_CONTROLS_S = 0.02
 """[s] a run may end this far past its controls' last node (:meth:`Controls.check`)"""
 
 
-def check_duration(start_s: float, duration_s: float, *, given: str, controls: Path | None, step_s: float | None,
-                   mujoco: bool, long: bool) -> None:
+def check_duration(
+    start_s: float,
+    duration_s: float,
+    *,
+    given: str,
+    controls: Path | None,
+    step_s: float | None,
+    mujoco: bool,
+    long: bool,
+) -> None:
     """:class:`InputError` for a run of ``duration_s`` from ``start_s`` [s] longer than its ``controls`` cover,
     or, without controls, longer than :data:`MAX_SIMULATED_S`, or (in MuJoCo, at ``step_s``, None: the
     default) of more than :data:`MAX_STEPS` steps, unless ``long``; ``given`` names the option or file the
@@ -40,13 +48,19 @@ def check_duration(start_s: float, duration_s: float, *, given: str, controls: P
     if controls is not None:
         last = read_controls(controls).span_s[1]
         if start_s + duration_s > last + BEYOND_CONTROLS_S:
-            raise InputError(f"{given}: the run would end at {start_s + duration_s:g} s, past the end of its "
-                             f"controls {controls} at {last:g} s; at most {last + BEYOND_CONTROLS_S - start_s:.6g} s "
-                             f"from the start at {start_s:g} s")
+            raise InputError(
+                f"{given}: the run would end at {start_s + duration_s:g} s, past the end of its "
+                f"controls {controls} at {last:g} s; at most {last + BEYOND_CONTROLS_S - start_s:.6g} s "
+                f"from the start at {start_s:g} s"
+            )
     elif duration_s > MAX_SIMULATED_S and not long:
-        raise InputError(f"{given}: longer than {MAX_SIMULATED_S:g} s of simulated time, the most a run without "
-                         "time-limited inputs takes unless --long is given")
+        raise InputError(
+            f"{given}: longer than {MAX_SIMULATED_S:g} s of simulated time, the most a run without "
+            "time-limited inputs takes unless --long is given"
+        )
     step = step_s or SMALLEST_DEFAULT_STEP_S
     if mujoco and duration_s / step > MAX_STEPS and not long:
-        raise InputError(f"{given} at a step of {step:g} s: {duration_s / step:,.0f} steps, more than the "
-                         f"{MAX_STEPS:,} a run takes unless --long is given (each step's state is kept in memory)")
+        raise InputError(
+            f"{given} at a step of {step:g} s: {duration_s / step:,.0f} steps, more than the "
+            f"{MAX_STEPS:,} a run takes unless --long is given (each step's state is kept in memory)"
+        )

@@ -9,8 +9,20 @@ from pathlib import Path
 from upexdyn_mj.config import data_root, experiments_dir, read_toml
 from upexdyn_mj.errors import DataNotFound, InputError
 
-__all__ = ["Family", "Experiment", "load_family", "load_experiment", "family_names", "JOINT_EXPERIMENTS",
-           "MUSCLE_MODULES", "MUSCLES", "experiment_name", "EMG_EXPERIMENTS", "REACH_EXPERIMENT", "stock_experiments"]
+__all__ = [
+    "Family",
+    "Experiment",
+    "load_family",
+    "load_experiment",
+    "family_names",
+    "JOINT_EXPERIMENTS",
+    "MUSCLE_MODULES",
+    "MUSCLES",
+    "experiment_name",
+    "EMG_EXPERIMENTS",
+    "REACH_EXPERIMENT",
+    "stock_experiments",
+]
 
 JOINT_EXPERIMENTS = {"shoulder": "module1_shoulder", "elbow": "module1_elbow", "wrist": "module1_wrist"}
 EMG_EXPERIMENTS = {"shoulder": "module4_shoulder", "elbow": "module4_elbow", "wrist": "module4_wrist"}
@@ -21,18 +33,35 @@ MUSCLE_MODULES = {"none": 1, "passive": 2, "identical": 3}
 # key -> (required, types); bool is excluded from numbers on purpose (true is no duration)
 _NUMBER = (int, float)
 _EXPERIMENT_KEYS: dict[str, tuple[bool, tuple[type, ...]]] = {
-    "name": (True, (str,)), "module": (True, (int,)), "description": (False, (str,)), "model": (True, (str,)),
-    "free": (True, (list,)), "pose": (False, (dict,)), "duration_s": (True, _NUMBER), "muscles": (False, (str,)),
-    "published": (False, (str,)), "opensim_reference": (False, (dict,)), "initial_activation": (False, _NUMBER),
-    "timestep_s": (False, _NUMBER), "controls": (False, (str,)), "states": (False, (str,)),
-    "start_s": (False, _NUMBER), "tracked": (False, (str,)), "regression": (False, (dict,)),
+    "name": (True, (str,)),
+    "module": (True, (int,)),
+    "description": (False, (str,)),
+    "model": (True, (str,)),
+    "free": (True, (list,)),
+    "pose": (False, (dict,)),
+    "duration_s": (True, _NUMBER),
+    "muscles": (False, (str,)),
+    "published": (False, (str,)),
+    "opensim_reference": (False, (dict,)),
+    "initial_activation": (False, _NUMBER),
+    "timestep_s": (False, _NUMBER),
+    "controls": (False, (str,)),
+    "states": (False, (str,)),
+    "start_s": (False, _NUMBER),
+    "tracked": (False, (str,)),
+    "regression": (False, (dict,)),
 }
 _REFERENCE_KEYS: dict[str, tuple[bool, tuple[type, ...]]] = {"without": (True, (list,)), "why": (True, (str,))}
 _REGRESSION_KEYS: dict[str, tuple[bool, tuple[type, ...]]] = {"rmse_deg": (True, (dict,)), "why": (True, (str,))}
 _FAMILY_KEYS: dict[str, tuple[bool, tuple[type, ...]]] = {
-    "root": (True, (str,)), "folder": (True, (str,)), "results": (False, (str,)),
-    "coupled_in_degrees": (False, (bool,)), "models": (True, (dict,)), "aliases": (False, (dict,)),
-    "inputs": (False, (str,)), "inputs_from": (False, (str,)),
+    "root": (True, (str,)),
+    "folder": (True, (str,)),
+    "results": (False, (str,)),
+    "coupled_in_degrees": (False, (bool,)),
+    "models": (True, (dict,)),
+    "aliases": (False, (dict,)),
+    "inputs": (False, (str,)),
+    "inputs_from": (False, (str,)),
 }
 MUSCLES = ("none", "passive", "driven")
 """none: no muscle force; passive: excitation 0; driven: excitations from the experiment's controls"""
@@ -77,8 +106,9 @@ class Family:
                 return path
             looked.append(str(path))
             family = load_family(family.inputs_from) if family.inputs_from else None
-        raise DataNotFound(f"input file {template!r} of family {self.name} not found: looked for "
-                           f"{' and '.join(looked)}")
+        raise DataNotFound(
+            f"input file {template!r} of family {self.name} not found: looked for {' and '.join(looked)}"
+        )
 
     def _base(self, release: str | None, tutorial33: str | None) -> Path:
         override = {"release": release, "tutorial33": tutorial33}.get(self.root)
@@ -140,8 +170,7 @@ def _check_keys(path: Path, where: str, table: dict, schema: dict[str, tuple[boo
             continue
         value = table[key]
         if not isinstance(value, types) or (isinstance(value, bool) and bool not in types):
-            raise InputError(f"{prefix} {key!r} must be {' or '.join(t.__name__ for t in types)}, "
-                             f"got {value!r}")
+            raise InputError(f"{prefix} {key!r} must be {' or '.join(t.__name__ for t in types)}, got {value!r}")
 
 
 def family_names() -> list[str]:
@@ -157,9 +186,17 @@ def load_family(name: str) -> Family:
     _check_keys(path, f"[{name}]", raw, _FAMILY_KEYS)
     if raw.get("inputs_from") and raw["inputs_from"] not in families:
         raise InputError(f"{path}: [{name}] inputs_from names no family: {raw['inputs_from']!r}")
-    return Family(name, raw["root"], raw["folder"], raw.get("results", ""), raw.get("coupled_in_degrees", False),
-                  dict(raw["models"]), dict(raw.get("aliases", {})), raw.get("inputs", ""),
-                  raw.get("inputs_from", ""))
+    return Family(
+        name,
+        raw["root"],
+        raw["folder"],
+        raw.get("results", ""),
+        raw.get("coupled_in_degrees", False),
+        dict(raw["models"]),
+        dict(raw.get("aliases", {})),
+        raw.get("inputs", ""),
+        raw.get("inputs_from", ""),
+    )
 
 
 def load_experiment(name: str) -> Experiment:
@@ -180,8 +217,10 @@ def load_experiment(name: str) -> Experiment:
     if muscles not in MUSCLES:
         raise InputError(f"{path}: muscles must be one of {', '.join(MUSCLES)}, got {muscles!r}")
     if (muscles == "driven") != bool(raw.get("controls")):
-        raise InputError(f"{path}: a 'driven' experiment names its controls, and only it: muscles = {muscles!r}, "
-                         f"controls = {raw.get('controls', '')!r}")
+        raise InputError(
+            f"{path}: a 'driven' experiment names its controls, and only it: muscles = {muscles!r}, "
+            f"controls = {raw.get('controls', '')!r}"
+        )
     start = float(raw.get("start_s", 0.0))
     if not math.isfinite(start) or start < 0:
         raise InputError(f"{path}: start_s must be a time >= 0 s, got {start}")
@@ -198,14 +237,31 @@ def load_experiment(name: str) -> Experiment:
         _check_keys(path, "[regression]", regression, _REGRESSION_KEYS)
         limits = regression["rmse_deg"]
         if bad := [k for k, v in limits.items() if not isinstance(v, _NUMBER) or isinstance(v, bool) or v <= 0]:
-            raise InputError(f"{path}: [regression] rmse_deg.{bad[0]} must be a positive number of degrees, "
-                             f"got {limits[bad[0]]!r}")
-    return Experiment(raw["name"], int(raw["module"]), raw.get("description", ""), raw["model"],
-                      tuple(raw["free"]), {k: float(v) for k, v in pose.items()},
-                      duration, muscles, raw.get("published", ""), path, tuple(reference.get("without", ())),
-                      reference.get("why", ""), raw.get("initial_activation"), timestep, raw.get("controls", ""),
-                      raw.get("states", ""), start, raw.get("tracked", ""),
-                      {k: float(v) for k, v in regression.get("rmse_deg", {}).items()}, regression.get("why", ""))
+            raise InputError(
+                f"{path}: [regression] rmse_deg.{bad[0]} must be a positive number of degrees, got {limits[bad[0]]!r}"
+            )
+    return Experiment(
+        raw["name"],
+        int(raw["module"]),
+        raw.get("description", ""),
+        raw["model"],
+        tuple(raw["free"]),
+        {k: float(v) for k, v in pose.items()},
+        duration,
+        muscles,
+        raw.get("published", ""),
+        path,
+        tuple(reference.get("without", ())),
+        reference.get("why", ""),
+        raw.get("initial_activation"),
+        timestep,
+        raw.get("controls", ""),
+        raw.get("states", ""),
+        start,
+        raw.get("tracked", ""),
+        {k: float(v) for k, v in regression.get("rmse_deg", {}).items()},
+        regression.get("why", ""),
+    )
 
 
 def stock_experiments() -> list[str]:
@@ -217,6 +273,8 @@ def stock_experiments() -> list[str]:
 def experiment_name(joint: str, muscles: str) -> str:
     """The experiment of a joint and a ``--muscles`` choice, e.g. ``module2_elbow`` for elbow, passive."""
     if joint not in JOINT_EXPERIMENTS or muscles not in MUSCLE_MODULES:
-        raise InputError(f"no experiment for joint {joint!r} with muscles {muscles!r}; joints: "
-                         f"{', '.join(sorted(JOINT_EXPERIMENTS))}, muscles: {', '.join(MUSCLE_MODULES)}")
+        raise InputError(
+            f"no experiment for joint {joint!r} with muscles {muscles!r}; joints: "
+            f"{', '.join(sorted(JOINT_EXPERIMENTS))}, muscles: {', '.join(MUSCLE_MODULES)}"
+        )
     return f"module{MUSCLE_MODULES[muscles]}_{joint}"

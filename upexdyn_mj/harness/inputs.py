@@ -58,9 +58,16 @@ def _muscle_states(states: InitialStates, muscles: Collection[str]) -> None:
 
 
 def resolve_start(
-    *, experiment: Experiment, muscles: Sequence[str], info: ModelInfo, free: Collection[str],
-    set_values: Mapping[str, float], controls_path: Path | None, states_path: Path | None,
-    start_s: float | None, duration_s: float,
+    *,
+    experiment: Experiment,
+    muscles: Sequence[str],
+    info: ModelInfo,
+    free: Collection[str],
+    set_values: Mapping[str, float],
+    controls_path: Path | None,
+    states_path: Path | None,
+    start_s: float | None,
+    duration_s: float,
 ) -> Start:
     """Read and check the controls and states of a run; ``set_values`` in display units (deg)."""
     muscles = list(muscles)
@@ -87,19 +94,34 @@ def resolve_start(
     if controls_path is not None:
         controls = read_controls(controls_path)
         controls.check(muscles, start, start + duration_s)
-        notes["controls"] = f"{controls_path}: {len(controls.curves)} controls, {controls.span_s[0]:g}-" \
-                            f"{controls.span_s[1]:g} s"
+        notes["controls"] = (
+            f"{controls_path}: {len(controls.curves)} controls, {controls.span_s[0]:g}-{controls.span_s[1]:g} s"
+        )
     # free coordinates move, locked ones do not; a dependent coordinate's speed goes too, so that OpenSim
     # starts from consistent speeds (else its projection onto the constraints changes the free ones: the
     # reach's elv_angle started 0.2 rad/s off without shoulder1_r2's); MuJoCo takes them from the couplings
-    moving = set(free) | {n for n, c in info.coordinates.items()
-                          if c.dependent and info.root_coordinate(c.joint) in free}
+    moving = set(free) | {
+        n for n, c in info.coordinates.items() if c.dependent and info.root_coordinate(c.joint) in free
+    }
     speeds = {n: v for n, v in (states.speeds if states else {}).items() if n in moving}
     fibres = dict(states.fiber_lengths_m) if states else {}
     equilibrated = sorted(set(muscles) - set(fibres))
     if muscles and experiment.muscles != "none":
-        notes["equilibrated"] = ("every muscle" if not fibres else "none: the states file gives every fibre length"
-                                 if not equilibrated else
-                                 f"{len(equilibrated)} not in the states file: {', '.join(equilibrated)}")
-    return Start(start, values, speeds, experiment.initial_activation,
-                 dict(states.activations) if states else {}, fibres, bool(equilibrated), controls, notes)
+        notes["equilibrated"] = (
+            "every muscle"
+            if not fibres
+            else "none: the states file gives every fibre length"
+            if not equilibrated
+            else f"{len(equilibrated)} not in the states file: {', '.join(equilibrated)}"
+        )
+    return Start(
+        start,
+        values,
+        speeds,
+        experiment.initial_activation,
+        dict(states.activations) if states else {},
+        fibres,
+        bool(equilibrated),
+        controls,
+        notes,
+    )

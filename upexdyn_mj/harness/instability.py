@@ -65,8 +65,11 @@ class Instability:
 
     def summary(self) -> str:
         """The diagnosis in a line: when, what, and the likely cause."""
-        cause = {"input": "bad input", "timestep": f"the time step ({self.timestep_s:g} s)",
-                 "model": "a singularity of the model, not the time step"}[self.cause]
+        cause = {
+            "input": "bad input",
+            "timestep": f"the time step ({self.timestep_s:g} s)",
+            "model": "a singularity of the model, not the time step",
+        }[self.cause]
         return f"unstable at t = {self.first_bad_s:.4f} s ({self.first_bad}): {cause} ({self.evidence})"
 
     def message(self) -> str:
@@ -74,13 +77,22 @@ class Instability:
             "input": "likely cause: the run's input; check the states and controls given",
             "timestep": f"likely cause: the time step ({self.timestep_s:g} s); try a smaller --timestep",
             "model": "likely cause: a singularity of the model (a force that jumps or turns non-finite within a "
-                     "step: a muscle's fibre-velocity solve or a path failing), not the time step",
+            "step: a muscle's fibre-velocity solve or a path failing), not the time step",
         }[self.cause]
-        finite = ("from the start" if self.last_finite_s is None
-                  else f"every state finite at t = {self.last_finite_s:.4f} s")
-        return "; ".join(part for part in (
-            f"MuJoCo found the simulation unstable and reset it ({self.flagged}): {self.first_bad} went non-finite "
-            f"or huge at t = {self.first_bad_s:.4f} s ({finite})", self.growth, self.evidence, advice) if part)
+        finite = (
+            "from the start" if self.last_finite_s is None else f"every state finite at t = {self.last_finite_s:.4f} s"
+        )
+        return "; ".join(
+            part
+            for part in (
+                f"MuJoCo found the simulation unstable and reset it ({self.flagged}): {self.first_bad} went non-finite "
+                f"or huge at t = {self.first_bad_s:.4f} s ({finite})",
+                self.growth,
+                self.evidence,
+                advice,
+            )
+            if part
+        )
 
 
 def state_names(model: mujoco.MjModel) -> list[str]:
@@ -115,8 +127,9 @@ def _bad(values: np.ndarray) -> np.ndarray:
     return ~np.isfinite(values) | (np.abs(values) > HUGE)
 
 
-def diagnose(model: mujoco.MjModel, data: mujoco.MjData, states: np.ndarray, controls: np.ndarray | None,
-             reset_row: int) -> Instability:
+def diagnose(
+    model: mujoco.MjModel, data: mujoco.MjData, states: np.ndarray, controls: np.ndarray | None, reset_row: int
+) -> Instability:
     """The run's states ``(n, nstate)`` in ``mjSTATE_FULLPHYSICS`` (row 0 the start) and its controls
     ``(n - 1, nu)`` or None; ``reset_row``: the first row after MuJoCo's reset. ``data`` holds the warning
     counters of the rollout that reset, and the callbacks of the run are installed on it (the rerun at
@@ -127,29 +140,39 @@ def diagnose(model: mujoco.MjModel, data: mujoco.MjData, states: np.ndarray, con
     h = float(model.opt.timestep)
     counts = warning_counts(data)
     flagged = _flagged(model, counts)
-    bad_rows = np.flatnonzero(_bad(run[:, 1:len(names)]).any(axis=1))
+    bad_rows = np.flatnonzero(_bad(run[:, 1 : len(names)]).any(axis=1))
     bad_steps = np.flatnonzero(_bad(controls).any(axis=1)) if controls is not None else np.array([], int)
     if len(bad_rows) and bad_rows[0] == 0:
-        first_bad = _listed([names[1 + c] for c in np.flatnonzero(_bad(run[0, 1:len(names)]))])
-        return Instability(flagged, first_bad, None, float(run[0, 0]), "", "input",
-                           "the start state is already non-finite or huge", h)
+        first_bad = _listed([names[1 + c] for c in np.flatnonzero(_bad(run[0, 1 : len(names)]))])
+        return Instability(
+            flagged, first_bad, None, float(run[0, 0]), "", "input", "the start state is already non-finite or huge", h
+        )
     last = int(bad_rows[0]) - 1 if len(bad_rows) else len(run) - 1
     if controls is not None and len(bad_steps) and bad_steps[0] <= last:
         step = int(bad_steps[0])
         actuator = model.actuator(int(np.flatnonzero(_bad(controls[step]))[0])).name
-        return Instability(flagged, f"the control of {actuator}", float(run[step, 0]), float(run[step, 0]), "",
-                           "input", "the controls given are non-finite or huge there", h)
+        return Instability(
+            flagged,
+            f"the control of {actuator}",
+            float(run[step, 0]),
+            float(run[step, 0]),
+            "",
+            "input",
+            "the controls given are non-finite or huge there",
+            h,
+        )
     if len(bad_rows):
-        first_bad = _listed([names[1 + c] for c in np.flatnonzero(_bad(run[last + 1, 1:len(names)]))])
+        first_bad = _listed([names[1 + c] for c in np.flatnonzero(_bad(run[last + 1, 1 : len(names)]))])
         first_bad_s = float(run[last + 1, 0])
     else:  # finite states with a bad acceleration (mj_checkAcc): the flagged DOF's
         dof = counts.get("mjWARN_BADQACC", (0, -1))[1]
         first_bad = f"the acceleration of {model.joint(model.dof_jntid[dof]).name}" if dof >= 0 else "no state"
         first_bad_s = float(run[last, 0])
     last_finite_s = float(run[last, 0])
-    onset, growth = _growth(model, run[:last + 1], names)
-    evidence, cause = _rerun(model, data, states, controls, max(0, onset - _LEAD_STEPS, last - _RERUN_STEPS),
-                             first_bad_s)
+    onset, growth = _growth(model, run[: last + 1], names)
+    evidence, cause = _rerun(
+        model, data, states, controls, max(0, onset - _LEAD_STEPS, last - _RERUN_STEPS), first_bad_s
+    )
     return Instability(flagged, first_bad, last_finite_s, first_bad_s, growth, cause, evidence, h)
 
 
@@ -178,7 +201,7 @@ def _growth(model: mujoco.MjModel, run: np.ndarray, names: list[str]) -> tuple[i
     own value) in the first of those steps."""
     qvel = slice(1 + model.nq, 1 + model.nq + model.nv)
     speeds = np.abs(run[:, qvel]).max(axis=1) if model.nv else np.zeros(len(run))
-    normal = float(np.median(speeds[:max(1, len(run) - _LEAD_STEPS)]))
+    normal = float(np.median(speeds[: max(1, len(run) - _LEAD_STEPS)]))
     wild = speeds > WILD * max(normal, 1e-9)
     onset = len(run) - 1  # without wild speeds: the last row, the failure came within a step
     while wild[-1] and onset > 0 and wild[onset - 1]:
@@ -189,11 +212,15 @@ def _growth(model: mujoco.MjModel, run: np.ndarray, names: list[str]) -> tuple[i
     steps = end - before
     unit = "m/s" if model.jnt_type[model.dof_jntid[dof]] == mujoco.mjtJoint.mjJNT_SLIDE else "rad/s"
     if not wild[-1]:
-        return onset, (f"no growth before it: every speed within {WILD:g} times its median, {names[column]} "
-                       f"{abs(run[end, column]):.3g} {unit} at t = {run[end, 0]:.4f} s")
-    text = (f"{names[column]} {abs(run[before, column]):.3g} -> {abs(run[end, column]):.3g} {unit} "
-            f"in {steps} step{'s' * (steps != 1)} from t = {run[before, 0]:.4f} s")
-    acts = run[before:end + 1, 1 + model.nq + model.nv:]
+        return onset, (
+            f"no growth before it: every speed within {WILD:g} times its median, {names[column]} "
+            f"{abs(run[end, column]):.3g} {unit} at t = {run[end, 0]:.4f} s"
+        )
+    text = (
+        f"{names[column]} {abs(run[before, column]):.3g} -> {abs(run[end, column]):.3g} {unit} "
+        f"in {steps} step{'s' * (steps != 1)} from t = {run[before, 0]:.4f} s"
+    )
+    acts = run[before : end + 1, 1 + model.nq + model.nv :]
     if acts.shape[1] and len(acts) > 1:
         jump = np.abs(np.diff(acts[:2], axis=0)[0]) / np.maximum(np.abs(acts[0]), 1e-12)
         k = int(np.argmax(jump))
@@ -204,15 +231,21 @@ def _growth(model: mujoco.MjModel, run: np.ndarray, names: list[str]) -> tuple[i
     return onset, text
 
 
-def _rerun(model: mujoco.MjModel, data: mujoco.MjData, states: np.ndarray, controls: np.ndarray | None,
-           row: int, failed_s: float) -> tuple[str, str]:
+def _rerun(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    states: np.ndarray,
+    controls: np.ndarray | None,
+    row: int,
+    failed_s: float,
+) -> tuple[str, str]:
     """Roll out again from ``row`` at the step over :data:`FINER` to :data:`_SAME_TIME_STEPS` steps past
     the failure: (what happened, ``timestep`` if it held, else ``model``)."""
     h = float(model.opt.timestep)
     coarse = int(round((failed_s - states[row, 0]) / h)) + _SAME_TIME_STEPS
     fine_controls = None
     if controls is not None:
-        span = controls[row:row + coarse]
+        span = controls[row : row + coarse]
         span = np.vstack([span, np.repeat(span[-1:], coarse - len(span), axis=0)])
         fine_controls = np.repeat(span, FINER, axis=0)[None]  # each step's control held over its part
     finer = copy.copy(model)  # not the run's own: another thread may be running it

@@ -94,10 +94,16 @@ class MachineLoad:
         def triple(v: list[float] | None) -> tuple[float, float, float] | None:
             return None if v is None else (float(v[0]), float(v[1]), float(v[2]))
 
-        return cls(float(values["interval_s"]), int(values["cores"]), float(values["own_cores"]),
-                   None if values["others_cores"] is None else float(values["others_cores"]),
-                   float(values["resolution_cores"]), triple(values["load_average_start"]),
-                   triple(values["load_average_end"]), str(values["source"]))
+        return cls(
+            float(values["interval_s"]),
+            int(values["cores"]),
+            float(values["own_cores"]),
+            None if values["others_cores"] is None else float(values["others_cores"]),
+            float(values["resolution_cores"]),
+            triple(values["load_average_start"]),
+            triple(values["load_average_end"]),
+            str(values["source"]),
+        )
 
     @classmethod
     def between(cls, start: LoadSample, end: LoadSample) -> MachineLoad:
@@ -122,8 +128,12 @@ class MachineLoad:
 def sample() -> LoadSample:
     """Now: the wall clock, our CPU time, the machine's busy time and the load average."""
     times = os.times()
-    return LoadSample(time.perf_counter(), times.user + times.system + times.children_user + times.children_system,
-                      _busy_cpu_s(read_proc_stat()), _load_average())
+    return LoadSample(
+        time.perf_counter(),
+        times.user + times.system + times.children_user + times.children_system,
+        _busy_cpu_s(read_proc_stat()),
+        _load_average(),
+    )
 
 
 def read_proc_stat() -> str | None:

@@ -19,8 +19,13 @@ from upexdyn_mj.staging import staged_files
 __all__ = ["fitted_spec", "fitted_spec_path", "writer_spec", "conversion_stamp"]
 
 _PACKAGE = Path(__file__).resolve().parent.parent
-FITTING_CODE = (CONVERTERS, _PACKAGE / "converting.py", _PACKAGE / "fitting", _PACKAGE / "opensim_engine",
-                _PACKAGE / "runtime" / "model_info.py")
+FITTING_CODE = (
+    CONVERTERS,
+    _PACKAGE / "converting.py",
+    _PACKAGE / "fitting",
+    _PACKAGE / "opensim_engine",
+    _PACKAGE / "runtime" / "model_info.py",
+)
 """what a fitted conversion is made by: the readers, the writer and the pipeline around them, the fit, OpenSim's
 samples, the coordinate map"""
 FITTING_LIBRARIES = ("mujoco", "opensim", "numpy", "scipy")
@@ -53,8 +58,9 @@ def fitted_spec_path(model_path: Path, cache: Path | None = None, msl: Path | No
     return cache_dir(cache) / "mjcf" / f"{Path(model_path).stem}_{digest}.xml"
 
 
-def fitted_spec(model_path: Path, cache: Path | None = None,
-                announce: Callable[[str], None] | None = None, msl: Path | None = None) -> mujoco.MjSpec:
+def fitted_spec(
+    model_path: Path, cache: Path | None = None, announce: Callable[[str], None] | None = None, msl: Path | None = None
+) -> mujoco.MjSpec:
     """The model converted with its paths fitted against OpenSim 4.6, cached (:func:`fitted_spec_path`).
 
     Muscle runs on MuJoCo's tendons (``--paths mujoco``) need the fitted paths: the writer's own
@@ -69,8 +75,7 @@ def fitted_spec(model_path: Path, cache: Path | None = None,
         if announce and is_simm(model_path):
             announce(f"converting {model_path} (a SIMM model: no OpenSim to fit its paths against); cached as {path}")
         elif announce:
-            announce(f"fitting the muscle paths of {model_path} against OpenSim 4.6 once (1-3 min); "
-                     f"cached as {path}")
+            announce(f"fitting the muscle paths of {model_path} against OpenSim 4.6 once (1-3 min); cached as {path}")
         conversion = convert(model_path, fit=True, msl=msl, meshes=False, cache=cache, progress=announce is not None)
         with staged_files([path], overwrite=True, result=False) as (partial,):  # never half a model for a run
             save_mjcf(conversion.spec, partial)

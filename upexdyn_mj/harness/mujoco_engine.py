@@ -24,8 +24,15 @@ from upexdyn_mj.runtime.model_info import ModelInfo, describe
 from upexdyn_mj.runtime.mujoco_warnings import quiet
 from upexdyn_mj.runtime.pruning import left_out
 
-__all__ = ["MujocoRun", "ExperimentModel", "prepare", "without_actuators", "simulate", "simulate_all",
-           "start_loading_callbacks"]
+__all__ = [
+    "MujocoRun",
+    "ExperimentModel",
+    "prepare",
+    "without_actuators",
+    "simulate",
+    "simulate_all",
+    "start_loading_callbacks",
+]
 
 
 @dataclass(frozen=True)
@@ -78,8 +85,11 @@ class ExperimentModel:
 
     def coordinate_speeds(self, qvel: np.ndarray) -> dict[str, np.ndarray]:
         """Free coordinate speeds from qvel of shape (..., nv) (``qpos = slope * value + offset``)."""
-        return {name: qvel[..., self.model.joint(self.info.coordinates[name].joint).dofadr[0]]
-                / self.info.coordinates[name].slope for name in self.free}
+        return {
+            name: qvel[..., self.model.joint(self.info.coordinates[name].joint).dofadr[0]]
+            / self.info.coordinates[name].slope
+            for name in self.free
+        }
 
     def initial_qvel(self, speeds: Mapping[str, float], step: float = 1e-6) -> np.ndarray:
         """qvel of every remaining joint for free coordinate ``speeds``: dependent joints move with the
@@ -88,10 +98,12 @@ class ExperimentModel:
         qvel = np.zeros(self.model.nv)
         if not any(speeds.values()):
             return qvel
-        plus = self.info.joint_values({n: self.values.get(n, 0.0) + step * speeds.get(n, 0.0)
-                                       for n in set(self.values) | set(speeds)})
-        minus = self.info.joint_values({n: self.values.get(n, 0.0) - step * speeds.get(n, 0.0)
-                                        for n in set(self.values) | set(speeds)})
+        plus = self.info.joint_values(
+            {n: self.values.get(n, 0.0) + step * speeds.get(n, 0.0) for n in set(self.values) | set(speeds)}
+        )
+        minus = self.info.joint_values(
+            {n: self.values.get(n, 0.0) - step * speeds.get(n, 0.0) for n in set(self.values) | set(speeds)}
+        )
         for j in range(self.model.njnt):
             name = self.model.joint(j).name
             qvel[self.model.jnt_dofadr[j]] = (plus[name] - minus[name]) / (2 * step)
@@ -99,8 +111,13 @@ class ExperimentModel:
 
 
 def prepare(
-    spec: mujoco.MjSpec, *, free: Iterable[str], values: Mapping[str, float],
-    timestep_s: float | None = None, integrator: str | None = None, drop_idle_muscles: bool = True,
+    spec: mujoco.MjSpec,
+    *,
+    free: Iterable[str],
+    values: Mapping[str, float],
+    timestep_s: float | None = None,
+    integrator: str | None = None,
+    drop_idle_muscles: bool = True,
     moving_slides: bool = True,
 ) -> ExperimentModel:
     """Lock, compile and set the initial pose; ``values`` in rad or m.
@@ -123,8 +140,9 @@ def prepare(
         moving = [whole.jnt_dofadr[j] for j in range(whole.njnt) if info.root_coordinate(whole.joint(j).name) in kept]
         idle = _idle_muscles(whole, qpos, moving)
         cut = left_out(spec, whole, idle)  # with the path sites and wrap geoms only they used
-    edited, info, joint_qpos = lock_coordinates(spec, free=kept, values=values, moving_slides=moving_slides,
-                                                leave_out=cut)
+    edited, info, joint_qpos = lock_coordinates(
+        spec, free=kept, values=values, moving_slides=moving_slides, leave_out=cut
+    )
     if timestep_s is not None:
         edited.option.timestep = timestep_s
     if integrator is not None:
@@ -154,8 +172,9 @@ def without_actuators(experiment: ExperimentModel, names: Iterable[str]) -> Expe
     return replace(experiment, model=compile_spec(edited), spec=edited)
 
 
-def _idle_muscles(model: mujoco.MjModel, qpos: np.ndarray, dofs: Iterable[int] | None = None, poses: int = 3,
-                  seed: int = 0) -> tuple[str, ...]:
+def _idle_muscles(
+    model: mujoco.MjModel, qpos: np.ndarray, dofs: Iterable[int] | None = None, poses: int = 3, seed: int = 0
+) -> tuple[str, ...]:
     """Muscle actuators whose tendon Jacobian is zero on ``dofs`` (default: every one) at ``qpos`` and at
     random poses about it (the joints of ``dofs`` moved).
 
@@ -180,9 +199,11 @@ def _idle_muscles(model: mujoco.MjModel, qpos: np.ndarray, dofs: Iterable[int] |
             row = slice(model.ten_J_rowadr[t], model.ten_J_rowadr[t] + model.ten_J_rownnz[t])
             on = counted[model.ten_J_colind[row]]
             moving[t] |= np.abs(data.ten_J[row][on]).max(initial=0.0) > 1e-12
-    return tuple(model.actuator(i).name for i in range(model.nu)
-                 if model.actuator_trntype[i] == mujoco.mjtTrn.mjTRN_TENDON
-                 and not moving[model.actuator_trnid[i, 0]])
+    return tuple(
+        model.actuator(i).name
+        for i in range(model.nu)
+        if model.actuator_trntype[i] == mujoco.mjtTrn.mjTRN_TENDON and not moving[model.actuator_trnid[i, 0]]
+    )
 
 
 def _control_table(experiment: ExperimentModel, start: Start, nstep: int) -> np.ndarray | None:
@@ -230,9 +251,15 @@ def _muscle_states(model: mujoco.MjModel, act: np.ndarray) -> dict[str, np.ndarr
     return out
 
 
-def simulate(experiment: ExperimentModel, *, duration_s: float, muscles: str = "none",
-             activation: float | None = 0.0, start: Start | None = None,
-             progress: Callable[[float], None] | None = None) -> MujocoRun:
+def simulate(
+    experiment: ExperimentModel,
+    *,
+    duration_s: float,
+    muscles: str = "none",
+    activation: float | None = 0.0,
+    start: Start | None = None,
+    progress: Callable[[float], None] | None = None,
+) -> MujocoRun:
     """:func:`simulate_once`, saying how the path engine ran (:attr:`MujocoRun.path_evaluation`).
 
     With the engine once per step, a chunk of the run MuJoCo resets is run again at every stage, not the
@@ -247,25 +274,44 @@ def simulate(experiment: ExperimentModel, *, duration_s: float, muscles: str = "
     engine = muscles != "none" and (experiment.paths or default_paths(experiment.model)) == "opensim"
     began = time.perf_counter()
     try:
-        run = simulate_once(experiment, duration_s=duration_s, muscles=muscles, activation=activation, start=start,
-                            progress=progress)
+        run = simulate_once(
+            experiment, duration_s=duration_s, muscles=muscles, activation=activation, start=start, progress=progress
+        )
     except SimulationFailed as failure:
         if not engine or experiment.path_evaluation != "step":
             raise
         # the last resort, where the chunk run again at every stage failed too: the whole run at every stage
         # (the schutte2014 module 3 wrist as is once the moving points' slides were dropped: at 2.608 s)
         lost_s = time.perf_counter() - began
-        run = simulate_once(replace(experiment, path_evaluation="stage"), duration_s=duration_s, muscles=muscles,
-                            activation=activation, start=start, progress=progress)
-        return replace(run, path_evaluation="stage", wall_s=run.wall_s + lost_s,  # the user waited for both
-                       notes=(f"with the path engine once per step, and that chunk at every stage: {failure.summary};"
-                              " the whole run again computing every stage",))
+        run = simulate_once(
+            replace(experiment, path_evaluation="stage"),
+            duration_s=duration_s,
+            muscles=muscles,
+            activation=activation,
+            start=start,
+            progress=progress,
+        )
+        return replace(
+            run,
+            path_evaluation="stage",
+            wall_s=run.wall_s + lost_s,  # the user waited for both
+            notes=(
+                f"with the path engine once per step, and that chunk at every stage: {failure.summary};"
+                " the whole run again computing every stage",
+            ),
+        )
     return replace(run, path_evaluation=experiment.path_evaluation if engine else None)
 
 
-def simulate_once(experiment: ExperimentModel, *, duration_s: float, muscles: str = "none",
-                  activation: float | None = 0.0, start: Start | None = None,
-                  progress: Callable[[float], None] | None = None) -> MujocoRun:
+def simulate_once(
+    experiment: ExperimentModel,
+    *,
+    duration_s: float,
+    muscles: str = "none",
+    activation: float | None = 0.0,
+    start: Start | None = None,
+    progress: Callable[[float], None] | None = None,
+) -> MujocoRun:
     """Integrate from the initial pose (at rest unless ``start`` gives speeds); records every step.
 
     ``muscles``: ``"none"`` leaves actuators without callbacks (no force);
@@ -291,8 +337,12 @@ def simulate_once(experiment: ExperimentModel, *, duration_s: float, muscles: st
     spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
     state0 = np.empty(mujoco.mj_stateSize(model, spec))
     # MuJoCo's warnings off the console and out of MUJOCO_LOG.TXT: a failure is diagnosed from the run
-    with quiet(), installed(model, data, muscles=muscles != "none", paths=experiment.paths,
-                            path_evaluation=experiment.path_evaluation):
+    with (
+        quiet(),
+        installed(
+            model, data, muscles=muscles != "none", paths=experiment.paths, path_evaluation=experiment.path_evaluation
+        ),
+    ):
         data.ctrl[:] = 0.0 if controls is None else controls[0]
         if muscles != "none":
             _set_muscle_start(model, data, start)
@@ -307,9 +357,17 @@ def simulate_once(experiment: ExperimentModel, *, duration_s: float, muscles: st
     qvel_at = qpos_at + model.nq
     act_at = qvel_at + model.nv
     integrator = mujoco.mjtIntegrator(model.opt.integrator).name.removeprefix("mjINT_")
-    return MujocoRun(states[:, 0], experiment.coordinate_values(states[:, qpos_at:qvel_at]), wall,
-                     model.opt.timestep, integrator, experiment.coordinate_speeds(states[:, qvel_at:act_at]),
-                     _muscle_states(model, states[:, act_at:act_at + model.na]), notes=notes, load=load)
+    return MujocoRun(
+        states[:, 0],
+        experiment.coordinate_values(states[:, qpos_at:qvel_at]),
+        wall,
+        model.opt.timestep,
+        integrator,
+        experiment.coordinate_speeds(states[:, qvel_at:act_at]),
+        _muscle_states(model, states[:, act_at : act_at + model.na]),
+        notes=notes,
+        load=load,
+    )
 
 
 def start_loading_callbacks(*, muscles: bool) -> threading.Thread | None:
@@ -341,8 +399,14 @@ _STARTED: set[bool] = set()
 _STARTED_LOCK = threading.Lock()
 
 
-def simulate_all(runs: list[ExperimentModel], duration_s: float, muscles: str, activation: float | None,
-                 after_start: Callable[[], None] | None = None, start: Start | None = None) -> list[MujocoRun]:
+def simulate_all(
+    runs: list[ExperimentModel],
+    duration_s: float,
+    muscles: str,
+    activation: float | None,
+    after_start: Callable[[], None] | None = None,
+    start: Start | None = None,
+) -> list[MujocoRun]:
     """Each experiment model run from rest, in threads of their own (``mujoco.rollout`` lets go of the GIL,
     and the runtime serves several MjData at once), so the like-for-like run costs little wall time;
     ``after_start`` runs in this thread meanwhile. A single run has its thread too: this one waits on it,
@@ -351,8 +415,18 @@ def simulate_all(runs: list[ExperimentModel], duration_s: float, muscles: str, a
     progress = RunProgress(duration_s)  # the first run's: its twin goes at the same pace
     try:
         with ThreadPoolExecutor(max_workers=len(runs)) as pool:
-            futures = [pool.submit(simulate, r, duration_s=duration_s, muscles=muscles, activation=activation,
-                                   start=start, progress=progress if k == 0 else None) for k, r in enumerate(runs)]
+            futures = [
+                pool.submit(
+                    simulate,
+                    r,
+                    duration_s=duration_s,
+                    muscles=muscles,
+                    activation=activation,
+                    start=start,
+                    progress=progress if k == 0 else None,
+                )
+                for k, r in enumerate(runs)
+            ]
             if after_start is not None:
                 after_start()
             return [f.result() for f in futures]

@@ -24,16 +24,21 @@ from upexdyn_mj.runtime.model_info import ModelInfo, describe
 __all__ = ["Painter", "viewable_model", "dressed_spec"]
 
 
-def viewable_model(path: Path, geometry: str | Path | None = None, cache: Path | None = None,  # type: ignore[no-untyped-def]
-                   msl: Path | None = None):
+def viewable_model(
+    path: Path,
+    geometry: str | Path | None = None,
+    cache: Path | None = None,  # type: ignore[no-untyped-def]
+    msl: Path | None = None,
+):
     """``path`` compiled to look at (:func:`dressed_spec`)."""
     from converters.mjcf import compile_spec
 
     return compile_spec(dressed_spec(path, geometry, cache, msl))
 
 
-def dressed_spec(path: Path, geometry: str | Path | None = None, cache: Path | None = None,
-                 msl: Path | None = None) -> mujoco.MjSpec:
+def dressed_spec(
+    path: Path, geometry: str | Path | None = None, cache: Path | None = None, msl: Path | None = None
+) -> mujoco.MjSpec:
     """An MJCF as it was converted; an ``.osim`` through the writer, with the bone meshes that are found
     (the model's folders, then :func:`upexdyn_mj.config.geometry_dirs`) converted into ``cache``'s ``meshes/``."""
     from upexdyn_mj.harness.models import writer_spec
@@ -75,8 +80,10 @@ class Painter:
         scene, info = self._scene(motion.model_path, motion.muscle_file)
         poses = [self._qpos(scene, info, motion.values_at(k)) for k in (0, len(motion.time_s) - 1)]
         place_camera(scene.model, poses)
-        return [save_png(image, directory / name)
-                for image, name in zip(render_poses(scene, poses), PICTURE_FILES, strict=True)]
+        return [
+            save_png(image, directory / name)
+            for image, name in zip(render_poses(scene, poses), PICTURE_FILES, strict=True)
+        ]
 
     def video(self, motion: Motion, directory: Path, fps: int | None = None) -> Path:
         """``run.mp4``: ``motion`` in real time, framed to hold every pose it passes."""
@@ -84,8 +91,9 @@ class Painter:
         from upexdyn_mj.pictures.video import FPS, frame_times, write_mp4
 
         scene, info = self._scene(motion.model_path, motion.muscle_file)
-        poses = np.array([self._qpos(scene, info, motion.values_at(int(k)))
-                          for k in frame_times(motion.time_s, fps or FPS)])
+        poses = np.array(
+            [self._qpos(scene, info, motion.values_at(int(k))) for k in frame_times(motion.time_s, fps or FPS)]
+        )
         place_camera(scene.model, poses[:: max(1, len(poses) // 20)])
         return write_mp4(frames(scene, poses), directory / VIDEO_FILE, fps or FPS)
 

@@ -39,8 +39,9 @@ class PlotProcess:
             return
         job_in, self._jobs = context.Pipe(duplex=False)  # (receiving end, sending end)
         self._answers, answer_out = context.Pipe(duplex=False)
-        self._child = context.Process(target=_serve, args=(job_in, answer_out, (self._jobs, self._answers)),
-                                      daemon=True, name="upexdyn-plot")
+        self._child = context.Process(
+            target=_serve, args=(job_in, answer_out, (self._jobs, self._answers)), daemon=True, name="upexdyn-plot"
+        )
         self._child.start()
         job_in.close()  # the child's ends: an end left open here would hide the child's exit from recv()
         answer_out.close()

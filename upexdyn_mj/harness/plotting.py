@@ -15,9 +15,12 @@ if TYPE_CHECKING:
 
 __all__ = ["plot_run", "load_matplotlib"]
 
-_STYLE = {"published": ("k", "--", "published (CompareResults)"), "opensim": ("tab:orange", ":", "OpenSim 4.6"),
-          "opensim_as_is": ("tab:gray", "-.", "OpenSim 4.6 as is"),
-          "tracked": ("tab:green", "--", "kinematics CMC tracked")}
+_STYLE = {
+    "published": ("k", "--", "published (CompareResults)"),
+    "opensim": ("tab:orange", ":", "OpenSim 4.6"),
+    "opensim_as_is": ("tab:gray", "-.", "OpenSim 4.6 as is"),
+    "tracked": ("tab:green", "--", "kinematics CMC tracked"),
+}
 
 
 def load_matplotlib() -> None:
@@ -38,16 +41,22 @@ def plot_run(outcome: Outcome, path: Path) -> None:
     for ax, name in zip(axes[:, 0], names, strict=True):
         ax.plot(outcome.time_s, outcome.trajectory_deg[name], color="tab:blue", lw=1.5, label=m["engine"])
         if name in outcome.without_deg:
-            ax.plot(outcome.time_s, outcome.without_deg[name], color="tab:cyan", lw=1,
-                    label=f"{m['engine']} without {', '.join(m['opensim_without'])}")
+            ax.plot(
+                outcome.time_s,
+                outcome.without_deg[name],
+                color="tab:cyan",
+                lw=1,
+                label=f"{m['engine']} without {', '.join(m['opensim_without'])}",
+            )
         for key, ref in outcome.references[name].items():
             if ref is not None:
                 color, style, label = _STYLE[key]
                 if key == "opensim" and m.get("opensim_without"):
                     label += f" without {', '.join(m['opensim_without'])}"
                 scores = m["scores"][name][key]
-                ax.plot(ref[0], ref[1], color=color, ls=style, lw=1.5,
-                        label=f"{label}: RMSE {scores['rmse_deg']:.3g} deg")
+                ax.plot(
+                    ref[0], ref[1], color=color, ls=style, lw=1.5, label=f"{label}: RMSE {scores['rmse_deg']:.3g} deg"
+                )
         ax.set_xlabel("time [s]")
         ax.set_ylabel(f"{name} [deg]")
         ax.legend(loc="best", fontsize=8)

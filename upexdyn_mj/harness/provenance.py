@@ -60,10 +60,12 @@ class Provenance:
     def describe(self) -> list[str]:
         """One line each for the code, the software and the machine."""
         commit = self.commit if self.commit == UNKNOWN else f"{self.commit[:12]} ({self.tree} tree)"
-        return [f"commit {commit}, {self.date_utc}",
-                f"Python {self.python}, MuJoCo {self.mujoco}, OpenSim {self.opensim}, numba {self.numba}, "
-                f"numpy {self.numpy}",
-                f"{self.cpu_model}, {self.cores} cores"]
+        return [
+            f"commit {commit}, {self.date_utc}",
+            f"Python {self.python}, MuJoCo {self.mujoco}, OpenSim {self.opensim}, numba {self.numba}, "
+            f"numpy {self.numpy}",
+            f"{self.cpu_model}, {self.cores} cores",
+        ]
 
 
 def provenance() -> Provenance:
@@ -75,9 +77,18 @@ def provenance() -> Provenance:
 @functools.cache
 def _fixed() -> Provenance:
     commit, tree = _git_state(_SOURCE)
-    return Provenance(commit=commit, tree=tree, python=platform.python_version(), mujoco=_version("mujoco"),
-                      opensim=_version("opensim"), numba=_version("numba"), numpy=_version("numpy"), date_utc="",
-                      cpu_model=_cpu_model(), cores=os.cpu_count() or 1)
+    return Provenance(
+        commit=commit,
+        tree=tree,
+        python=platform.python_version(),
+        mujoco=_version("mujoco"),
+        opensim=_version("opensim"),
+        numba=_version("numba"),
+        numpy=_version("numpy"),
+        date_utc="",
+        cpu_model=_cpu_model(),
+        cores=os.cpu_count() or 1,
+    )
 
 
 GENERATED = ("README.md", "docs/results.md")
@@ -91,8 +102,13 @@ def _git_state(source: Path) -> tuple[str, str]:
         return UNKNOWN, UNKNOWN
     try:
         # --no-optional-locks: reading the state must not write the index (another git may hold it)
-        done = subprocess.run(["git", "--no-optional-locks", "-C", str(source), "status", "--porcelain=v2",
-                               "--branch"], capture_output=True, text=True, timeout=_GIT_TIMEOUT_S, check=False)
+        done = subprocess.run(
+            ["git", "--no-optional-locks", "-C", str(source), "status", "--porcelain=v2", "--branch"],
+            capture_output=True,
+            text=True,
+            timeout=_GIT_TIMEOUT_S,
+            check=False,
+        )
     except (OSError, subprocess.SubprocessError):  # no git, or it hung
         return UNKNOWN, UNKNOWN
     lines = done.stdout.splitlines()

@@ -20,10 +20,20 @@ from upexdyn_mj.runtime.model_info import ModelInfo
 if TYPE_CHECKING:
     from upexdyn_mj.opensim_engine import OpenSimRun
 
-__all__ = ["Trajectories", "reference_path", "failure_path", "recorded_failure", "reference_wall_s", "stored_run",
-           "published_run",
-           "kinematics_run", "opensim_forward",
-           "live_opensim_run", "write_reference", "OPENSIM_ACCURACY"]
+__all__ = [
+    "Trajectories",
+    "reference_path",
+    "failure_path",
+    "recorded_failure",
+    "reference_wall_s",
+    "stored_run",
+    "published_run",
+    "kinematics_run",
+    "opensim_forward",
+    "live_opensim_run",
+    "write_reference",
+    "OPENSIM_ACCURACY",
+]
 
 OPENSIM_ACCURACY = 1e-5
 """RungeKuttaMerson accuracy of every OpenSim run: the release's ForwardTool setups"""
@@ -80,8 +90,15 @@ def stored_run(path: Path, free: Sequence[str]) -> Trajectories:
     return table.time_s, {c: np.asarray(table.coordinate(c)) for c in free}
 
 
-def published_run(family: Family, experiment: Experiment, info: ModelInfo, free: Sequence[str], *,
-                  release: str | None, tutorial33: str | None) -> Trajectories | None:
+def published_run(
+    family: Family,
+    experiment: Experiment,
+    info: ModelInfo,
+    free: Sequence[str],
+    *,
+    release: str | None,
+    tutorial33: str | None,
+) -> Trajectories | None:
     """The release's CompareResults of a stock experiment, in degrees (None where the family has none)."""
     path = family.published_path(experiment.published, release=release, tutorial33=tutorial33)
     if path is None or not path.exists():
@@ -108,8 +125,16 @@ def kinematics_run(path: Path, info: ModelInfo, free: Sequence[str]) -> Trajecto
     return table.time_s, values
 
 
-def opensim_forward(model_path: Path, experiment: Experiment, free: Sequence[str], start: Start,
-                    duration_s: float, *, disable_forces: Sequence[str], what: str) -> OpenSimRun:
+def opensim_forward(
+    model_path: Path,
+    experiment: Experiment,
+    free: Sequence[str],
+    start: Start,
+    duration_s: float,
+    *,
+    disable_forces: Sequence[str],
+    what: str,
+) -> OpenSimRun:
     """``experiment`` in OpenSim 4.6 from ``start``; an OpenSim exception becomes
     :class:`OpenSimFailed` naming ``what`` ran, so it reaches the user as one line."""
     from upexdyn_mj import interrupts, opensim_engine
@@ -117,20 +142,31 @@ def opensim_forward(model_path: Path, experiment: Experiment, free: Sequence[str
     try:
         # OpenSim keeps the GIL through the whole integration: in a child process a signal still ends it
         return interrupts.in_child(
-            opensim_engine.run_forward, model_path, free=free, pose=start.values, duration_s=duration_s,
-            muscles=experiment.muscles, disable_forces=disable_forces, initial_activation=start.activation,
+            opensim_engine.run_forward,
+            model_path,
+            free=free,
+            pose=start.values,
+            duration_s=duration_s,
+            muscles=experiment.muscles,
+            disable_forces=disable_forces,
+            initial_activation=start.activation,
             accuracy=OPENSIM_ACCURACY,
-            controls=start.controls.curves if start.controls is not None else None, start_s=start.time_s,
-            speeds=start.speeds, activations=start.activations, fiber_lengths_m=start.fiber_lengths_m,
-            equilibrate=start.equilibrate)
+            controls=start.controls.curves if start.controls is not None else None,
+            start_s=start.time_s,
+            speeds=start.speeds,
+            activations=start.activations,
+            fiber_lengths_m=start.fiber_lengths_m,
+            equilibrate=start.equilibrate,
+        )
     except UpexdynError:
         raise
     except Exception as exc:  # OpenSim's own exceptions are RuntimeErrors of its SWIG layer
         raise OpenSimFailed(f"OpenSim 4.6 failed on {what} with {model_path}: {exc}") from exc
 
 
-def live_opensim_run(model_path: Path, experiment: Experiment, info: ModelInfo, free: Sequence[str],
-                     start: Start, duration_s: float) -> tuple[Trajectories | None, str]:
+def live_opensim_run(
+    model_path: Path, experiment: Experiment, info: ModelInfo, free: Sequence[str], start: Start, duration_s: float
+) -> tuple[Trajectories | None, str]:
     """The same experiment run now in OpenSim 4.6, and a note saying what it was.
 
     Without the ``opensim`` package there is no live reference and the note says
@@ -139,9 +175,15 @@ def live_opensim_run(model_path: Path, experiment: Experiment, info: ModelInfo, 
     """
     began = time.perf_counter()
     try:
-        run = opensim_forward(model_path, experiment, free, start, duration_s,
-                              disable_forces=experiment.opensim_without,
-                              what=f"the reference run of {experiment.name}")
+        run = opensim_forward(
+            model_path,
+            experiment,
+            free,
+            start,
+            duration_s,
+            disable_forces=experiment.opensim_without,
+            what=f"the reference run of {experiment.name}",
+        )
     except OpenSimUnavailable as exc:
         return None, f"not run: {exc}"
     trajectories = {c: info.coordinates[c].to_degrees(run.coordinates[c]) for c in free}
@@ -149,13 +191,21 @@ def live_opensim_run(model_path: Path, experiment: Experiment, info: ModelInfo, 
     return (run.time_s, trajectories), note
 
 
-def write_reference(time_s: np.ndarray, trajectory_deg: Mapping[str, np.ndarray], family: str, experiment: str, *,
-                    overwrite: bool, as_is: bool = False) -> Path:
+def write_reference(
+    time_s: np.ndarray,
+    trajectory_deg: Mapping[str, np.ndarray],
+    family: str,
+    experiment: str,
+    *,
+    overwrite: bool,
+    as_is: bool = False,
+) -> Path:
     from upexdyn_mj.staging import staged_files
 
     path = reference_path(family, experiment, as_is=as_is)
     path.parent.mkdir(parents=True, exist_ok=True)
     with staged_files([path], overwrite=overwrite) as (partial,):  # a committed reference is never half a run
-        write_storage(partial, time_s, dict(trajectory_deg), in_degrees=True, name=f"{experiment}_{family}",
-                      overwrite=True)
+        write_storage(
+            partial, time_s, dict(trajectory_deg), in_degrees=True, name=f"{experiment}_{family}", overwrite=True
+        )
     return path

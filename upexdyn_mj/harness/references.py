@@ -33,8 +33,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--family", action="append", default=[])
     parser.add_argument("--experiment", action="append", default=[])
     parser.add_argument("--overwrite", action="store_true")
-    parser.add_argument("--as-is", action="store_true",
-                        help="also (or, with --only-as-is, only) the as-is runs of experiments that leave forces out")
+    parser.add_argument(
+        "--as-is",
+        action="store_true",
+        help="also (or, with --only-as-is, only) the as-is runs of experiments that leave forces out",
+    )
     parser.add_argument("--only-as-is", action="store_true")
     args = parser.parse_args(argv)
     families = args.family or ["ms41", "schutte2014", "demo"]
@@ -61,8 +64,9 @@ def main(argv: list[str] | None = None) -> int:
             write_text_whole(failed, f"{datetime.date.today().isoformat()}: {_portable(message)}\n")
             print(f"{failed}: {exc}", flush=True)
             continue
-        path = write_reference(outcome.time_s, outcome.trajectory_deg, family_name, name,
-                               overwrite=args.overwrite, as_is=as_is)
+        path = write_reference(
+            outcome.time_s, outcome.trajectory_deg, family_name, name, overwrite=args.overwrite, as_is=as_is
+        )
         record_provenance(path, outcome, request.model_path())
         print(f"{path}: {outcome.metrics['wall_s']:.2f} s wall", flush=True)
     return 0

@@ -51,9 +51,16 @@ class Request:
 
     @property
     def stock(self) -> bool:
-        return (not self.set_values and self.free is None and self.duration_s is None and self.model_file is None
-                and self.controls_file is None and self.states_file is None and self.start_s is None
-                and self.muscle_file is None)
+        return (
+            not self.set_values
+            and self.free is None
+            and self.duration_s is None
+            and self.model_file is None
+            and self.controls_file is None
+            and self.states_file is None
+            and self.start_s is None
+            and self.muscle_file is None
+        )
 
     @property
     def label(self) -> str:

@@ -30,8 +30,16 @@ def output_files(directory: Path, *, pictures: bool = False, video: bool = False
     return [directory / name for name in names]
 
 
-def write_outputs(outcome: Outcome, directory: Path, *, overwrite: bool = False, painter: Painter | None = None,
-                  pictures: bool = True, video: bool = False, plotter: PlotProcess | None = None) -> Path:
+def write_outputs(
+    outcome: Outcome,
+    directory: Path,
+    *,
+    overwrite: bool = False,
+    painter: Painter | None = None,
+    pictures: bool = True,
+    video: bool = False,
+    plotter: PlotProcess | None = None,
+) -> Path:
     """``trajectory.csv``, ``metrics.json``, ``plot.png`` and ``states.sto`` under ``directory``; with a
     ``painter`` also ``start.png`` and ``end.png`` (the model at the run's first and last pose) unless
     ``pictures`` is False, and with ``video`` ``run.mp4`` (drawn by ``painter`` if given).
@@ -50,8 +58,14 @@ def write_outputs(outcome: Outcome, directory: Path, *, overwrite: bool = False,
     return directory
 
 
-def _write(outcome: Outcome, directory: Path, painter: Painter | None, video: bool,
-           video_painter: Painter | None, plotter: PlotProcess | None) -> None:
+def _write(
+    outcome: Outcome,
+    directory: Path,
+    painter: Painter | None,
+    video: bool,
+    video_painter: Painter | None,
+    plotter: PlotProcess | None,
+) -> None:
     targets = output_files(directory)
     if plotter is not None:
         plotter.draw(outcome, targets[2])
@@ -63,8 +77,14 @@ def _write(outcome: Outcome, directory: Path, painter: Painter | None, video: bo
     targets[1].write_text(json.dumps(outcome.metrics, indent=2) + "\n")
     if plotter is None:
         plot_run(outcome, targets[2])
-    write_storage(targets[3], outcome.time_s, outcome.states_columns, in_degrees=False,
-                  name=f"{outcome.metrics['experiment']}_states", overwrite=True)
+    write_storage(
+        targets[3],
+        outcome.time_s,
+        outcome.states_columns,
+        in_degrees=False,
+        name=f"{outcome.metrics['experiment']}_states",
+        overwrite=True,
+    )
     if painter is not None and outcome.motion is not None:
         painter.stills(outcome.motion, directory)
     if video and outcome.motion is not None:

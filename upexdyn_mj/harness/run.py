@@ -58,11 +58,20 @@ def _check_span(request: Request, model: Subject) -> None:
         read_states(request.states_file, at_s=start_s, coordinates=list(model.coordinates))
     if request.start_s is not None and not (math.isfinite(request.start_s) and request.start_s >= 0):
         raise InputError(f"--start must be a time >= 0 s, got {request.start_s}")
-    given = f"--duration {duration_s:g}" if request.duration_s is not None else \
-        f"{request.experiment.source}: duration_s = {duration_s:g}"
-    check_duration(start_s, duration_s, given=given, controls=request.input_path("controls"),
-                   step_s=request.timestep_s or request.experiment.timestep_s, mujoco=request.engine == "mujoco",
-                   long=request.long)
+    given = (
+        f"--duration {duration_s:g}"
+        if request.duration_s is not None
+        else f"{request.experiment.source}: duration_s = {duration_s:g}"
+    )
+    check_duration(
+        start_s,
+        duration_s,
+        given=given,
+        controls=request.input_path("controls"),
+        step_s=request.timestep_s or request.experiment.timestep_s,
+        mujoco=request.engine == "mujoco",
+        long=request.long,
+    )
 
 
 def check_request(request: Request, model: Subject) -> None:
@@ -73,29 +82,39 @@ def check_request(request: Request, model: Subject) -> None:
     rotational coordinates).
     """
     _positive("--duration", request.duration_s)
-    for option, path in (("--controls", request.controls_file), ("--states", request.states_file),
-                         ("--msl", request.muscle_file)):
+    for option, path in (
+        ("--controls", request.controls_file),
+        ("--states", request.states_file),
+        ("--msl", request.muscle_file),
+    ):
         if path is not None and not Path(path).is_file():
             raise InputError(f"{option} {path}: no such file")
     if request.muscle_file is not None and not is_simm(model.path):
-        raise InputError(f"--msl {request.muscle_file}: a muscle file goes with a SIMM joint file (.jnt), not "
-                         f"{model.path.name}")
+        raise InputError(
+            f"--msl {request.muscle_file}: a muscle file goes with a SIMM joint file (.jnt), not {model.path.name}"
+        )
     _positive("--timestep", request.timestep_s)
     _check_span(request, model)
     if request.engine not in ("mujoco", "opensim"):
         raise InputError(f"unknown engine {request.engine!r}; choose mujoco or opensim")
     if model.osim is not None and model.osim.total_mass_kg == 0.0:
-        raise InputError(f"{model.path.name}: every body has mass 0 (a kinematic model, for motion capture or "
-                         "scaling): it has no forward dynamics to simulate")
+        raise InputError(
+            f"{model.path.name}: every body has mass 0 (a kinematic model, for motion capture or "
+            "scaling): it has no forward dynamics to simulate"
+        )
     if request.engine == "opensim" and request.timestep_s is not None:
-        raise InputError(f"--timestep {request.timestep_s:g}: sets MuJoCo's RK4 step; --engine opensim integrates "
-                         f"with OpenSim's own error-controlled RungeKuttaMerson (accuracy "
-                         f"{reference_runs.OPENSIM_ACCURACY:g}), which takes no fixed step")
+        raise InputError(
+            f"--timestep {request.timestep_s:g}: sets MuJoCo's RK4 step; --engine opensim integrates "
+            f"with OpenSim's own error-controlled RungeKuttaMerson (accuracy "
+            f"{reference_runs.OPENSIM_ACCURACY:g}), which takes no fixed step"
+        )
     if request.engine == "opensim" and is_simm(model.path):
         raise InputError(f"--engine opensim cannot run a SIMM model ({model.path.name}): OpenSim reads no .jnt")
     if request.engine == "opensim" and model.is_mjcf:
-        raise InputError(f"--engine opensim runs the .osim file, not an MJCF ({model.path.name}); "
-                         "give the .osim it was converted from")
+        raise InputError(
+            f"--engine opensim runs the .osim file, not an MJCF ({model.path.name}); "
+            "give the .osim it was converted from"
+        )
     where = model.path.name
     independent = model.independent
     free = request.free if request.free is not None else request.experiment.free
@@ -111,12 +130,18 @@ def check_request(request: Request, model: Subject) -> None:
         if not math.isfinite(value) or not lo - _RANGE_TOL <= internal <= hi + _RANGE_TOL:
             unit = "deg" if rotational else ("m" if coordinate.motion_type == "translational" else "rad")
             shown = (math.degrees(lo), math.degrees(hi)) if rotational else (lo, hi)
-            raise InputError(f"--set {name}={value:g}: outside the range of {name} in {where}, "
-                             f"[{shown[0]:.6g}, {shown[1]:.6g}] {unit}")
+            raise InputError(
+                f"--set {name}={value:g}: outside the range of {name} in {where}, "
+                f"[{shown[0]:.6g}, {shown[1]:.6g}] {unit}"
+            )
 
 
-def run(request: Request, announce: Callable[[str], None] | None = None, model: Subject | None = None,
-        meanwhile: Callable[[], None] | None = None) -> Outcome:
+def run(
+    request: Request,
+    announce: Callable[[str], None] | None = None,
+    model: Subject | None = None,
+    meanwhile: Callable[[], None] | None = None,
+) -> Outcome:
     """Run ``request`` and score it; ``announce`` hears about slow first-time work (path fitting).
 
     ``model``: the request's model as read already (:func:`check_request` is run on it again).
@@ -127,6 +152,7 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
     check_request(request, model)
     if request.engine == "mujoco":  # the compiled callbacks load in a thread while the model is made
         from upexdyn_mj.harness.mujoco_engine import start_loading_callbacks
+
         start_loading_callbacks(muscles=request.experiment.muscles != "none")
     made = provenance()  # now: its date is the run's
     experiment = request.experiment
@@ -142,12 +168,21 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
     info = describe(spec)
     free = request.free if request.free is not None else experiment.free
     duration = request.duration_s if request.duration_s is not None else experiment.duration_s
-    start = resolve_start(experiment=experiment, muscles=model.muscles, info=info, free=free,
-                          set_values=request.set_values, controls_path=request.input_path("controls"),
-                          states_path=request.input_path("states"),
-                          start_s=request.start_s if request.start_s is not None else
-                          None if request.states_file is not None else experiment.start_s,
-                          duration_s=duration)
+    start = resolve_start(
+        experiment=experiment,
+        muscles=model.muscles,
+        info=info,
+        free=free,
+        set_values=request.set_values,
+        controls_path=request.input_path("controls"),
+        states_path=request.input_path("states"),
+        start_s=request.start_s
+        if request.start_s is not None
+        else None
+        if request.states_file is not None
+        else experiment.start_s,
+        duration_s=duration,
+    )
     without_coords = None
     if request.engine == "mujoco":
         # muscle runs: RK4 at 0.5 ms unless the experiment says (each step chosen by its figures: experiments/)
@@ -157,9 +192,14 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
         from upexdyn_mj.harness.step_limit import check_step
 
         paths = _paths(request, spec)
-        experiment_model = prepare(spec, free=free, values=start.values, timestep_s=timestep,
-                                   integrator=request.integrator,
-                                   moving_slides=KEEP_MOVING_SLIDES or (muscles != "none" and paths == "mujoco"))
+        experiment_model = prepare(
+            spec,
+            free=free,
+            values=start.values,
+            timestep_s=timestep,
+            integrator=request.integrator,
+            moving_slides=KEEP_MOVING_SLIDES or (muscles != "none" and paths == "mujoco"),
+        )
         check_step(experiment_model, muscles=muscles != "none", given=_step_given(request, experiment_model))
         experiment_model.paths = paths
         experiment_model.path_evaluation = request.path_evaluation
@@ -173,14 +213,19 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
             result, *like = simulate_all(runs, duration, muscles, start.activation, meanwhile, start)
         except SimulationFailed as failure:
             if request.stock:
-                raise reference_runs.with_recorded_failure(failure, request.family.name,
-                                                           request.experiment.name) from None
+                raise reference_runs.with_recorded_failure(
+                    failure, request.family.name, request.experiment.name
+                ) from None
             raise
         load = result.load
         time_s, coords, wall = result.time_s, result.coordinates, result.wall_s
         speeds, muscle_states = result.speeds, result.muscle_states
-        engine_detail = {"timestep_s": result.timestep_s, "integrator": result.integrator, "paths": paths,
-                         **({"path_evaluation": result.path_evaluation} if result.path_evaluation else {})}
+        engine_detail = {
+            "timestep_s": result.timestep_s,
+            "integrator": result.integrator,
+            "paths": paths,
+            **({"path_evaluation": result.path_evaluation} if result.path_evaluation else {}),
+        }
         if notes := [n for r in (result, *like) for n in r.notes]:
             engine_detail["engine_notes"] = notes
         if like:
@@ -193,13 +238,18 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
     else:
         without = () if request.as_is else experiment.opensim_without
         began = machine_load.sample()  # OpenSim times its integration alone: the interval holds it
-        os_run = reference_runs.opensim_forward(model_path, experiment, free, start, duration,
-                                                disable_forces=without, what=experiment.name)
+        os_run = reference_runs.opensim_forward(
+            model_path, experiment, free, start, duration, disable_forces=without, what=experiment.name
+        )
         load = machine_load.MachineLoad.between(began, machine_load.sample())
         time_s, coords, wall = os_run.time_s, {c: os_run.coordinates[c] for c in free}, os_run.wall_s
         speeds, muscle_states = {c: os_run.speeds[c] for c in free}, os_run.muscle_states
-        engine_detail = {"opensim_version": os_run.opensim_version, "integrator": "RungeKuttaMerson",
-                         "accuracy": reference_runs.OPENSIM_ACCURACY, "forces_off": list(without)}
+        engine_detail = {
+            "opensim_version": os_run.opensim_version,
+            "integrator": "RungeKuttaMerson",
+            "accuracy": reference_runs.OPENSIM_ACCURACY,
+            "forces_off": list(without),
+        }
     trajectory = {c: info.coordinates[c].to_degrees(coords[c]) for c in free}
     sources, opensim_note = _references(request, info, model_path, free, start, duration)
     metrics = {
@@ -223,8 +273,7 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
         "opensim_scores": {},
         "provenance": made.as_dict(),
     }
-    without_deg = ({c: info.coordinates[c].to_degrees(without_coords[c]) for c in free}
-                   if without_coords else {})
+    without_deg = {c: info.coordinates[c].to_degrees(without_coords[c]) for c in free} if without_coords else {}
     references = {}
     for c in free:
         entry = {}
@@ -238,8 +287,13 @@ def run(request: Request, announce: Callable[[str], None] | None = None, model: 
         metrics["opensim_scores"][c] = _opensim_scores(dict(sources), c)
         references[c] = {k: (r[0], r[1][c]) if r is not None and c in r[1] else None for k, r in sources}
     columns = _states_columns(model, free, coords, speeds, muscle_states)
-    motion = Motion(Path(model_path), dict(start.values), np.asarray(time_s), {c: np.asarray(coords[c]) for c in free},
-                    request.muscle_file)
+    motion = Motion(
+        Path(model_path),
+        dict(start.values),
+        np.asarray(time_s),
+        {c: np.asarray(coords[c]) for c in free},
+        request.muscle_file,
+    )
     return Outcome(metrics, time_s, trajectory, references, without_deg, columns, motion)
 
 
@@ -264,8 +318,10 @@ def _paths(request: Request, spec) -> str:  # type: ignore[no-untyped-def]
     if request.paths not in PATHS:
         raise InputError(f"--paths must be one of {', '.join(PATHS)}, got {request.paths!r}")
     if request.paths == "opensim" and not has_opensim_paths(spec):
-        raise InputError(f"{request.model_path()}: this conversion holds no OpenSim paths (converted before they "
-                         "were stored); convert it again, or run with --paths mujoco")
+        raise InputError(
+            f"{request.model_path()}: this conversion holds no OpenSim paths (converted before they "
+            "were stored); convert it again, or run with --paths mujoco"
+        )
     return request.paths
 
 
@@ -282,9 +338,13 @@ def _opensim_scores(sources: Mapping, coordinate: str) -> dict:  # type: ignore[
     return out
 
 
-def _states_columns(model: Subject, free: Sequence[str], values: Mapping[str, np.ndarray],
-                    speeds: Mapping[str, np.ndarray], muscle_states: Mapping[str, np.ndarray]
-                    ) -> dict[str, np.ndarray]:
+def _states_columns(
+    model: Subject,
+    free: Sequence[str],
+    values: Mapping[str, np.ndarray],
+    speeds: Mapping[str, np.ndarray],
+    muscle_states: Mapping[str, np.ndarray],
+) -> dict[str, np.ndarray]:
     """The run as OpenSim 4 names its states: ``/jointset/<joint>/<coordinate>/value`` and ``speed``
     (rad, m), ``/forceset/<muscle>/activation`` and ``fiber_length`` (m); for an MJCF, which keeps
     no joint names, OpenSim 3's ``<coordinate>``, ``<coordinate>_u`` and ``<muscle>.activation``."""
@@ -300,15 +360,22 @@ def _states_columns(model: Subject, free: Sequence[str], values: Mapping[str, np
     return columns
 
 
-def _references(request: Request, info, model_path: Path, free: Sequence[str],  # type: ignore[no-untyped-def]
-                start: Start, duration: float) -> tuple[list, str]:
+def _references(
+    request: Request,
+    info,
+    model_path: Path,
+    free: Sequence[str],  # type: ignore[no-untyped-def]
+    start: Start,
+    duration: float,
+) -> tuple[list, str]:
     """(name, trajectories or None) per reference, and a note on where the OpenSim one came from."""
     experiment = request.experiment
     published = None
     if request.model_file is None and set(free) == set(experiment.free) and not request.set_values:
         # the published results are for the stock experiment only
-        published = reference_runs.published_run(request.family, experiment, info, free, release=request.release,
-                                                 tutorial33=request.tutorial33)
+        published = reference_runs.published_run(
+            request.family, experiment, info, free, release=request.release, tutorial33=request.tutorial33
+        )
     stored = reference_runs.reference_path(request.family.name, experiment.name)
     failure = reference_runs.recorded_failure(request.family.name, experiment.name) if request.stock else None
     if request.stock and stored.exists():
@@ -320,8 +387,13 @@ def _references(request: Request, info, model_path: Path, free: Sequence[str],  
     elif is_simm(model_path):
         opensim_ref, note = None, "not run: a SIMM model has no OpenSim counterpart (OpenSim reads no .jnt)"
     elif Path(model_path).suffix.lower() != ".osim":
-        opensim_ref, note = None, ("not run: OpenSim reads the .osim, not this MJCF; run the .osim it was converted "
-                                   "from with --engine opensim and compare the two with upexdyn-run compare")
+        opensim_ref, note = (
+            None,
+            (
+                "not run: OpenSim reads the .osim, not this MJCF; run the .osim it was converted "
+                "from with --engine opensim and compare the two with upexdyn-run compare"
+            ),
+        )
     elif not request.compare:
         opensim_ref, note = None, "not run: add --compare to run the same in OpenSim 4.6 and score against it"
     else:
@@ -334,6 +406,8 @@ def _references(request: Request, info, model_path: Path, free: Sequence[str],  
         as_is_path = reference_runs.reference_path(request.family.name, experiment.name, as_is=True)
         as_is = reference_runs.stored_run(as_is_path, free) if request.stock and as_is_path.exists() else None
         sources.append(("opensim_as_is", as_is))
-        note += (f"; without {', '.join(experiment.opensim_without)}: {experiment.opensim_without_why} "
-                 f"As is: {f'committed {as_is_path}' if as_is else 'not run (stock runs only; make references)'}")
+        note += (
+            f"; without {', '.join(experiment.opensim_without)}: {experiment.opensim_without_why} "
+            f"As is: {f'committed {as_is_path}' if as_is else 'not run (stock runs only; make references)'}"
+        )
     return sources, note

@@ -46,10 +46,17 @@ class RunProgress:
 
             # initial: tqdm's rate, and so the time left, counts the time from here on only; a tick comes once
             # per chunk, each worth drawing (mininterval 0)
-            self.bar = tqdm(total=round(self.duration_s, 6), initial=round(done_s, 6), desc=self.desc,
-                            unit="s simulated", file=sys.stderr, leave=False, mininterval=0.0,
-                            bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.2f}/{total:.2f} s simulated "
-                                       "[{elapsed}<{remaining} left]")
+            self.bar = tqdm(
+                total=round(self.duration_s, 6),
+                initial=round(done_s, 6),
+                desc=self.desc,
+                unit="s simulated",
+                file=sys.stderr,
+                leave=False,
+                mininterval=0.0,
+                bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.2f}/{total:.2f} s simulated "
+                "[{elapsed}<{remaining} left]",
+            )
             return
         self.bar.update(round(done_s, 6) - self.bar.n)
 

@@ -49,10 +49,12 @@ class InitialStates:
 
     def not_given(self, coordinates: Collection[str], muscles: Collection[str]) -> dict[str, list[str]]:
         """What the file leaves to the experiment or to equilibration, by kind."""
-        return {"values": sorted(set(coordinates) - set(self.values)),
-                "speeds": sorted(set(coordinates) - set(self.speeds)),
-                "activations": sorted(set(muscles) - set(self.activations)),
-                "fiber_lengths": sorted(set(muscles) - set(self.fiber_lengths_m))}
+        return {
+            "values": sorted(set(coordinates) - set(self.values)),
+            "speeds": sorted(set(coordinates) - set(self.speeds)),
+            "activations": sorted(set(muscles) - set(self.activations)),
+            "fiber_lengths": sorted(set(muscles) - set(self.fiber_lengths_m)),
+        }
 
 
 def column_kind(label: str, coordinates: Collection[str]) -> tuple[str, str] | None:
@@ -74,8 +76,9 @@ def column_kind(label: str, coordinates: Collection[str]) -> tuple[str, str] | N
     return None
 
 
-def read_states(path: str | Path, *, at_s: float | None = None, coordinates: Collection[str] = (),
-                rotational: Collection[str] = ()) -> InitialStates:
+def read_states(
+    path: str | Path, *, at_s: float | None = None, coordinates: Collection[str] = (), rotational: Collection[str] = ()
+) -> InitialStates:
     """The states of ``path`` at ``at_s`` (None: its first row), which must be a row of the file.
 
     Args:
@@ -92,8 +95,10 @@ def read_states(path: str | Path, *, at_s: float | None = None, coordinates: Col
     refuse_non_finite(path, table.time_s, {"time": table.time_s})
     row = 0 if at_s is None else int(np.argmin(np.abs(table.time_s - at_s)))
     if at_s is not None and not math.isclose(table.time_s[row], at_s, abs_tol=1e-9):
-        raise InputError(f"{path}: no row at {at_s:g} s (rows {table.time_s[0]:g}-{table.time_s[-1]:g} s); "
-                         "states are taken from a row, never interpolated")
+        raise InputError(
+            f"{path}: no row at {at_s:g} s (rows {table.time_s[0]:g}-{table.time_s[-1]:g} s); "
+            "states are taken from a row, never interpolated"
+        )
     degrees = set(rotational) if table.in_degrees else set()
     found: dict[str, dict[str, float]] = {"value": {}, "speed": {}, "activation": {}, "fiber_length": {}}
     ignored = []
@@ -105,16 +110,27 @@ def read_states(path: str | Path, *, at_s: float | None = None, coordinates: Col
         state, name = kind
         value = float(column[row])
         if not math.isfinite(value):
-            raise InputError(f"{path}: column {label!r}, data row {row + 1} (t = {table.time_s[row]:g} s): "
-                             f"{value} is not a finite number")
+            raise InputError(
+                f"{path}: column {label!r}, data row {row + 1} (t = {table.time_s[row]:g} s): "
+                f"{value} is not a finite number"
+            )
         found[state][name] = math.radians(value) if state in ("value", "speed") and name in degrees else value
-    return InitialStates(path, float(table.time_s[row]), found["value"], found["speed"], found["activation"],
-                         found["fiber_length"], tuple(ignored))
+    return InitialStates(
+        path,
+        float(table.time_s[row]),
+        found["value"],
+        found["speed"],
+        found["activation"],
+        found["fiber_length"],
+        tuple(ignored),
+    )
 
 
 def describe_states(states: InitialStates, given: Mapping[str, list[str]]) -> str:
     """A line for the metrics: where the initial states came from and what was left to others."""
     left = ", ".join(f"{len(v)} {k}" for k, v in given.items() if v) or "nothing"
-    return (f"{states.source} at {states.time_s:g} s: {len(states.values)} values, {len(states.speeds)} speeds, "
-            f"{len(states.activations)} activations, {len(states.fiber_lengths_m)} fibre lengths; "
-            f"left to the experiment or equilibration: {left}")
+    return (
+        f"{states.source} at {states.time_s:g} s: {len(states.values)} values, {len(states.speeds)} speeds, "
+        f"{len(states.activations)} activations, {len(states.fiber_lengths_m)} fibre lengths; "
+        f"left to the experiment or equilibration: {left}"
+    )

@@ -70,7 +70,7 @@ class StepLimit:
 
 
 def _rk4_gain(z: complex) -> float:
-    return abs(1 + z + z * z / 2 + z ** 3 / 6 + z ** 4 / 24)
+    return abs(1 + z + z * z / 2 + z**3 / 6 + z**4 / 24)
 
 
 def rk4_limit_s(eigenvalue: complex) -> float:
@@ -111,7 +111,7 @@ def _effective_inertias(model: mujoco.MjModel, qpos: np.ndarray, joint_speeds: n
 def _onset(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Simbody's Step ``S(t)`` and the slope factor ``d(t S)/dt`` at ``t = clip(x)`` (1 beyond the onset)."""
     t = np.clip(x, 0.0, 1.0)
-    return t ** 3 * (10.0 - 15.0 * t + 6.0 * t * t), t ** 3 * (40.0 - 75.0 * t + 36.0 * t * t)
+    return t**3 * (10.0 - 15.0 * t + 6.0 * t * t), t**3 * (40.0 - 75.0 * t + 36.0 * t * t)
 
 
 def _restraint_at(rows: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -127,8 +127,7 @@ def _restraint_at(rows: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarr
     return stiffness, damping
 
 
-def _restraint_limits(model: mujoco.MjModel, free: Sequence[FreeCoordinate], inertias: np.ndarray
-                      ) -> list[StepLimit]:
+def _restraint_limits(model: mujoco.MjModel, free: Sequence[FreeCoordinate], inertias: np.ndarray) -> list[StepLimit]:
     acts_on = schema.texts(model, schema.RESTRAINT)
     names = list(schema.numerics(model, schema.RESTRAINT))  # the rows of restraint_table, in order
     table = restraint_table(model)
@@ -146,12 +145,18 @@ def _restraint_limits(model: mujoco.MjModel, free: Sequence[FreeCoordinate], ine
         worst = int(np.argmax(stiffness))
         roots = np.roots([inertias[k], damping[worst], stiffness[worst]])
         step = min(rk4_limit_s(complex(r)) for r in roots)
-        k_unit, c_unit, i_unit, q_unit = ("N m/rad", "N m s/rad", "kg m^2", "rad") if coordinate.rotational else \
-            ("N/m", "N s/m", "kg", "m")
-        limits.append(StepLimit(step, f"restraint {' and '.join(names[i] for i in mine)} on {coordinate.name} "
-                                      f"(stiffness {stiffness[worst]:.4g} {k_unit} at {q[worst]:.4g} {q_unit}, "
-                                      f"its stiffest within the range, damping {damping[worst]:.4g} {c_unit}, "
-                                      f"effective inertia {inertias[k]:.4g} {i_unit} at the start pose)"))
+        k_unit, c_unit, i_unit, q_unit = (
+            ("N m/rad", "N m s/rad", "kg m^2", "rad") if coordinate.rotational else ("N/m", "N s/m", "kg", "m")
+        )
+        limits.append(
+            StepLimit(
+                step,
+                f"restraint {' and '.join(names[i] for i in mine)} on {coordinate.name} "
+                f"(stiffness {stiffness[worst]:.4g} {k_unit} at {q[worst]:.4g} {q_unit}, "
+                f"its stiffest within the range, damping {damping[worst]:.4g} {c_unit}, "
+                f"effective inertia {inertias[k]:.4g} {i_unit} at the start pose)",
+            )
+        )
     return limits
 
 
@@ -163,13 +168,13 @@ def _activation_limits(model: mujoco.MjModel) -> list[StepLimit]:
             continue  # a curve, or a muscle left out of this experiment
         kind, fields = int(data[0]), data[1:]  # the curves of a Millard muscle follow its fields
         if kind == _MILLARD:
-            field = dict(zip(schema.MILLARD_FIELDS, fields[:len(schema.MILLARD_FIELDS)], strict=True))
+            field = dict(zip(schema.MILLARD_FIELDS, fields[: len(schema.MILLARD_FIELDS)], strict=True))
             if field["ignore_activation_dynamics"]:
                 continue
             tau = field["activation_time_constant"] * (0.5 + 1.5 * field["minimum_activation"])
             rate, what = 1.0 / tau, f"activation time constant {tau:.4g} s at its minimum activation"
         elif kind == _SCHUTTE:
-            field = dict(zip(schema.SCHUTTE_PARAMETERS, fields[:len(schema.SCHUTTE_PARAMETERS)], strict=True))
+            field = dict(zip(schema.SCHUTTE_PARAMETERS, fields[: len(schema.SCHUTTE_PARAMETERS)], strict=True))
             rate = (field["activation1"] + field["activation2"]) / field["time_scale"]
             what = f"activation rate {rate:.4g} 1/s at full excitation"
         else:
@@ -178,8 +183,9 @@ def _activation_limits(model: mujoco.MjModel) -> list[StepLimit]:
     return limits
 
 
-def largest_stable_step(model: mujoco.MjModel, free: Sequence[FreeCoordinate], qpos: np.ndarray,
-                        joint_speeds: np.ndarray, *, muscles: bool) -> StepLimit | None:
+def largest_stable_step(
+    model: mujoco.MjModel, free: Sequence[FreeCoordinate], qpos: np.ndarray, joint_speeds: np.ndarray, *, muscles: bool
+) -> StepLimit | None:
     """The smallest of the bounds of the module docstring, None where the model has no such element.
 
     ``joint_speeds`` (nv, len(free)): the joint speeds of a unit speed of each free coordinate
@@ -197,10 +203,17 @@ def largest_stable_step(model: mujoco.MjModel, free: Sequence[FreeCoordinate], q
 
 def experiment_step_limit(experiment: ExperimentModel, *, muscles: bool) -> StepLimit | None:
     """:func:`largest_stable_step` of a prepared experiment model, at its initial pose."""
-    free = [FreeCoordinate(c, experiment.info.coordinates[c].range,
-                           experiment.info.coordinates[c].motion_type != "translational") for c in experiment.free]
-    speeds = np.column_stack([experiment.initial_qvel({c.name: 1.0}) for c in free]) if free \
+    free = [
+        FreeCoordinate(
+            c, experiment.info.coordinates[c].range, experiment.info.coordinates[c].motion_type != "translational"
+        )
+        for c in experiment.free
+    ]
+    speeds = (
+        np.column_stack([experiment.initial_qvel({c.name: 1.0}) for c in free])
+        if free
         else np.zeros((experiment.model.nv, 0))
+    )
     return largest_stable_step(experiment.model, free, experiment.initial_qpos, speeds, muscles=muscles)
 
 
@@ -210,6 +223,8 @@ def check_step(experiment: ExperimentModel, *, muscles: bool, given: str) -> Non
     limit = experiment_step_limit(experiment, muscles=muscles)
     step = experiment.model.opt.timestep
     if limit is not None and step > limit.step_s:
-        raise InputError(f"{given}: above the largest stable RK4 step of this model, {limit.step_s:.3g} s, set by "
-                         f"the {limit.source}: RK4 is stable while |R(h lambda)| <= 1 for the mode's eigenvalue "
-                         "lambda (upexdyn_mj/harness/step_limit.py); give a smaller step")
+        raise InputError(
+            f"{given}: above the largest stable RK4 step of this model, {limit.step_s:.3g} s, set by "
+            f"the {limit.source}: RK4 is stable while |R(h lambda)| <= 1 for the mode's eigenvalue "
+            "lambda (upexdyn_mj/harness/step_limit.py); give a smaller step"
+        )

@@ -87,9 +87,7 @@ class Table:
             return self.columns[hits[0]]
         if len(hits) > 1:
             raise KeyError(f"coordinate {name!r} is ambiguous: {hits}")
-        raise KeyError(
-            f"no column for coordinate {name!r}; available: {self.labels}"
-        )
+        raise KeyError(f"no column for coordinate {name!r}; available: {self.labels}")
 
 
 def _fail(path: PathLike, line_no: int, message: str) -> InputError:
@@ -97,9 +95,7 @@ def _fail(path: PathLike, line_no: int, message: str) -> InputError:
     return InputError(f"{os.fspath(path)}:{line_no}: {message}")
 
 
-def _parse_header(
-    path: PathLike, lines: list[str]
-) -> tuple[dict[str, str], int]:
+def _parse_header(path: PathLike, lines: list[str]) -> tuple[dict[str, str], int]:
     """Parse header lines up to ``endheader``.
 
     Returns:
@@ -134,9 +130,7 @@ def _split_labels(line: str) -> list[str]:
     return text.split()
 
 
-def _find_labels(
-    path: PathLike, lines: list[str], start: int
-) -> tuple[list[str], int]:
+def _find_labels(path: PathLike, lines: list[str], start: int) -> tuple[list[str], int]:
     """Locate the label line (first non-blank line at or after ``start``).
 
     Returns:
@@ -146,8 +140,7 @@ def _find_labels(
         if lines[i].strip():
             labels = _split_labels(lines[i])
             if labels[0].lower() != "time":
-                raise _fail(path, i + 1, f"first column label is {labels[0]!r}, "
-                            "expected 'time'")
+                raise _fail(path, i + 1, f"first column label is {labels[0]!r}, expected 'time'")
             if len(set(labels)) != len(labels):
                 dups = sorted({x for x in labels if labels.count(x) > 1})
                 raise _fail(path, i + 1, f"duplicate column labels {dups}")
@@ -155,9 +148,7 @@ def _find_labels(
     raise _fail(path, len(lines), "no column-label line after 'endheader'")
 
 
-def _parse_rows(
-    path: PathLike, lines: list[str], start: int, n_cols: int
-) -> np.ndarray:
+def _parse_rows(path: PathLike, lines: list[str], start: int, n_cols: int) -> np.ndarray:
     """Parse the numeric rows; returns an array of shape (n_rows, n_cols)."""
     rows: list[list[float]] = []
     for i in range(start, len(lines)):
@@ -165,8 +156,7 @@ def _parse_rows(
         if not fields:
             continue
         if len(fields) != n_cols:
-            raise _fail(path, i + 1, f"row has {len(fields)} values, "
-                        f"expected {n_cols}")
+            raise _fail(path, i + 1, f"row has {len(fields)} values, expected {n_cols}")
         try:
             rows.append([float(x) for x in fields])
         except ValueError as exc:
@@ -210,13 +200,12 @@ def refuse_non_finite(path: PathLike, time_s: np.ndarray, columns: Mapping[str, 
         if bad.any():
             row = int(np.argmax(bad))
             at = f" (t = {time_s[row]:g} s)" if label != "time" and np.isfinite(time_s[row]) else ""
-            raise InputError(f"{os.fspath(path)}: column {label!r}, data row {row + 1}{at}: {values[row]} is not a "
-                             "finite number")
+            raise InputError(
+                f"{os.fspath(path)}: column {label!r}, data row {row + 1}{at}: {values[row]} is not a finite number"
+            )
 
 
-def _check_write_args(
-    time_s: np.ndarray, columns: Mapping[str, np.ndarray], name: str
-) -> dict[str, np.ndarray]:
+def _check_write_args(time_s: np.ndarray, columns: Mapping[str, np.ndarray], name: str) -> dict[str, np.ndarray]:
     """Validate shapes and labels for :func:`write_storage`."""
     if time_s.ndim != 1:
         raise ValueError(f"time_s must be 1-D, got shape {time_s.shape}")
@@ -226,8 +215,7 @@ def _check_write_args(
     for label, values in columns.items():
         arr = np.asarray(values, dtype=float)
         if arr.shape != time_s.shape:
-            raise ValueError(f"column {label!r} has shape {arr.shape}, "
-                             f"expected {time_s.shape}")
+            raise ValueError(f"column {label!r} has shape {arr.shape}, expected {time_s.shape}")
         if not label or label.lower() == "time" or any(c.isspace() for c in label):
             raise ValueError(f"invalid column label {label!r}")
         out[label] = arr
@@ -278,8 +266,7 @@ def write_storage(
     # scalar (a module 2 run's 5,001 rows of 47 states: 0.38 s before, 0.36 s; repr itself is the rest)
     body = ["\t".join(map(repr, row)) for row in data.tolist()]
     if not overwrite and os.path.lexists(path):
-        raise FileExistsError(f"{os.fspath(path)} exists; pass overwrite=True "
-                              "to replace it")
+        raise FileExistsError(f"{os.fspath(path)} exists; pass overwrite=True to replace it")
     with open(path, "w" if overwrite else "x", encoding="utf-8", newline="\n") as fh:
         fh.write("\n".join(head + body) + "\n")
     return Path(path)

@@ -66,9 +66,12 @@ class Subject:
 
 def subject_of(model: Model, path: Path) -> Subject:
     dependent = model.dependent_coordinates
-    coordinates = {c.name: CoordinateFacts(c.motion_type.value, tuple(c.range), c.name in dependent, c.joint,
-                                           c.default_value, c.locked)
-                   for c in model.coordinates}
+    coordinates = {
+        c.name: CoordinateFacts(
+            c.motion_type.value, tuple(c.range), c.name in dependent, c.joint, c.default_value, c.locked
+        )
+        for c in model.coordinates
+    }
     return Subject(Path(path), coordinates, tuple(m.name for m in model.muscles), osim=model)
 
 
@@ -86,9 +89,13 @@ def read_subject(path: str | Path, *, msl: str | Path | None = None) -> Subject:
         raise InputError(f"{path}: not an .osim file and not MJCF MuJoCo reads: {exc}") from exc
     info = describe(spec)
     if not info.coordinates:
-        raise InputError(f"{path}: an MJCF without this project's coordinate metadata (coordinate:* numerics); "
-                         "convert the .osim with upexdyn-run convert")
-    coordinates = {n: CoordinateFacts(c.motion_type, c.range, c.dependent, "", c.default_value)
-                   for n, c in info.coordinates.items()}
+        raise InputError(
+            f"{path}: an MJCF without this project's coordinate metadata (coordinate:* numerics); "
+            "convert the .osim with upexdyn-run convert"
+        )
+    coordinates = {
+        n: CoordinateFacts(c.motion_type, c.range, c.dependent, "", c.default_value)
+        for n, c in info.coordinates.items()
+    }
     muscles = tuple(n for n in schema.numerics(spec, schema.MUSCLE) if ":" not in n)  # "<muscle>:<curve>" too
     return Subject(path, coordinates, muscles, spec=spec)

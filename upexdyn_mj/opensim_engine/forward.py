@@ -92,8 +92,7 @@ class OpenSimRun:
     """``<muscle>/activation`` and ``<muscle>/fiber_length`` [m] -> (n,)"""
 
 
-def _configure(model: Any, couplers: Mapping[str, Any], values: Mapping[str, float],
-               free: Sequence[str]) -> None:
+def _configure(model: Any, couplers: Mapping[str, Any], values: Mapping[str, float], free: Sequence[str]) -> None:
     """Set default values, zero speeds and locks before ``initSystem``."""
     cs = model.getCoordinateSet()
     for name, value in values.items():
@@ -130,8 +129,15 @@ def _prepare_muscles(osim: Any, model: Any, muscles: str, controls: Mapping[str,
         add_prescribed_controller(osim, model, controls)
 
 
-def _start_muscles(model: Any, state: Any, *, initial_activation: float | None, activations: Mapping[str, float],
-                   fiber_lengths_m: Mapping[str, float], equilibrate: bool) -> None:
+def _start_muscles(
+    model: Any,
+    state: Any,
+    *,
+    initial_activation: float | None,
+    activations: Mapping[str, float],
+    fiber_lengths_m: Mapping[str, float],
+    equilibrate: bool,
+) -> None:
     """Activations (every muscle's, then those named), fibres at equilibrium, then the fibre lengths named.
 
     States are set by path (``/forceset/<muscle>/activation``), which every muscle class
@@ -139,8 +145,9 @@ def _start_muscles(model: Any, state: Any, *, initial_activation: float | None, 
     state value is what a states file gives and is set as it is.
     """
     muscle_set = model.getMuscles()
-    paths = {muscle_set.get(i).getName(): muscle_set.get(i).getAbsolutePathString()
-             for i in range(muscle_set.getSize())}
+    paths = {
+        muscle_set.get(i).getName(): muscle_set.get(i).getAbsolutePathString() for i in range(muscle_set.getSize())
+    }
     if missing := sorted((set(activations) | set(fiber_lengths_m)) - set(paths)):
         raise ValueError(f"initial states for {missing}, which are no muscles of the model")
     if initial_activation is not None:
@@ -173,12 +180,9 @@ def _states_arrays(model: Any, table: Any) -> tuple[np.ndarray, dict, dict, dict
     t = np.asarray(table.getIndependentColumn(), dtype=float)
     keep = np.append(np.diff(t) > 0, True)
     cs = model.getCoordinateSet()
-    paths = {cs.get(i).getName(): cs.get(i).getAbsolutePathString()
-             for i in range(cs.getSize())}
-    q = {n: table.getDependentColumn(p + "/value").to_numpy()[keep]
-         for n, p in paths.items()}
-    u = {n: table.getDependentColumn(p + "/speed").to_numpy()[keep]
-         for n, p in paths.items()}
+    paths = {cs.get(i).getName(): cs.get(i).getAbsolutePathString() for i in range(cs.getSize())}
+    q = {n: table.getDependentColumn(p + "/value").to_numpy()[keep] for n, p in paths.items()}
+    u = {n: table.getDependentColumn(p + "/speed").to_numpy()[keep] for n, p in paths.items()}
     labels = set(table.getColumnLabels())
     muscle_set = model.getMuscles()
     muscle_states = {}
@@ -200,15 +204,15 @@ def _hermite(t: np.ndarray, y: np.ndarray, dy: np.ndarray, tq: np.ndarray) -> np
     return h00 * y[k] + h10 * h * dy[k] + h01 * y[k + 1] + h11 * h * dy[k + 1]
 
 
-def _with_grid(t: np.ndarray, q: dict, u: dict, dt: float, hermite: Mapping[str, bool], linear: dict
-               ) -> tuple[np.ndarray, dict, dict, dict, np.ndarray]:
+def _with_grid(
+    t: np.ndarray, q: dict, u: dict, dt: float, hermite: Mapping[str, bool], linear: dict
+) -> tuple[np.ndarray, dict, dict, dict, np.ndarray]:
     """Merge the uniform grid t[0] + k*dt (<= t[-1]) into the step samples;
     grid points within 1e-9 s of a step are not added (the step is kept); ``linear`` values are
     interpolated linearly."""
     grid = t[0] + np.arange(int(np.floor((t[-1] - t[0]) / dt + 1e-9)) + 1) * dt
     idx = np.searchsorted(t, grid)
-    gap = np.minimum(np.abs(grid - t[np.clip(idx - 1, 0, t.size - 1)]),
-                     np.abs(grid - t[np.clip(idx, 0, t.size - 1)]))
+    gap = np.minimum(np.abs(grid - t[np.clip(idx - 1, 0, t.size - 1)]), np.abs(grid - t[np.clip(idx, 0, t.size - 1)]))
     new = grid[gap > 1e-9] if t.size > 1 else grid[:0]
     order = np.argsort(np.concatenate([t, new]), kind="stable")
     mask = np.concatenate([np.zeros(t.size, bool), np.ones(new.size, bool)])[order]
@@ -287,16 +291,30 @@ def run_forward(
         if not cs.get(name).getLocked(state):
             cs.get(name).setSpeedValue(state, float(speed))
     if muscles != "none":
-        _start_muscles(model, state, initial_activation=initial_activation, activations=activations or {},
-                       fiber_lengths_m=fiber_lengths_m or {}, equilibrate=equilibrate)
+        _start_muscles(
+            model,
+            state,
+            initial_activation=initial_activation,
+            activations=activations or {},
+            fiber_lengths_m=fiber_lengths_m or {},
+            equilibrate=equilibrate,
+        )
     manager = _make_manager(osim, model, accuracy)
     manager.initialize(state)
     start = time.perf_counter()
     manager.integrate(float(start_s + duration_s))
     wall = time.perf_counter() - start
     t, q, u, muscle_states = _states_arrays(model, manager.getStatesTable())
-    hermite = {cs.get(i).getName(): cs.get(i).getJoint().getConcreteClassName()
-               in _HERMITE_JOINTS for i in range(cs.getSize())}  # qdot == u
+    hermite = {
+        cs.get(i).getName(): cs.get(i).getJoint().getConcreteClassName() in _HERMITE_JOINTS for i in range(cs.getSize())
+    }  # qdot == u
     t, q, u, muscle_states, mask = _with_grid(t, q, u, float(report_dt_s), hermite, muscle_states)
-    return OpenSimRun(time_s=t, coordinates=q, wall_s=wall, opensim_version=osim.GetVersion(), speeds=u,
-                      interpolated=mask, muscle_states=muscle_states)
+    return OpenSimRun(
+        time_s=t,
+        coordinates=q,
+        wall_s=wall,
+        opensim_version=osim.GetVersion(),
+        speeds=u,
+        interpolated=mask,
+        muscle_states=muscle_states,
+    )

@@ -28,8 +28,17 @@ import numpy as np
 
 from upexdyn_mj.errors import OpenSimUnavailable
 
-__all__ = ["opensim_module", "load_model", "coordinate_names", "enforced_couplers", "check_independent", "full_pose",
-           "constraint_errors", "apply_pose", "INSTALL_HINT"]
+__all__ = [
+    "opensim_module",
+    "load_model",
+    "coordinate_names",
+    "enforced_couplers",
+    "check_independent",
+    "full_pose",
+    "constraint_errors",
+    "apply_pose",
+    "INSTALL_HINT",
+]
 
 INSTALL_HINT = "OpenSim 4.6 is not installed: pip install 'upexdyn-mj[opensim]' (or make setup)"
 _POSE_TOL = 1e-8  # rad or m: allowed constraint error / pose deviation
@@ -82,12 +91,14 @@ def enforced_couplers(osim: Any, model: Any) -> dict[str, tuple[Any, list[str], 
 def check_independent(kind: str, names: Sequence[str], allowed: Sequence[str]) -> None:
     """Raise ValueError if a requested name is not an independent coordinate."""
     if bad := [n for n in names if n not in allowed]:
-        raise ValueError(f"{kind} {bad} are not independent coordinates of the "
-                         f"model; independent coordinates: {list(allowed)}")
+        raise ValueError(
+            f"{kind} {bad} are not independent coordinates of the model; independent coordinates: {list(allowed)}"
+        )
 
 
-def full_pose(osim: Any, model: Any, couplers: Mapping[str, tuple[Any, list[str], float]],
-               pose: Mapping[str, float]) -> dict[str, float]:
+def full_pose(
+    osim: Any, model: Any, couplers: Mapping[str, tuple[Any, list[str], float]], pose: Mapping[str, float]
+) -> dict[str, float]:
     """Values for all coordinates: independent from ``pose`` (default 0),
     dependent from the coupler functions (resolved in dependency order)."""
     names = coordinate_names(model)
@@ -123,8 +134,7 @@ def apply_pose(model: Any, state: Any, values: Mapping[str, float]) -> None:
         if not coord.getLocked(state):
             coord.setValue(state, value, False)
         elif abs(coord.getValue(state) - value) > _POSE_TOL:
-            raise RuntimeError(f"locked coordinate {name} is at "
-                               f"{coord.getValue(state)}, expected {value}")
+            raise RuntimeError(f"locked coordinate {name} is at {coord.getValue(state)}, expected {value}")
         coord.setSpeedValue(state, 0.0)
     if constraint_errors(model, state) > _POSE_TOL:
         model.assemble(state)

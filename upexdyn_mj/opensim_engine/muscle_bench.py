@@ -85,8 +85,9 @@ def opensim_equilibrium(osim_path: Path, muscles: Sequence[Muscle], bench_spec: 
     return forces
 
 
-def opensim_trajectory(osim_path: Path, muscles: Sequence[Muscle], bench_spec: Bench = BENCH,
-                       accuracy: float = ACCURACY) -> np.ndarray:
+def opensim_trajectory(
+    osim_path: Path, muscles: Sequence[Muscle], bench_spec: Bench = BENCH, accuracy: float = ACCURACY
+) -> np.ndarray:
     """Tendon force [N] at ``bench_spec.times_s``, shape (times, muscles), along the prescribed trajectory."""
     osim = opensim_module()
     bench, copies = _bench_model(osim, osim_path, muscles)

@@ -117,8 +117,11 @@ class _Session:
         forces = [fs.get(i) for i in range(fs.getSize())]
         # Every force with a path, as the converter writes a tendon for each: path actuators (muscles) and
         # ligaments alike (Ligament is a Force, not a PathActuator, but holds a "path" property too).
-        found = [(f, self.osim.AbstractGeometryPath.safeDownCast(f.getPropertyByName("path").getValueAsObject()))
-                 for f in forces if f.hasProperty("path")]
+        found = [
+            (f, self.osim.AbstractGeometryPath.safeDownCast(f.getPropertyByName("path").getValueAsObject()))
+            for f in forces
+            if f.hasProperty("path")
+        ]
         self.paths = {f.getName(): path for f, path in found if path is not None}
         self.max_length = {f.getName(): self._longest(f) for f, path in found if path is not None}
 
@@ -142,8 +145,9 @@ class _Session:
 
     def muscles(self, muscles: Sequence[str] | None) -> list[str]:
         if bad := [m for m in muscles or () if m not in self.paths]:
-            raise ValueError(f"{bad} are not path actuators or ligaments (forces with a path); available: "
-                             f"{list(self.paths)}")
+            raise ValueError(
+                f"{bad} are not path actuators or ligaments (forces with a path); available: {list(self.paths)}"
+            )
         return list(self.paths) if muscles is None else list(muscles)
 
     def independent_of(self, name: str) -> set[str]:
@@ -173,7 +177,7 @@ def _crossed(ses: _Session, muscle: str) -> list[str]:
     common = set.intersection(*(set(c) for c in chains))
     coords: set[str] = set()
     for chain in chains:
-        for body in chain[:next(i for i, b in enumerate(chain) if b in common)]:
+        for body in chain[: next(i for i, b in enumerate(chain) if b in common)]:
             joint = parent[body][1]
             coords |= {joint.get_coordinates(k).getName() for k in range(joint.numCoordinates())}
     for p in points:
@@ -189,8 +193,9 @@ def _crossed(ses: _Session, muscle: str) -> list[str]:
     return [n for n in ses.independent if n in independent]
 
 
-def crossed_coordinates(model_path: str | os.PathLike[str],
-                        muscles: Sequence[str] | None = None) -> dict[str, list[str]]:
+def crossed_coordinates(
+    model_path: str | os.PathLike[str], muscles: Sequence[str] | None = None
+) -> dict[str, list[str]]:
     """Per muscle (ForceSet order): the independent coordinates whose moment
     arm is not identically zero, decided from the topology (:func:`_crossed`)."""
     ses = _Session(model_path)
@@ -212,9 +217,11 @@ def _wraps(ses: _Session, muscle: str) -> list[tuple[str, int]]:
     return out
 
 
-def _fd_arms(ses: _Session, pose: Mapping[str, float], coord: str, names: list[str], length0: np.ndarray,
-             step: float) -> np.ndarray:
+def _fd_arms(
+    ses: _Session, pose: Mapping[str, float], coord: str, names: list[str], length0: np.ndarray, step: float
+) -> np.ndarray:
     """``-dL/dcoord`` (m) of ``names`` by finite differences (module docstring)."""
+
     def slope(sign: float) -> np.ndarray:
         ses.set_pose({**pose, coord: float(pose.get(coord, 0.0)) + sign * step})
         return (np.array([ses.paths[m].getLength(ses.state) for m in names]) - length0) / (sign * step)
@@ -260,8 +267,14 @@ def path_samples(
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     poses = [{k: float(v) for k, v in p.items()} for p in poses]
     spec = moment_arms if isinstance(moment_arms, bool) else {m: list(c) for m, c in moment_arms.items()}
-    key = {"poses": poses, "muscles": None if muscles is None else list(muscles), "moment_arms": spec,
-           "wrapping": wrapping, "method": method, "fd_step": fd_step}
+    key = {
+        "poses": poses,
+        "muscles": None if muscles is None else list(muscles),
+        "moment_arms": spec,
+        "wrapping": wrapping,
+        "method": method,
+        "fd_step": fd_step,
+    }
     if cache_dir is not None and (file := _cache_file(cache_dir, model_path, key)).is_file():
         return _load_cache(file)
     start = time.perf_counter()
@@ -300,9 +313,18 @@ def path_samples(
     suspect = (asked & ~(np.abs(np.nan_to_num(arms, nan=np.inf)) <= SUSPECT_ARM_M)).any(axis=2)
     suspect |= ~(length <= np.array([ses.max_length[m] for m in names]))
     suspect |= length < chord - CHORD_TOLERANCE_M
-    out = PathSamples(names, list(coords), np.array([[p.get(c, 0.0) for c in coords] for p in poses]),
-                      length, arms, wraps if wrapping else None, ses.osim.GetVersion(),
-                      time.perf_counter() - start, suspect, chord)
+    out = PathSamples(
+        names,
+        list(coords),
+        np.array([[p.get(c, 0.0) for c in coords] for p in poses]),
+        length,
+        arms,
+        wraps if wrapping else None,
+        ses.osim.GetVersion(),
+        time.perf_counter() - start,
+        suspect,
+        chord,
+    )
     if cache_dir is not None:
         _save_cache(file, out)
     return out
@@ -327,10 +349,19 @@ def _cache_file(cache_dir: str | os.PathLike[str], model_path: str | os.PathLike
 def _save_cache(file: Path, s: PathSamples) -> None:
     file.parent.mkdir(parents=True, exist_ok=True)
     tmp = file.with_suffix(".tmp.npz")
-    np.savez(tmp, muscles=np.array(s.muscles, dtype=str), coordinates=np.array(s.coordinates, dtype=str),
-             poses=s.poses, length_m=s.length_m, moment_arm_m=s.moment_arm_m, suspect=s.suspect, chord_m=s.chord_m,
-             wrapping=np.array(json.dumps(s.wrapping)), opensim_version=np.array(s.opensim_version),
-             wall_s=np.array(s.wall_s))
+    np.savez(
+        tmp,
+        muscles=np.array(s.muscles, dtype=str),
+        coordinates=np.array(s.coordinates, dtype=str),
+        poses=s.poses,
+        length_m=s.length_m,
+        moment_arm_m=s.moment_arm_m,
+        suspect=s.suspect,
+        chord_m=s.chord_m,
+        wrapping=np.array(json.dumps(s.wrapping)),
+        opensim_version=np.array(s.opensim_version),
+        wall_s=np.array(s.wall_s),
+    )
     os.replace(tmp, file)
 
 
@@ -339,13 +370,23 @@ def _load_cache(file: Path) -> PathSamples:
         wraps = json.loads(str(z["wrapping"]))
         if wraps is not None:
             wraps = [[[(str(n), int(i)) for n, i in per_m] for per_m in per_pose] for per_pose in wraps]
-        return PathSamples(z["muscles"].tolist(), z["coordinates"].tolist(), z["poses"], z["length_m"],
-                           z["moment_arm_m"], wraps, str(z["opensim_version"]), float(z["wall_s"]), z["suspect"],
-                           z["chord_m"])
+        return PathSamples(
+            z["muscles"].tolist(),
+            z["coordinates"].tolist(),
+            z["poses"],
+            z["length_m"],
+            z["moment_arm_m"],
+            wraps,
+            str(z["opensim_version"]),
+            float(z["wall_s"]),
+            z["suspect"],
+            z["chord_m"],
+        )
 
 
-def path_points_in_ground(model_path: str | os.PathLike[str], poses: Sequence[Mapping[str, float]],
-                          muscle: str) -> list[np.ndarray]:
+def path_points_in_ground(
+    model_path: str | os.PathLike[str], poses: Sequence[Mapping[str, float]], muscle: str
+) -> list[np.ndarray]:
     """Per pose: (n_point, 3) ground positions (m) of the current path of
     ``muscle``: active path points and wrap tangent points, in path order."""
     ses = _Session(model_path)
@@ -362,6 +403,8 @@ def coordinate_ranges(model_path: str | os.PathLike[str], *, include_locked: boo
     coordinates the file locks (MoBL-ARMS: r_z) are left out unless asked for."""
     osim, model = load_model(model_path)
     couplers, cs = enforced_couplers(osim, model), model.getCoordinateSet()
-    return {n: (max(cs.get(n).getRangeMin(), -np.pi), min(cs.get(n).getRangeMax(), np.pi))
-            for n in coordinate_names(model)
-            if n not in couplers and (include_locked or not cs.get(n).getDefaultLocked())}
+    return {
+        n: (max(cs.get(n).getRangeMin(), -np.pi), min(cs.get(n).getRangeMax(), np.pi))
+        for n in coordinate_names(model)
+        if n not in couplers and (include_locked or not cs.get(n).getDefaultLocked())
+    }

@@ -15,9 +15,7 @@ __all__ = ["sample_body_frames", "mass_properties", "coordinate_motion_types", "
 _MOTION_TYPES = {1: "rotational", 2: "translational", 3: "coupled"}
 
 
-def sample_body_frames(
-    model_path: str | os.PathLike[str], poses: Sequence[Mapping[str, float]]
-) -> dict[str, Any]:
+def sample_body_frames(model_path: str | os.PathLike[str], poses: Sequence[Mapping[str, float]]) -> dict[str, Any]:
     """Body transforms in ground for a list of poses.
 
     Each pose gives independent-coordinate values (rad or m; others 0);
@@ -52,8 +50,13 @@ def sample_body_frames(
             mat = xf.R().toMat33()
             rot[k, j] = [[mat.get(r, c) for c in range(3)] for r in range(3)]
         coords[k] = [cs.get(n).getValue(state) for n in names]
-    return {"bodies": [f.getName() for f in frames], "position_m": pos,
-            "rotation": rot, "coordinates": coords, "coordinate_names": names}
+    return {
+        "bodies": [f.getName() for f in frames],
+        "position_m": pos,
+        "rotation": rot,
+        "coordinates": coords,
+        "coordinate_names": names,
+    }
 
 
 def mass_properties(model_path: str | os.PathLike[str]) -> dict[str, dict[str, Any]]:
@@ -70,8 +73,7 @@ def mass_properties(model_path: str | os.PathLike[str]) -> dict[str, dict[str, A
         out[body.getName()] = {
             "mass_kg": float(body.getMass()),
             "mass_center_m": body.getMassCenter().to_numpy().copy(),
-            "inertia_about_com": np.array([[ixx, ixy, ixz], [ixy, iyy, iyz],
-                                           [ixz, iyz, izz]]),
+            "inertia_about_com": np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]),
         }
     return out
 
@@ -82,9 +84,9 @@ def coordinate_motion_types(model_path: str | os.PathLike[str]) -> dict[str, str
     _, model = load_model(model_path)
     model.initSystem()
     cs = model.getCoordinateSet()
-    return {cs.get(i).getName(): _MOTION_TYPES.get(int(cs.get(i).getMotionType()),
-                                                   "undefined")
-            for i in range(cs.getSize())}
+    return {
+        cs.get(i).getName(): _MOTION_TYPES.get(int(cs.get(i).getMotionType()), "undefined") for i in range(cs.getSize())
+    }
 
 
 def independent_coordinates(model_path: str | os.PathLike[str]) -> list[str]:

@@ -16,8 +16,12 @@ __all__ = ["render_poses", "frames", "save_png", "WIDTH", "HEIGHT"]
 WIDTH, HEIGHT = 480, 480
 
 
-def frames(scene: RenderModel, poses: Sequence[NDArray[np.float64]] | NDArray[np.float64],
-           width: int = WIDTH, height: int = HEIGHT) -> Iterator[NDArray[np.uint8]]:
+def frames(
+    scene: RenderModel,
+    poses: Sequence[NDArray[np.float64]] | NDArray[np.float64],
+    width: int = WIDTH,
+    height: int = HEIGHT,
+) -> Iterator[NDArray[np.uint8]]:
     """One RGB image (height, width, 3) per qpos row of ``poses``, drawn lazily (a run's video is long)."""
     model = scene.model
     renderer = scene.renderer(width, height)
@@ -29,8 +33,9 @@ def frames(scene: RenderModel, poses: Sequence[NDArray[np.float64]] | NDArray[np
         yield renderer.render().copy()
 
 
-def render_poses(scene: RenderModel, poses: Sequence[NDArray[np.float64]], width: int = WIDTH,
-                 height: int = HEIGHT) -> list[NDArray[np.uint8]]:
+def render_poses(
+    scene: RenderModel, poses: Sequence[NDArray[np.float64]], width: int = WIDTH, height: int = HEIGHT
+) -> list[NDArray[np.uint8]]:
     return list(frames(scene, poses, width, height))
 
 

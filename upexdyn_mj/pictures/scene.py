@@ -49,13 +49,16 @@ class RenderModel:
             try:
                 self._renderers[key] = mujoco.Renderer(self.model, height, width)
             except Exception as exc:  # GLFW without a display, or no EGL library: MuJoCo says which
-                raise InputError(f"cannot render off-screen ({exc}); on a machine without a display set "
-                                 "MUJOCO_GL=egl (needs libEGL) or osmesa before Python starts") from exc
+                raise InputError(
+                    f"cannot render off-screen ({exc}); on a machine without a display set "
+                    "MUJOCO_GL=egl (needs libEGL) or osmesa before Python starts"
+                ) from exc
         return self._renderers[key]
 
 
-def mesh_files(model: Model, cache: Path, extra_dirs: Iterable[str | Path] = (),
-               unreadable: dict[str, str] | None = None) -> dict[str, Path]:
+def mesh_files(
+    model: Model, cache: Path, extra_dirs: Iterable[str | Path] = (), unreadable: dict[str, str] | None = None
+) -> dict[str, Path]:
     """The model's meshes that can be found (its format's folders, then ``extra_dirs``), as MuJoCo files.
 
     A file found in a format neither MuJoCo nor :mod:`converters.meshes` reads (SIMM's ``.asc``) is left

@@ -29,9 +29,15 @@ def write_mp4(images: Iterable[NDArray[np.uint8]], path: str | Path, fps: int = 
         for image in images:
             if writer is None:
                 height, width = image.shape[:2]
-                writer = imageio_ffmpeg.write_frames(str(partial), (width, height), fps=fps, codec="libx264",
-                                                     pix_fmt_out="yuv420p", macro_block_size=2,
-                                                     ffmpeg_log_level="error")
+                writer = imageio_ffmpeg.write_frames(
+                    str(partial),
+                    (width, height),
+                    fps=fps,
+                    codec="libx264",
+                    pix_fmt_out="yuv420p",
+                    macro_block_size=2,
+                    ffmpeg_log_level="error",
+                )
                 writer.send(None)
             writer.send(np.ascontiguousarray(image))
     finally:

@@ -15,8 +15,16 @@ from upexdyn_mj.harness.provenance import Provenance, provenance
 from upexdyn_mj.harness.reference_runs import reference_path
 from upexdyn_mj.report.suite import Entry
 
-__all__ = ["run_load", "run_loaded", "reference_record", "reference_loaded", "ratio_loaded", "mark_loaded",
-           "provenance_lines", "LOADED_MARK"]
+__all__ = [
+    "run_load",
+    "run_loaded",
+    "reference_record",
+    "reference_loaded",
+    "ratio_loaded",
+    "mark_loaded",
+    "provenance_lines",
+    "LOADED_MARK",
+]
 
 LOADED_MARK = " (loaded)"
 """put after a timing taken on a loaded machine"""
@@ -70,14 +78,18 @@ def provenance_lines(entries: list[Entry]) -> list[str]:
     loads = [(e, load) for e in entries if (load := run_load(e)) is not None]
     loaded = [(e, load) for e, load in loads if load.loaded]
     if not loads:
-        return lines + ["Machine load while MuJoCo was timed: not recorded by these runs",
-                        _reference_times(entries, machine)]
+        return lines + [
+            "Machine load while MuJoCo was timed: not recorded by these runs",
+            _reference_times(entries, machine),
+        ]
     measured = " and ".join(sorted({load.source for _, load in loads}))
     share = LOADED_OTHERS_CORES / made.cores
-    line = (f"Machine load while MuJoCo was timed (from {measured}): {len(loaded)} of {len(loads)} timings were "
-            f"taken on a loaded machine and are marked{LOADED_MARK}: other processes used more than "
-            f"{LOADED_OTHERS_CORES:g} core on average ({share:.0%} of this {made.cores}-core machine; this "
-            "process's own threads, a run's like-for-like twin among them, do not count)")
+    line = (
+        f"Machine load while MuJoCo was timed (from {measured}): {len(loaded)} of {len(loads)} timings were "
+        f"taken on a loaded machine and are marked{LOADED_MARK}: other processes used more than "
+        f"{LOADED_OTHERS_CORES:g} core on average ({share:.0%} of this {made.cores}-core machine; this "
+        "process's own threads, a run's like-for-like twin among them, do not count)"
+    )
     if loaded:
         worst = max(loaded, key=lambda pair: pair[1].others_cores or 0.0)
         line += f"; the most: {worst[0].experiment.name} ({worst[0].family}), {worst[1].describe()}"
@@ -93,11 +105,14 @@ def _reference_times(entries: list[Entry], machine: str) -> str:
         return "OpenSim 4.6 times: none recorded for these runs"
     dates = sorted({str(r.get("date", "undated")) for r in records})
     machines = sorted({Provenance.from_dict(p).describe()[2] for r in records if (p := r.get("provenance"))})
-    text = (f"OpenSim 4.6 times: from the committed references' records (provenance.json) of {len(records)} runs, "
-            f"made {', '.join(dates)}")
+    text = (
+        f"OpenSim 4.6 times: from the committed references' records (provenance.json) of {len(records)} runs, "
+        f"made {', '.join(dates)}"
+    )
     if not machines:
         return text + " on a machine the records do not name: MuJoCo's and OpenSim's times may be two machines'"
     text += f" on {'; '.join(machines)}"
     same = machines == [machine]
-    return text + (" (the CPU model and cores of this one)" if same else ": MuJoCo's and OpenSim's times are two "
-                                                                        "machines'")
+    return text + (
+        " (the CPU model and cores of this one)" if same else ": MuJoCo's and OpenSim's times are two machines'"
+    )

@@ -39,7 +39,8 @@ def findings(entries: list[Entry], approximations: list[Approximations] | None =
                 f"{entry.experiment.name} ({entry.family}) {coordinate}: OpenSim 4.6 as is "
                 f"{as_is['rmse_deg']:.3g} deg RMSE off the published run, without "
                 f"{', '.join(entry.experiment.opensim_without)} {without['rmse_deg']:.3g} deg"
-                + (f"; MuJoCo against OpenSim 4.6 as is {mine['rmse_deg']:.3g} deg" if mine else ""))
+                + (f"; MuJoCo against OpenSim 4.6 as is {mine['rmse_deg']:.3g} deg" if mine else "")
+            )
     out = [f"{why} Measured: {'; '.join(cases)}." for why, cases in by_reason.items()]
     out += wrist_findings(entries)
     out += [a.finding() for a in approximations or []]
@@ -64,8 +65,11 @@ def wrist_findings(entries: list[Entry]) -> list[str]:
             for coordinate, scores in e.metrics.get("scores", {}).items():
                 like = scores.get("opensim")
                 as_is = scores.get("opensim_as_is")
-                figure = f"{coordinate} {like['rmse_deg']:.3g} deg RMSE vs OpenSim 4.6" if like else (
-                    f"{coordinate}: no OpenSim 4.6 run to compare ({e.metrics.get('opensim_reference', '')})")
+                figure = (
+                    f"{coordinate} {like['rmse_deg']:.3g} deg RMSE vs OpenSim 4.6"
+                    if like
+                    else (f"{coordinate}: no OpenSim 4.6 run to compare ({e.metrics.get('opensim_reference', '')})")
+                )
                 if as_is:
                     figure += f" ({as_is['rmse_deg']:.3g} as is)"
                 figures.append(figure)
@@ -89,15 +93,23 @@ def _wrist_coupling(runs: list[Entry]) -> str:
     followers = [f"{k.dependent} = f({k.independent})" for k in model.couplers if k.independent in names]
     if not coupled and not followers:
         return ""
-    text = (f"{' and '.join(coupled)} are coupled coordinates (values in rad, as its published files give them)"
-            if coupled else f"{' and '.join(names)}")
+    text = (
+        f"{' and '.join(coupled)} are coupled coordinates (values in rad, as its published files give them)"
+        if coupled
+        else f"{' and '.join(names)}"
+    )
     if followers:
         _, _, couplings = plan_joints(model)
         worst = max((c.max_error for c in couplings if c.root_coordinate in names), default=0.0)
-        fit = "exactly (the coupler functions are polynomials of degree 4 or less)" if worst == 0.0 else \
-            f"within {worst:.2g} rad (a quartic fit)"
-        text += f"; the hand follows through CoordinateCouplerConstraints {', '.join(followers)}, which MuJoCo's " \
-                f"polynomial joint equalities reproduce {fit}"
+        fit = (
+            "exactly (the coupler functions are polynomials of degree 4 or less)"
+            if worst == 0.0
+            else f"within {worst:.2g} rad (a quartic fit)"
+        )
+        text += (
+            f"; the hand follows through CoordinateCouplerConstraints {', '.join(followers)}, which MuJoCo's "
+            f"polynomial joint equalities reproduce {fit}"
+        )
     return text + "."
 
 
@@ -116,25 +128,34 @@ class Approximations:
 
     def finding(self) -> str:
         worst = max(self.writer, key=lambda a: a["max_error"], default=None)
-        text = (f"Conversion of {Path(self.model).name} ({self.family}): {len(self.writer)} writer approximations"
-                + (f", the largest {worst['what']} ({worst['max_error']:.2g} {worst['unit']})" if worst else ""))
+        text = f"Conversion of {Path(self.model).name} ({self.family}): {len(self.writer)} writer approximations" + (
+            f", the largest {worst['what']} ({worst['max_error']:.2g} {worst['unit']})" if worst else ""
+        )
         if self.muscles:
             s = self.muscles["summary"]
-            text += (f"; muscles against OpenSim 4.6's answers: equilibrium force within {s['static_max_pct']:.2g} %, "
-                     f"trajectory RMS worst {s['dynamic_rms_worst_pct']:.2g} %, with {len(self.relaxed)} stiff "
-                     "fibres relaxed")
+            text += (
+                f"; muscles against OpenSim 4.6's answers: equilibrium force within {s['static_max_pct']:.2g} %, "
+                f"trajectory RMS worst {s['dynamic_rms_worst_pct']:.2g} %, with {len(self.relaxed)} stiff "
+                "fibres relaxed"
+            )
         elif self.relaxed:
             text += f"; {len(self.relaxed)} stiff fibres relaxed, not measured (no committed OpenSim answers)"
-        text += (f"; {len(self.omitted)} components not converted" if self.omitted else "")
+        text += f"; {len(self.omitted)} components not converted" if self.omitted else ""
         if self.muscles or self.relaxed:
             text += "; muscle paths: OpenSim's own (the path engine)"
         return text + f". Every item: {APPROXIMATIONS_FILE}."
 
     def as_dict(self) -> dict:
-        return {"model": self.model, "family": self.family, "writer": self.writer, "omitted": self.omitted,
-                "muscle_check": self.muscles, "relaxed_fibers": self.relaxed,
-                "paths": "OpenSim's own paths, computed by the path engine (no approximation); checked against "
-                         "OpenSim 4.6 in CI (tests/test_path_engine_models.py) and by upexdyn-run paths"}
+        return {
+            "model": self.model,
+            "family": self.family,
+            "writer": self.writer,
+            "omitted": self.omitted,
+            "muscle_check": self.muscles,
+            "relaxed_fibers": self.relaxed,
+            "paths": "OpenSim's own paths, computed by the path engine (no approximation); checked against "
+            "OpenSim 4.6 in CI (tests/test_path_engine_models.py) and by upexdyn-run paths",
+        }
 
 
 def approximations(entries: list[Entry]) -> list[Approximations]:
@@ -150,18 +171,27 @@ def approximations(entries: list[Entry]) -> list[Approximations]:
     for model_path, family in files:
         model = read_osim(model_path)
         conversion = write_mjcf(model)
-        writer = [{"what": a.what, "source": a.source, "max_error": a.max_error, "unit": a.unit}
-                  for a in conversion.approximations if math.isfinite(a.max_error)]
+        writer = [
+            {"what": a.what, "source": a.source, "max_error": a.max_error, "unit": a.unit}
+            for a in conversion.approximations
+            if math.isfinite(a.max_error)
+        ]
         omitted = [{"kind": k, "name": n, "source": s} for k, n, s in conversion.omitted]
         relaxed, muscles = [], None
-        measured = (measure_muscles(compile_spec(conversion.spec), Path(model_path), model, None, MUSCLE_TIMESTEP_S)
-                    if model.muscles else None)
+        measured = (
+            measure_muscles(compile_spec(conversion.spec), Path(model_path), model, None, MUSCLE_TIMESTEP_S)
+            if model.muscles
+            else None
+        )
         if measured is not None:
             relaxed, report = measured
             if report is not None:
-                muscles = {"summary": report["summary"],
-                           "per_muscle": {n: {k: m[k] for k in ("static_max_pct", "dynamic_rms_pct",
-                                                                  "dynamic_max_pct")}
-                                          for n, m in report["muscles"].items()}}
+                muscles = {
+                    "summary": report["summary"],
+                    "per_muscle": {
+                        n: {k: m[k] for k in ("static_max_pct", "dynamic_rms_pct", "dynamic_max_pct")}
+                        for n, m in report["muscles"].items()
+                    },
+                }
         out.append(Approximations(str(model_path), family, writer, omitted, muscles, relaxed))
     return out

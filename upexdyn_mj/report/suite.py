@@ -45,9 +45,16 @@ class Entry:
         return self.outcome.metrics if self.outcome is not None else {}
 
 
-def run_suite(out: Path, families: tuple[str, ...] = SUITE_FAMILIES, experiments: list[str] | None = None,
-              *, overwrite: bool = False, paths: str | None = None, painter: Painter | None = None,
-              workers: int = 1) -> list[Entry]:
+def run_suite(
+    out: Path,
+    families: tuple[str, ...] = SUITE_FAMILIES,
+    experiments: list[str] | None = None,
+    *,
+    overwrite: bool = False,
+    paths: str | None = None,
+    painter: Painter | None = None,
+    workers: int = 1,
+) -> list[Entry]:
     """Every experiment of ``families`` that the family's files serve, results under ``out/runs``;
     ``paths``: MuJoCo's muscle paths (None: each model's default, OpenSim's own); ``painter``: draws each
     run's first and last pose (``start.png``, ``end.png``).
@@ -83,14 +90,16 @@ def run_suite(out: Path, families: tuple[str, ...] = SUITE_FAMILIES, experiments
         outcome, (error, summary), process_s = results[k]
         folder = None
         if outcome is not None:
-            folder = write_outputs(outcome, out / "runs" / f"{experiment.name}_{family_name}", overwrite=overwrite,
-                                   painter=painter)
+            folder = write_outputs(
+                outcome, out / "runs" / f"{experiment.name}_{family_name}", overwrite=overwrite, painter=painter
+            )
         entries.append(Entry(family_name, experiment, outcome, folder, error, process_s, summary))
     return entries
 
 
-def _run_one(family: Family, experiment: Experiment, paths: str | None
-             ) -> tuple[Outcome | None, tuple[str, str], float]:
+def _run_one(
+    family: Family, experiment: Experiment, paths: str | None
+) -> tuple[Outcome | None, tuple[str, str], float]:
     """One stock run, in whichever process (both are plain data and pickle): its outcome or why it has none
     (in full and in a line), and its wall time [s]."""
     began = time.perf_counter()

@@ -60,8 +60,15 @@ def _score(scores: dict | None) -> str:
 def fidelity_table(entries: list[Entry], family: str, *, paper: bool = True) -> Table:
     """RMSE (final-posture difference) [deg] per experiment and free coordinate of one family; ``paper``:
     the paper's SIMM-vs-OpenSim figure beside each."""
-    header = ["experiment", "coordinate", "MuJoCo vs OpenSim 4.6", "MuJoCo vs OpenSim 4.6 as is",
-              "MuJoCo vs published", "OpenSim 4.6 vs published", "SIMM vs OpenSim (paper)"]
+    header = [
+        "experiment",
+        "coordinate",
+        "MuJoCo vs OpenSim 4.6",
+        "MuJoCo vs OpenSim 4.6 as is",
+        "MuJoCo vs published",
+        "OpenSim 4.6 vs published",
+        "SIMM vs OpenSim (paper)",
+    ]
     rows = []
     for entry in (e for e in entries if e.family == family):
         if entry.outcome is None:
@@ -70,10 +77,17 @@ def fidelity_table(entries: list[Entry], family: str, *, paper: bool = True) -> 
         metrics = entry.metrics
         for coordinate, scores in metrics["scores"].items():
             own = metrics.get("opensim_scores", {}).get(coordinate, {})
-            rows.append([entry.experiment.name, coordinate, _score(scores.get("opensim")),
-                         _score(scores.get("opensim_as_is")), _score(scores.get("published")),
-                         _score(own.get("opensim_vs_published")),
-                         paper_figure(entry.experiment.module, coordinate) if paper else "-"])
+            rows.append(
+                [
+                    entry.experiment.name,
+                    coordinate,
+                    _score(scores.get("opensim")),
+                    _score(scores.get("opensim_as_is")),
+                    _score(scores.get("published")),
+                    _score(own.get("opensim_vs_published")),
+                    paper_figure(entry.experiment.module, coordinate) if paper else "-",
+                ]
+            )
     return Table(header, rows)
 
 
@@ -84,16 +98,25 @@ def headline_table(entries: list[Entry]) -> Table:
     for family in dict.fromkeys(e.family for e in entries):
         for module in sorted({e.experiment.module for e in entries if e.family == family}):
             mine = [e for e in entries if e.family == family and e.experiment.module == module]
-            rmse = [s["opensim"]["rmse_deg"] for e in mine for s in e.metrics.get("scores", {}).values()
-                    if s.get("opensim")]
+            rmse = [
+                s["opensim"]["rmse_deg"] for e in mine for s in e.metrics.get("scores", {}).values() if s.get("opensim")
+            ]
             opensim = [t for e in mine if (t := opensim_wall_s(e)) is not None]
             failed = sum(e.outcome is None for e in mine)
-            wall = mark_loaded(f"{sum(e.metrics.get('wall_s', 0.0) for e in mine):.1f}",
-                               any(run_loaded(e) for e in mine))
+            wall = mark_loaded(
+                f"{sum(e.metrics.get('wall_s', 0.0) for e in mine):.1f}", any(run_loaded(e) for e in mine)
+            )
             opensim_s = mark_loaded(f"{sum(opensim):.0f}", any(reference_loaded(e) for e in mine))
-            rows.append([family, str(module), f"{len(mine)}" + (f" ({failed} failed)" if failed else ""),
-                         f"{max(rmse):.3g}" if rmse else "-", wall,
-                         opensim_s if opensim and len(opensim) == len(mine) else "-"])
+            rows.append(
+                [
+                    family,
+                    str(module),
+                    f"{len(mine)}" + (f" ({failed} failed)" if failed else ""),
+                    f"{max(rmse):.3g}" if rmse else "-",
+                    wall,
+                    opensim_s if opensim and len(opensim) == len(mine) else "-",
+                ]
+            )
     return Table(header, rows)
 
 
@@ -106,8 +129,17 @@ def timing_table(entries: list[Entry]) -> tuple[Table, dict[str, float]]:
     """MuJoCo's and OpenSim 4.6's wall time and real-time factor per run, the paper's Table 5 beside
     them; and the totals."""
     times = _paper()["run_times"]
-    header = ["run", "simulated [s]", "MuJoCo sim [s]", "MuJoCo process [s]", "MuJoCo x real time",
-              "other processes [cores]", "OpenSim 4.6 [s]", "paper OpenSim 2.4 [s]", "paper SIMM [s]"]
+    header = [
+        "run",
+        "simulated [s]",
+        "MuJoCo sim [s]",
+        "MuJoCo process [s]",
+        "MuJoCo x real time",
+        "other processes [cores]",
+        "OpenSim 4.6 [s]",
+        "paper OpenSim 2.4 [s]",
+        "paper SIMM [s]",
+    ]
     rows = []
     totals = {"mujoco_s": 0.0, "process_s": 0.0, "opensim_s": 0.0, "opensim_runs": 0.0, "mujoco_s_same_runs": 0.0}
     for entry in entries:
@@ -126,10 +158,16 @@ def timing_table(entries: list[Entry]) -> tuple[Table, dict[str, float]]:
         loaded, load = run_loaded(entry), run_load(entry)
         others = f"{load.others_cores:.2f} of {load.cores}" if load and load.others_cores is not None else "-"
         mujoco = [f"{m['wall_s']:.2f}", f"{entry.process_s:.1f}", f"{m['sim_time_s'] / m['wall_s']:.2f}", others]
-        rows.append([f"{e.name} ({entry.family})", f"{m['sim_time_s']:g}", *(mark_loaded(c, loaded) for c in mujoco),
-                     mark_loaded(f"{opensim:.0f}", reference_loaded(entry)) if opensim is not None else "-",
-                     f"{paper['opensim_s']}" if "opensim_s" in paper else "-",
-                     f"{paper['simm_s']}" if "simm_s" in paper else "-"])
+        rows.append(
+            [
+                f"{e.name} ({entry.family})",
+                f"{m['sim_time_s']:g}",
+                *(mark_loaded(c, loaded) for c in mujoco),
+                mark_loaded(f"{opensim:.0f}", reference_loaded(entry)) if opensim is not None else "-",
+                f"{paper['opensim_s']}" if "opensim_s" in paper else "-",
+                f"{paper['simm_s']}" if "simm_s" in paper else "-",
+            ]
+        )
     return Table(header, rows), totals
 
 
@@ -141,13 +179,26 @@ def approximation_table(approximated: list) -> Table:  # list[findings.Approxima
         rows += [[name, w["what"], f"{w['max_error']:.3g} {w['unit']}"] for w in a.writer]
         if a.muscles:
             s = a.muscles["summary"]
-            measured = (f"equilibrium max {s['static_max_pct']:.2g} %, trajectory RMS worst "
-                        f"{s['dynamic_rms_worst_pct']:.2g} %, max {s['dynamic_max_worst_pct']:.2g} %")
-            rows.append([name, f"muscles: {len(a.relaxed)} stiff fibres relaxed at 0.5 ms (backward-Euler point); "
-                               "force against OpenSim 4.6's answers", measured])
+            measured = (
+                f"equilibrium max {s['static_max_pct']:.2g} %, trajectory RMS worst "
+                f"{s['dynamic_rms_worst_pct']:.2g} %, max {s['dynamic_max_worst_pct']:.2g} %"
+            )
+            rows.append(
+                [
+                    name,
+                    f"muscles: {len(a.relaxed)} stiff fibres relaxed at 0.5 ms (backward-Euler point); "
+                    "force against OpenSim 4.6's answers",
+                    measured,
+                ]
+            )
         elif a.relaxed:
-            rows.append([name, f"muscles: {len(a.relaxed)} stiff fibres relaxed at 0.5 ms",
-                         "not measured: no committed OpenSim answers for this file (upexdyn-run muscles)"])
+            rows.append(
+                [
+                    name,
+                    f"muscles: {len(a.relaxed)} stiff fibres relaxed at 0.5 ms",
+                    "not measured: no committed OpenSim answers for this file (upexdyn-run muscles)",
+                ]
+            )
         rows += [[name, f"not converted: {o['kind']} {o['name']}", "-"] for o in a.omitted]
         if a.muscles or a.relaxed:
             rows.append([name, "muscle paths: OpenSim's own (path engine)", "none (exact)"])

@@ -12,8 +12,16 @@ import numpy as np
 from converters.mjcf import schema
 from upexdyn_mj.errors import InputError, ModelError
 
-__all__ = ["installed", "callbacks_installed", "equilibrate", "has_muscles", "load_callbacks", "PATHS",
-           "PATH_EVALUATIONS", "default_paths"]
+__all__ = [
+    "installed",
+    "callbacks_installed",
+    "equilibrate",
+    "has_muscles",
+    "load_callbacks",
+    "PATHS",
+    "PATH_EVALUATIONS",
+    "default_paths",
+]
 
 # MuJoCo's callbacks are process-wide: the first block to enter sets ours and keeps what was there, the
 # last to leave puts it back, so blocks may nest or run in several threads at once.
@@ -102,8 +110,15 @@ def default_paths(model: mujoco.MjModel | mujoco.MjSpec) -> str:
 
 
 @contextmanager
-def installed(model: mujoco.MjModel, data: mujoco.MjData, *, muscles: bool = True,
-              relax: bool = True, paths: str | None = None, path_evaluation: str = "step") -> Iterator[mujoco.MjData]:
+def installed(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    *,
+    muscles: bool = True,
+    relax: bool = True,
+    paths: str | None = None,
+    path_evaluation: str = "step",
+) -> Iterator[mujoco.MjData]:
     """While the block runs, ``mj_step``, ``mj_forward`` and ``mujoco.rollout`` on ``data`` apply the
     model's CoordinateLimitForce restraints and its Schutte1993/Millard2012 muscles.
 
@@ -144,8 +159,10 @@ def installed(model: mujoco.MjModel, data: mujoco.MjData, *, muscles: bool = Tru
             if paths not in PATHS:
                 raise InputError(f"paths must be one of {PATHS}, got {paths!r}")
             if paths == "mujoco" and slides_dropped(model):
-                raise InputError("paths='mujoco' on a model made without its moving-point slides (load(..., "
-                                 "moving_slides=False)): its tendons' moving points would stay put; load it whole")
+                raise InputError(
+                    "paths='mujoco' on a model made without its moving-point slides (load(..., "
+                    "moving_slides=False)): its tendons' moving points would stay put; load it whole"
+                )
             if path_evaluation not in PATH_EVALUATIONS:
                 raise InputError(f"path_evaluation must be one of {PATH_EVALUATIONS}, got {path_evaluation!r}")
             if paths == "opensim":

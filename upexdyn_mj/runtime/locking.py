@@ -70,7 +70,11 @@ def _fold(joint: mujoco.MjsJoint, qpos: float, folded: Collection[str] = ()) -> 
 
 
 def lock_coordinates(
-    spec: mujoco.MjSpec, *, free: Iterable[str], values: Mapping[str, float], moving_slides: bool = True,
+    spec: mujoco.MjSpec,
+    *,
+    free: Iterable[str],
+    values: Mapping[str, float],
+    moving_slides: bool = True,
     leave_out: LeftOut | None = None,
 ) -> tuple[mujoco.MjSpec, ModelInfo, dict[str, float]]:
     """A copy of ``spec`` with every independent coordinate not in ``free`` locked.
@@ -94,8 +98,9 @@ def lock_coordinates(
     free = set(free)
     unknown = free - set(info.independent)
     if unknown:
-        raise InputError(f"not independent coordinates of this model: {sorted(unknown)}; "
-                       f"choose from {list(info.independent)}")
+        raise InputError(
+            f"not independent coordinates of this model: {sorted(unknown)}; choose from {list(info.independent)}"
+        )
     edited = spec.copy()
     qpos = info.joint_values(dict(values))
     slides, folded = ([], []) if moving_slides else fold_moving_slides(edited, qpos)
@@ -113,8 +118,9 @@ def lock_coordinates(
     for name, coordinate in info.coordinates.items():
         if coordinate.joint not in remaining and coordinate.joint in qpos:
             # the path engine's moving and conditional points still read the value it is locked at
-            edited.add_numeric(name=schema.name_of(schema.LOCKED, name),
-                               data=[float(coordinate.from_qpos(qpos[coordinate.joint]))])
+            edited.add_numeric(
+                name=schema.name_of(schema.LOCKED, name), data=[float(coordinate.from_qpos(qpos[coordinate.joint]))]
+            )
     for eq in list(edited.equalities):
         if eq.name1 not in remaining or eq.name2 not in remaining:
             edited.delete(eq)
@@ -171,8 +177,13 @@ def merge_slides(spec: mujoco.MjSpec) -> list[CouplingInfo]:
         if not all(eq is not None and _linear(eq) for eq in couplings) or not _plain_slides(joints):
             continue
         first = couplings[0]
-        if any(eq.name2 != first.name2 or list(eq.solref) != list(first.solref)
-               or list(eq.solimp) != list(first.solimp) or eq.active != first.active for eq in couplings):
+        if any(
+            eq.name2 != first.name2
+            or list(eq.solref) != list(first.solref)
+            or list(eq.solimp) != list(first.solimp)
+            or eq.active != first.active
+            for eq in couplings
+        ):
             continue
         axes = np.array([np.asarray(j.axis, dtype=float) / np.linalg.norm(j.axis) for j in joints])
         if not np.allclose(axes @ axes.T, np.eye(len(joints)), atol=1e-12):
@@ -189,8 +200,13 @@ def merge_slides(spec: mujoco.MjSpec) -> list[CouplingInfo]:
         slide = body.add_joint(name=name, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=v / speed)
         slide.armature = armature
         slide.limited = mujoco.mjtLimited.mjLIMITED_FALSE
-        eq = spec.add_equality(name=f"couple:{name}", type=mujoco.mjtEq.mjEQ_JOINT,
-                               objtype=mujoco.mjtObj.mjOBJ_JOINT, name1=name, name2=root)
+        eq = spec.add_equality(
+            name=f"couple:{name}",
+            type=mujoco.mjtEq.mjEQ_JOINT,
+            objtype=mujoco.mjtObj.mjOBJ_JOINT,
+            name1=name,
+            name2=root,
+        )
         eq.data[:5] = [0.0, speed, 0.0, 0.0, 0.0]
         eq.solref, eq.solimp, eq.active = solref, solimp, active
         merged.append(CouplingInfo(eq.name, name, root, (0.0, speed, 0.0, 0.0, 0.0)))
@@ -203,7 +219,8 @@ def _equalities_only(spec: mujoco.MjSpec) -> bool:
         return False
     for element in (*spec.joints, *spec.tendons):
         unlimited = element.limited == mujoco.mjtLimited.mjLIMITED_FALSE or (
-            element.limited == mujoco.mjtLimited.mjLIMITED_AUTO and not element.range[0] < element.range[1])
+            element.limited == mujoco.mjtLimited.mjLIMITED_AUTO and not element.range[0] < element.range[1]
+        )
         if not unlimited or np.any(element.frictionloss):
             return False
     return True
@@ -216,10 +233,18 @@ def _linear(eq: mujoco.MjsEquality) -> bool:
 
 def _plain_slides(joints: list[mujoco.MjsJoint]) -> bool:
     """Slides at reference 0 with one armature and nothing else acting on them."""
-    return all(j.type == mujoco.mjtJoint.mjJNT_SLIDE and j.ref == 0.0 and j.armature == joints[0].armature
-               and not np.any(j.stiffness) and j.springref == 0.0 and j.frictionloss == 0.0
-               and not np.any(j.damping) and j.limited != mujoco.mjtLimited.mjLIMITED_TRUE
-               and j.actfrclimited != mujoco.mjtLimited.mjLIMITED_TRUE for j in joints)
+    return all(
+        j.type == mujoco.mjtJoint.mjJNT_SLIDE
+        and j.ref == 0.0
+        and j.armature == joints[0].armature
+        and not np.any(j.stiffness)
+        and j.springref == 0.0
+        and j.frictionloss == 0.0
+        and not np.any(j.damping)
+        and j.limited != mujoco.mjtLimited.mjLIMITED_TRUE
+        and j.actfrclimited != mujoco.mjtLimited.mjLIMITED_TRUE
+        for j in joints
+    )
 
 
 def _acting_on(acts_on: Mapping[str, str], restraint: str) -> str:

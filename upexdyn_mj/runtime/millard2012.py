@@ -54,31 +54,80 @@ from upexdyn_mj.runtime.quintic import GUESS_NODES
 from upexdyn_mj.runtime.quintic import curve_value_derivative as _cvd
 from upexdyn_mj.runtime.registry import CACHE  # numba caches the compiled code, stamped by every runtime source
 
-__all__ = ["PARAMETERS", "pack_muscle", "force_velocity_inverse", "activation_derivative",
-           "fiber_velocity_and_force", "rigid_tendon_force", "equilibrium_fiber_length",
-           "pennation_angle", "OK", "CLAMPED", "FAILED"]
+__all__ = [
+    "PARAMETERS",
+    "pack_muscle",
+    "force_velocity_inverse",
+    "activation_derivative",
+    "fiber_velocity_and_force",
+    "rigid_tendon_force",
+    "equilibrium_fiber_length",
+    "pennation_angle",
+    "OK",
+    "CLAMPED",
+    "FAILED",
+]
 
-PARAMETERS = ("max_isometric_force", "optimal_fiber_length", "tendon_slack_length", "pennation_angle_at_optimal",
-              "max_contraction_velocity", "fiber_damping", "activation_time_constant",
-              "deactivation_time_constant", "minimum_activation", "parallelogram_height",
-              "pennation_min_fiber_length", "pennation_min_fiber_length_along_tendon", "maximum_pennation_angle",
-              "maximum_sin_pennation", "min_fiber_length", "ignore_tendon_compliance", "use_fiber_damping",
-              "ignore_activation_dynamics")
+PARAMETERS = (
+    "max_isometric_force",
+    "optimal_fiber_length",
+    "tendon_slack_length",
+    "pennation_angle_at_optimal",
+    "max_contraction_velocity",
+    "fiber_damping",
+    "activation_time_constant",
+    "deactivation_time_constant",
+    "minimum_activation",
+    "parallelogram_height",
+    "pennation_min_fiber_length",
+    "pennation_min_fiber_length_along_tendon",
+    "maximum_pennation_angle",
+    "maximum_sin_pennation",
+    "min_fiber_length",
+    "ignore_tendon_compliance",
+    "use_fiber_damping",
+    "ignore_activation_dynamics",
+)
 """order of the packed parameter array (flags as 0.0 / 1.0; fiber_damping after the 0.001 switch)"""
-(FISO, LOPT, LSLACK, ALPHA0, VMAX, BETA, TAU_A, TAU_D, AMIN, HEIGHT, PEN_LMIN, PEN_LMIN_AT, PHI_MAX, SIN_MAX,
- LMIN, RIGID, DAMPED, NO_ACT) = range(len(PARAMETERS))
+(
+    FISO,
+    LOPT,
+    LSLACK,
+    ALPHA0,
+    VMAX,
+    BETA,
+    TAU_A,
+    TAU_D,
+    AMIN,
+    HEIGHT,
+    PEN_LMIN,
+    PEN_LMIN_AT,
+    PHI_MAX,
+    SIN_MAX,
+    LMIN,
+    RIGID,
+    DAMPED,
+    NO_ACT,
+) = range(len(PARAMETERS))
 OK, CLAMPED, FAILED = 0, 1, 2
 """status codes: solved; fibre at its minimum length (clamped / lower bound); no solution (OpenSim throws)"""
 
 _EPS = float(np.finfo(float).eps)
-_SIG = _EPS ** 0.875  # SimTK::SignificantReal
+_SIG = _EPS**0.875  # SimTK::SignificantReal
 _SQRT_EPS = math.sqrt(_EPS)  # SimTK::SqrtEps
 _MIN_DAMPING = 0.001  # MIN_NONZERO_DAMPING_COEFFICIENT
 
 
-def force_velocity_inverse(con_slope_at_vmax: float, con_slope_near_vmax: float, isometric_slope: float,
-                           ecc_slope_at_vmax: float, ecc_slope_near_vmax: float, max_ecc_multiplier: float,
-                           con_curviness: float, ecc_curviness: float) -> mc.QuinticCurve:
+def force_velocity_inverse(
+    con_slope_at_vmax: float,
+    con_slope_near_vmax: float,
+    isometric_slope: float,
+    ecc_slope_at_vmax: float,
+    ecc_slope_near_vmax: float,
+    max_ecc_multiplier: float,
+    con_curviness: float,
+    ecc_curviness: float,
+) -> mc.QuinticCurve:
     """``createFiberForceVelocityInverseCurve``: the force-velocity Bezier points with x and y swapped.
 
     Argument: force-velocity multiplier (domain [0, fmax]); value: normalised fibre velocity.
@@ -86,10 +135,19 @@ def force_velocity_inverse(con_slope_at_vmax: float, con_slope_near_vmax: float,
     """
     if not (con_slope_at_vmax > _SIG and ecc_slope_at_vmax > _SIG):
         raise ModelError("the inverse force-velocity curve needs positive end slopes")
-    fv = mc.force_velocity(con_slope_at_vmax, con_slope_near_vmax, isometric_slope, ecc_slope_at_vmax,
-                           ecc_slope_near_vmax, max_ecc_multiplier, con_curviness, ecc_curviness)
-    return mc.QuinticCurve(fv.points[..., ::-1], fv.y0, fv.y1, fv.x0, fv.x1, 1.0 / fv.dydx0, 1.0 / fv.dydx1,
-                           True, "force_velocity_inverse")
+    fv = mc.force_velocity(
+        con_slope_at_vmax,
+        con_slope_near_vmax,
+        isometric_slope,
+        ecc_slope_at_vmax,
+        ecc_slope_near_vmax,
+        max_ecc_multiplier,
+        con_curviness,
+        ecc_curviness,
+    )
+    return mc.QuinticCurve(
+        fv.points[..., ::-1], fv.y0, fv.y1, fv.x0, fv.x1, 1.0 / fv.dydx0, 1.0 / fv.dydx1, True, "force_velocity_inverse"
+    )
 
 
 def pack_muscle(muscle: Muscle) -> tuple[NDArray[np.float64], ...]:
@@ -127,21 +185,48 @@ def pack_muscle(muscle: Muscle) -> tuple[NDArray[np.float64], ...]:
         raise ModelError(f"{muscle.name}: min_control < minimum_activation")
     if not 0.0 <= a_min <= 1.0 - _SIG:
         raise ModelError(f"{muscle.name}: minimum_activation must be in [0, 1)")
-    afl = mc.active_force_length(al.min_norm_active_fiber_length, al.transition_norm_fiber_length,
-                                 al.max_norm_active_fiber_length, al.shallow_ascending_slope, fal_min)
-    fv = mc.force_velocity(con_at, v.concentric_slope_near_vmax, v.isometric_slope, ecc_at,
-                           v.eccentric_slope_near_vmax, v.max_eccentric_velocity_force_multiplier,
-                           v.concentric_curviness, v.eccentric_curviness)
-    fv_inv = force_velocity_inverse(0.5 * v.concentric_slope_near_vmax, v.concentric_slope_near_vmax,
-                                    v.isometric_slope, 0.5 * v.eccentric_slope_near_vmax,
-                                    v.eccentric_slope_near_vmax, v.max_eccentric_velocity_force_multiplier,
-                                    v.concentric_curviness, v.eccentric_curviness)
-    fpe = mc.fiber_force_length(fp.strain_at_zero_force, fp.strain_at_one_norm_force, fp.stiffness_at_low_force,
-                                fp.stiffness_at_one_norm_force, fp.curviness)
-    tfl = mc.tendon_force_length(t.strain_at_one_norm_force, t.stiffness_at_one_norm_force,
-                                 t.norm_force_at_toe_end, t.curviness)
-    l_opt, alpha0, phi_max = muscle.optimal_fiber_length, muscle.pennation_angle_at_optimal, \
-        float(muscle.maximum_pennation_angle)
+    afl = mc.active_force_length(
+        al.min_norm_active_fiber_length,
+        al.transition_norm_fiber_length,
+        al.max_norm_active_fiber_length,
+        al.shallow_ascending_slope,
+        fal_min,
+    )
+    fv = mc.force_velocity(
+        con_at,
+        v.concentric_slope_near_vmax,
+        v.isometric_slope,
+        ecc_at,
+        v.eccentric_slope_near_vmax,
+        v.max_eccentric_velocity_force_multiplier,
+        v.concentric_curviness,
+        v.eccentric_curviness,
+    )
+    fv_inv = force_velocity_inverse(
+        0.5 * v.concentric_slope_near_vmax,
+        v.concentric_slope_near_vmax,
+        v.isometric_slope,
+        0.5 * v.eccentric_slope_near_vmax,
+        v.eccentric_slope_near_vmax,
+        v.max_eccentric_velocity_force_multiplier,
+        v.concentric_curviness,
+        v.eccentric_curviness,
+    )
+    fpe = mc.fiber_force_length(
+        fp.strain_at_zero_force,
+        fp.strain_at_one_norm_force,
+        fp.stiffness_at_low_force,
+        fp.stiffness_at_one_norm_force,
+        fp.curviness,
+    )
+    tfl = mc.tendon_force_length(
+        t.strain_at_one_norm_force, t.stiffness_at_one_norm_force, t.norm_force_at_toe_end, t.curviness
+    )
+    l_opt, alpha0, phi_max = (
+        muscle.optimal_fiber_length,
+        muscle.pennation_angle_at_optimal,
+        float(muscle.maximum_pennation_angle),
+    )
     if l_opt <= 0 or not 0 <= alpha0 <= math.pi / 2 - _SIG or not 0 <= phi_max <= math.pi / 2:
         raise ModelError(f"{muscle.name}: invalid optimal fiber length or pennation angles")
     height = l_opt * math.sin(alpha0)
@@ -149,13 +234,28 @@ def pack_muscle(muscle: Muscle) -> tuple[NDArray[np.float64], ...]:
     pen_lmin = height / sin_max if phi_max > _SIG else 0.01 * l_opt
     lmin = max(_SIG, max(al.min_norm_active_fiber_length * l_opt, pen_lmin))
     p = np.zeros(len(PARAMETERS))
-    p[[FISO, LOPT, LSLACK, ALPHA0, VMAX, BETA]] = (muscle.max_isometric_force, l_opt, muscle.tendon_slack_length,
-                                                    alpha0, muscle.max_contraction_velocity, beta)
+    p[[FISO, LOPT, LSLACK, ALPHA0, VMAX, BETA]] = (
+        muscle.max_isometric_force,
+        l_opt,
+        muscle.tendon_slack_length,
+        alpha0,
+        muscle.max_contraction_velocity,
+        beta,
+    )
     p[[TAU_A, TAU_D, AMIN]] = (muscle.activation_time_constant, muscle.deactivation_time_constant, a_min)
-    p[[HEIGHT, PEN_LMIN, PEN_LMIN_AT, PHI_MAX, SIN_MAX, LMIN]] = (height, pen_lmin, pen_lmin * math.cos(phi_max),
-                                                                  phi_max, sin_max, lmin)
-    p[[RIGID, DAMPED, NO_ACT]] = (float(muscle.ignore_tendon_compliance), float(damped),
-                                  float(muscle.ignore_activation_dynamics))
+    p[[HEIGHT, PEN_LMIN, PEN_LMIN_AT, PHI_MAX, SIN_MAX, LMIN]] = (
+        height,
+        pen_lmin,
+        pen_lmin * math.cos(phi_max),
+        phi_max,
+        sin_max,
+        lmin,
+    )
+    p[[RIGID, DAMPED, NO_ACT]] = (
+        float(muscle.ignore_tendon_compliance),
+        float(damped),
+        float(muscle.ignore_activation_dynamics),
+    )
     return tuple([p] + [curve.packed(GUESS_NODES) for curve in (afl, fv, fv_inv, fpe, tfl)])
 
 
@@ -218,10 +318,18 @@ def _damped_velocity(p, fv, fv_inv, a, fal, fpe, fse, cos_phi):
 
 
 @numba.njit(cache=CACHE, error_model="numpy")
-def fiber_velocity_and_force(p: NDArray[np.float64], afl: NDArray[np.float64], fv: NDArray[np.float64],
-                             fv_inv: NDArray[np.float64], fpe: NDArray[np.float64], tfl: NDArray[np.float64],
-                             mtu_length: float, mtu_speed: float, activation: float,
-                             fiber_length: float) -> tuple[float, float, float, float, int]:
+def fiber_velocity_and_force(
+    p: NDArray[np.float64],
+    afl: NDArray[np.float64],
+    fv: NDArray[np.float64],
+    fv_inv: NDArray[np.float64],
+    fpe: NDArray[np.float64],
+    tfl: NDArray[np.float64],
+    mtu_length: float,
+    mtu_speed: float,
+    activation: float,
+    fiber_length: float,
+) -> tuple[float, float, float, float, int]:
     """Elastic tendon: ``(fibre velocity [m/s], tendon force [N], fibre force [N], pennation [rad], status)``.
 
     ``fiber_length`` is the state (clamped here to the minimum fibre length as OpenSim does);
@@ -254,9 +362,15 @@ def fiber_velocity_and_force(p: NDArray[np.float64], afl: NDArray[np.float64], f
 
 
 @numba.njit(cache=CACHE, error_model="numpy")
-def rigid_tendon_force(p: NDArray[np.float64], afl: NDArray[np.float64], fv: NDArray[np.float64],
-                       fpe: NDArray[np.float64], mtu_length: float, mtu_speed: float,
-                       activation: float) -> tuple[float, float, float, int]:
+def rigid_tendon_force(
+    p: NDArray[np.float64],
+    afl: NDArray[np.float64],
+    fv: NDArray[np.float64],
+    fpe: NDArray[np.float64],
+    mtu_length: float,
+    mtu_speed: float,
+    activation: float,
+) -> tuple[float, float, float, int]:
     """Rigid tendon: ``(tendon force [N], fibre length [m], fibre velocity [m/s], status)``."""
     fiso, l_opt = p[FISO], p[LOPT]
     lce = max(_pennated_fiber_length(p, mtu_length, p[LSLACK]), p[LMIN])
@@ -295,8 +409,7 @@ def _partials(p, a, fvv, fm, lce, cph, sph, dfal, dfp, dfse):
     dphi = (-hl / lce) / math.sqrt(1.0 - hl * hl)
     dfmat_dlce = fiso * (a * dfal / l_opt * fvv + dfp / l_opt) * cph + fm * (-sph * dphi)
     dft_dtl = dfse * fiso / p[LSLACK]
-    return (dfmat_dlce, dfmat_dlce / (cph - lce * sph * dphi), dft_dtl,
-            dft_dtl * (lce * sph * dphi - cph))
+    return (dfmat_dlce, dfmat_dlce / (cph - lce * sph * dphi), dft_dtl, dft_dtl * (lce * sph * dphi - cph))
 
 
 @numba.njit(cache=CACHE, error_model="numpy")
@@ -312,10 +425,17 @@ def _velocity(p, fv, dml, cph, tl_n, dfmat_dlceat, dft_dtl):
 
 
 @numba.njit(cache=CACHE, error_model="numpy")
-def equilibrium_fiber_length(p: NDArray[np.float64], afl: NDArray[np.float64], fv: NDArray[np.float64],
-                             fpe: NDArray[np.float64], tfl: NDArray[np.float64], activation: float,
-                             mtu_length: float, mtu_speed: float = 0.0,
-                             static_solution: bool = True) -> tuple[float, float, float, int]:
+def equilibrium_fiber_length(
+    p: NDArray[np.float64],
+    afl: NDArray[np.float64],
+    fv: NDArray[np.float64],
+    fpe: NDArray[np.float64],
+    tfl: NDArray[np.float64],
+    activation: float,
+    mtu_length: float,
+    mtu_speed: float = 0.0,
+    static_solution: bool = True,
+) -> tuple[float, float, float, int]:
     """``estimateMuscleFiberState`` as ``computeFiberEquilibrium`` calls it: ``(fibre length [m],
     tendon force [N], fibre velocity estimate [m/s], status)``.
 

@@ -36,8 +36,16 @@ import numpy as np
 from upexdyn_mj.errors import ModelError
 from upexdyn_mj.runtime.quintic import HEADER, curve_value_derivative, guess_table
 
-__all__ = ["QuinticCurve", "HEADER", "curve_value_derivative", "corner_control_points", "active_force_length",
-           "force_velocity", "fiber_force_length", "tendon_force_length"]
+__all__ = [
+    "QuinticCurve",
+    "HEADER",
+    "curve_value_derivative",
+    "corner_control_points",
+    "active_force_length",
+    "force_velocity",
+    "fiber_force_length",
+    "tendon_force_length",
+]
 
 _UTOL = float(np.finfo(float).eps) * 100.0  # OpenSim's UTOL (tolerance on x(u) - x)
 _MAXITER = 200  # bisection-safeguarded, so convergence is guaranteed well before this
@@ -199,10 +207,12 @@ def _bezier_np(u: np.ndarray, p: np.ndarray, order: int) -> np.ndarray:
     return out
 
 
-def _curve(segments: list[np.ndarray], x0: float, x1: float, y0: float, y1: float,
-           dydx0: float, dydx1: float, name: str) -> QuinticCurve:
-    return QuinticCurve(np.stack(segments), float(x0), float(x1), float(y0), float(y1),
-                        float(dydx0), float(dydx1), True, name)
+def _curve(
+    segments: list[np.ndarray], x0: float, x1: float, y0: float, y1: float, dydx0: float, dydx1: float, name: str
+) -> QuinticCurve:
+    return QuinticCurve(
+        np.stack(segments), float(x0), float(x1), float(y0), float(y1), float(dydx0), float(dydx1), True, name
+    )
 
 
 def active_force_length(
@@ -254,11 +264,23 @@ def force_velocity(
     eccentric_curviness: float = 0.9,
 ) -> QuinticCurve:
     """ForceVelocityCurve: force multiplier vs normalised fiber velocity (domain [-1, 1]); 4 segments."""
-    fmax_e, dc, dnc, diso = max_eccentric_velocity_force_multiplier, concentric_slope_at_vmax, \
-        concentric_slope_near_vmax, isometric_slope
+    fmax_e, dc, dnc, diso = (
+        max_eccentric_velocity_force_multiplier,
+        concentric_slope_at_vmax,
+        concentric_slope_near_vmax,
+        isometric_slope,
+    )
     de, dne = eccentric_slope_at_vmax, eccentric_slope_near_vmax
-    if not (fmax_e > 1 and 0 <= dc < 1 and dc < dnc <= 1 and diso > 1 and 0 <= de < fmax_e - 1
-            and de <= dne < fmax_e - 1 and 0 <= concentric_curviness <= 1 and 0 <= eccentric_curviness <= 1):
+    if not (
+        fmax_e > 1
+        and 0 <= dc < 1
+        and dc < dnc <= 1
+        and diso > 1
+        and 0 <= de < fmax_e - 1
+        and de <= dne < fmax_e - 1
+        and 0 <= concentric_curviness <= 1
+        and 0 <= eccentric_curviness <= 1
+    ):
         raise ModelError("force-velocity parameters out of range")
     cc, ce = _scale_curviness(concentric_curviness), _scale_curviness(eccentric_curviness)
     x_near_c = -0.9
@@ -303,8 +325,10 @@ def fiber_force_length(
     x_low = x_zero + delta
     x_foot = x_zero + 0.5 * (x_low - x_zero)
     y_low = k_low * (x_low - x_foot)
-    segs = [corner_control_points(x_zero, 0.0, 0.0, x_low, y_low, k_low, c),
-            corner_control_points(x_low, y_low, k_low, x_iso, 1.0, k_iso, c)]
+    segs = [
+        corner_control_points(x_zero, 0.0, 0.0, x_low, y_low, k_low, c),
+        corner_control_points(x_low, y_low, k_low, x_iso, 1.0, k_iso, c),
+    ]
     return _curve(segs, x_zero, x_iso, 0.0, 1.0, 0.0, k_iso, "fiber_force_length")
 
 
@@ -340,6 +364,8 @@ def tendon_force_length(
     dydx_toe_mid = y_toe_mid / (x_toe_mid - x_foot)
     x_toe_ctrl = x_foot + 0.5 * (x_toe_mid - x_foot)
     y_toe_ctrl = dydx_toe_mid * (x_toe_ctrl - x_foot)
-    segs = [corner_control_points(1.0, 0.0, 0.0, x_toe_ctrl, y_toe_ctrl, dydx_toe_mid, c),
-            corner_control_points(x_toe_ctrl, y_toe_ctrl, dydx_toe_mid, x_toe, f_toe, k_iso, c)]
+    segs = [
+        corner_control_points(1.0, 0.0, 0.0, x_toe_ctrl, y_toe_ctrl, dydx_toe_mid, c),
+        corner_control_points(x_toe_ctrl, y_toe_ctrl, dydx_toe_mid, x_toe, f_toe, k_iso, c),
+    ]
     return _curve(segs, 1.0, x_toe, 0.0, f_toe, 0.0, k_iso, "tendon_force_length")

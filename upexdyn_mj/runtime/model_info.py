@@ -17,6 +17,7 @@ from upexdyn_mj.errors import InputError
 
 __all__ = ["CoordinateInfo", "RestraintInfo", "CouplingInfo", "ModelInfo", "describe"]
 
+
 @dataclass(frozen=True)
 class CoordinateInfo:
     """``qpos[joint] = slope * value + offset``; value in rad or m."""
@@ -112,12 +113,15 @@ def describe(spec: mujoco.MjSpec) -> ModelInfo:
     (:mod:`converters.mjcf.schema`)."""
     coordinates = {}
     for name, data in schema.numerics(spec, schema.COORDINATE).items():
-        slope, offset, motion, lo, hi, default, dependent = (float(v) for v in data[:len(schema.COORDINATE_FIELDS)])
-        coordinates[name] = CoordinateInfo(name, name, slope, offset, schema.MOTION_NAMES[int(motion)], (lo, hi),
-                                           default, bool(dependent))
+        slope, offset, motion, lo, hi, default, dependent = (float(v) for v in data[: len(schema.COORDINATE_FIELDS)])
+        coordinates[name] = CoordinateInfo(
+            name, name, slope, offset, schema.MOTION_NAMES[int(motion)], (lo, hi), default, bool(dependent)
+        )
     acts_on = schema.texts(spec, schema.RESTRAINT)
-    restraints = [RestraintInfo(name, acts_on[name], tuple(float(v) for v in data[:len(schema.RESTRAINT_FIELDS)]))
-                  for name, data in schema.numerics(spec, schema.RESTRAINT).items()]  # type: ignore[misc]
+    restraints = [
+        RestraintInfo(name, acts_on[name], tuple(float(v) for v in data[: len(schema.RESTRAINT_FIELDS)]))
+        for name, data in schema.numerics(spec, schema.RESTRAINT).items()
+    ]  # type: ignore[misc]
     couplings = [
         CouplingInfo(eq.name, eq.name1, eq.name2, tuple(eq.data[:5]))
         for eq in spec.equalities

@@ -25,8 +25,14 @@ from converters.mjcf.transforms import matrix_from_quat
 from upexdyn_mj.errors import ModelError
 from upexdyn_mj.runtime.deletion import TreeElement, delete_together
 
-__all__ = ["DROPPED", "moving_point_bodies", "drop_moving_slides", "fold_moving_slides", "mark_dropped",
-           "slides_dropped"]
+__all__ = [
+    "DROPPED",
+    "moving_point_bodies",
+    "drop_moving_slides",
+    "fold_moving_slides",
+    "mark_dropped",
+    "slides_dropped",
+]
 
 DROPPED = schema.name_of(schema.PATHS, "moving_slides")
 """the ``<text>`` a model without its moving-point slides carries (data ``dropped``): its MuJoCo tendons
@@ -62,8 +68,9 @@ def drop_moving_slides(spec: mujoco.MjSpec, qpos: Mapping[str, float] | None = N
     return names
 
 
-def fold_moving_slides(spec: mujoco.MjSpec, qpos: Mapping[str, float] | None = None
-                       ) -> tuple[list[str], list[TreeElement]]:
+def fold_moving_slides(
+    spec: mujoco.MjSpec, qpos: Mapping[str, float] | None = None
+) -> tuple[list[str], list[TreeElement]]:
     """:func:`drop_moving_slides` but for the deletion and the mark: returns the slides' names and what to
     delete (the caller may delete it with other elements, :func:`~upexdyn_mj.runtime.deletion.delete_together`).
 
@@ -88,8 +95,9 @@ def fold_moving_slides(spec: mujoco.MjSpec, qpos: Mapping[str, float] | None = N
             # a joint equality at qpos0 = 0: qpos = data[0] + data[1] root + ... with the root at 0
             value = qpos.get(joint.name, coupling.data[0] if coupling is not None else 0.0)
             axis = np.asarray(joint.axis, dtype=float)
-            body.pos = np.asarray(body.pos, dtype=float) + matrix_from_quat(body.quat) @ (axis / np.linalg.norm(axis)
-                                                                                        * value)
+            body.pos = np.asarray(body.pos, dtype=float) + matrix_from_quat(body.quat) @ (
+                axis / np.linalg.norm(axis) * value
+            )
             names.append(joint.name)
         sites = list(body.sites)
         if len(sites) == 1 and sites[0].name == name and not list(body.geoms) and not list(body.bodies):
@@ -107,8 +115,11 @@ def _site_onto_parent(body: mujoco.MjsBody, site: mujoco.MjsSite) -> None:
     mujoco.mju_mulQuat(quat, np.asarray(body.quat, dtype=float), np.asarray(site.quat, dtype=float))
     name = site.name
     site.name = f"{name}~slides"
-    moved = body.parent.add_site(name=name, pos=np.asarray(body.pos, dtype=float)
-                                 + matrix_from_quat(body.quat) @ np.asarray(site.pos, dtype=float), quat=quat)
+    moved = body.parent.add_site(
+        name=name,
+        pos=np.asarray(body.pos, dtype=float) + matrix_from_quat(body.quat) @ np.asarray(site.pos, dtype=float),
+        quat=quat,
+    )
     moved.type, moved.size, moved.rgba, moved.group, moved.info = site.type, site.size, site.rgba, site.group, site.info
 
 

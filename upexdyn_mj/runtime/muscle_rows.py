@@ -44,19 +44,25 @@ class MuscleTable:
 
 
 def _millard_muscle(name: str, data: np.ndarray) -> Muscle:
-    fields = dict(zip(MILLARD_FIELDS, data[1:1 + len(MILLARD_FIELDS)], strict=True))
+    fields = dict(zip(MILLARD_FIELDS, data[1 : 1 + len(MILLARD_FIELDS)], strict=True))
     k = 1 + len(MILLARD_FIELDS)
     curves = {}
     for curve, names in MILLARD_CURVE_FIELDS.items():
-        curves[curve] = dict(zip(names, data[k:k + len(names)], strict=True))
+        curves[curve] = dict(zip(names, data[k : k + len(names)], strict=True))
         k += len(names)
     flags = ("ignore_tendon_compliance", "ignore_activation_dynamics")
-    return Muscle(name=name, kind="Millard2012EquilibriumMuscle", applies_force=True,
-                  curves=MillardCurves(ActiveForceLengthCurve(**curves["active_force_length"]),
-                                       ForceVelocityCurve(**curves["force_velocity"]),
-                                       FiberForceLengthCurve(**curves["fiber_force_length"]),
-                                       TendonForceLengthCurve(**curves["tendon_force_length"])),
-                  **{f: (bool(v) if f in flags else float(v)) for f, v in fields.items()})
+    return Muscle(
+        name=name,
+        kind="Millard2012EquilibriumMuscle",
+        applies_force=True,
+        curves=MillardCurves(
+            ActiveForceLengthCurve(**curves["active_force_length"]),
+            ForceVelocityCurve(**curves["force_velocity"]),
+            FiberForceLengthCurve(**curves["fiber_force_length"]),
+            TendonForceLengthCurve(**curves["tendon_force_length"]),
+        ),
+        **{f: (bool(v) if f in flags else float(v)) for f, v in fields.items()},
+    )
 
 
 def _packed_millard(name: str, data: np.ndarray) -> tuple[Muscle, tuple[np.ndarray, ...]]:

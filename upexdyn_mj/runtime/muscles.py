@@ -54,21 +54,40 @@ _STIFFEST_LOCK = threading.Lock()  # two runs register at once, in threads: the 
 @njit(cache=CACHE)
 def _array(buffer: np.ndarray, offset: float) -> np.ndarray:
     start = int(offset)
-    return buffer[start + 1:start + 1 + int(buffer[start])]
+    return buffer[start + 1 : start + 1 + int(buffer[start])]
 
 
 @njit(cache=CACHE, error_model="numpy")
-def _fiber_rate(row: np.ndarray, buffer: np.ndarray, length: float, speed: float, excitation: float,
-                activation: float, fiber: float) -> tuple[float, float, float]:
+def _fiber_rate(
+    row: np.ndarray, buffer: np.ndarray, length: float, speed: float, excitation: float, activation: float, fiber: float
+) -> tuple[float, float, float]:
     """(d activation/dt, d fibre length/dt, tendon force) of the elastic-tendon muscle in ``row``."""
     p = _array(buffer, row[2])
     if int(row[0]) == _SCHUTTE:
-        a_dot, l_dot, force, _ = derivatives(p, _array(buffer, row[3]), _array(buffer, row[4]),
-                                             _array(buffer, row[5]), length, speed, excitation, activation, fiber)
+        a_dot, l_dot, force, _ = derivatives(
+            p,
+            _array(buffer, row[3]),
+            _array(buffer, row[4]),
+            _array(buffer, row[5]),
+            length,
+            speed,
+            excitation,
+            activation,
+            fiber,
+        )
         return a_dot, l_dot, force
     l_dot, force, _, _, _ = millard2012.fiber_velocity_and_force(
-        p, _array(buffer, row[3]), _array(buffer, row[4]), _array(buffer, row[5]), _array(buffer, row[6]),
-        _array(buffer, row[7]), length, speed, activation, fiber)
+        p,
+        _array(buffer, row[3]),
+        _array(buffer, row[4]),
+        _array(buffer, row[5]),
+        _array(buffer, row[6]),
+        _array(buffer, row[7]),
+        length,
+        speed,
+        activation,
+        fiber,
+    )
     return millard2012.activation_derivative(p, excitation, activation), l_dot, force
 
 
@@ -82,8 +101,9 @@ def _geometry(row: np.ndarray, buffer: np.ndarray) -> tuple[float, float, float]
 
 
 @njit(cache=CACHE, error_model="numpy")
-def _jacobian(row: np.ndarray, buffer: np.ndarray, length: float, activation: float, fiber: float,
-              rate: float) -> float:
+def _jacobian(
+    row: np.ndarray, buffer: np.ndarray, length: float, activation: float, fiber: float, rate: float
+) -> float:
     """d(fibre rate)/d(fibre length) [1/s] by a forward difference."""
     delta = 1e-7 * max(fiber, 1e-3)
     return (_fiber_rate(row, buffer, length, 0.0, activation, activation, fiber + delta)[1] - rate) / delta
@@ -124,8 +144,9 @@ def relaxation_steps(table: MuscleTable, timestep: float, target: float = RELAXE
 def _stiffest(row: np.ndarray, buffer: np.ndarray) -> float:
     """``_stiffness`` of the muscle in ``row``, computed once per process and muscle (2,436 states, 10-20 ms)."""
     count = 6 if int(row[0]) == _MILLARD else 4
-    key = b"".join([row[:1].tobytes(), *(np.ascontiguousarray(_array(buffer, row[2 + k])).tobytes()
-                                         for k in range(count))])
+    key = b"".join(
+        [row[:1].tobytes(), *(np.ascontiguousarray(_array(buffer, row[2 + k])).tobytes() for k in range(count))]
+    )
     with _STIFFEST_LOCK:
         if key not in _STIFFEST:
             _STIFFEST[key] = float(_stiffness(row, buffer))
@@ -133,8 +154,16 @@ def _stiffest(row: np.ndarray, buffer: np.ndarray) -> float:
 
 
 @njit(cache=CACHE, error_model="numpy")
-def _relaxed_fiber(row: np.ndarray, buffer: np.ndarray, length: float, speed: float, excitation: float,
-                   activation: float, fiber: float, guess: float) -> tuple[float, float, float, float]:
+def _relaxed_fiber(
+    row: np.ndarray,
+    buffer: np.ndarray,
+    length: float,
+    speed: float,
+    excitation: float,
+    activation: float,
+    fiber: float,
+    guess: float,
+) -> tuple[float, float, float, float]:
     """(d activation/dt, fibre rate, tendon force, ratio), rate and force such that an explicit
     integrator at the registered timestep h can follow them.
 
@@ -202,13 +231,22 @@ def _relaxed_fiber(row: np.ndarray, buffer: np.ndarray, length: float, speed: fl
 
 
 @njit(cache=CACHE, error_model="numpy")
-def _muscle(row: np.ndarray, buffer: np.ndarray, length: float, speed: float, excitation: float,
-            activation: float, fiber: float, guess: float) -> tuple[float, float, float, float]:
+def _muscle(
+    row: np.ndarray,
+    buffer: np.ndarray,
+    length: float,
+    speed: float,
+    excitation: float,
+    activation: float,
+    fiber: float,
+    guess: float,
+) -> tuple[float, float, float, float]:
     """(d activation/dt, d fibre length/dt, tendon force, relaxation ratio) of the muscle in ``row``."""
     p = _array(buffer, row[2])
     if int(row[0]) == _MILLARD and p[millard2012.RIGID] > 0.5:
-        force, _, _, _ = millard2012.rigid_tendon_force(p, _array(buffer, row[3]), _array(buffer, row[4]),
-                                                        _array(buffer, row[6]), length, speed, activation)
+        force, _, _, _ = millard2012.rigid_tendon_force(
+            p, _array(buffer, row[3]), _array(buffer, row[4]), _array(buffer, row[6]), length, speed, activation
+        )
         return millard2012.activation_derivative(p, excitation, activation), 0.0, force, guess
     return _relaxed_fiber(row, buffer, length, speed, excitation, activation, fiber, guess)
 
@@ -236,8 +274,9 @@ def _evaluate(d_address: int, i: int, write_derivatives: bool) -> float:
         speed = carray(pointer(r[_VELOCITY]), (nu,), np.float64)[i]
     excitation = carray(pointer(r[_CTRL]), (nu,), np.float64)[i]
     scratch = carray(pointer(r[_SCRATCH]), (2 * nu,), np.float64)  # forces, then relaxation ratios
-    a_dot, l_dot, force, ratio = _muscle(row, buffer, length, speed, excitation, act[adr], act[adr + 1],
-                                         scratch[nu + i])
+    a_dot, l_dot, force, ratio = _muscle(
+        row, buffer, length, speed, excitation, act[adr], act[adr + 1], scratch[nu + i]
+    )
     if write_derivatives:
         act_dot = carray(pointer(r[_ACT_DOT]), (na,), np.float64)
         act_dot[adr] = a_dot
@@ -281,8 +320,9 @@ def _act_bias(m, d, i):  # type: ignore[no-untyped-def]
     return -_cached_force(address_of(d), i)
 
 
-def register(model: mujoco.MjModel, data: mujoco.MjData, table: MuscleTable | None = None, *,
-             relax: bool = True) -> Registration:
+def register(
+    model: mujoco.MjModel, data: mujoco.MjData, table: MuscleTable | None = None, *, relax: bool = True
+) -> Registration:
     """Let the muscle callbacks act on ``data``; keep the returned Registration until done.
 
     Stiff fibres are relaxed for ``model.opt.timestep`` as it is now (``_relaxed_fiber``);
@@ -292,9 +332,19 @@ def register(model: mujoco.MjModel, data: mujoco.MjData, table: MuscleTable | No
     scratch = np.zeros(2 * max(model.nu, 1))  # tendon forces, then relaxation ratios, by actuator
     rows = table.rows.copy()
     rows[:, _RELAX] = relaxation_steps(table, model.opt.timestep) if relax else 0.0
-    values = (data.act.ctypes.data, data.act_dot.ctypes.data, data.ctrl.ctypes.data,
-              data.actuator_length.ctypes.data, data.actuator_velocity.ctypes.data, rows.ctypes.data, model.nu,
-              table.buffer.ctypes.data, len(table.buffer), model.na, scratch.ctypes.data)
+    values = (
+        data.act.ctypes.data,
+        data.act_dot.ctypes.data,
+        data.ctrl.ctypes.data,
+        data.actuator_length.ctypes.data,
+        data.actuator_velocity.ctypes.data,
+        rows.ctypes.data,
+        model.nu,
+        table.buffer.ctypes.data,
+        len(table.buffer),
+        model.na,
+        scratch.ctypes.data,
+    )
     return _REGISTRY.register(data, values, keep=(table, rows, scratch))
 
 
@@ -303,8 +353,12 @@ def actuation_callbacks() -> tuple:  # type: ignore[type-arg]
     return _act_dyn.ctypes, _act_gain.ctypes, _act_bias.ctypes
 
 
-def equilibrate(model: mujoco.MjModel, data: mujoco.MjData, activation: float | np.ndarray | None = None,
-                table: MuscleTable | None = None) -> None:
+def equilibrate(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    activation: float | np.ndarray | None = None,
+    table: MuscleTable | None = None,
+) -> None:
     """Set each muscle's activation and its equilibrium fibre length at the current pose, as OpenSim's
     equilibrateMuscles does (Schutte1993: computeIsometricForce; Millard2012: the static equilibrium).
 

@@ -47,7 +47,7 @@ def left_out(spec: mujoco.MjSpec, model: mujoco.MjModel, names: Iterable[str]) -
         for w in range(model.tendon_adr[t], model.tendon_adr[t] + model.tendon_num[t]):
             kept = t not in dropped
             kind, obj = int(model.wrap_type[w]), int(model.wrap_objid[w])  # ints: numpy's and pybind's
-            if kind == mujoco.mjtWrap.mjWRAP_SITE:                          # enums compare only one way
+            if kind == mujoco.mjtWrap.mjWRAP_SITE:  # enums compare only one way
                 sites[obj] = sites.get(obj, False) or kept
             elif kind in (mujoco.mjtWrap.mjWRAP_SPHERE.value, mujoco.mjtWrap.mjWRAP_CYLINDER.value):
                 geoms[obj] = geoms.get(obj, False) or kept
@@ -59,8 +59,11 @@ def left_out(spec: mujoco.MjSpec, model: mujoco.MjModel, names: Iterable[str]) -
     for referred in _other_references(model, mujoco.mjtObj.mjOBJ_GEOM):
         geoms[referred] = True
     geom_names = [model.geom(i).name for i, used in geoms.items() if not used]
-    return LeftOut(names, tuple(model.site(i).name for i, used in sites.items() if not used),
-                   tuple(name for name in geom_names if not _counts_in_inertia(spec, spec.geom(name))))
+    return LeftOut(
+        names,
+        tuple(model.site(i).name for i, used in sites.items() if not used),
+        tuple(name for name in geom_names if not _counts_in_inertia(spec, spec.geom(name))),
+    )
 
 
 def delete_muscles(spec: mujoco.MjSpec, cut: LeftOut, also: Iterable[TreeElement] = ()) -> None:
@@ -95,8 +98,12 @@ def _other_references(model: mujoco.MjModel, kind: mujoco.mjtObj) -> set[int]:
     out |= {int(model.sensor_refid[i]) for i in range(model.nsensor) if model.sensor_reftype[i] == kind}
     if kind == mujoco.mjtObj.mjOBJ_SITE.value:
         site_transmissions = (mujoco.mjtTrn.mjTRN_SITE.value, mujoco.mjtTrn.mjTRN_SLIDERCRANK.value)
-        out |= {int(model.actuator_trnid[i, k]) for i in range(model.nu) for k in range(2)
-                if int(model.actuator_trntype[i]) in site_transmissions}
+        out |= {
+            int(model.actuator_trnid[i, k])
+            for i in range(model.nu)
+            for k in range(2)
+            if int(model.actuator_trntype[i]) in site_transmissions
+        }
     out |= {int(model.eq_obj1id[i]) for i in range(model.neq) if model.eq_objtype[i] == kind}
     out |= {int(model.eq_obj2id[i]) for i in range(model.neq) if model.eq_objtype[i] == kind}
     return out

@@ -44,11 +44,21 @@ def _bezier5(u: float, p: np.ndarray, o: int) -> tuple[float, float]:
     """x(u) and dx/du of the quintic Bezier whose 6 control points are p[o:o+6]."""
     v = 1.0 - u
     u2, v2 = u * u, v * v
-    val = (v2 * v2 * v * p[o] + 5.0 * u * v2 * v2 * p[o + 1] + 10.0 * u2 * v2 * v * p[o + 2]
-           + 10.0 * u2 * u * v2 * p[o + 3] + 5.0 * u2 * u2 * v * p[o + 4] + u2 * u2 * u * p[o + 5])
-    der = 5.0 * (v2 * v2 * (p[o + 1] - p[o]) + 4.0 * u * v2 * v * (p[o + 2] - p[o + 1])
-                 + 6.0 * u2 * v2 * (p[o + 3] - p[o + 2]) + 4.0 * u2 * u * v * (p[o + 4] - p[o + 3])
-                 + u2 * u2 * (p[o + 5] - p[o + 4]))
+    val = (
+        v2 * v2 * v * p[o]
+        + 5.0 * u * v2 * v2 * p[o + 1]
+        + 10.0 * u2 * v2 * v * p[o + 2]
+        + 10.0 * u2 * u * v2 * p[o + 3]
+        + 5.0 * u2 * u2 * v * p[o + 4]
+        + u2 * u2 * u * p[o + 5]
+    )
+    der = 5.0 * (
+        v2 * v2 * (p[o + 1] - p[o])
+        + 4.0 * u * v2 * v * (p[o + 2] - p[o + 1])
+        + 6.0 * u2 * v2 * (p[o + 3] - p[o + 2])
+        + 4.0 * u2 * u * v * (p[o + 4] - p[o + 3])
+        + u2 * u2 * (p[o + 5] - p[o + 4])
+    )
     return val, der
 
 
@@ -79,8 +89,12 @@ def _guess(ctrl: np.ndarray, n: int, k: int, x: float) -> float:
     h = (xe - xs) / (nodes - 1)
     s2 = s * s
     s3 = s2 * s
-    return ((2.0 * s3 - 3.0 * s2 + 1.0) * ctrl[base] + (s3 - 2.0 * s2 + s) * h * ctrl[base + nodes]
-            + (3.0 * s2 - 2.0 * s3) * ctrl[base + 1] + (s3 - s2) * h * ctrl[base + nodes + 1])
+    return (
+        (2.0 * s3 - 3.0 * s2 + 1.0) * ctrl[base]
+        + (s3 - 2.0 * s2 + s) * h * ctrl[base + nodes]
+        + (3.0 * s2 - 2.0 * s3) * ctrl[base + 1]
+        + (s3 - s2) * h * ctrl[base + nodes + 1]
+    )
 
 
 @numba.njit(cache=CACHE)

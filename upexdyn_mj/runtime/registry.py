@@ -46,15 +46,33 @@ __all__ = ["Registry", "Registration", "find", "row", "pointer", "address_of", "
 SLOTS = 256
 
 _HERE = Path(__file__).resolve().parent
-_COMPILED = tuple(_HERE / f"{name}.py" for name in
-                  ("registry", "restraints", "muscles", "schutte1993", "millard2012", "quintic",
-                   "opensim_paths/engine", "opensim_paths/forces", "opensim_paths/geometry",
-                   "opensim_paths/produced_forces", "opensim_paths/wrapping", "opensim_paths/kept_wraps",
-                   "opensim_paths/between_steps",
-                   "wraps/ellipsoid",
-                   "wraps/ellipsoid_math", "wraps/ellipsoid_surface", "wraps/ellipsoid_tangent",
-                   "wraps/sphere_cylinder", "wraps/cylinder_spiral", "wraps/wrap_math", "wraps/torus",
-                   "wraps/torus_math"))
+_COMPILED = tuple(
+    _HERE / f"{name}.py"
+    for name in (
+        "registry",
+        "restraints",
+        "muscles",
+        "schutte1993",
+        "millard2012",
+        "quintic",
+        "opensim_paths/engine",
+        "opensim_paths/forces",
+        "opensim_paths/geometry",
+        "opensim_paths/produced_forces",
+        "opensim_paths/wrapping",
+        "opensim_paths/kept_wraps",
+        "opensim_paths/between_steps",
+        "wraps/ellipsoid",
+        "wraps/ellipsoid_math",
+        "wraps/ellipsoid_surface",
+        "wraps/ellipsoid_tangent",
+        "wraps/sphere_cylinder",
+        "wraps/cylinder_spiral",
+        "wraps/wrap_math",
+        "wraps/torus",
+        "wraps/torus_math",
+    )
+)
 """the modules whose functions numba caches"""
 _SOURCES = (*sorted(_HERE.rglob("*.py")), _HERE.parents[1] / "converters" / "mjcf" / "schema.py")
 """what their compiled code depends on: each other (calls, intrinsics, constants), the rest of the runtime (a
@@ -117,11 +135,14 @@ def _install_locators() -> bool:
     """
     classes = _numba_caching("CacheImpl")._locator_classes  # shared by every cache implementation: edit in place
     if not any(issubclass(c, _RuntimeSources) for c in classes):
-        user, in_tree, user_wide = (_numba_caching(f"{kind}CacheLocator") for kind in ("UserProvided", "InTree",
-                                                                                       "UserWide"))
-        classes[:0] = [type("RuntimeUserProvidedCacheLocator", (_RuntimeSources, user), {}),
-                       type("RuntimeProjectCacheLocator", (_RuntimeSources, _ProjectCache, in_tree), {}),
-                       type("RuntimeUserWideCacheLocator", (_RuntimeSources, user_wide), {})]
+        user, in_tree, user_wide = (
+            _numba_caching(f"{kind}CacheLocator") for kind in ("UserProvided", "InTree", "UserWide")
+        )
+        classes[:0] = [
+            type("RuntimeUserProvidedCacheLocator", (_RuntimeSources, user), {}),
+            type("RuntimeProjectCacheLocator", (_RuntimeSources, _ProjectCache, in_tree), {}),
+            type("RuntimeUserWideCacheLocator", (_RuntimeSources, user_wide), {}),
+        ]
     return True
 
 
@@ -253,21 +274,24 @@ class Registry:
             _TABLES[symbol] = table, threading.Lock()
         self.table, self._lock = _TABLES[symbol]
         if self.table.shape[1] != columns:
-            raise AssertionError(f"the {what} registry has {self.table.shape[1]} columns in this process, "
-                                 f"not {columns}")  # two versions of the runtime in one process: a bug
+            raise AssertionError(
+                f"the {what} registry has {self.table.shape[1]} columns in this process, not {columns}"
+            )  # two versions of the runtime in one process: a bug
         self.address: int = self.table.ctypes.data
         self.compiled_address = _symbol_address(symbol)
 
     def register(self, data: mujoco.MjData, row: Sequence[int], keep: Any = None) -> Registration:
         """Put ``[data address, *row]`` in a free slot; ``keep`` holds what the row's addresses point at."""
         if len(row) != self.columns - 1:
-            raise AssertionError(f"{self.what} registry rows have {self.columns - 1} values after the address, "
-                             f"got {len(row)}")
+            raise AssertionError(
+                f"{self.what} registry rows have {self.columns - 1} values after the address, got {len(row)}"
+            )
         with self._lock:
             free = np.nonzero(self.table[:, 0] == 0)[0]
             if len(free) == 0:
-                raise CapacityExceeded(f"more than {SLOTS} MjData registered for {self.what} at once; "
-                                   "close some Registrations")
+                raise CapacityExceeded(
+                    f"more than {SLOTS} MjData registered for {self.what} at once; close some Registrations"
+                )
             slot = int(free[0])
             self.table[slot] = (data._address, *row)
         return Registration(self, slot, data, keep)

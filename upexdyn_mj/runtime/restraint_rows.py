@@ -25,5 +25,5 @@ def restraint_table(model: mujoco.MjModel) -> np.ndarray:
         coordinate = acts_on[name]
         slope, offset = coordinates[coordinate][:2]
         joint = model.joint(coordinate)  # the writer names a coordinate's primary joint after it
-        rows.append([joint.qposadr[0], joint.dofadr[0], slope, offset, *parameters[:len(schema.RESTRAINT_FIELDS)]])
+        rows.append([joint.qposadr[0], joint.dofadr[0], slope, offset, *parameters[: len(schema.RESTRAINT_FIELDS)]])
     return np.array(rows, dtype=float).reshape(-1, RESTRAINT_COLUMNS)

@@ -39,8 +39,9 @@ def _step(x: float, x0: float, x1: float, y0: float, y1: float) -> float:
 
 
 @njit(cache=CACHE, fastmath=False)
-def limit_force(q: float, qdot: float, q_up: float, q_low: float, k_up: float, k_low: float,
-                damping: float, transition: float) -> float:
+def limit_force(
+    q: float, qdot: float, q_up: float, q_low: float, k_up: float, k_low: float, damping: float, transition: float
+) -> float:
     """CoordinateLimitForce::calcLimitForce of OpenSim 4.6, all in SI units [N m or N]."""
     stiff_up = _step(q, q_up, q_up + transition, 0.0, k_up)
     stiff_low = _step(q, q_low - transition, q_low, k_low, 0.0)
@@ -88,6 +89,13 @@ def passive_callback():  # type: ignore[no-untyped-def]
 def register(model: mujoco.MjModel, data: mujoco.MjData, restraints: np.ndarray) -> Registration:
     """Let the passive callback act on ``data`` with ``restraints`` (n, RESTRAINT_COLUMNS)."""
     restraints = np.ascontiguousarray(restraints, dtype=np.float64).reshape(-1, RESTRAINT_COLUMNS)
-    values = (data.qpos.ctypes.data, data.qvel.ctypes.data, data.qfrc_passive.ctypes.data, restraints.ctypes.data,
-              len(restraints), model.nq, model.nv)
+    values = (
+        data.qpos.ctypes.data,
+        data.qvel.ctypes.data,
+        data.qfrc_passive.ctypes.data,
+        restraints.ctypes.data,
+        len(restraints),
+        model.nq,
+        model.nv,
+    )
     return _REGISTRY.register(data, values, keep=restraints)

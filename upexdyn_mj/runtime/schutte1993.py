@@ -33,8 +33,7 @@ from converters.mjcf.actuators import pack_spline
 from converters.mjcf.schema import SCHUTTE_PARAMETERS
 from upexdyn_mj.runtime.registry import CACHE  # numba caches the compiled code, stamped by every runtime source
 
-__all__ = ["PARAMETERS", "pack_parameters", "pack_spline", "spline_value", "derivatives", "isometric",
-           "NO_SPLINE"]
+__all__ = ["PARAMETERS", "pack_parameters", "pack_spline", "spline_value", "derivatives", "isometric", "NO_SPLINE"]
 
 PARAMETERS = SCHUTTE_PARAMETERS
 """order of the packed parameter array (the MJCF's, :mod:`converters.mjcf.actuators`)"""
@@ -52,11 +51,11 @@ def pack_parameters(values: dict[str, float]) -> NDArray[np.float64]:
 def spline_value(packed: NDArray[np.float64], x: float) -> float:
     """SimmSpline value, linear beyond the end knots (as converters.functions.CubicSpline)."""
     n = int(packed[0])
-    xs = packed[1:1 + n]
-    ys = packed[1 + n:1 + 2 * n]
-    b = packed[1 + 2 * n:1 + 3 * n]
-    c = packed[1 + 3 * n:1 + 4 * n]
-    d = packed[1 + 4 * n:1 + 5 * n]
+    xs = packed[1 : 1 + n]
+    ys = packed[1 + n : 1 + 2 * n]
+    b = packed[1 + 2 * n : 1 + 3 * n]
+    c = packed[1 + 3 * n : 1 + 4 * n]
+    d = packed[1 + 4 * n : 1 + 5 * n]
     if x < xs[0]:
         return ys[0] + (x - xs[0]) * b[0]
     if x > xs[n - 1]:
@@ -115,9 +114,17 @@ def _fiber_velocity(activation: float, active: float, velocity_force: float, dam
 
 
 @numba.njit(cache=CACHE)
-def derivatives(p: NDArray[np.float64], tendon: NDArray[np.float64], active_fl: NDArray[np.float64],
-                passive: NDArray[np.float64], length: float, lengthening_speed: float, excitation: float,
-                activation: float, fiber_length: float) -> tuple[float, float, float, float]:
+def derivatives(
+    p: NDArray[np.float64],
+    tendon: NDArray[np.float64],
+    active_fl: NDArray[np.float64],
+    passive: NDArray[np.float64],
+    length: float,
+    lengthening_speed: float,
+    excitation: float,
+    activation: float,
+    fiber_length: float,
+) -> tuple[float, float, float, float]:
     """``(d activation/dt [1/s], d fibre length/dt [m/s], tendon force [N], passive force [N])``."""
     f_max, l_opt, l_slack, alpha_opt, time_scale, a1, a2, damping = p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7]
     if excitation >= activation:
@@ -149,13 +156,18 @@ def derivatives(p: NDArray[np.float64], tendon: NDArray[np.float64], active_fl: 
         if velocity_force < 0.0:
             velocity_force = 0.0
         fiber_dot = _fiber_velocity(activation, active, velocity_force, damping)
-    return (activation_dot / time_scale, fiber_dot * l_opt / time_scale, tendon_force * f_max,
-            passive_force * f_max)
+    return (activation_dot / time_scale, fiber_dot * l_opt / time_scale, tendon_force * f_max, passive_force * f_max)
 
 
 @numba.njit(cache=CACHE)
-def isometric(p: NDArray[np.float64], tendon: NDArray[np.float64], active_fl: NDArray[np.float64],
-              passive: NDArray[np.float64], length: float, activation: float) -> tuple[float, float]:
+def isometric(
+    p: NDArray[np.float64],
+    tendon: NDArray[np.float64],
+    active_fl: NDArray[np.float64],
+    passive: NDArray[np.float64],
+    length: float,
+    activation: float,
+) -> tuple[float, float]:
     """OpenSim's computeIsometricForce: ``(fibre length [m], tendon force [N])`` at equilibrium."""
     f_max, l_opt, l_slack, alpha_opt, damping = p[0], p[1], p[2], p[3], p[7]
     if l_opt < _ROUNDOFF:
@@ -197,8 +209,11 @@ def isometric(p: NDArray[np.float64], tendon: NDArray[np.float64], active_fl: ND
             min_stiffness = (active + passive_force) * 1200.0 * f_max / (32.0 * l_slack)
             if tendon_stiffness < min_stiffness:
                 tendon_stiffness = min_stiffness
-            fiber_stiffness = f_max / l_opt * (spline_value(active_fl, fiber / l_opt)
-                                               + _passive(passive, fiber / l_opt, damping, 0.0))
+            fiber_stiffness = (
+                f_max
+                / l_opt
+                * (spline_value(active_fl, fiber / l_opt) + _passive(passive, fiber / l_opt, damping, 0.0))
+            )
             change = abs(error / (fiber_stiffness / cos_factor + tendon_stiffness))
             if abs(change / l_opt) > 0.5:
                 change = 0.5 * l_opt
@@ -209,8 +224,9 @@ def isometric(p: NDArray[np.float64], tendon: NDArray[np.float64], active_fl: ND
 
 
 @numba.njit(cache=CACHE)
-def _lengths(fiber: float, length: float, l_opt: float, l_slack: float, alpha_opt: float,
-             width: float) -> tuple[float, float, float]:
+def _lengths(
+    fiber: float, length: float, l_opt: float, l_slack: float, alpha_opt: float, width: float
+) -> tuple[float, float, float]:
     """``(fibre length, cos pennation, tendon length)`` for a fibre-length guess; a tendon shorter than
     slack is held at slack and the fibre takes the rest of the length (computeIsometricForce)."""
     cos_factor = math.cos(_pennation(fiber, l_opt, alpha_opt))

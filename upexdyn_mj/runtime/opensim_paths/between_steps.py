@@ -34,8 +34,20 @@ from numba import njit
 
 from upexdyn_mj.runtime.registry import CACHE
 
-__all__ = ["MAX_STEP", "SECANT_MIN", "SMOOTH_M", "SMOOTH_RATIO", "JUMP_M", "HOLD_STEPS", "STEP_SHARE",
-           "STATE_COLUMNS", "due", "carried", "record_exact", "forget"]
+__all__ = [
+    "MAX_STEP",
+    "SECANT_MIN",
+    "SMOOTH_M",
+    "SMOOTH_RATIO",
+    "JUMP_M",
+    "HOLD_STEPS",
+    "STEP_SHARE",
+    "STATE_COLUMNS",
+    "due",
+    "carried",
+    "record_exact",
+    "forget",
+]
 
 MAX_STEP = 0.005
 """rad or m: the farthest any generalized position may be from q_e for a carry-over (a 1 ms step at 5 rad/s;

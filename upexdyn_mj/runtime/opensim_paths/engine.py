@@ -56,8 +56,15 @@ from upexdyn_mj.runtime.wraps.common import (
     WRAPPED,
 )
 
-__all__ = ["compute_path", "path_length", "generalized_force", "MAX_ENTRIES", "ENTRY_COLUMNS", "NEAR_SLOTS",
-           "NEAR_COLUMNS"]
+__all__ = [
+    "compute_path",
+    "path_length",
+    "generalized_force",
+    "MAX_ENTRIES",
+    "ENTRY_COLUMNS",
+    "NEAR_SLOTS",
+    "NEAR_COLUMNS",
+]
 
 MAX_ENTRIES = 64
 ENTRY_COLUMNS = 6  # kind, row, body, local x, y, z
@@ -94,8 +101,7 @@ def _remove(entries: np.ndarray, n: int, at: int) -> int:
 
 
 @njit(cache=CACHE, error_model="numpy", inline="always")
-def _insert(entries: np.ndarray, n: int, at: int, kind: int, row: int, body: int, x: float, y: float,
-            z: float) -> int:
+def _insert(entries: np.ndarray, n: int, at: int, kind: int, row: int, body: int, x: float, y: float, z: float) -> int:
     for k in range(n, at, -1):
         for c in range(ENTRY_COLUMNS):
             entries[k, c] = entries[k - 1, c]
@@ -129,8 +135,15 @@ def _wrap_object_of(entries: np.ndarray, k: int, wraps: np.ndarray) -> int:
 
 
 @njit(cache=CACHE, error_model="numpy")
-def path_length(entries: np.ndarray, n: int, wraps: np.ndarray, wrap_length: np.ndarray, xpos: np.ndarray,
-                xmat: np.ndarray, cache: np.ndarray) -> float:
+def path_length(
+    entries: np.ndarray,
+    n: int,
+    wraps: np.ndarray,
+    wrap_length: np.ndarray,
+    xpos: np.ndarray,
+    xmat: np.ndarray,
+    cache: np.ndarray,
+) -> float:
     """calcLengthAfterPathComputation: straight segments, and each wrap's own length over its surface."""
     length = 0.0
     a = entry_ground(entries, 0, xpos, xmat, cache)
@@ -147,38 +160,67 @@ def path_length(entries: np.ndarray, n: int, wraps: np.ndarray, wrap_length: np.
 
 
 @njit(cache=CACHE, error_model="numpy")
-def _segment_ends(entries: np.ndarray, k1: int, k2: int, obj: int, objects: np.ndarray, xpos: np.ndarray,
-                  xmat: np.ndarray, ends: np.ndarray) -> None:
+def _segment_ends(
+    entries: np.ndarray,
+    k1: int,
+    k2: int,
+    obj: int,
+    objects: np.ndarray,
+    xpos: np.ndarray,
+    xmat: np.ndarray,
+    ends: np.ndarray,
+) -> None:
     """WrapObject::wrapPathSegment's first half: the two entries in the wrap object's frame (ends[0:6])."""
     body = int(objects[obj, 1])
     for j in range(2):
         g = entry_location(entries, k1 if j == 0 else k2, xpos, xmat)
         local = to_body(xpos, xmat, body, g[0], g[1], g[2])
         for r in range(3):  # R^T (local - t): the wrap frame in its body is (R, t)
-            ends[3 * j + r] = (objects[obj, 2 + r] * (local[0] - objects[obj, 11]) + objects[obj, 5 + r]
-                               * (local[1] - objects[obj, 12]) + objects[obj, 8 + r] * (local[2] - objects[obj, 13]))
+            ends[3 * j + r] = (
+                objects[obj, 2 + r] * (local[0] - objects[obj, 11])
+                + objects[obj, 5 + r] * (local[1] - objects[obj, 12])
+                + objects[obj, 8 + r] * (local[2] - objects[obj, 13])
+            )
 
 
 @njit(cache=CACHE, error_model="numpy")
-def _wrap_ends(obj: int, objects: np.ndarray, method: int, single: bool, previous: np.ndarray,
-               result: np.ndarray, ends: np.ndarray) -> int:
+def _wrap_ends(
+    obj: int, objects: np.ndarray, method: int, single: bool, previous: np.ndarray, result: np.ndarray, ends: np.ndarray
+) -> int:
     """WrapObject::wrapPathSegment's second half: wrapLine, and the tangent points back in the wrap
     object's body frame when it wrapped."""
-    code = wrap_line(int(objects[obj, 0]), ends[0:3], ends[3:6], objects[obj, 14:17], int(objects[obj, 17]),
-                     int(objects[obj, 18]), method, single, previous, result)
+    code = wrap_line(
+        int(objects[obj, 0]),
+        ends[0:3],
+        ends[3:6],
+        objects[obj, 14:17],
+        int(objects[obj, 17]),
+        int(objects[obj, 18]),
+        method,
+        single,
+        previous,
+        result,
+    )
     if result[FLAG] == 1.0 and code > 0:
         for start in (R1, R2):
             v0, v1, v2 = result[start], result[start + 1], result[start + 2]
             for r in range(3):
-                result[start + r] = objects[obj, 11 + r] + (objects[obj, 2 + 3 * r] * v0
-                                                             + objects[obj, 3 + 3 * r] * v1
-                                                             + objects[obj, 4 + 3 * r] * v2)
+                result[start + r] = objects[obj, 11 + r] + (
+                    objects[obj, 2 + 3 * r] * v0 + objects[obj, 3 + 3 * r] * v1 + objects[obj, 4 + 3 * r] * v2
+                )
     return code
 
 
 @njit(cache=CACHE, error_model="numpy")
-def _recall(memo: np.ndarray, bits: np.ndarray, count: int, i: int, ends_bits: np.ndarray,
-            previous_bits: np.ndarray, result: np.ndarray) -> int:
+def _recall(
+    memo: np.ndarray,
+    bits: np.ndarray,
+    count: int,
+    i: int,
+    ends_bits: np.ndarray,
+    previous_bits: np.ndarray,
+    result: np.ndarray,
+) -> int:
     """The code of a remembered wrap of path wrap ``i`` with these exact inputs (its result into
     ``result``), or -1. Inputs are compared as bits: NaN equals NaN, -0 differs from 0."""
     for s in range(min(count, _SLOTS)):
@@ -200,8 +242,9 @@ def _recall(memo: np.ndarray, bits: np.ndarray, count: int, i: int, ends_bits: n
 
 
 @njit(cache=CACHE, error_model="numpy")
-def _remember(memo: np.ndarray, counts: np.ndarray, i: int, ends: np.ndarray, previous: np.ndarray, code: int,
-              result: np.ndarray) -> None:
+def _remember(
+    memo: np.ndarray, counts: np.ndarray, i: int, ends: np.ndarray, previous: np.ndarray, code: int, result: np.ndarray
+) -> None:
     s = int(counts[i]) % _SLOTS
     counts[i] += 1.0
     for k in range(6):
@@ -213,8 +256,16 @@ def _remember(memo: np.ndarray, counts: np.ndarray, i: int, ends: np.ndarray, pr
 
 
 @njit(cache=CACHE, error_model="numpy")
-def _length_change(entries: np.ndarray, k1: int, k2: int, result: np.ndarray, body: int, xpos: np.ndarray,
-                   xmat: np.ndarray, cache: np.ndarray) -> float:
+def _length_change(
+    entries: np.ndarray,
+    k1: int,
+    k2: int,
+    result: np.ndarray,
+    body: int,
+    xpos: np.ndarray,
+    xmat: np.ndarray,
+    cache: np.ndarray,
+) -> float:
     """GeometryPath::calcPathLengthChange: the wrapped segment's length less the straight one's."""
     a = entry_ground(entries, k1, xpos, xmat, cache)
     b = entry_ground(entries, k2, xpos, xmat, cache)
@@ -232,10 +283,22 @@ def _find_wrap_points(entries: np.ndarray, n: int, w: int) -> int:
 
 
 @njit(cache=CACHE, error_model="numpy")
-def compute_path(path: np.ndarray, points: np.ndarray, functions: np.ndarray, coordinates: np.ndarray,
-                 wraps: np.ndarray, objects: np.ndarray, qpos: np.ndarray, xpos: np.ndarray, xmat: np.ndarray,
-                 previous: np.ndarray, wrap_length: np.ndarray, entries: np.ndarray,
-                 cache: np.ndarray, near=None) -> tuple[int, float]:  # type: ignore[no-untyped-def]
+def compute_path(
+    path: np.ndarray,
+    points: np.ndarray,
+    functions: np.ndarray,
+    coordinates: np.ndarray,
+    wraps: np.ndarray,
+    objects: np.ndarray,
+    qpos: np.ndarray,
+    xpos: np.ndarray,
+    xmat: np.ndarray,
+    previous: np.ndarray,
+    wrap_length: np.ndarray,
+    entries: np.ndarray,
+    cache: np.ndarray,
+    near=None,
+) -> tuple[int, float]:  # type: ignore[no-untyped-def]
     """(number of entries, length [m]) of the path ``path`` (a row of the paths table); ``cache`` (path
     wraps x 2 x 4) holds the tangent points' ground locations for this computation and what follows it
     (:func:`generalized_force`). ``near`` (path wraps + 1 x :data:`NEAR_SLOTS` x :data:`NEAR_COLUMNS`,
@@ -255,22 +318,60 @@ def compute_path(path: np.ndarray, points: np.ndarray, functions: np.ndarray, co
     if n_wraps > 0:
         if near is not None:  # the clock of least recent use: its last row counts the computations
             near[near.shape[0] - 1, 0, 0] += 1.0
-        n = _apply_wraps(first_point, n_points, first_wrap, n_wraps, points, coordinates, wraps, objects, qpos,
-                         xpos, xmat, previous, wrap_length, entries, n, cache, near)
+        n = _apply_wraps(
+            first_point,
+            n_points,
+            first_wrap,
+            n_wraps,
+            points,
+            coordinates,
+            wraps,
+            objects,
+            qpos,
+            xpos,
+            xmat,
+            previous,
+            wrap_length,
+            entries,
+            n,
+            cache,
+            near,
+        )
     return n, path_length(entries, n, wraps, wrap_length, xpos, xmat, cache)
 
 
 @njit(cache=CACHE, error_model="numpy")
-def _apply_wraps(first_point, n_points, first_wrap, n_wraps, points, coordinates, wraps, objects, qpos,  # type: ignore[no-untyped-def]
-                 xpos, xmat, previous, wrap_length, entries, n, cache, near) -> int:
+def _apply_wraps(
+    first_point,
+    n_points,
+    first_wrap,
+    n_wraps,
+    points,
+    coordinates,
+    wraps,
+    objects,
+    qpos,  # type: ignore[no-untyped-def]
+    xpos,
+    xmat,
+    previous,
+    wrap_length,
+    entries,
+    n,
+    cache,
+    near,
+) -> int:
     # one allocation: result, best, the segment's ends, the memo's counts, then the memo (no need to clear)
     buffers = np.empty(_BUFFERS + n_wraps + n_wraps * _SLOTS * _MEMO)
-    buffers[:_BUFFERS + n_wraps] = 0.0
-    result, best, ends = buffers[:RESULT_SIZE], buffers[RESULT_SIZE:2 * RESULT_SIZE], buffers[2 * RESULT_SIZE:_BUFFERS]
-    counts = buffers[_BUFFERS:_BUFFERS + n_wraps]
+    buffers[: _BUFFERS + n_wraps] = 0.0
+    result, best, ends = (
+        buffers[:RESULT_SIZE],
+        buffers[RESULT_SIZE : 2 * RESULT_SIZE],
+        buffers[2 * RESULT_SIZE : _BUFFERS],
+    )
+    counts = buffers[_BUFFERS : _BUFFERS + n_wraps]
     ends_bits, previous_bits = ends.view(np.uint64), previous.view(np.uint64)
     clock = near[near.shape[0] - 1, 0, 0] if near is not None else 0.0
-    memo = buffers[_BUFFERS + n_wraps:].reshape((n_wraps, _SLOTS, _MEMO))
+    memo = buffers[_BUFFERS + n_wraps :].reshape((n_wraps, _SLOTS, _MEMO))
     memo_bits = memo.view(np.uint64)
     swapped = False  # the first two wraps' order
     code0, code1 = NO_WRAP, NO_WRAP
@@ -322,8 +423,9 @@ def _apply_wraps(first_point, n_points, first_wrap, n_wraps, points, coordinates
                     _segment_ends(entries, pt1, pt2, obj, objects, xpos, xmat, ends)
                     code = _recall(memo, memo_bits, int(counts[wi]), wi, ends_bits, previous_bits[w], result)
                     if code < 0 and near is not None:
-                        code = recall_kept(near, w, ends, previous_bits[w], result, clock,
-                                            int(objects[obj, 0]) == ELLIPSOID)
+                        code = recall_kept(
+                            near, w, ends, previous_bits[w], result, clock, int(objects[obj, 0]) == ELLIPSOID
+                        )
                     if code < 0:
                         code = _wrap_ends(obj, objects, int(wraps[w, 1]), n_wraps == 1, previous[w], result, ends)
                         if near is not None:
@@ -337,8 +439,7 @@ def _apply_wraps(first_point, n_points, first_wrap, n_wraps, points, coordinates
                         found = True
                         break
                     if code == WRAPPED:
-                        change = _length_change(entries, pt1, pt2, result, int(objects[obj, 1]), xpos, xmat,
-                                                cache)
+                        change = _length_change(entries, pt1, pt2, result, int(objects[obj, 1]), xpos, xmat, cache)
                         if change < min_change:
                             best[:] = result
                             best_end = pt2

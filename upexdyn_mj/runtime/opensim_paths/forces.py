@@ -47,10 +47,57 @@ from upexdyn_mj.runtime.wraps.common import RESULT_SIZE, fresh_previous
 __all__ = ["register", "length_speed", "apply", "path_of", "engine_lengths", "once_per_step", "every_stage"]
 
 # columns of a registry row after the mjData address
-(_QPOS, _QVEL, _XPOS, _XMAT, _XANCHOR, _XAXIS, _QFRC, _NQ, _NV, _NBODY, _NJNT, _PARENT, _JNTADR, _JNTNUM, _JNTTYPE,
- _DOFADR, _PATHS, _NPATHS, _POINTS, _NPOINTS, _FUNCTIONS, _NFUNCTIONS, _COORDS, _NCOORDS, _WRAPS, _NWRAPS, _OBJECTS,
- _NOBJECTS, _PREVIOUS, _WRAPLEN, _ENTRIES, _Q, _ACTPATH, _NU, _CACHE, _NEAR, _TIMEADR, _STEP, _STATE, _QE, _QP, _QFE,
- _QFP, _DOFQPOS, _MROWNNZ, _MROWADR, _MCOLIND, _MOMENT, _NJMOM) = range(1, 50)
+(
+    _QPOS,
+    _QVEL,
+    _XPOS,
+    _XMAT,
+    _XANCHOR,
+    _XAXIS,
+    _QFRC,
+    _NQ,
+    _NV,
+    _NBODY,
+    _NJNT,
+    _PARENT,
+    _JNTADR,
+    _JNTNUM,
+    _JNTTYPE,
+    _DOFADR,
+    _PATHS,
+    _NPATHS,
+    _POINTS,
+    _NPOINTS,
+    _FUNCTIONS,
+    _NFUNCTIONS,
+    _COORDS,
+    _NCOORDS,
+    _WRAPS,
+    _NWRAPS,
+    _OBJECTS,
+    _NOBJECTS,
+    _PREVIOUS,
+    _WRAPLEN,
+    _ENTRIES,
+    _Q,
+    _ACTPATH,
+    _NU,
+    _CACHE,
+    _NEAR,
+    _TIMEADR,
+    _STEP,
+    _STATE,
+    _QE,
+    _QP,
+    _QFE,
+    _QFP,
+    _DOFQPOS,
+    _MROWNNZ,
+    _MROWADR,
+    _MCOLIND,
+    _MOMENT,
+    _NJMOM,
+) = range(1, 50)
 _REGISTRY = Registry(50, "opensim_paths")
 _REGISTRY_ADDRESS, _REGISTRY_COLUMNS = _REGISTRY.compiled_address, _REGISTRY.columns
 
@@ -107,16 +154,41 @@ def length_speed(d_address: int, actuator: int) -> tuple[float, float]:
     if not due(state, time_s, step_s):
         done, length = carried(state, time_s, step_s, q, qe, qp, Qe, Qp, qpos, dof_qpos)
     if not done:
-        n, length = compute_path(paths[k], points, functions, coordinates, wraps, objects, qpos, xpos, xmat,
-                                 previous, wrap_length, entries, cache, near)
-        generalized_force(entries, n, points, functions, coordinates, qpos, xpos, xmat,
-                          carray(pointer(r[_PARENT]), (nbody,), np.int32),
-                          carray(pointer(r[_JNTADR]), (nbody,), np.int32),
-                          carray(pointer(r[_JNTNUM]), (nbody,), np.int32),
-                          carray(pointer(r[_JNTTYPE]), (njnt,), np.int32),
-                          carray(pointer(r[_DOFADR]), (njnt,), np.int32),
-                          carray(pointer(r[_XANCHOR]), (njnt, 3), np.float64),
-                          carray(pointer(r[_XAXIS]), (njnt, 3), np.float64), cache, q)
+        n, length = compute_path(
+            paths[k],
+            points,
+            functions,
+            coordinates,
+            wraps,
+            objects,
+            qpos,
+            xpos,
+            xmat,
+            previous,
+            wrap_length,
+            entries,
+            cache,
+            near,
+        )
+        generalized_force(
+            entries,
+            n,
+            points,
+            functions,
+            coordinates,
+            qpos,
+            xpos,
+            xmat,
+            carray(pointer(r[_PARENT]), (nbody,), np.int32),
+            carray(pointer(r[_JNTADR]), (nbody,), np.int32),
+            carray(pointer(r[_JNTNUM]), (nbody,), np.int32),
+            carray(pointer(r[_JNTTYPE]), (njnt,), np.int32),
+            carray(pointer(r[_DOFADR]), (njnt,), np.int32),
+            carray(pointer(r[_XANCHOR]), (njnt, 3), np.float64),
+            carray(pointer(r[_XAXIS]), (njnt, 3), np.float64),
+            cache,
+            q,
+        )
         if step_s > 0.0:
             record_exact(state, time_s, length, q, qe, qp, Qe, Qp, qpos, dof_qpos, step_s)
     speed = 0.0
@@ -143,8 +215,9 @@ def apply(d_address: int, actuator: int, force: float) -> None:
         qfrc[columns[j]] += force * moment[j]
 
 
-def register(model: mujoco.MjModel, data: mujoco.MjData, tables: PathTables | None = None, *,
-             once_per_step: bool = False) -> Registration:
+def register(
+    model: mujoco.MjModel, data: mujoco.MjData, tables: PathTables | None = None, *, once_per_step: bool = False
+) -> Registration:
     """Let the muscle callbacks take the paths of ``data``'s muscles from the path engine.
 
     Every muscle actuator whose tendon has an ``opensim_path:`` of the same name is served.
@@ -152,8 +225,10 @@ def register(model: mujoco.MjModel, data: mujoco.MjData, tables: PathTables | No
     and carried over from its last two exact computations in between (:mod:`.between_steps`); else at
     every evaluation. Models with ball or free joints are always computed at every evaluation."""
     tables = tables or path_tables(model)
-    if any(mujoco.mjtJoint(int(t)) not in (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE)
-           for t in model.jnt_type):
+    if any(
+        mujoco.mjtJoint(int(t)) not in (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE)
+        for t in model.jnt_type
+    ):
         once_per_step = False
     step = np.array([model.opt.timestep if once_per_step else 0.0])
     nu, nv = max(model.nu, 1), max(model.nv, 1)
@@ -174,21 +249,74 @@ def register(model: mujoco.MjModel, data: mujoco.MjData, tables: PathTables | No
     near = np.zeros((max(len(tables.wraps), 1) + 1, NEAR_SLOTS, NEAR_COLUMNS))
     q = np.zeros((nu, nv))
     arrays = (tables.paths, tables.points, tables.functions, tables.coordinates, tables.wraps, tables.objects)
-    values = (data.qpos.ctypes.data, data.qvel.ctypes.data, data.xpos.ctypes.data, data.xmat.ctypes.data,
-              data.xanchor.ctypes.data, data.xaxis.ctypes.data, data.qfrc_passive.ctypes.data, model.nq, model.nv,
-              model.nbody, model.njnt, model.body_parentid.ctypes.data, model.body_jntadr.ctypes.data,
-              model.body_jntnum.ctypes.data, model.jnt_type.ctypes.data, model.jnt_dofadr.ctypes.data,
-              tables.paths.ctypes.data, len(tables.paths), tables.points.ctypes.data, len(tables.points),
-              tables.functions.ctypes.data, len(tables.functions), tables.coordinates.ctypes.data,
-              len(tables.coordinates), tables.wraps.ctypes.data, len(tables.wraps), tables.objects.ctypes.data,
-              len(tables.objects), previous.ctypes.data, wrap_length.ctypes.data, entries.ctypes.data,
-              q.ctypes.data, actuator_path.ctypes.data, model.nu, cache.ctypes.data, near.ctypes.data,
-              data._address + time_offset(data), step.ctypes.data,
-              state.ctypes.data, *(a.ctypes.data for a in exact), dof_qpos.ctypes.data,
-              data.moment_rownnz.ctypes.data, data.moment_rowadr.ctypes.data, data.moment_colind.ctypes.data,
-              data.actuator_moment.ctypes.data, len(data.actuator_moment))
-    return _REGISTRY.register(data, values, keep=(tables, arrays, previous, wrap_length, entries, q, actuator_path,
-                                                  model, cache, near, step, state, exact, dof_qpos))
+    values = (
+        data.qpos.ctypes.data,
+        data.qvel.ctypes.data,
+        data.xpos.ctypes.data,
+        data.xmat.ctypes.data,
+        data.xanchor.ctypes.data,
+        data.xaxis.ctypes.data,
+        data.qfrc_passive.ctypes.data,
+        model.nq,
+        model.nv,
+        model.nbody,
+        model.njnt,
+        model.body_parentid.ctypes.data,
+        model.body_jntadr.ctypes.data,
+        model.body_jntnum.ctypes.data,
+        model.jnt_type.ctypes.data,
+        model.jnt_dofadr.ctypes.data,
+        tables.paths.ctypes.data,
+        len(tables.paths),
+        tables.points.ctypes.data,
+        len(tables.points),
+        tables.functions.ctypes.data,
+        len(tables.functions),
+        tables.coordinates.ctypes.data,
+        len(tables.coordinates),
+        tables.wraps.ctypes.data,
+        len(tables.wraps),
+        tables.objects.ctypes.data,
+        len(tables.objects),
+        previous.ctypes.data,
+        wrap_length.ctypes.data,
+        entries.ctypes.data,
+        q.ctypes.data,
+        actuator_path.ctypes.data,
+        model.nu,
+        cache.ctypes.data,
+        near.ctypes.data,
+        data._address + time_offset(data),
+        step.ctypes.data,
+        state.ctypes.data,
+        *(a.ctypes.data for a in exact),
+        dof_qpos.ctypes.data,
+        data.moment_rownnz.ctypes.data,
+        data.moment_rowadr.ctypes.data,
+        data.moment_colind.ctypes.data,
+        data.actuator_moment.ctypes.data,
+        len(data.actuator_moment),
+    )
+    return _REGISTRY.register(
+        data,
+        values,
+        keep=(
+            tables,
+            arrays,
+            previous,
+            wrap_length,
+            entries,
+            q,
+            actuator_path,
+            model,
+            cache,
+            near,
+            step,
+            state,
+            exact,
+            dof_qpos,
+        ),
+    )
 
 
 def engine_lengths(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:

@@ -12,8 +12,18 @@ from numba import njit
 from upexdyn_mj.runtime.opensim_paths.tables import CONDITIONAL, MOVING
 from upexdyn_mj.runtime.registry import CACHE
 
-__all__ = ["entry_location", "entry_ground", "function_value", "function_slope", "coordinate_value",
-           "point_location", "point_active", "point_slope", "to_ground", "to_body"]
+__all__ = [
+    "entry_location",
+    "entry_ground",
+    "function_value",
+    "function_slope",
+    "coordinate_value",
+    "point_location",
+    "point_active",
+    "point_slope",
+    "to_ground",
+    "to_body",
+]
 
 
 @njit(cache=CACHE, error_model="numpy")
@@ -38,15 +48,15 @@ def function_value(functions: np.ndarray, offset: int, v: float) -> float:
         for k in range(n):
             out = out * v + functions[offset + 2 + k]
         return out
-    x = functions[offset + 2:offset + 2 + n]
-    y = functions[offset + 2 + n:offset + 2 + 2 * n]
-    b = functions[offset + 2 + 2 * n:offset + 2 + 3 * n]
+    x = functions[offset + 2 : offset + 2 + n]
+    y = functions[offset + 2 + n : offset + 2 + 2 * n]
+    b = functions[offset + 2 + 2 * n : offset + 2 + 3 * n]
     if n == 1 or v < x[0]:
         return y[0] + (v - x[0]) * b[0]
     if v > x[n - 1]:
         return y[n - 1] + (v - x[n - 1]) * b[n - 1]
-    c = functions[offset + 2 + 3 * n:offset + 2 + 4 * n]
-    d = functions[offset + 2 + 4 * n:offset + 2 + 5 * n]
+    c = functions[offset + 2 + 3 * n : offset + 2 + 4 * n]
+    d = functions[offset + 2 + 4 * n : offset + 2 + 5 * n]
     k = _piece(x, n, v)
     dx = v - x[k]
     return y[k] + dx * (b[k] + dx * (c[k] + dx * d[k]))
@@ -61,14 +71,14 @@ def function_slope(functions: np.ndarray, offset: int, v: float) -> float:
         for k in range(n - 1):
             out = out * v + (n - 1 - k) * functions[offset + 2 + k]
         return out
-    x = functions[offset + 2:offset + 2 + n]
-    b = functions[offset + 2 + 2 * n:offset + 2 + 3 * n]
+    x = functions[offset + 2 : offset + 2 + n]
+    b = functions[offset + 2 + 2 * n : offset + 2 + 3 * n]
     if n == 1 or v < x[0]:
         return b[0]
     if v > x[n - 1]:
         return b[n - 1]
-    c = functions[offset + 2 + 3 * n:offset + 2 + 4 * n]
-    d = functions[offset + 2 + 4 * n:offset + 2 + 5 * n]
+    c = functions[offset + 2 + 3 * n : offset + 2 + 4 * n]
+    d = functions[offset + 2 + 4 * n : offset + 2 + 5 * n]
     k = _piece(x, n, v)
     dx = v - x[k]
     return b[k] + dx * (2.0 * c[k] + 3.0 * dx * d[k])
@@ -99,8 +109,9 @@ def point_active(points: np.ndarray, i: int, coordinates: np.ndarray, qpos: np.n
 
 
 @njit(cache=CACHE, error_model="numpy")
-def point_location(points: np.ndarray, i: int, functions: np.ndarray, coordinates: np.ndarray,
-                   qpos: np.ndarray) -> tuple[float, float, float]:
+def point_location(
+    points: np.ndarray, i: int, functions: np.ndarray, coordinates: np.ndarray, qpos: np.ndarray
+) -> tuple[float, float, float]:
     """Point ``i`` in its MuJoCo body's frame [m] (a moving point's x, y, z from its functions)."""
     if int(points[i, 16]) == MOVING:
         x = function_value(functions, int(points[i, 18]), coordinate_value(coordinates, int(points[i, 17]), qpos))
@@ -108,39 +119,48 @@ def point_location(points: np.ndarray, i: int, functions: np.ndarray, coordinate
         z = function_value(functions, int(points[i, 22]), coordinate_value(coordinates, int(points[i, 21]), qpos))
     else:
         x, y, z = points[i, 13], points[i, 14], points[i, 15]
-    return (points[i, 10] + (points[i, 1] * x + points[i, 2] * y + points[i, 3] * z),
-            points[i, 11] + (points[i, 4] * x + points[i, 5] * y + points[i, 6] * z),
-            points[i, 12] + (points[i, 7] * x + points[i, 8] * y + points[i, 9] * z))
+    return (
+        points[i, 10] + (points[i, 1] * x + points[i, 2] * y + points[i, 3] * z),
+        points[i, 11] + (points[i, 4] * x + points[i, 5] * y + points[i, 6] * z),
+        points[i, 12] + (points[i, 7] * x + points[i, 8] * y + points[i, 9] * z),
+    )
 
 
 @njit(cache=CACHE, error_model="numpy")
-def point_slope(points: np.ndarray, i: int, functions: np.ndarray, coordinates: np.ndarray,
-                qpos: np.ndarray) -> tuple[float, float, float]:
+def point_slope(
+    points: np.ndarray, i: int, functions: np.ndarray, coordinates: np.ndarray, qpos: np.ndarray
+) -> tuple[float, float, float]:
     """MovingPathPoint::getdPointdQ in the MuJoCo body's frame: each axis's function derivative."""
     x = function_slope(functions, int(points[i, 18]), coordinate_value(coordinates, int(points[i, 17]), qpos))
     y = function_slope(functions, int(points[i, 20]), coordinate_value(coordinates, int(points[i, 19]), qpos))
     z = function_slope(functions, int(points[i, 22]), coordinate_value(coordinates, int(points[i, 21]), qpos))
-    return (points[i, 1] * x + points[i, 2] * y + points[i, 3] * z,
-            points[i, 4] * x + points[i, 5] * y + points[i, 6] * z,
-            points[i, 7] * x + points[i, 8] * y + points[i, 9] * z)
+    return (
+        points[i, 1] * x + points[i, 2] * y + points[i, 3] * z,
+        points[i, 4] * x + points[i, 5] * y + points[i, 6] * z,
+        points[i, 7] * x + points[i, 8] * y + points[i, 9] * z,
+    )
 
 
 # frames as 3-tuples: no heap allocation in compiled code (the engine calls these in its inner loops)
 @njit(cache=CACHE, error_model="numpy", inline="always")
-def to_ground(xpos: np.ndarray, xmat: np.ndarray, body: int, x: float, y: float,
-              z: float) -> tuple[float, float, float]:
-    return (xpos[body, 0] + (xmat[body, 0] * x + xmat[body, 1] * y + xmat[body, 2] * z),
-            xpos[body, 1] + (xmat[body, 3] * x + xmat[body, 4] * y + xmat[body, 5] * z),
-            xpos[body, 2] + (xmat[body, 6] * x + xmat[body, 7] * y + xmat[body, 8] * z))
+def to_ground(
+    xpos: np.ndarray, xmat: np.ndarray, body: int, x: float, y: float, z: float
+) -> tuple[float, float, float]:
+    return (
+        xpos[body, 0] + (xmat[body, 0] * x + xmat[body, 1] * y + xmat[body, 2] * z),
+        xpos[body, 1] + (xmat[body, 3] * x + xmat[body, 4] * y + xmat[body, 5] * z),
+        xpos[body, 2] + (xmat[body, 6] * x + xmat[body, 7] * y + xmat[body, 8] * z),
+    )
 
 
 @njit(cache=CACHE, error_model="numpy", inline="always")
-def to_body(xpos: np.ndarray, xmat: np.ndarray, body: int, x: float, y: float,
-            z: float) -> tuple[float, float, float]:
+def to_body(xpos: np.ndarray, xmat: np.ndarray, body: int, x: float, y: float, z: float) -> tuple[float, float, float]:
     dx, dy, dz = x - xpos[body, 0], y - xpos[body, 1], z - xpos[body, 2]
-    return (xmat[body, 0] * dx + xmat[body, 3] * dy + xmat[body, 6] * dz,
-            xmat[body, 1] * dx + xmat[body, 4] * dy + xmat[body, 7] * dz,
-            xmat[body, 2] * dx + xmat[body, 5] * dy + xmat[body, 8] * dz)
+    return (
+        xmat[body, 0] * dx + xmat[body, 3] * dy + xmat[body, 6] * dz,
+        xmat[body, 1] * dx + xmat[body, 4] * dy + xmat[body, 7] * dz,
+        xmat[body, 2] * dx + xmat[body, 5] * dy + xmat[body, 8] * dz,
+    )
 
 
 @njit(cache=CACHE, error_model="numpy", inline="always")
@@ -150,8 +170,9 @@ def entry_location(entries: np.ndarray, k: int, xpos: np.ndarray, xmat: np.ndarr
 
 
 @njit(cache=CACHE, error_model="numpy")
-def entry_ground(entries: np.ndarray, k: int, xpos: np.ndarray, xmat: np.ndarray,
-            cache: np.ndarray) -> tuple[float, float, float]:
+def entry_ground(
+    entries: np.ndarray, k: int, xpos: np.ndarray, xmat: np.ndarray, cache: np.ndarray
+) -> tuple[float, float, float]:
     """Entry ``k`` in ground as ``Point::getLocationInGround`` gives it: a tangent point's is cached at its
     first query in the path computation and kept when the wrap moves the point later on
     (``PathWrapPoint::setLocation`` does not invalidate the cache), so OpenSim 4.6 measures lengths and

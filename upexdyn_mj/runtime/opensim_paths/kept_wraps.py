@@ -27,8 +27,15 @@ ends up to round-off, 1e-16 m, and the tangent points and length move less than 
 
 
 @njit(cache=CACHE, error_model="numpy")
-def recall_kept(near: np.ndarray, w: int, ends: np.ndarray, previous_bits: np.ndarray, result: np.ndarray,
-                 clock: float, with_previous: bool) -> int:
+def recall_kept(
+    near: np.ndarray,
+    w: int,
+    ends: np.ndarray,
+    previous_bits: np.ndarray,
+    result: np.ndarray,
+    clock: float,
+    with_previous: bool,
+) -> int:
     """The code of a wrap kept for path wrap ``w`` whose ends are within :data:`NEAR_M` of ``ends`` (and,
     ``with_previous``, whose previous wrap is this one, bit for bit), its result into ``result``; or -1.
 
@@ -58,8 +65,9 @@ def recall_kept(near: np.ndarray, w: int, ends: np.ndarray, previous_bits: np.nd
 
 
 @njit(cache=CACHE, error_model="numpy")
-def keep_wrap(near: np.ndarray, w: int, ends: np.ndarray, previous: np.ndarray, code: int, result: np.ndarray,
-               clock: float) -> None:
+def keep_wrap(
+    near: np.ndarray, w: int, ends: np.ndarray, previous: np.ndarray, code: int, result: np.ndarray, clock: float
+) -> None:
     """Keep a computed wrap in path wrap ``w``'s least recently used slot."""
     slot, oldest = 0, np.inf
     for s in range(NEAR_SLOTS):

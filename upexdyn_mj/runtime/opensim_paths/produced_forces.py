@@ -27,11 +27,25 @@ _SIGNIFICANT_M = np.finfo(float).eps ** 0.875  # SimTK::SignificantReal: closer 
 
 
 @njit(cache=CACHE, error_model="numpy")
-def generalized_force(entries: np.ndarray, n: int, points: np.ndarray, functions: np.ndarray,
-                      coordinates: np.ndarray, qpos: np.ndarray, xpos: np.ndarray, xmat: np.ndarray,
-                      body_parentid: np.ndarray, body_jntadr: np.ndarray, body_jntnum: np.ndarray,
-                      jnt_type: np.ndarray, jnt_dofadr: np.ndarray, xanchor: np.ndarray, xaxis: np.ndarray,
-                      cache: np.ndarray, out: np.ndarray) -> None:
+def generalized_force(
+    entries: np.ndarray,
+    n: int,
+    points: np.ndarray,
+    functions: np.ndarray,
+    coordinates: np.ndarray,
+    qpos: np.ndarray,
+    xpos: np.ndarray,
+    xmat: np.ndarray,
+    body_parentid: np.ndarray,
+    body_jntadr: np.ndarray,
+    body_jntnum: np.ndarray,
+    jnt_type: np.ndarray,
+    jnt_dofadr: np.ndarray,
+    xanchor: np.ndarray,
+    xaxis: np.ndarray,
+    cache: np.ndarray,
+    out: np.ndarray,
+) -> None:
     """``out`` (nv) = the generalized forces of a unit tension along the path (GeometryPath::produceForces):
     directions between the points' (cached) ground locations, each force at the point's location now."""
     out[:] = 0.0
@@ -79,8 +93,11 @@ def generalized_force(entries: np.ndarray, n: int, points: np.ndarray, functions
                     a0, a1, a2 = xaxis[j, 0], xaxis[j, 1], xaxis[j, 2]
                     if jnt_type[j] == _MJ_HINGE:
                         r0, r1, r2 = point[0] - xanchor[j, 0], point[1] - xanchor[j, 1], point[2] - xanchor[j, 2]
-                        out[dof] += (force[0] * (a1 * r2 - a2 * r1) + force[1] * (a2 * r0 - a0 * r2)
-                                     + force[2] * (a0 * r1 - a1 * r0))
+                        out[dof] += (
+                            force[0] * (a1 * r2 - a2 * r1)
+                            + force[1] * (a2 * r0 - a0 * r2)
+                            + force[2] * (a0 * r1 - a1 * r0)
+                        )
                     elif jnt_type[j] == _MJ_SLIDE:
                         out[dof] += force[0] * a0 + force[1] * a1 + force[2] * a2
                 b = body_parentid[b]

@@ -31,8 +31,20 @@ from converters.mjcf.opensim_paths import decode
 from upexdyn_mj.errors import ModelError
 from upexdyn_mj.runtime.wraps.common import AXIAL, HYBRID, MIDPOINT
 
-__all__ = ["PathTables", "path_tables", "has_opensim_paths", "FIXED", "MOVING", "CONDITIONAL", "POINT_COLUMNS",
-           "COORDINATE_COLUMNS", "WRAP_COLUMNS", "OBJECT_COLUMNS", "PATH_COLUMNS", "WRAP_KINDS"]
+__all__ = [
+    "PathTables",
+    "path_tables",
+    "has_opensim_paths",
+    "FIXED",
+    "MOVING",
+    "CONDITIONAL",
+    "POINT_COLUMNS",
+    "COORDINATE_COLUMNS",
+    "WRAP_COLUMNS",
+    "OBJECT_COLUMNS",
+    "PATH_COLUMNS",
+    "WRAP_KINDS",
+]
 
 FIXED, MOVING, CONDITIONAL = 0, 1, 2
 POINT_COLUMNS = 26  # body, R(9), t(3), location(3), kind, 3 x (coordinate, function), coordinate, lo, hi
@@ -43,8 +55,19 @@ PATH_COLUMNS = 4
 WRAP_KINDS = {"sphere": 0, "cylinder": 1, "ellipsoid": 2, "torus": 3}
 _METHODS = {"hybrid": HYBRID, "midpoint": MIDPOINT, "axial": AXIAL}
 # WrapObject::extendFinalizeFromProperties: quadrant name -> (wrap axis, wrap sign)
-_QUADRANTS = {"-x": (0, -1), "x": (0, 1), "+x": (0, 1), "-y": (1, -1), "y": (1, 1), "+y": (1, 1),
-              "-z": (2, -1), "z": (2, 1), "+z": (2, 1), "all": (0, 0), "unassigned": (0, 0)}
+_QUADRANTS = {
+    "-x": (0, -1),
+    "x": (0, 1),
+    "+x": (0, 1),
+    "-y": (1, -1),
+    "y": (1, 1),
+    "+y": (1, 1),
+    "-z": (2, -1),
+    "z": (2, 1),
+    "+z": (2, 1),
+    "all": (0, 0),
+    "unassigned": (0, 0),
+}
 
 
 @dataclass(frozen=True)
@@ -150,7 +173,13 @@ def path_tables(model: mujoco.MjModel, names: list[str] | None = None) -> PathTa
                 objects.append(row)
             start, end = wrap["range"]
             wraps.append([object_row[obj], _METHODS[wrap["method"].strip().lower()], start, end])
-    return PathTables(tuple(names), np.array(paths, dtype=np.int64).reshape(-1, PATH_COLUMNS),
-                      np.array(points, dtype=float).reshape(-1, POINT_COLUMNS), np.array(functions),
-                      coordinates, np.array(wraps, dtype=float).reshape(-1, WRAP_COLUMNS),
-                      np.array(objects, dtype=float).reshape(-1, OBJECT_COLUMNS), coordinate_names)
+    return PathTables(
+        tuple(names),
+        np.array(paths, dtype=np.int64).reshape(-1, PATH_COLUMNS),
+        np.array(points, dtype=float).reshape(-1, POINT_COLUMNS),
+        np.array(functions),
+        coordinates,
+        np.array(wraps, dtype=float).reshape(-1, WRAP_COLUMNS),
+        np.array(objects, dtype=float).reshape(-1, OBJECT_COLUMNS),
+        coordinate_names,
+    )

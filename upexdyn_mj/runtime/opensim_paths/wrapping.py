@@ -15,8 +15,18 @@ __all__ = ["wrap_line"]
 
 
 @njit(cache=CACHE, error_model="numpy")
-def wrap_line(kind: int, p1: np.ndarray, p2: np.ndarray, dims: np.ndarray, wrap_axis: int, wrap_sign: int,
-              method: int, single_wrap: bool, previous: np.ndarray, result: np.ndarray) -> int:
+def wrap_line(
+    kind: int,
+    p1: np.ndarray,
+    p2: np.ndarray,
+    dims: np.ndarray,
+    wrap_axis: int,
+    wrap_sign: int,
+    method: int,
+    single_wrap: bool,
+    previous: np.ndarray,
+    result: np.ndarray,
+) -> int:
     """``WrapObject::wrapLine`` of an object of ``kind`` (the rows of ``tables.WRAP_KINDS``)."""
     if kind == 0:
         return wrap_sphere(p1, p2, dims, wrap_axis, wrap_sign, method, single_wrap, previous, result)

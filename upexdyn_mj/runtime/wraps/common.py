@@ -31,9 +31,26 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["NO_WRAP", "INSIDE_RADIUS", "WRAPPED", "MANDATORY_WRAP", "HYBRID", "MIDPOINT", "AXIAL", "R1", "R2",
-           "C1", "SV", "FACTOR", "LENGTH", "FLAG", "RESULT_SIZE", "fresh_previous", "reset_previous",
-           "keep_as_previous"]
+__all__ = [
+    "NO_WRAP",
+    "INSIDE_RADIUS",
+    "WRAPPED",
+    "MANDATORY_WRAP",
+    "HYBRID",
+    "MIDPOINT",
+    "AXIAL",
+    "R1",
+    "R2",
+    "C1",
+    "SV",
+    "FACTOR",
+    "LENGTH",
+    "FLAG",
+    "RESULT_SIZE",
+    "fresh_previous",
+    "reset_previous",
+    "keep_as_previous",
+]
 
 NO_WRAP, INSIDE_RADIUS, WRAPPED, MANDATORY_WRAP = 0, 1, 2, 3
 """``WrapObject::WrapAction``"""
@@ -54,9 +71,9 @@ def fresh_previous(previous: np.ndarray) -> None:
 
 def reset_previous(previous: np.ndarray) -> None:
     """``PathWrap::resetPreviousWrap``: r1, r2 and sv at -inf, wrap_path_length 0; c1 and factor untouched."""
-    previous[R1:R1 + 3] = -np.inf
-    previous[R2:R2 + 3] = -np.inf
-    previous[SV:SV + 3] = -np.inf
+    previous[R1 : R1 + 3] = -np.inf
+    previous[R2 : R2 + 3] = -np.inf
+    previous[SV : SV + 3] = -np.inf
     previous[LENGTH] = 0.0
 
 

@@ -67,6 +67,8 @@ NUM_FAN_SAMPLES = 300
 SV_BOUNDARY_BLEND = 0.3
 """hybrid: the axial solution fades out when its chord parameter is within 0.3 of either end"""
 _WORK_ROWS = 26  # wrap_ellipsoid's 3-vectors
+
+
 @njit(cache=CACHE, error_model="numpy")
 def _no_wrap(previous, result, factor, code):
     """The early returns: r1/r2 are the previous wrap's times its (NaN) factor, over the new factor."""
@@ -198,8 +200,19 @@ def wrap_ellipsoid(p1_m, p2_m, dims_m, wrap_axis, wrap_sign, method, single_wrap
                 t_sv[2, i] = r1[i] + 0.5 * r1r2[i]
             # the closest point of a blade not found keeps the one before (t_c1[0], as OpenSim)
             vx, vy, vz, t_c1[0, 0], t_c1[0, 1], t_c1[0, 2], t_sv[0, 0], t_sv[0, 1], t_sv[0, 2] = fan_sum(
-                a[0], a[1], a[2], (r1[0], r1[1], r1[2]), (r1r2[0], r1r2[1], r1r2[2]), dims_m[0], dims_m[1],
-                dims_m[2], t_c1[0, 0], t_c1[0, 1], t_c1[0, 2], NUM_FAN_SAMPLES)
+                a[0],
+                a[1],
+                a[2],
+                (r1[0], r1[1], r1[2]),
+                (r1r2[0], r1r2[1], r1r2[2]),
+                dims_m[0],
+                dims_m[1],
+                dims_m[2],
+                t_c1[0, 0],
+                t_c1[0, 1],
+                t_c1[0, 2],
+                NUM_FAN_SAMPLES,
+            )
             v_sum[0], v_sum[1], v_sum[2] = vx, vy, vz
             vx, vy, vz = normalize_or_zero(v_sum[0], v_sum[1], v_sum[2])
             t_c1[0, 0] = t_sv[2, 0] + vx
@@ -267,9 +280,11 @@ def wrap_ellipsoid(p1_m, p2_m, dims_m, wrap_axis, wrap_sign, method, single_wrap
     p1c1, vs = work[22], work[23]
     for i in range(3):
         p1c1[i] = p1[i] - c1[i]
-    vs[0], vs[1], vs[2] = normalize_or_zero(p1p2[1] * p1c1[2] - p1p2[2] * p1c1[1],
-                                            p1p2[2] * p1c1[0] - p1p2[0] * p1c1[2],
-                                            p1p2[0] * p1c1[1] - p1p2[1] * p1c1[0])
+    vs[0], vs[1], vs[2] = normalize_or_zero(
+        p1p2[1] * p1c1[2] - p1p2[2] * p1c1[1],
+        p1p2[2] * p1c1[0] - p1p2[0] * p1c1[2],
+        p1p2[0] * p1c1[1] - p1p2[1] * p1c1[0],
+    )
     vs4 = -(vs[0] * c1[0] + vs[1] * c1[1] + vs[2] * c1[2])
 
     if not (calc_tangent_point(p1e, r1, p1, m, a, vs, vs4) and calc_tangent_point(p2e, r2, p2, m, a, vs, vs4)):
@@ -292,8 +307,9 @@ def wrap_ellipsoid(p1_m, p2_m, dims_m, wrap_axis, wrap_sign, method, single_wrap
         r1w1 = normalize_or_zero(w1[0] - r1[0], w1[1] - r1[1], w1[2] - r1[2])
         r2p2 = normalize_or_zero(p2[0] - r2[0], p2[1] - r2[1], p2[2] - r2[2])
         r2w2 = normalize_or_zero(w2[0] - r2[0], w2[1] - r2[1], w2[2] - r2[2])
-        if (r1p1[0] * r1w1[0] + r1p1[1] * r1w1[1] + r1p1[2] * r1w1[2]) > 0.0 or \
-                (r2p2[0] * r2w2[0] + r2p2[1] * r2w2[1] + r2p2[2] * r2w2[2]) > 0.0:
+        if (r1p1[0] * r1w1[0] + r1p1[1] * r1w1[1] + r1p1[2] * r1w1[2]) > 0.0 or (
+            r2p2[0] * r2w2[0] + r2p2[1] * r2w2[1] + r2p2[2] * r2w2[2]
+        ) > 0.0:
             length, n_points = calc_distance_on_ellipsoid(r1, r2, m, a, vs, vs4, True, factor, w1, w2)
 
     for i in range(3):

@@ -28,8 +28,15 @@ from numba import njit
 
 from upexdyn_mj.runtime.registry import CACHE
 
-__all__ = ["ROUNDOFF_ERROR", "ELLIPSOID_TINY", "closest_point_to_ellipse", "closest_point", "find_closest_point",
-           "normalize_or_zero", "fan_sum"]
+__all__ = [
+    "ROUNDOFF_ERROR",
+    "ELLIPSOID_TINY",
+    "closest_point_to_ellipse",
+    "closest_point",
+    "find_closest_point",
+    "normalize_or_zero",
+    "fan_sum",
+]
 
 ROUNDOFF_ERROR = 0.0000000000002
 """SimmMacros.h: ``EQUAL_WITHIN_ERROR(a, b)`` is ``|a - b| <= ROUNDOFF_ERROR``"""

@@ -70,10 +70,10 @@ def calc_distance_on_ellipsoid(r1, r2, m, a, vs, vs4, far_side_wrap, factor, w_f
         dphi = -(2 * math.pi - phi0) / float(n_segments)
     else:
         dphi = phi0 / float(n_segments)
-    vsz = normalize_or_zero(ar1[1] * ar2[2] - ar1[2] * ar2[1], ar1[2] * ar2[0] - ar1[0] * ar2[2],
-                ar1[0] * ar2[1] - ar1[1] * ar2[0])
-    vsy = (vsz[1] * ar1[2] - vsz[2] * ar1[1], vsz[2] * ar1[0] - vsz[0] * ar1[2],
-           vsz[0] * ar1[1] - vsz[1] * ar1[0])
+    vsz = normalize_or_zero(
+        ar1[1] * ar2[2] - ar1[2] * ar2[1], ar1[2] * ar2[0] - ar1[0] * ar2[2], ar1[0] * ar2[1] - ar1[1] * ar2[0]
+    )
+    vsy = (vsz[1] * ar1[2] - vsz[2] * ar1[1], vsz[2] * ar1[0] - vsz[0] * ar1[2], vsz[0] * ar1[1] - vsz[1] * ar1[0])
     r0 = work[2:5]  # columns: ar1, vsy, vsz
     for i in range(3):
         r0[i, 0] = ar1[i]

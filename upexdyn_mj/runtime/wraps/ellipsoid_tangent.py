@@ -159,7 +159,7 @@ def calc_tangent_point(p1e, r1, p1, m, a, vs, vs4):
         p1m = normalize_or_zero(p1[0] - m[0], p1[1] - m[1], p1[2] - m[2])
         pcos = p1r1[0] * p1m[0] + p1r1[1] * p1m[1] + p1r1[2] * p1m[2]
         # damp the step when p1 -> r1 points at the centre (C's pow, hence the float exponent)
-        dd = 1.0 - pcos ** 100.0 if pcos > 0.1 else 1.0
+        dd = 1.0 - pcos**100.0 if pcos > 0.1 else 1.0
         for i in range(4):
             v[i] = 0.0
             for j in range(4):

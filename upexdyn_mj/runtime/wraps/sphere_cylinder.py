@@ -53,7 +53,6 @@ from .wrap_math import (
 __all__ = ["wrap_sphere", "wrap_cylinder"]
 
 
-
 @njit(cache=CACHE, error_model="numpy")
 def _begin(previous, result):
     """A fresh ``WrapResult`` (NaN) given ``previous``'s r1 * factor, r2 * factor, c1, sv and factor.
@@ -94,10 +93,16 @@ def _sphere_candidates(p, n, radius_m):
     # column 1 of [n y z] * ~Rx(+-a1): SimTK's Rx(angle) has row 1 = (0, cos, -sin)
     c_pos, s_pos = math.cos(a1), -math.sin(a1)
     c_neg, s_neg = math.cos(-a1), -math.sin(-a1)
-    col_a = (n[0] * 0.0 + y[0] * c_pos + z[0] * s_pos, n[1] * 0.0 + y[1] * c_pos + z[1] * s_pos,
-             n[2] * 0.0 + y[2] * c_pos + z[2] * s_pos)
-    col_b = (n[0] * 0.0 + y[0] * c_neg + z[0] * s_neg, n[1] * 0.0 + y[1] * c_neg + z[1] * s_neg,
-             n[2] * 0.0 + y[2] * c_neg + z[2] * s_neg)
+    col_a = (
+        n[0] * 0.0 + y[0] * c_pos + z[0] * s_pos,
+        n[1] * 0.0 + y[1] * c_pos + z[1] * s_pos,
+        n[2] * 0.0 + y[2] * c_pos + z[2] * s_pos,
+    )
+    col_b = (
+        n[0] * 0.0 + y[0] * c_neg + z[0] * s_neg,
+        n[1] * 0.0 + y[1] * c_neg + z[1] * s_neg,
+        n[2] * 0.0 + y[2] * c_neg + z[2] * s_neg,
+    )
     ra = (p[0] + col_a[0] * p_norm_m * ca, p[1] + col_a[1] * p_norm_m * ca, p[2] + col_a[2] * p_norm_m * ca)
     rb = (p[0] + col_b[0] * p_norm_m * ca, p[1] + col_b[1] * p_norm_m * ca, p[2] + col_b[2] * p_norm_m * ca)
     return ra, rb
@@ -163,8 +168,11 @@ def wrap_sphere(p1, p2, dims, wrap_axis, wrap_sign, method, single_wrap, previou
                 else:
                     return _end(result, NO_WRAP, r1, r2, math.nan, True)
             if s1 != wrap_sign or s2 != wrap_sign:
-                axis = (1.0 * wrap_sign if wrap_axis == 0 else 0.0, 1.0 * wrap_sign if wrap_axis == 1 else 0.0,
-                        1.0 * wrap_sign if wrap_axis == 2 else 0.0)
+                axis = (
+                    1.0 * wrap_sign if wrap_axis == 0 else 0.0,
+                    1.0 * wrap_sign if wrap_axis == 1 else 0.0,
+                    1.0 * wrap_sign if wrap_axis == 2 else 0.0,
+                )
                 sum_musc, _ = normalize_or_zero(add(sub(ORIGIN, pt1), sub(ORIGIN, pt2)))
                 if dot(r1am, sum_musc) > dot(r1bm, sum_musc):
                     r1, r11 = r1a, r1b

@@ -82,8 +82,9 @@ def wrap_torus(p1, p2, dims, wrap_axis, wrap_sign, method, single_wrap, previous
     q2 = add(origin, _mat_vec(m0, m1, m2, b))
     # the cylinder's own wrapLine, on the same previous wrap and result (it starts from the previous
     # wrap's r1, r2 times its factor, NaN: operator= drops it)
-    code = wrap_cylinder(q1, q2, (inner_m, _CYL_LENGTH_M), _CYLINDER_AXIS, _CYLINDER_SIGN, method, single_wrap,
-                         previous, result)
+    code = wrap_cylinder(
+        q1, q2, (inner_m, _CYL_LENGTH_M), _CYLINDER_AXIS, _CYLINDER_SIGN, method, single_wrap, previous, result
+    )
     if result[FLAG] == 1.0 and code > 0:  # back to the torus frame: ~R (r - origin)
         m0, m1, m2 = (m0[0], m1[0], m2[0]), (m0[1], m1[1], m2[1]), (m0[2], m1[2], m2[2])
         for start in (R1, R2):
@@ -115,6 +116,8 @@ def _rotation_from_approximate(row0, row1, row2):
     q01, q02, q03 = q0 * q1, q0 * q2, q0 * q3
     q12, q13, q23 = q1 * q2, q1 * q3, q2 * q3
     q00mq11, q22mq33 = q00 - q11, q22 - q33
-    return ((q00 + q11 - q22 - q33, 2 * (q12 - q03), 2 * (q13 + q02)),
-            (2 * (q12 + q03), q00mq11 + q22mq33, 2 * (q23 - q01)),
-            (2 * (q13 - q02), 2 * (q23 + q01), q00mq11 - q22mq33))
+    return (
+        (q00 + q11 - q22 - q33, 2 * (q12 - q03), 2 * (q13 + q02)),
+        (2 * (q12 + q03), q00mq11 + q22mq33, 2 * (q23 - q01)),
+        (2 * (q13 - q02), 2 * (q23 + q01), q00mq11 - q22mq33),
+    )

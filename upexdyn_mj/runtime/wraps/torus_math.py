@@ -43,8 +43,7 @@ def _enorm1(x):
 def _circle_resid(a, b, radius_m, u):
     """``WrapTorus::calcCircleResids`` with cb->p1 = a, cb->p2 = b: d/du of the squared distance
     from a + u n (n = unit a->b) to the circle of ``radius_m`` in the z = 0 plane."""
-    mag = math.sqrt((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1])
-                    + (b[2] - a[2]) * (b[2] - a[2]))
+    mag = math.sqrt((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]) + (b[2] - a[2]) * (b[2] - a[2]))
     nx = (b[0] - a[0]) / mag
     ny = (b[1] - a[1]) / mag
     nz = (b[2] - a[2]) / mag
@@ -255,18 +254,27 @@ def find_closest_point(radius_m, p1, p2, wrap_sign, wrap_axis):
     Two MINPACK passes, from p1 towards p2 and from p2 towards p1; the nearer result wins, or with a
     quadrant the one on its side (none on it: not found). ``found`` False is OpenSim's return 0.
     """
-    mag = math.sqrt((p2[0] - p1[0]) * (p2[0] - p1[0]) + (p2[1] - p1[1]) * (p2[1] - p1[1])
-                    + (p2[2] - p1[2]) * (p2[2] - p1[2]))
+    mag = math.sqrt(
+        (p2[0] - p1[0]) * (p2[0] - p1[0]) + (p2[1] - p1[1]) * (p2[1] - p1[1]) + (p2[2] - p1[2]) * (p2[2] - p1[2])
+    )
     u = lmdif_circle(p1, p2, radius_m)
-    a1 = (p1[0] + u * ((p2[0] - p1[0]) / mag), p1[1] + u * ((p2[1] - p1[1]) / mag),
-          p1[2] + u * ((p2[2] - p1[2]) / mag))
-    distance1 = math.sqrt(a1[0] * a1[0] + a1[1] * a1[1] + a1[2] * a1[2] + radius_m * radius_m
-                          - 2.0 * radius_m * math.sqrt(a1[0] * a1[0] + a1[1] * a1[1]))
+    a1 = (p1[0] + u * ((p2[0] - p1[0]) / mag), p1[1] + u * ((p2[1] - p1[1]) / mag), p1[2] + u * ((p2[2] - p1[2]) / mag))
+    distance1 = math.sqrt(
+        a1[0] * a1[0]
+        + a1[1] * a1[1]
+        + a1[2] * a1[2]
+        + radius_m * radius_m
+        - 2.0 * radius_m * math.sqrt(a1[0] * a1[0] + a1[1] * a1[1])
+    )
     u = lmdif_circle(p2, p1, radius_m)
-    a2 = (p2[0] + u * ((p1[0] - p2[0]) / mag), p2[1] + u * ((p1[1] - p2[1]) / mag),
-          p2[2] + u * ((p1[2] - p2[2]) / mag))
-    distance2 = math.sqrt(a2[0] * a2[0] + a2[1] * a2[1] + a2[2] * a2[2] + radius_m * radius_m
-                          - 2.0 * radius_m * math.sqrt(a2[0] * a2[0] + a2[1] * a2[1]))
+    a2 = (p2[0] + u * ((p1[0] - p2[0]) / mag), p2[1] + u * ((p1[1] - p2[1]) / mag), p2[2] + u * ((p1[2] - p2[2]) / mag))
+    distance2 = math.sqrt(
+        a2[0] * a2[0]
+        + a2[1] * a2[1]
+        + a2[2] * a2[2]
+        + radius_m * radius_m
+        - 2.0 * radius_m * math.sqrt(a2[0] * a2[0] + a2[1] * a2[1])
+    )
     if wrap_sign != 0:
         on1 = dsign(a1[wrap_axis]) == wrap_sign
         on2 = dsign(a2[wrap_axis]) == wrap_sign

@@ -15,9 +15,27 @@ from numba import njit
 
 from upexdyn_mj.runtime.registry import CACHE
 
-__all__ = ["EPS", "ORIGIN", "P0", "DN", "add", "sub", "scale", "dot", "cross", "norm", "normalize_or_zero",
-           "unit_vec", "closest_point_on_line", "intersect_lines", "intersect_line_seg_plane", "dsign",
-           "two_pi_minus", "rotate_about_z", "z_rotation_rows"]
+__all__ = [
+    "EPS",
+    "ORIGIN",
+    "P0",
+    "DN",
+    "add",
+    "sub",
+    "scale",
+    "dot",
+    "cross",
+    "norm",
+    "normalize_or_zero",
+    "unit_vec",
+    "closest_point_on_line",
+    "intersect_lines",
+    "intersect_line_seg_plane",
+    "dsign",
+    "two_pi_minus",
+    "rotate_about_z",
+    "z_rotation_rows",
+]
 
 EPS = 2.220446049250313e-16
 """``SimTK::Eps``, the threshold of ``WrapMath::NormalizeOrZero``"""
@@ -104,9 +122,7 @@ def closest_point_on_line(pt, line_pt, line):
 @njit(cache=CACHE, error_model="numpy")
 def _det_rows(a, b, c):
     """``SimTK::det`` of the 3x3 matrix with rows a, b, c."""
-    return (a[0] * (b[1] * c[2] - b[2] * c[1])
-            - a[1] * (b[0] * c[2] - b[2] * c[0])
-            + a[2] * (b[0] * c[1] - b[1] * c[0]))
+    return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])
 
 
 @njit(cache=CACHE, error_model="numpy")
