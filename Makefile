@@ -41,7 +41,7 @@ MODULE6_7_millard41 = $(UPEXDYN_RELEASE)/Benchmarking Simulations/4.1 Model with
 MODULE6_7_schutte2014 = $(UPEXDYN_TUTORIAL33)/ModelFiles/MoBL_ARMS_module6_7_CMC.osim
 MODULE6_7_demo = assets/osim/demo_arm.osim
 
-.PHONY: setup test test-all lint convert paths muscles report readme-results readme-suite gravity-shoulder gravity-elbow gravity-wrist gravity-all demo \
+.PHONY: setup test test-all test-oldest lint convert paths muscles report readme-results readme-suite gravity-shoulder gravity-elbow gravity-wrist gravity-all demo \
         emg-shoulder emg-elbow emg-wrist emg-all reach reach-all references benchmark setup-peer startup clean
 
 setup:
@@ -54,6 +54,12 @@ test:
 
 test-all:
 	$(PYTHON) -m pytest -q
+
+# The default suite on the oldest MuJoCo pyproject.toml allows (4.0.0), in a venv of its own.
+test-oldest:
+	test -x .venv-oldest/bin/python || python3 -m venv .venv-oldest
+	.venv-oldest/bin/python -m pip install -q -e '.[opensim,dev]' 'mujoco==4.0.0'
+	.venv-oldest/bin/python -m pytest -q -m "not slow"
 
 lint:
 	$(PYTHON) -m ruff check .

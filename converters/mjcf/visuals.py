@@ -71,7 +71,8 @@ def add_meshes(
             assets[key] = f"mesh:{Path(mesh.file).stem}:{len(assets)}"
             asset = spec.add_mesh(name=assets[key], file=str(found), scale=np.array(mesh.scale))
             asset.inertia = mujoco.mjtMeshInertia.mjMESH_INERTIA_SHELL  # bones need not be closed surfaces
-            asset.needhull = False  # nothing collides with them
+            if hasattr(asset, "needhull"):  # MuJoCo 4.1 and later: no convex hull, nothing collides with them
+                asset.needhull = False
         if mesh.body == ground:
             holder, frame = spec.worldbody, np.eye(4)
         else:
