@@ -9,9 +9,10 @@ from pathlib import Path
 import numpy as np
 
 from converters.readers import is_simm
-from upexdyn_mj.errors import InputError, SimulationFailed
-from upexdyn_mj.harness import machine_load, reference_runs
+from upexdyn_mj.errors import InputError
+from upexdyn_mj.harness import reference_runs
 from upexdyn_mj.harness.duration import check_duration
+from upexdyn_mj.harness.engine_runs import KEEP_MOVING_SLIDES, MUSCLE_TIMESTEP_S, EngineRun, in_mujoco, in_opensim
 from upexdyn_mj.harness.inputs import Start, resolve_start
 from upexdyn_mj.harness.models import fitted_spec, writer_spec
 from upexdyn_mj.harness.outcome import Motion, Outcome
@@ -23,13 +24,8 @@ from upexdyn_mj.harness.storage import read_storage
 from upexdyn_mj.harness.subject import Subject, read_subject
 from upexdyn_mj.runtime.model_info import describe
 
-__all__ = ["Request", "Outcome", "run", "check_request", "MUSCLE_TIMESTEP_S"]
+__all__ = ["Request", "Outcome", "run", "check_request", "MUSCLE_TIMESTEP_S", "KEEP_MOVING_SLIDES"]
 
-MUSCLE_TIMESTEP_S = 5e-4
-KEEP_MOVING_SLIDES = True
-"""runs keep the moving path points' slides even on OpenSim's paths: leaving them out moved schutte2014's module 2
-wrist like for like from 0.0411 to 0.0575 deg RMSE (its first step's acceleration by 0.05 rad/s^2, not the slides'
-armature, not the solver's tolerance; cause not found yet), past issue 20's 0.005 deg (ms41's runs moved <= 0.0006)"""
 _RANGE_TOL = 1e-9  # rad or m: a value on the bound, written in degrees, may round past it
 
 
@@ -155,20 +151,52 @@ def run(
 
         start_loading_callbacks(muscles=request.experiment.muscles != "none")
     made = provenance()  # now: its date is the run's
-    experiment = request.experiment
-    muscles = experiment.muscles
-    if model.spec is not None:
-        spec = model.spec.copy()  # a converted MJCF runs as it is: its paths were fitted, or not, when converted
-    elif muscles != "none" and request.engine == "mujoco" and request.paths == "mujoco":
-        spec = fitted_spec(model_path, request.cache, announce, msl=request.muscle_file)
-    else:
-        # OpenSim runs need only the coordinate map, and the path engine OpenSim's own paths: the writer
-        # alone gives both (its tendons, unfitted, are drawn and decide which muscles span a free joint)
-        spec = writer_spec(model.osim)
+    spec = _spec(request, model, announce)
     info = describe(spec)
-    free = request.free if request.free is not None else experiment.free
-    duration = request.duration_s if request.duration_s is not None else experiment.duration_s
-    start = resolve_start(
+    free = list(request.free if request.free is not None else request.experiment.free)
+    duration = request.duration_s if request.duration_s is not None else request.experiment.duration_s
+    start = _start(request, model, info, free, duration)
+    if request.engine == "mujoco":
+        simulated = in_mujoco(request, spec, free, start, duration, meanwhile)
+    else:
+        simulated = in_opensim(request, model_path, free, start, duration)
+    trajectory = {c: info.coordinates[c].to_degrees(simulated.coordinates[c]) for c in free}
+    without = simulated.without
+    without_deg = {c: info.coordinates[c].to_degrees(without[c]) for c in free} if without else {}
+    sources, opensim_note = _references(request, info, model_path, free, start, duration)
+    metrics = _metrics(request, model_path, free, start, duration, simulated, opensim_note, made.as_dict())
+    references = {}
+    for c in free:
+        metrics["scores"][c] = _scores(simulated.time_s, trajectory[c], without_deg.get(c), sources, c)
+        metrics["opensim_scores"][c] = _opensim_scores(dict(sources), c)
+        references[c] = {k: (r[0], r[1][c]) if r is not None and c in r[1] else None for k, r in sources}
+    columns = _states_columns(model, free, simulated.coordinates, simulated.speeds, simulated.muscle_states)
+    coordinates = {c: np.asarray(simulated.coordinates[c]) for c in free}
+    motion = Motion(
+        Path(model_path), dict(start.values), np.asarray(simulated.time_s), coordinates, request.muscle_file
+    )
+    return Outcome(metrics, simulated.time_s, trajectory, references, without_deg, columns, motion)
+
+
+def _spec(request: Request, model: Subject, announce: Callable[[str], None] | None):  # type: ignore[no-untyped-def]
+    """The MjSpec a run starts from: a converted MJCF as it is, the fitted conversion for MuJoCo's tendons, else
+    the writer's (OpenSim runs need only its coordinate map, the path engine OpenSim's own paths; its unfitted
+    tendons are drawn and decide which muscles span a free joint)."""
+    if model.spec is not None:
+        return model.spec.copy()
+    if request.experiment.muscles != "none" and request.engine == "mujoco" and request.paths == "mujoco":
+        return fitted_spec(request.model_path(), request.cache, announce, msl=request.muscle_file)
+    return writer_spec(model.osim)
+
+
+def _start(request: Request, model: Subject, info, free: list[str], duration_s: float) -> Start:  # type: ignore[no-untyped-def]
+    """The run's initial state: pose, states file, activation (:func:`~upexdyn_mj.harness.inputs.resolve_start`)."""
+    experiment = request.experiment
+    if request.start_s is not None:
+        start_s = request.start_s
+    else:
+        start_s = None if request.states_file is not None else experiment.start_s
+    return resolve_start(
         experiment=experiment,
         muscles=model.muscles,
         info=info,
@@ -176,83 +204,24 @@ def run(
         set_values=request.set_values,
         controls_path=request.input_path("controls"),
         states_path=request.input_path("states"),
-        start_s=request.start_s
-        if request.start_s is not None
-        else None
-        if request.states_file is not None
-        else experiment.start_s,
-        duration_s=duration,
+        start_s=start_s,
+        duration_s=duration_s,
     )
-    without_coords = None
-    if request.engine == "mujoco":
-        # muscle runs: RK4 at 0.5 ms unless the experiment says (each step chosen by its figures: experiments/)
-        timestep = request.timestep_s or experiment.timestep_s or (MUSCLE_TIMESTEP_S if muscles != "none" else None)
-        # imported here, not at the top: an input error found above should not wait for MuJoCo's engine
-        from upexdyn_mj.harness.mujoco_engine import prepare, simulate_all, without_actuators
-        from upexdyn_mj.harness.step_limit import check_step
 
-        paths = _paths(request, spec)
-        experiment_model = prepare(
-            spec,
-            free=free,
-            values=start.values,
-            timestep_s=timestep,
-            integrator=request.integrator,
-            moving_slides=KEEP_MOVING_SLIDES or (muscles != "none" and paths == "mujoco"),
-        )
-        check_step(experiment_model, muscles=muscles != "none", given=_step_given(request, experiment_model))
-        experiment_model.paths = paths
-        experiment_model.path_evaluation = request.path_evaluation
-        runs = [experiment_model]
-        active = [m for m in experiment.opensim_without if m not in experiment_model.idle_muscles]
-        if active and muscles != "none":
-            # like for like with the OpenSim comparison run: the same muscles left out of MuJoCo too (where
-            # they are idle, spanning no free coordinate, the run is the same and is not made twice)
-            runs.append(without_actuators(experiment_model, experiment.opensim_without))
-        try:
-            result, *like = simulate_all(runs, duration, muscles, start.activation, meanwhile, start)
-        except SimulationFailed as failure:
-            if request.stock:
-                raise reference_runs.with_recorded_failure(
-                    failure, request.family.name, request.experiment.name
-                ) from None
-            raise
-        load = result.load
-        time_s, coords, wall = result.time_s, result.coordinates, result.wall_s
-        speeds, muscle_states = result.speeds, result.muscle_states
-        engine_detail = {
-            "timestep_s": result.timestep_s,
-            "integrator": result.integrator,
-            "paths": paths,
-            **({"path_evaluation": result.path_evaluation} if result.path_evaluation else {}),
-        }
-        if notes := [n for r in (result, *like) for n in r.notes]:
-            engine_detail["engine_notes"] = notes
-        if like:
-            without_coords = like[0].coordinates
-            engine_detail["like_for_like_wall_s"] = like[0].wall_s
-            if like[0].path_evaluation:
-                engine_detail["like_for_like_path_evaluation"] = like[0].path_evaluation
-        elif experiment.opensim_without and muscles != "none":
-            without_coords = coords  # every muscle left out is idle here
-    else:
-        without = () if request.as_is else experiment.opensim_without
-        began = machine_load.sample()  # OpenSim times its integration alone: the interval holds it
-        os_run = reference_runs.opensim_forward(
-            model_path, experiment, free, start, duration, disable_forces=without, what=experiment.name
-        )
-        load = machine_load.MachineLoad.between(began, machine_load.sample())
-        time_s, coords, wall = os_run.time_s, {c: os_run.coordinates[c] for c in free}, os_run.wall_s
-        speeds, muscle_states = {c: os_run.speeds[c] for c in free}, os_run.muscle_states
-        engine_detail = {
-            "opensim_version": os_run.opensim_version,
-            "integrator": "RungeKuttaMerson",
-            "accuracy": reference_runs.OPENSIM_ACCURACY,
-            "forces_off": list(without),
-        }
-    trajectory = {c: info.coordinates[c].to_degrees(coords[c]) for c in free}
-    sources, opensim_note = _references(request, info, model_path, free, start, duration)
-    metrics = {
+
+def _metrics(
+    request: Request,
+    model_path: Path,
+    free: list[str],
+    start: Start,
+    duration_s: float,
+    simulated: EngineRun,
+    opensim_note: str,
+    made: dict,
+) -> dict:
+    """``metrics.json`` of a run, its scores still to fill in (keys in the file's order)."""
+    experiment = request.experiment
+    return {
         "experiment": experiment.name,
         "family": request.family.name,
         "engine": request.engine,
@@ -261,68 +230,31 @@ def run(
         "coordinates": list(free),
         "pose": {**experiment.pose, **request.set_values},
         "start_s": start.time_s,
-        "sim_time_s": duration,
-        "wall_s": wall,
-        "machine_load": load.as_dict() if load else None,
-        **engine_detail,
-        "muscles": muscles,
+        "sim_time_s": duration_s,
+        "wall_s": simulated.wall_s,
+        "machine_load": simulated.load.as_dict() if simulated.load else None,
+        **simulated.detail,
+        "muscles": experiment.muscles,
         "inputs": start.notes,
         "opensim_reference": opensim_note,
         "opensim_without": list(experiment.opensim_without),
         "scores": {},
         "opensim_scores": {},
-        "provenance": made.as_dict(),
+        "provenance": made,
     }
-    without_deg = {c: info.coordinates[c].to_degrees(without_coords[c]) for c in free} if without_coords else {}
-    references = {}
-    for c in free:
-        entry = {}
-        for key, ref in sources:
-            if ref is None or c not in ref[1]:
-                entry[key] = None
-                continue
-            ours = without_deg[c] if key == "opensim" and without_deg else trajectory[c]
-            entry[key] = score(time_s, ours, ref[0], ref[1][c]).as_dict()
-        metrics["scores"][c] = entry
-        metrics["opensim_scores"][c] = _opensim_scores(dict(sources), c)
-        references[c] = {k: (r[0], r[1][c]) if r is not None and c in r[1] else None for k, r in sources}
-    columns = _states_columns(model, free, coords, speeds, muscle_states)
-    motion = Motion(
-        Path(model_path),
-        dict(start.values),
-        np.asarray(time_s),
-        {c: np.asarray(coords[c]) for c in free},
-        request.muscle_file,
-    )
-    return Outcome(metrics, time_s, trajectory, references, without_deg, columns, motion)
 
 
-def _step_given(request: Request, experiment_model) -> str:  # type: ignore[no-untyped-def]
-    """Where a run's step came from, for a message: the option, the experiment's file or the default."""
-    if request.timestep_s is not None:
-        return f"--timestep {request.timestep_s:g}"
-    if request.experiment.timestep_s is not None:
-        return f"{request.experiment.source}: timestep_s = {request.experiment.timestep_s:g}"
-    return f"the default step, {experiment_model.model.opt.timestep:g} s"
-
-
-def _paths(request: Request, spec) -> str:  # type: ignore[no-untyped-def]
-    from upexdyn_mj.runtime.install import PATHS, default_paths
-    from upexdyn_mj.runtime.opensim_paths.tables import has_opensim_paths
-
-    if request.paths is None:
-        try:
-            return default_paths(spec)
-        except ValueError as error:
-            raise InputError(f"{request.model_path()}: {error}") from None
-    if request.paths not in PATHS:
-        raise InputError(f"--paths must be one of {', '.join(PATHS)}, got {request.paths!r}")
-    if request.paths == "opensim" and not has_opensim_paths(spec):
-        raise InputError(
-            f"{request.model_path()}: this conversion holds no OpenSim paths (converted before they "
-            "were stored); convert it again, or run with --paths mujoco"
-        )
-    return request.paths
+def _scores(time_s, trajectory_deg, without_deg, sources: list, coordinate: str) -> dict:  # type: ignore[no-untyped-def]
+    """MuJoCo's score of ``coordinate`` against each reference; against ``opensim``, like for like (without the
+    experiment's ``opensim_without`` muscles) where that run was made."""
+    entry: dict = {}
+    for key, ref in sources:
+        if ref is None or coordinate not in ref[1]:
+            entry[key] = None
+            continue
+        ours = without_deg if key == "opensim" and without_deg is not None else trajectory_deg
+        entry[key] = score(time_s, ours, ref[0], ref[1][coordinate]).as_dict()
+    return entry
 
 
 def _opensim_scores(sources: Mapping, coordinate: str) -> dict:  # type: ignore[type-arg]
