@@ -207,7 +207,7 @@ def test_3x_file_muscles_pack_for_the_runtime_and_the_report(controls_30000_osim
     """``convert --report`` crashed in pack_muscle (``DELT1_r: min_control < minimum_activation``)."""
     from upexdyn_mj.checks.conversion import muscle_approximations
     from upexdyn_mj.harness.run import MUSCLE_TIMESTEP_S
-    from upexdyn_mj.runtime.millard2012 import pack_muscle
+    from upexdyn_mj.runtime.millard_packing import pack_muscle
 
     model = read_osim(controls_30000_osim)
     for muscle in model.muscles:

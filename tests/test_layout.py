@@ -161,3 +161,27 @@ def test_the_runtime_raises_only_upexdyn_errors():
                 if node.exc.func.id not in allowed:
                     raised.append((name, node.lineno, node.exc.func.id))
     assert not raised
+
+
+MAX_FUNCTION_LINES = 80
+OPENSIM_PORTS = {
+    "upexdyn_mj.runtime.wraps.ellipsoid.wrap_ellipsoid": "WrapEllipsoid::wrapLine",
+    "upexdyn_mj.runtime.wraps.ellipsoid_surface.calc_distance_on_ellipsoid": "WrapEllipsoid::CalcDistanceOnEllipsoid",
+    "upexdyn_mj.runtime.wraps.ellipsoid_tangent.calc_tangent_point": "WrapEllipsoid::calcTangentPoint",
+    "upexdyn_mj.runtime.wraps.sphere_cylinder.wrap_cylinder": "WrapCylinder::wrapLine",
+    "upexdyn_mj.runtime.wraps.sphere_cylinder.wrap_sphere": "WrapSphere::wrapLine",
+    "upexdyn_mj.runtime.wraps.torus_math.lmdif_circle": "lmdif_C (OpenSim's MINPACK)",
+}
+"""public functions that transcribe one of OpenSim's long routines operation for operation, so that the two agree
+to rounding: split, they would no longer read against the C++ line by line"""
+
+
+def test_no_public_function_is_longer_than_80_lines_but_opensims_own_routines():
+    long = {}
+    for name, path in _modules().items():
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.FunctionDef) and not node.name.startswith("_"):
+                lines = node.end_lineno - node.lineno + 1
+                if lines > MAX_FUNCTION_LINES and f"{name}.{node.name}" not in OPENSIM_PORTS:
+                    long[f"{name}.{node.name}"] = lines
+    assert not long

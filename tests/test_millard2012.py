@@ -18,6 +18,7 @@ from lxml import etree
 from converters.osim.reader import read_osim
 from upexdyn_mj.runtime import millard2012 as mm
 from upexdyn_mj.runtime.millard_curves import curve_value_derivative
+from upexdyn_mj.runtime.millard_packing import pack_muscle
 
 MS41_CMC = MS41 / "MOBL_ARMS_module6_7_CMC.osim"
 ELASTIC = ("DELT1", "BIClong", "TRIlat", "ECRL", "FDPI", "SUPSP")
@@ -33,7 +34,7 @@ def _load(osim, path):
         state = model.initSystem()
     finally:
         osim.Logger.setLevelString(level)
-    ours = {m.name: mm.pack_muscle(m) for m in read_osim(path).muscles}
+    ours = {m.name: pack_muscle(m) for m in read_osim(path).muscles}
     return osim, model, state, ours, path
 
 

@@ -162,13 +162,13 @@ def millard(release_dir):
 
 def test_millard_muscles_from_the_mjcf_equal_the_reference_from_the_osim(millard):
     """The MJCF's parameters rebuild each muscle exactly: callbacks == millard2012 on the read muscle."""
-    from upexdyn_mj.runtime import millard2012
+    from upexdyn_mj.runtime import millard2012, millard_packing
 
     model, compiled = millard
     assert compiled.nu == 50 and compiled.na == 100
     data, table = _random_muscle_state(compiled, activation=None, excitation=(0.01, 1.0), spread=0.05, seed=8)
     for i, muscle in enumerate(model.muscles):
-        p, afl, fv, fv_inv, fpe, tfl = millard2012.pack_muscle(muscle)
+        p, afl, fv, fv_inv, fpe, tfl = millard_packing.pack_muscle(muscle)
         adr = compiled.actuator_actadr[i]
         if muscle.ignore_tendon_compliance:  # PECM1: rigid tendon, the fibre state is unused
             force, _, _, _ = millard2012.rigid_tendon_force(

@@ -138,6 +138,44 @@ def _cost(r: NDArray[np.float64]) -> float:
     return float(np.sum(2.0 * (np.sqrt(1.0 + r**2) - 1.0)))
 
 
+def _geom_state(model: mujoco.MjModel, geom_name: str, side_name: str | None) -> _Geom:
+    """A stand-in geom (and its side site) as it is before the fit."""
+    g = model.geom(geom_name).id
+    side = model.site(side_name).id if side_name else None
+    return _Geom(
+        g,
+        model.geom_pos[g].copy(),
+        matrix_from_quat(model.geom_quat[g]),
+        float(model.geom_size[g, 0]),
+        int(model.geom_type[g]) == int(mujoco.mjtGeom.mjGEOM_CYLINDER),
+        side,
+        None if side is None else model.site_pos[side] - model.geom_pos[g],
+    )
+
+
+def _fitted(
+    model: mujoco.MjModel,
+    geoms: list[tuple[str, str | None]],
+    state: list[_Geom],
+    sites: list[str],
+    site_ids: list[int],
+    site_pos0: NDArray[np.float64],
+) -> dict[str, dict[str, list[float]]]:
+    """The fitted geoms' pose and size and the sites' positions, by name (:attr:`FitResult.geoms`)."""
+    out: dict[str, dict[str, list[float]]] = {}
+    for (geom_name, side_name), g in zip(geoms, state, strict=True):
+        out[geom_name] = {
+            "pos": model.geom_pos[g.id].tolist(),
+            "quat": model.geom_quat[g.id].tolist(),
+            "size": model.geom_size[g.id].tolist(),
+        }
+        if side_name and g.side is not None:
+            out[f"site:{side_name}"] = {"pos": model.site_pos[g.side].tolist()}
+    for name, i, p0 in zip(sites, site_ids, site_pos0, strict=True):
+        out[f"site:{name}"] = {"pos": model.site_pos[i].tolist(), "offset": (model.site_pos[i] - p0).tolist()}
+    return out
+
+
 def fit_tendon(
     model: mujoco.MjModel,
     tendon: str,
@@ -158,21 +196,7 @@ def fit_tendon(
     """
     data = mujoco.MjData(model)
     t_id = model.tendon(tendon).id
-    state: list[_Geom] = []
-    for geom_name, side_name in geoms:
-        g = model.geom(geom_name).id
-        side = model.site(side_name).id if side_name else None
-        state.append(
-            _Geom(
-                g,
-                model.geom_pos[g].copy(),
-                matrix_from_quat(model.geom_quat[g]),
-                float(model.geom_size[g, 0]),
-                int(model.geom_type[g]) == int(mujoco.mjtGeom.mjGEOM_CYLINDER),
-                side,
-                None if side is None else model.site_pos[side] - model.geom_pos[g],
-            )
-        )
+    state = [_geom_state(model, geom_name, side_name) for geom_name, side_name in geoms]
     site_ids = [model.site(name).id for name in sites]
     site_pos0 = model.site_pos[site_ids].copy()
     n_geom = sum(6 if g.cylinder else 4 for g in state)
@@ -201,19 +225,8 @@ def fit_tendon(
     best = solution.x if _cost(fun(solution.x)) < _cost(fun(x0)) else x0
     apply(best)
     after = residual_mm(model, data, t_id, target)
-    out: dict[str, dict[str, list[float]]] = {}
-    for (geom_name, side_name), g in zip(geoms, state, strict=True):
-        out[geom_name] = {
-            "pos": model.geom_pos[g.id].tolist(),
-            "quat": model.geom_quat[g.id].tolist(),
-            "size": model.geom_size[g.id].tolist(),
-        }
-        if side_name and g.side is not None:
-            out[f"site:{side_name}"] = {"pos": model.site_pos[g.side].tolist()}
-    for name, i, p0 in zip(sites, site_ids, site_pos0, strict=True):
-        out[f"site:{name}"] = {"pos": model.site_pos[i].tolist(), "offset": (model.site_pos[i] - p0).tolist()}
     return FitResult(
-        out,
+        _fitted(model, geoms, state, sites, site_ids, site_pos0),
         float(np.sqrt(np.mean(before**2))),
         float(np.sqrt(np.mean(after**2))),
         solution.nfev,

@@ -221,6 +221,61 @@ def _recall(
     return hits / int(opensim.sum())
 
 
+def _slot(mj_model: mujoco.MjModel, body_frames: dict, wrap, wrap_plan: dict, entries_of: dict) -> _Slot:  # type: ignore[no-untyped-def]
+    """The stand-in geom of ``wrap_plan`` in ``mj_model``, with its side site where the geom has one entry."""
+    geom = mj_model.geom(wrap_plan["geom"]).id
+    side_name = f"{wrap_plan['geom']}/side"
+    side = (
+        mj_model.site(side_name).id if mujoco.mj_name2id(mj_model, mujoco.mjtObj.mjOBJ_SITE, side_name) >= 0 else None
+    )
+    local = frame_in_body(body_frames, Frame(wrap.body, wrap.translation_m, wrap.orientation_xyz_rad))
+    return _Slot(wrap, geom, side if len(entries_of[geom]) == 1 else None, entries_of[geom], local)
+
+
+def _best_construction(  # type: ignore[no-untyped-def]
+    mj_model: mujoco.MjModel,
+    data: mujoco.MjData,
+    tendon: int,
+    target: FitTarget,
+    slot: _Slot,
+    wrap_plan: dict,
+    wraps_in_opensim,
+):
+    """The writer's construction of ``slot`` or one of its candidates, whichever fits best, applied to ``mj_model``."""
+    geom = slot.geom
+    current = _as_construction(
+        mj_model,
+        slot,
+        "cylinder" if int(mj_model.geom_type[geom]) == int(mujoco.mjtGeom.mjGEOM_CYLINDER) else "sphere",
+        wrap_plan["construction"],
+    )
+    trials = [current] + [c for c in candidates(slot.wrap, current) if c.side_m is None or slot.side_site is not None]
+    scored = []
+    for c in trials:
+        _apply(mj_model, slot, c)
+        recall = _recall(mj_model, data, tendon, geom, target, wraps_in_opensim)
+        scored.append((_error(mj_model, data, tendon, target), recall, c))
+    # A stand-in that never wraps where OpenSim does scores well on a muscle that is mostly straight,
+    # but then the fit sees no gradient: prefer candidates that wrap at half of OpenSim's wrapping poses.
+    wrapping = [t for t in scored if t[1] >= _MIN_RECALL] or scored
+    best = min(wrapping, key=lambda t: t[0])[2]
+    _apply(mj_model, slot, best)
+    return best
+
+
+def _move_conditionals(body_frames: dict, path, tendon: str, conditional: list, result, options: PathOptions) -> dict:  # type: ignore[no-untyped-def]
+    """The kept conditional points' fitted locations into ``options``; returns how far each moved [mm]."""
+    moved = {}
+    for point_name, site in conditional:
+        point = next(p for p in path.points if p.name == point_name)
+        offset = np.asarray(result.geoms[f"site:{site}"]["offset"])
+        rotation = frame_in_body(body_frames, point.frame)[:3, :3]
+        location = np.asarray(point.location_m) + rotation.T @ offset
+        options.locations[(tendon, point_name)] = (float(location[0]), float(location[1]), float(location[2]))
+        moved[point_name] = round(float(np.linalg.norm(offset)) * _MM, 2)
+    return moved
+
+
 def fit_stand_ins(
     model: Model,
     body_frames: dict,
@@ -248,35 +303,9 @@ def fit_stand_ins(
     start_error = _error(mj_model, data, tendon, target)
     for wrap_plan in (w for w in plan.wraps if w["fit"]):
         wrap = model.wrap_object(wrap_plan["wrap_object"])
-        geom = mj_model.geom(wrap_plan["geom"]).id
-        side_name = f"{wrap_plan['geom']}/side"
-        side = (
-            mj_model.site(side_name).id
-            if mujoco.mj_name2id(mj_model, mujoco.mjtObj.mjOBJ_SITE, side_name) >= 0
-            else None
-        )
-        local = frame_in_body(body_frames, Frame(wrap.body, wrap.translation_m, wrap.orientation_xyz_rad))
-        slot = _Slot(wrap, geom, side if len(entries_of[geom]) == 1 else None, entries_of[geom], local)
-        current = _as_construction(
-            mj_model,
-            slot,
-            "cylinder" if int(mj_model.geom_type[geom]) == int(mujoco.mjtGeom.mjGEOM_CYLINDER) else "sphere",
-            wrap_plan["construction"],
-        )
-        trials = [current] + [c for c in candidates(wrap, current) if c.side_m is None or slot.side_site is not None]
-        scored = []
-        wraps_in_opensim = opensim_wraps.get(wrap.name)
-        for c in trials:
-            _apply(mj_model, slot, c)
-            recall = _recall(mj_model, data, tendon, geom, target, wraps_in_opensim)
-            scored.append((_error(mj_model, data, tendon, target), recall, c))
-        # A stand-in that never wraps where OpenSim does scores well on a muscle that is mostly straight,
-        # but then the fit sees no gradient: prefer candidates that wrap at half of OpenSim's wrapping poses.
-        wrapping = [t for t in scored if t[1] >= _MIN_RECALL] or scored
-        best = min(wrapping, key=lambda t: t[0])[2]
-        _apply(mj_model, slot, best)
+        slot = _slot(mj_model, body_frames, wrap, wrap_plan, entries_of)
         slots.append(slot)
-        chosen.append(best)
+        chosen.append(_best_construction(mj_model, data, tendon, target, slot, wrap_plan, opensim_wraps.get(wrap.name)))
     geoms = [
         (
             mj_model.geom(s.geom).name,
@@ -305,14 +334,7 @@ def fit_stand_ins(
         options.constructions[(plan.tendon, slot.wrap.name)] = _as_construction(
             mj_model, slot, c.kind, c.description.split("; fitted")[0]
         )
-    moved = {}
-    for point_name, site in conditional:
-        point = next(p for p in path.points if p.name == point_name)
-        offset = np.asarray(result.geoms[f"site:{site}"]["offset"])
-        rotation = frame_in_body(body_frames, point.frame)[:3, :3]
-        location = np.asarray(point.location_m) + rotation.T @ offset
-        options.locations[(plan.tendon, point_name)] = (float(location[0]), float(location[1]), float(location[2]))
-        moved[point_name] = round(float(np.linalg.norm(offset)) * _MM, 2)
+    moved = _move_conditionals(body_frames, path, plan.tendon, conditional, result, options)
     return {
         "stand_ins": {s.wrap.name: c.description for s, c in zip(slots, chosen, strict=True)},
         "conditional_points_moved_mm": moved,

@@ -19,6 +19,12 @@ __all__ = ["add_commands"]
 
 
 def add_commands(commands: argparse._SubParsersAction) -> None:
+    _add_convert(commands)
+    _add_paths(commands)
+    _add_muscles(commands)
+
+
+def _add_convert(commands: argparse._SubParsersAction) -> None:
     convert = commands.add_parser(
         "convert",
         help="convert an .osim (or SIMM .jnt) model to MJCF",
@@ -74,6 +80,8 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
     convert.add_argument("--cache", metavar="DIR", help="the cache folder (default: UPEXDYN_CACHE or the user's)")
     convert.set_defaults(handler=run_convert)
 
+
+def _add_paths(commands: argparse._SubParsersAction) -> None:
     paths = commands.add_parser(
         "paths",
         help="muscle-path fidelity report: MuJoCo vs OpenSim 4.6",
@@ -90,6 +98,8 @@ def add_commands(commands: argparse._SubParsersAction) -> None:
     _conversion_options(paths)
     paths.set_defaults(handler=run_paths)
 
+
+def _add_muscles(commands: argparse._SubParsersAction) -> None:
     muscles = commands.add_parser(
         "muscles",
         help="muscle check: tendon forces, MuJoCo vs OpenSim 4.6",

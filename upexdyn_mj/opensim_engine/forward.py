@@ -132,7 +132,6 @@ def _prepare_muscles(osim: Any, model: Any, muscles: str, controls: Mapping[str,
 def _start_muscles(
     model: Any,
     state: Any,
-    *,
     initial_activation: float | None,
     activations: Mapping[str, float],
     fiber_lengths_m: Mapping[str, float],
@@ -226,6 +225,24 @@ def _with_grid(
     return np.concatenate([t, new])[order], out_q, out_u, out_linear, mask
 
 
+def _set_speeds(model, state, speeds: Mapping[str, float]) -> None:  # type: ignore[no-untyped-def]
+    """Initial speeds of the unlocked coordinates among ``speeds`` [rad/s or m/s]."""
+    cs = model.getCoordinateSet()
+    for name, speed in speeds.items():
+        if not cs.get(name).getLocked(state):
+            cs.get(name).setSpeedValue(state, float(speed))
+
+
+def _reported(model, manager, report_dt_s: float):  # type: ignore[no-untyped-def]
+    """(t, q, u, muscle states, interpolated) of every integrator step plus the report grid."""
+    cs = model.getCoordinateSet()
+    t, q, u, muscle_states = _states_arrays(model, manager.getStatesTable())
+    hermite = {
+        cs.get(i).getName(): cs.get(i).getJoint().getConcreteClassName() in _HERMITE_JOINTS for i in range(cs.getSize())
+    }  # qdot == u
+    return _with_grid(t, q, u, report_dt_s, hermite, muscle_states)
+
+
 def run_forward(
     model_path: str | os.PathLike[str],
     *,
@@ -286,29 +303,15 @@ def run_forward(
     state = model.initSystem()
     state.setTime(float(start_s))
     apply_pose(model, state, values)
-    cs = model.getCoordinateSet()
-    for name, speed in (speeds or {}).items():
-        if not cs.get(name).getLocked(state):
-            cs.get(name).setSpeedValue(state, float(speed))
+    _set_speeds(model, state, speeds or {})
     if muscles != "none":
-        _start_muscles(
-            model,
-            state,
-            initial_activation=initial_activation,
-            activations=activations or {},
-            fiber_lengths_m=fiber_lengths_m or {},
-            equilibrate=equilibrate,
-        )
+        _start_muscles(model, state, initial_activation, activations or {}, fiber_lengths_m or {}, equilibrate)
     manager = _make_manager(osim, model, accuracy)
     manager.initialize(state)
     start = time.perf_counter()
     manager.integrate(float(start_s + duration_s))
     wall = time.perf_counter() - start
-    t, q, u, muscle_states = _states_arrays(model, manager.getStatesTable())
-    hermite = {
-        cs.get(i).getName(): cs.get(i).getJoint().getConcreteClassName() in _HERMITE_JOINTS for i in range(cs.getSize())
-    }  # qdot == u
-    t, q, u, muscle_states, mask = _with_grid(t, q, u, float(report_dt_s), hermite, muscle_states)
+    t, q, u, muscle_states, mask = _reported(model, manager, float(report_dt_s))
     return OpenSimRun(
         time_s=t,
         coordinates=q,

@@ -280,14 +280,7 @@ def path_samples(
     start = time.perf_counter()
     ses = _Session(model_path)
     names, coords = ses.muscles(muscles), ses.independent
-    if isinstance(spec, bool):
-        spec = {m: _crossed(ses, m) for m in names} if spec else {}
-    if bad := [m for m in spec if m not in names]:
-        raise ValueError(f"moment_arms names {bad}, which are not among the muscles {names}")
-    if bad := sorted({c for cs in spec.values() for c in cs if c not in coords}):
-        raise ValueError(f"moment_arms coordinates {bad} are not independent; independent: {coords}")
-    by_coord = {c: [m for m in names if c in spec.get(m, ())] for c in coords}
-    row = {m: i for i, m in enumerate(names)}
+    spec = _arms_asked(ses, names, coords, spec)
     length = np.zeros((len(poses), len(names)))
     chord = np.zeros((len(poses), len(names)))
     arms = np.full((len(poses), len(names), len(coords)), np.nan)
@@ -298,21 +291,8 @@ def path_samples(
         chord[k] = [_chord(ses, m) for m in names]
         if wrapping:
             wraps.append([_wraps(ses, m) for m in names])
-        for j, c in enumerate(coords):
-            if not (rows := [row[m] for m in by_coord[c]]):
-                continue
-            if method == "computeMomentArm":
-                coord = ses.cs.get(c)
-                arms[k, rows, j] = [ses.paths[m].computeMomentArm(ses.state, coord) for m in by_coord[c]]
-            else:
-                arms[k, rows, j] = _fd_arms(ses, pose, c, by_coord[c], length[k, rows], fd_step)
-                ses.set_pose(pose)
-    asked = np.zeros(arms.shape, bool)
-    for m, cs in spec.items():
-        asked[:, row[m], [coords.index(c) for c in cs]] = True
-    suspect = (asked & ~(np.abs(np.nan_to_num(arms, nan=np.inf)) <= SUSPECT_ARM_M)).any(axis=2)
-    suspect |= ~(length <= np.array([ses.max_length[m] for m in names]))
-    suspect |= length < chord - CHORD_TOLERANCE_M
+        _moment_arms(ses, pose, names, coords, spec, method, fd_step, length[k], arms[k])
+    suspect = _suspect(ses, names, coords, spec, length, chord, arms)
     out = PathSamples(
         names,
         list(coords),
@@ -328,6 +308,48 @@ def path_samples(
     if cache_dir is not None:
         _save_cache(file, out)
     return out
+
+
+def _arms_asked(ses: _Session, names: list[str], coords: list[str], spec) -> dict[str, list[str]]:  # type: ignore[no-untyped-def]
+    """The (muscle -> coordinates) whose moment arms ``path_samples`` computes: ``spec`` checked, or for True
+    every crossed pair."""
+    if isinstance(spec, bool):
+        spec = {m: _crossed(ses, m) for m in names} if spec else {}
+    if bad := [m for m in spec if m not in names]:
+        raise ValueError(f"moment_arms names {bad}, which are not among the muscles {names}")
+    if bad := sorted({c for cs in spec.values() for c in cs if c not in coords}):
+        raise ValueError(f"moment_arms coordinates {bad} are not independent; independent: {coords}")
+    return spec
+
+
+def _moment_arms(  # type: ignore[no-untyped-def]
+    ses: _Session, pose, names: list[str], coords: list[str], spec: dict, method: str, fd_step: float, length, arms
+) -> None:
+    """One pose's asked moment arms into ``arms`` (muscles x coordinates) [m]; the pose is set again after."""
+    row = {m: i for i, m in enumerate(names)}
+    for j, c in enumerate(coords):
+        by_coord = [m for m in names if c in spec.get(m, ())]
+        if not (rows := [row[m] for m in by_coord]):
+            continue
+        if method == "computeMomentArm":
+            coord = ses.cs.get(c)
+            arms[rows, j] = [ses.paths[m].computeMomentArm(ses.state, coord) for m in by_coord]
+        else:
+            arms[rows, j] = _fd_arms(ses, pose, c, by_coord, length[rows], fd_step)
+            ses.set_pose(pose)
+
+
+def _suspect(ses: _Session, names: list[str], coords: list[str], spec: dict, length, chord, arms):  # type: ignore[no-untyped-def]
+    """(poses x muscles) samples not to trust: an asked moment arm huge or NaN, a length beyond the path's
+    longest, or shorter than the polyline through OpenSim's own current path points."""
+    row = {m: i for i, m in enumerate(names)}
+    asked = np.zeros(arms.shape, bool)
+    for m, cs in spec.items():
+        asked[:, row[m], [coords.index(c) for c in cs]] = True
+    suspect = (asked & ~(np.abs(np.nan_to_num(arms, nan=np.inf)) <= SUSPECT_ARM_M)).any(axis=2)
+    suspect |= ~(length <= np.array([ses.max_length[m] for m in names]))
+    suspect |= length < chord - CHORD_TOLERANCE_M
+    return suspect
 
 
 def _chord(ses: _Session, muscle: str) -> float:

@@ -1,14 +1,14 @@
 """Millard2012EquilibriumMuscle as OpenSim 4.6 computes it, compiled with numba.
 
 The reference for the MuJoCo actuator callbacks: plain functions of packed
-float arrays (:func:`pack_muscle`), so a ``cfunc`` can call them per muscle per
+float arrays (:func:`upexdyn_mj.runtime.millard_packing.pack_muscle`), so a ``cfunc`` can call them per muscle per
 step. Everything follows OpenSim's ``Millard2012EquilibriumMuscle``
 (``extendFinalizeFromProperties``, ``calcMuscleLengthInfo``,
 ``calcFiberVelocityInfo``, ``calcMuscleDynamicsInfo``,
 ``estimateMuscleFiberState``), ``MuscleFirstOrderActivationDynamicModel`` and
 ``MuscleFixedWidthPennationModel``:
 
-- load time (:func:`pack_muscle`): a damping coefficient below 0.001 means
+- load time (:func:`upexdyn_mj.runtime.millard_packing.pack_muscle`): a damping coefficient below 0.001 means
   the undamped ("classic Hill") model, beta = 0. Elastic tendon without
   damping: the active-force-length minimum is raised to 0.1 and the
   force-velocity end slopes to at least half the near-vmax slopes. Damped or
@@ -47,16 +47,13 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from converters.muscles import Muscle
 from upexdyn_mj.errors import ModelError
 from upexdyn_mj.runtime import millard_curves as mc
-from upexdyn_mj.runtime.quintic import GUESS_NODES
 from upexdyn_mj.runtime.quintic import curve_value_derivative as _cvd
 from upexdyn_mj.runtime.registry import CACHE  # numba caches the compiled code, stamped by every runtime source
 
 __all__ = [
     "PARAMETERS",
-    "pack_muscle",
     "force_velocity_inverse",
     "activation_derivative",
     "fiber_velocity_and_force",
@@ -113,9 +110,13 @@ OK, CLAMPED, FAILED = 0, 1, 2
 """status codes: solved; fibre at its minimum length (clamped / lower bound); no solution (OpenSim throws)"""
 
 _EPS = float(np.finfo(float).eps)
-_SIG = _EPS**0.875  # SimTK::SignificantReal
-_SQRT_EPS = math.sqrt(_EPS)  # SimTK::SqrtEps
-_MIN_DAMPING = 0.001  # MIN_NONZERO_DAMPING_COEFFICIENT
+SIGNIFICANT_REAL = _EPS**0.875
+"""SimTK::SignificantReal"""
+SQRT_EPS = math.sqrt(_EPS)
+"""SimTK::SqrtEps"""
+MIN_DAMPING = 0.001
+"""MIN_NONZERO_DAMPING_COEFFICIENT: a fibre damping below it is none"""
+_SIG, _SQRT_EPS = SIGNIFICANT_REAL, SQRT_EPS  # the compiled code's short names
 
 
 def force_velocity_inverse(
@@ -148,115 +149,6 @@ def force_velocity_inverse(
     return mc.QuinticCurve(
         fv.points[..., ::-1], fv.y0, fv.y1, fv.x0, fv.x1, 1.0 / fv.dydx0, 1.0 / fv.dydx1, True, "force_velocity_inverse"
     )
-
-
-def pack_muscle(muscle: Muscle) -> tuple[NDArray[np.float64], ...]:
-    """``(params, afl, fv, fv_inverse, fpe, tfl)``: packed parameters and curves after OpenSim's load-time changes.
-
-    ``params`` follows :data:`PARAMETERS`; the curves are :meth:`QuinticCurve.packed` arrays with a guess
-    table (:mod:`upexdyn_mj.runtime.quintic`).
-    Raises ValueError where OpenSim's ``extendFinalizeFromProperties`` throws.
-    """
-    if muscle.kind != "Millard2012EquilibriumMuscle":
-        raise ModelError(f"{muscle.name}: not a Millard2012EquilibriumMuscle ({muscle.kind})")
-    c = muscle.curves
-    al, v, fp, t = c.active_force_length, c.force_velocity, c.fiber_force_length, c.tendon_force_length
-    beta = float(muscle.fiber_damping)
-    damped = beta >= _MIN_DAMPING
-    if not damped:
-        beta = 0.0
-    a_min = float(muscle.minimum_activation)
-    if v.concentric_slope_near_vmax < _SQRT_EPS or v.eccentric_slope_near_vmax < _SQRT_EPS:
-        raise ModelError(f"{muscle.name}: force-velocity slopes near vmax must be >= SqrtEps")
-    con_at, ecc_at, fal_min = v.concentric_slope_at_vmax, v.eccentric_slope_at_vmax, al.minimum_value
-    if not muscle.ignore_tendon_compliance and not damped:  # classic Hill model with an elastic tendon
-        if a_min < 0.01:
-            raise ModelError(f"{muscle.name}: minimum_activation < 0.01 with the undamped elastic-tendon model")
-        fal_min = max(fal_min, 0.1)
-        con_at = max(con_at, 0.5 * v.concentric_slope_near_vmax)
-        ecc_at = max(ecc_at, 0.5 * v.eccentric_slope_near_vmax)
-    else:
-        a_min = min(max(a_min, 0.0), 1.0)
-        fal_min = min(fal_min, 0.0)
-        con_at, ecc_at = min(con_at, 0.0), min(ecc_at, 0.0)
-        if a_min < 0.0:
-            raise ModelError(f"{muscle.name}: minimum_activation < 0")
-    if muscle.min_control < a_min:
-        raise ModelError(f"{muscle.name}: min_control < minimum_activation")
-    if not 0.0 <= a_min <= 1.0 - _SIG:
-        raise ModelError(f"{muscle.name}: minimum_activation must be in [0, 1)")
-    afl = mc.active_force_length(
-        al.min_norm_active_fiber_length,
-        al.transition_norm_fiber_length,
-        al.max_norm_active_fiber_length,
-        al.shallow_ascending_slope,
-        fal_min,
-    )
-    fv = mc.force_velocity(
-        con_at,
-        v.concentric_slope_near_vmax,
-        v.isometric_slope,
-        ecc_at,
-        v.eccentric_slope_near_vmax,
-        v.max_eccentric_velocity_force_multiplier,
-        v.concentric_curviness,
-        v.eccentric_curviness,
-    )
-    fv_inv = force_velocity_inverse(
-        0.5 * v.concentric_slope_near_vmax,
-        v.concentric_slope_near_vmax,
-        v.isometric_slope,
-        0.5 * v.eccentric_slope_near_vmax,
-        v.eccentric_slope_near_vmax,
-        v.max_eccentric_velocity_force_multiplier,
-        v.concentric_curviness,
-        v.eccentric_curviness,
-    )
-    fpe = mc.fiber_force_length(
-        fp.strain_at_zero_force,
-        fp.strain_at_one_norm_force,
-        fp.stiffness_at_low_force,
-        fp.stiffness_at_one_norm_force,
-        fp.curviness,
-    )
-    tfl = mc.tendon_force_length(
-        t.strain_at_one_norm_force, t.stiffness_at_one_norm_force, t.norm_force_at_toe_end, t.curviness
-    )
-    l_opt, alpha0, phi_max = (
-        muscle.optimal_fiber_length,
-        muscle.pennation_angle_at_optimal,
-        float(muscle.maximum_pennation_angle),
-    )
-    if l_opt <= 0 or not 0 <= alpha0 <= math.pi / 2 - _SIG or not 0 <= phi_max <= math.pi / 2:
-        raise ModelError(f"{muscle.name}: invalid optimal fiber length or pennation angles")
-    height = l_opt * math.sin(alpha0)
-    sin_max = math.sin(phi_max)
-    pen_lmin = height / sin_max if phi_max > _SIG else 0.01 * l_opt
-    lmin = max(_SIG, max(al.min_norm_active_fiber_length * l_opt, pen_lmin))
-    p = np.zeros(len(PARAMETERS))
-    p[[FISO, LOPT, LSLACK, ALPHA0, VMAX, BETA]] = (
-        muscle.max_isometric_force,
-        l_opt,
-        muscle.tendon_slack_length,
-        alpha0,
-        muscle.max_contraction_velocity,
-        beta,
-    )
-    p[[TAU_A, TAU_D, AMIN]] = (muscle.activation_time_constant, muscle.deactivation_time_constant, a_min)
-    p[[HEIGHT, PEN_LMIN, PEN_LMIN_AT, PHI_MAX, SIN_MAX, LMIN]] = (
-        height,
-        pen_lmin,
-        pen_lmin * math.cos(phi_max),
-        phi_max,
-        sin_max,
-        lmin,
-    )
-    p[[RIGID, DAMPED, NO_ACT]] = (
-        float(muscle.ignore_tendon_compliance),
-        float(damped),
-        float(muscle.ignore_activation_dynamics),
-    )
-    return tuple([p] + [curve.packed(GUESS_NODES) for curve in (afl, fv, fv_inv, fpe, tfl)])
 
 
 @numba.njit(cache=CACHE, error_model="numpy")

@@ -22,7 +22,7 @@ from converters.muscles import (
     Muscle,
     TendonForceLengthCurve,
 )
-from upexdyn_mj.runtime import millard2012
+from upexdyn_mj.runtime import millard_packing
 
 __all__ = ["MuscleTable", "muscle_table", "COLUMNS"]
 
@@ -72,7 +72,7 @@ def _packed_millard(name: str, data: np.ndarray) -> tuple[Muscle, tuple[np.ndarr
     with _PACKED_LOCK:
         if key not in _PACKED:
             muscle = _millard_muscle(name, data)
-            _PACKED[key] = muscle, tuple(millard2012.pack_muscle(muscle))
+            _PACKED[key] = muscle, tuple(millard_packing.pack_muscle(muscle))
         return _PACKED[key]
 
 

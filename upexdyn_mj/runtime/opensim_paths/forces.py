@@ -16,6 +16,7 @@ from __future__ import annotations
 import ctypes
 from collections.abc import Iterator
 from contextlib import contextmanager
+from dataclasses import dataclass
 
 import mujoco
 import numpy as np
@@ -230,26 +231,59 @@ def register(
         for t in model.jnt_type
     ):
         once_per_step = False
-    step = np.array([model.opt.timestep if once_per_step else 0.0])
-    nu, nv = max(model.nu, 1), max(model.nv, 1)
-    state = np.zeros((nu, STATE_COLUMNS))
-    exact = [np.zeros((nu, nv)) for _ in range(4)]  # q_e, q_p, Q_e, Q_p
-    dof_qpos = np.array([model.jnt_qposadr[model.dof_jntid[i]] for i in range(model.nv)] or [0], dtype=np.int64)
-    actuator_path = np.full(nu, -1, dtype=np.int64)
-    for i in range(model.nu):
-        name = model.actuator(i).name
-        if name in tables.names:
-            actuator_path[i] = tables.index(name)
-    previous = np.zeros((max(len(tables.wraps), 1), RESULT_SIZE))
-    for row in previous:
-        fresh_previous(row)
-    wrap_length = np.zeros(max(len(tables.wraps), 1))
-    entries = np.zeros((MAX_ENTRIES, ENTRY_COLUMNS))
-    cache = np.zeros((max(len(tables.wraps), 1), 2, 4))
-    near = np.zeros((max(len(tables.wraps), 1) + 1, NEAR_SLOTS, NEAR_COLUMNS))
-    q = np.zeros((nu, nv))
+    work = _Work.for_model(model, tables, once_per_step)
     arrays = (tables.paths, tables.points, tables.functions, tables.coordinates, tables.wraps, tables.objects)
-    values = (
+    return _REGISTRY.register(data, _addresses(model, data, tables, work), keep=(tables, arrays, model, work))
+
+
+@dataclass(frozen=True)
+class _Work:
+    """The arrays one registration's compiled code reads and writes besides MuJoCo's."""
+
+    step: np.ndarray
+    """[s], one value: the step of the once-per-step schedule, 0 at every evaluation"""
+    state: np.ndarray
+    exact: list[np.ndarray]
+    """q_e, q_p, Q_e, Q_p of :mod:`.between_steps`"""
+    dof_qpos: np.ndarray
+    actuator_path: np.ndarray
+    previous: np.ndarray
+    wrap_length: np.ndarray
+    entries: np.ndarray
+    cache: np.ndarray
+    near: np.ndarray
+    q: np.ndarray
+
+    @classmethod
+    def for_model(cls, model: mujoco.MjModel, tables: PathTables, once_per_step: bool) -> _Work:
+        nu, nv, n_wraps = max(model.nu, 1), max(model.nv, 1), max(len(tables.wraps), 1)
+        dof_qpos = [model.jnt_qposadr[model.dof_jntid[i]] for i in range(model.nv)] or [0]
+        actuator_path = np.full(nu, -1, dtype=np.int64)
+        for i in range(model.nu):
+            name = model.actuator(i).name
+            if name in tables.names:
+                actuator_path[i] = tables.index(name)
+        previous = np.zeros((n_wraps, RESULT_SIZE))
+        for row in previous:
+            fresh_previous(row)
+        return cls(
+            step=np.array([model.opt.timestep if once_per_step else 0.0]),
+            state=np.zeros((nu, STATE_COLUMNS)),
+            exact=[np.zeros((nu, nv)) for _ in range(4)],
+            dof_qpos=np.array(dof_qpos, dtype=np.int64),
+            actuator_path=actuator_path,
+            previous=previous,
+            wrap_length=np.zeros(n_wraps),
+            entries=np.zeros((MAX_ENTRIES, ENTRY_COLUMNS)),
+            cache=np.zeros((n_wraps, 2, 4)),
+            near=np.zeros((n_wraps + 1, NEAR_SLOTS, NEAR_COLUMNS)),
+            q=np.zeros((nu, nv)),
+        )
+
+
+def _addresses(model: mujoco.MjModel, data: mujoco.MjData, tables: PathTables, work: _Work) -> tuple[int, ...]:
+    """A registry row after the mjData address, in the order of its columns (``_QPOS`` ... ``_NJMOM``)."""
+    return (
         data.qpos.ctypes.data,
         data.qvel.ctypes.data,
         data.xpos.ctypes.data,
@@ -278,44 +312,24 @@ def register(
         len(tables.wraps),
         tables.objects.ctypes.data,
         len(tables.objects),
-        previous.ctypes.data,
-        wrap_length.ctypes.data,
-        entries.ctypes.data,
-        q.ctypes.data,
-        actuator_path.ctypes.data,
+        work.previous.ctypes.data,
+        work.wrap_length.ctypes.data,
+        work.entries.ctypes.data,
+        work.q.ctypes.data,
+        work.actuator_path.ctypes.data,
         model.nu,
-        cache.ctypes.data,
-        near.ctypes.data,
+        work.cache.ctypes.data,
+        work.near.ctypes.data,
         data._address + time_offset(data),
-        step.ctypes.data,
-        state.ctypes.data,
-        *(a.ctypes.data for a in exact),
-        dof_qpos.ctypes.data,
+        work.step.ctypes.data,
+        work.state.ctypes.data,
+        *(a.ctypes.data for a in work.exact),
+        work.dof_qpos.ctypes.data,
         data.moment_rownnz.ctypes.data,
         data.moment_rowadr.ctypes.data,
         data.moment_colind.ctypes.data,
         data.actuator_moment.ctypes.data,
         len(data.actuator_moment),
-    )
-    return _REGISTRY.register(
-        data,
-        values,
-        keep=(
-            tables,
-            arrays,
-            previous,
-            wrap_length,
-            entries,
-            q,
-            actuator_path,
-            model,
-            cache,
-            near,
-            step,
-            state,
-            exact,
-            dof_qpos,
-        ),
     )
 
 
