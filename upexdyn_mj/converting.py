@@ -9,16 +9,16 @@ from __future__ import annotations
 import os
 from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from converters.mjcf import Conversion, record_default_paths, write_mjcf
-from converters.model import Model
-from converters.readers import is_simm, read_model
+from converters.readers import MODEL_SUFFIXES, is_simm, read_model
 from upexdyn_mj.errors import InputError
 
-__all__ = ["convert", "MODEL_SUFFIXES"]
+if TYPE_CHECKING:  # the writer (and MuJoCo) come with a conversion, not with a check of its input file
+    from converters.mjcf import Conversion
+    from converters.model import Model
 
-MODEL_SUFFIXES = (".osim", ".jnt")
-"""what :func:`convert` reads: OpenSim models and SIMM joint files"""
+__all__ = ["convert", "model_file"]
 
 
 def convert(
@@ -62,7 +62,9 @@ def convert(
         OutputExists: ``output`` exists and ``overwrite`` is False.
         ConversionError: the model cannot be converted (the message names the file and element).
     """
-    source = _model_file(Path(model_path))
+    from converters.mjcf import record_default_paths
+
+    source = model_file(Path(model_path))
     if output is not None:
         from upexdyn_mj.harness.outcome import refuse_overwrite
 
@@ -86,11 +88,13 @@ def convert(
     return conversion
 
 
-def _model_file(path: Path) -> Path:
+def model_file(path: Path, suffixes: tuple[str, ...] = MODEL_SUFFIXES) -> Path:
+    """``path`` if it is a file of one of ``suffixes`` (what :func:`convert` reads: OpenSim models and SIMM joint
+    files), else :class:`InputError` naming it."""
     if not path.is_file():
         raise InputError(f"{path}: no such model file")
-    if path.suffix.lower() not in MODEL_SUFFIXES:
-        raise InputError(f"{path}: unknown model file type {path.suffix!r} (valid: {', '.join(MODEL_SUFFIXES)})")
+    if path.suffix.lower() not in suffixes:
+        raise InputError(f"{path}: unknown model file type {path.suffix!r} (valid: {', '.join(suffixes)})")
     return path
 
 
@@ -98,6 +102,8 @@ def _written(
     model: Model, source: Path, fit: bool, cache: Path | None, announce: Callable[[str], None] | None, progress: bool
 ) -> Conversion:
     """The writer's conversion of ``model``, its tendons fitted against OpenSim 4.6 when ``fit`` (and it can be)."""
+    from converters.mjcf import write_mjcf
+
     if not fit or not model.paths or is_simm(source):
         return write_mjcf(model)
     from upexdyn_mj.config import cache_dir

@@ -126,14 +126,11 @@ def _conversion_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--verbose", action="store_true", help="print each muscle's fit")
 
 
-def _model_file(args: argparse.Namespace, suffixes: tuple[str, ...] = (".osim", ".jnt")) -> Path:
-    """``args.model`` if it is a file of one of ``suffixes``; each command checks it first, before any work."""
-    path = Path(args.model)
-    if not path.is_file():
-        raise InputError(f"{path}: no such model file")
-    if path.suffix.lower() not in suffixes:
-        raise InputError(f"{path}: unknown model file type {path.suffix!r} (valid: {', '.join(suffixes)})")
-    return path
+def _model_file(args: argparse.Namespace) -> Path:
+    """``args.model`` if it is a model file :func:`upexdyn_mj.convert` reads; each command checks it first."""
+    from upexdyn_mj.converting import model_file
+
+    return model_file(Path(args.model))
 
 
 def _conversion(args: argparse.Namespace):

@@ -41,8 +41,6 @@ from upexdyn_mj.runtime.quintic import GUESS_NODES
 
 __all__ = ["pack_muscle"]
 
-_SIG = SIGNIFICANT_REAL
-
 
 def pack_muscle(muscle: Muscle) -> tuple[NDArray[np.float64], ...]:
     """``(params, afl, fv, fv_inverse, fpe, tfl)``: packed parameters and curves after OpenSim's load-time changes.
@@ -95,7 +93,7 @@ def _finalized(muscle: Muscle) -> _Finalized:
             raise ModelError(f"{muscle.name}: minimum_activation < 0")
     if muscle.min_control < a_min:
         raise ModelError(f"{muscle.name}: min_control < minimum_activation")
-    if not 0.0 <= a_min <= 1.0 - _SIG:
+    if not 0.0 <= a_min <= 1.0 - SIGNIFICANT_REAL:
         raise ModelError(f"{muscle.name}: minimum_activation must be in [0, 1)")
     return _Finalized(beta, damped, a_min, con_at, ecc_at, fal_min)
 
@@ -152,12 +150,12 @@ def _parameters(muscle: Muscle, limits: _Finalized) -> NDArray[np.float64]:
         muscle.pennation_angle_at_optimal,
         float(muscle.maximum_pennation_angle),
     )
-    if l_opt <= 0 or not 0 <= alpha0 <= math.pi / 2 - _SIG or not 0 <= phi_max <= math.pi / 2:
+    if l_opt <= 0 or not 0 <= alpha0 <= math.pi / 2 - SIGNIFICANT_REAL or not 0 <= phi_max <= math.pi / 2:
         raise ModelError(f"{muscle.name}: invalid optimal fiber length or pennation angles")
     height = l_opt * math.sin(alpha0)
     sin_max = math.sin(phi_max)
-    pen_lmin = height / sin_max if phi_max > _SIG else 0.01 * l_opt
-    lmin = max(_SIG, max(muscle.curves.active_force_length.min_norm_active_fiber_length * l_opt, pen_lmin))
+    pen_lmin = height / sin_max if phi_max > SIGNIFICANT_REAL else 0.01 * l_opt
+    lmin = max(SIGNIFICANT_REAL, max(muscle.curves.active_force_length.min_norm_active_fiber_length * l_opt, pen_lmin))
     p = np.zeros(len(PARAMETERS))
     p[[FISO, LOPT, LSLACK, ALPHA0, VMAX, BETA]] = (
         muscle.max_isometric_force,

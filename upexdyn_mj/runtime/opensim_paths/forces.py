@@ -232,8 +232,7 @@ def register(
     ):
         once_per_step = False
     work = _Work.for_model(model, tables, once_per_step)
-    arrays = (tables.paths, tables.points, tables.functions, tables.coordinates, tables.wraps, tables.objects)
-    return _REGISTRY.register(data, _addresses(model, data, tables, work), keep=(tables, arrays, model, work))
+    return _REGISTRY.register(data, _addresses(model, data, tables, work), keep=(tables, model, work))
 
 
 @dataclass(frozen=True)
@@ -283,6 +282,7 @@ class _Work:
 
 def _addresses(model: mujoco.MjModel, data: mujoco.MjData, tables: PathTables, work: _Work) -> tuple[int, ...]:
     """A registry row after the mjData address, in the order of its columns (``_QPOS`` ... ``_NJMOM``)."""
+    table_arrays = (tables.paths, tables.points, tables.functions, tables.coordinates, tables.wraps, tables.objects)
     return (
         data.qpos.ctypes.data,
         data.qvel.ctypes.data,
@@ -300,18 +300,7 @@ def _addresses(model: mujoco.MjModel, data: mujoco.MjData, tables: PathTables, w
         model.body_jntnum.ctypes.data,
         model.jnt_type.ctypes.data,
         model.jnt_dofadr.ctypes.data,
-        tables.paths.ctypes.data,
-        len(tables.paths),
-        tables.points.ctypes.data,
-        len(tables.points),
-        tables.functions.ctypes.data,
-        len(tables.functions),
-        tables.coordinates.ctypes.data,
-        len(tables.coordinates),
-        tables.wraps.ctypes.data,
-        len(tables.wraps),
-        tables.objects.ctypes.data,
-        len(tables.objects),
+        *(v for a in table_arrays for v in (a.ctypes.data, len(a))),
         work.previous.ctypes.data,
         work.wrap_length.ctypes.data,
         work.entries.ctypes.data,
